@@ -1,0 +1,10 @@
+#pragma once
+/// `octree[:depth=D,leaf=L]`: octree of maximum depth D, leaves split above L primitives,
+/// parametric top-down traversal (Revelles, Urena, Lastra 2000).
+#include <memory>
+
+#include "harness/core/accel.h"
+
+namespace lsb {
+std::unique_ptr<Accel> make_octree_accel(int depth, int leaf_size);
+}

@@ -1,0 +1,9 @@
+# lsbench: the subcommands (record, verify, bench, sweep, render) over the Accel interface.
+file(GLOB LSB_HARNESS_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
+list(REMOVE_ITEM LSB_HARNESS_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/main.cpp)
+add_library(lsb_harness STATIC ${LSB_HARNESS_SOURCES})
+target_link_libraries(lsb_harness PUBLIC lsb_core lsb_io lsb_rays lsb_baselines lsb_linespace
+                      TBB::tbb fmt::fmt benchmark::benchmark Threads::Threads)
+find_program(GIT_EXECUTABLE git)
+add_executable(lsbench main.cpp)
+target_link_libraries(lsbench PRIVATE lsb_harness CLI11::CLI11)

@@ -1,0 +1,71 @@
+#pragma once
+/// The one interface every acceleration structure honours, Embree included. The harness
+/// calls it once per chunk of rays (never per ray) and never knows which structure it drives.
+#include <cstdint>
+#include <memory>
+#include <span>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "ray.h"
+#include "scene.h"
+
+namespace lsb {
+
+/// Machine-independent cost counters, summed over the rays of a chunk. The timed pass
+/// passes nullptr; the counting pass passes a zeroed struct.
+struct TraceCounters {
+    std::uint64_t node_visits = 0;  ///< nodes (grid: cells) entered
+    std::uint64_t prim_tests = 0;   ///< primitive intersection tests
+    std::uint64_t ls_lookups = 0;   ///< line-space shaft lookups
+    std::uint64_t ls_skips = 0;     ///< lookups that found an empty shaft
+
+    TraceCounters& operator+=(const TraceCounters& o) {
+        node_visits += o.node_visits;
+        prim_tests += o.prim_tests;
+        ls_lookups += o.ls_lookups;
+        ls_skips += o.ls_skips;
+        return *this;
+    }
+};
+
+/// Which counters a structure fills; the others are reported empty, not zero.
+struct CounterSupport {
+    bool node_visits = false;
+    bool prim_tests = false;
+    bool linespace = false;
+};
+
+/// Bytes the structure itself holds (not the scene), by part.
+struct MemoryReport {
+    std::vector<std::pair<std::string, std::uint64_t>> parts;
+    std::uint64_t total() const {
+        std::uint64_t sum = 0;
+        for (const auto& p : parts) sum += p.second;
+        return sum;
+    }
+};
+
+struct BuildOptions {
+    int threads = 0;                        ///< 0: all hardware threads
+    std::uint64_t memory_budget_bytes = 0;  ///< 0: no budget check
+};
+
+class Accel {
+public:
+    virtual ~Accel() = default;
+    /// The structure argument it was made from, canonical (e.g. "linespace:N=9,d=3").
+    virtual std::string spec() const = 0;
+    /// Builds over the scene; the scene must outlive the structure.
+    virtual void build(const Scene& scene, const BuildOptions& options) = 0;
+    /// Closest hit per ray (tie rule of ray.h). Rays are traceable (see is_traceable).
+    virtual void intersect(std::span<const Ray> rays, std::span<Hit> hits, TraceCounters* counters) const = 0;
+    /// Any hit per ray in [tnear, tfar]: occluded[i] = 1 when something is hit.
+    virtual void occluded(std::span<const Ray> rays, std::span<std::uint8_t> occluded,
+                          TraceCounters* counters) const = 0;
+    virtual MemoryReport memory() const = 0;
+    virtual CounterSupport counter_support() const { return {}; }
+};
+
+}  // namespace lsb

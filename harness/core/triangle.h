@@ -1,0 +1,61 @@
+#pragma once
+/// The watertight ray/triangle test of Woop, Benthin and Wald (JCGT 2013), shared by every
+/// in-house structure so that they agree bit for bit. Both faces are hit; a triangle whose
+/// projected determinant is zero (degenerate) is never hit.
+#include <cmath>
+#include <utility>
+
+#include "ray.h"
+
+namespace lsb {
+
+/// Per-ray set-up of the watertight test: the axis permutation and shear.
+struct WatertightRay {
+    Vec3 org;
+    int kx = 0, ky = 1, kz = 2;
+    float sx = 0, sy = 0, sz = 1;
+
+    explicit WatertightRay(const Ray& r) : org(r.org) {
+        kz = max_axis(abs(r.dir));
+        kx = (kz + 1) % 3;
+        ky = (kx + 1) % 3;
+        if (r.dir[kz] < 0.0f) std::swap(kx, ky);  // keep the winding
+        sx = r.dir[kx] / r.dir[kz];
+        sy = r.dir[ky] / r.dir[kz];
+        sz = 1.0f / r.dir[kz];
+    }
+};
+
+struct Triangle {
+    Vec3 a, b, c;
+};
+
+/// Distance t along the ray to the triangle, or false on a miss. The caller filters t
+/// against its interval, so the value never depends on traversal state.
+inline bool intersect_triangle(const WatertightRay& w, const Triangle& tri, float& t_out) {
+    const Vec3 a = tri.a - w.org, b = tri.b - w.org, c = tri.c - w.org;
+    const float ax = a[w.kx] - w.sx * a[w.kz], ay = a[w.ky] - w.sy * a[w.kz];
+    const float bx = b[w.kx] - w.sx * b[w.kz], by = b[w.ky] - w.sy * b[w.kz];
+    const float cx = c[w.kx] - w.sx * c[w.kz], cy = c[w.ky] - w.sy * c[w.kz];
+    float u = cx * by - cy * bx;
+    float v = ax * cy - ay * cx;
+    float e = bx * ay - by * ax;
+    if (u == 0.0f || v == 0.0f || e == 0.0f) {
+        // An edge passes through the ray: decide in double, as the paper prescribes.
+        u = float(double(cx) * double(by) - double(cy) * double(bx));
+        v = float(double(ax) * double(cy) - double(ay) * double(cx));
+        e = float(double(bx) * double(ay) - double(by) * double(ax));
+    }
+    if ((u < 0.0f || v < 0.0f || e < 0.0f) && (u > 0.0f || v > 0.0f || e > 0.0f)) return false;
+    const float det = u + v + e;
+    if (det == 0.0f) return false;
+    const float az = w.sz * a[w.kz], bz = w.sz * b[w.kz], cz = w.sz * c[w.kz];
+    const float tn = u * az + v * bz + e * cz;
+    t_out = tn / det;
+    return !std::isnan(t_out);
+}
+
+/// Unnormalised geometric normal (b - a) x (c - a).
+inline Vec3 triangle_normal(const Triangle& tri) { return cross(tri.b - tri.a, tri.c - tri.a); }
+
+}  // namespace lsb

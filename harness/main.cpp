@@ -1,0 +1,3 @@
+// lsbench: placeholder main while the subcommands land.
+#include <cstdio>
+int main() { std::puts("lsbench"); return 0; }

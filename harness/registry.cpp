@@ -1,0 +1,129 @@
+#include "harness/registry.h"
+
+#include <fmt/format.h>
+
+#include <charconv>
+#include <functional>
+#include <vector>
+
+#include "baselines/bruteforce_accel.h"
+#include "baselines/embree_accel.h"
+#include "baselines/grid_accel.h"
+#include "baselines/octree_accel.h"
+#include "harness/core/error.h"
+#include "linespace/linespace_accel.h"
+
+namespace lsb {
+namespace {
+
+struct ParamDef {
+    std::string key;
+    int min, max, def;
+    std::string help;
+};
+
+struct StructureDef {
+    std::string name;
+    std::vector<ParamDef> params;
+    std::string help;
+    std::function<std::unique_ptr<Accel>(const std::map<std::string, int>&)> make;
+};
+
+const std::vector<StructureDef>& structures() {
+    static const std::vector<StructureDef> defs = {
+        {"embree", {}, "Embree 3 BVH, single-ray queries", [](auto&) { return make_embree_accel(); }},
+        {"grid", {{"res", 0, 512, 0, "cells per axis, 0 = from the primitive count"}}, "uniform grid, 3D-DDA",
+         [](auto& p) { return make_grid_accel(p.at("res")); }},
+        {"octree",
+         {{"depth", 1, 12, 8, "maximum depth"}, {"leaf", 1, 1024, 8, "split leaves with more primitives"}},
+         "octree, parametric top-down traversal",
+         [](auto& p) { return make_octree_accel(p.at("depth"), p.at("leaf")); }},
+        {"ntree", {{"N", 2, 16, 8, "children per axis"}, {"d", 1, 8, 3, "maximum depth"}}, "N-tree (paper 3.1)",
+         [](auto& p) { return make_ntree_accel(p.at("N"), p.at("d"), false); }},
+        {"linespace", {{"N", 2, 16, 8, "children per axis"}, {"d", 1, 8, 3, "maximum depth"}},
+         "N-tree with line-space skips (paper 3.2-3.4)",
+         [](auto& p) { return make_ntree_accel(p.at("N"), p.at("d"), true); }},
+        {"bruteforce", {}, "every primitive per ray (tests, small scenes)", [](auto&) { return make_bruteforce_accel(); }},
+    };
+    return defs;
+}
+
+const StructureDef* find_structure(const std::string& name) {
+    for (const auto& s : structures())
+        if (s.name == name) return &s;
+    return nullptr;
+}
+
+std::string keys_of(const StructureDef& s) {
+    if (s.params.empty()) return "no keys";
+    std::string out;
+    for (const auto& p : s.params) out += fmt::format("{}{}={}..{}", out.empty() ? "" : ", ", p.key, p.min, p.max);
+    return out;
+}
+
+}  // namespace
+
+std::string AccelSpec::canonical() const {
+    std::string out = name;
+    char sep = ':';
+    const StructureDef* def = find_structure(name);
+    if (!def) return out;
+    for (const auto& p : def->params) {  // declaration order, as users write them
+        out += fmt::format("{}{}={}", sep, p.key, params.at(p.key));
+        sep = ',';
+    }
+    return out;
+}
+
+AccelSpec parse_accel_spec(const std::string& text) {
+    const auto colon = text.find(':');
+    AccelSpec spec;
+    spec.name = text.substr(0, colon);
+    const StructureDef* def = find_structure(spec.name);
+    if (!def) {
+        std::string names;
+        for (const auto& s : structures()) names += (names.empty() ? "" : ", ") + s.name;
+        throw InputError(fmt::format("unknown structure '{}' (accepted: {})", spec.name, names));
+    }
+    for (const auto& p : def->params) spec.params[p.key] = p.def;
+    if (colon == std::string::npos) return spec;
+
+    std::string rest = text.substr(colon + 1);
+    std::size_t pos = 0;
+    while (pos <= rest.size()) {
+        const auto comma = rest.find(',', pos);
+        const std::string item = rest.substr(pos, comma == std::string::npos ? std::string::npos : comma - pos);
+        const auto eq = item.find('=');
+        const std::string key = item.substr(0, eq);
+        const ParamDef* pd = nullptr;
+        for (const auto& p : def->params)
+            if (p.key == key) pd = &p;
+        if (!pd || eq == std::string::npos)
+            throw InputError(fmt::format("structure '{}': unknown or malformed key '{}' (accepted: {})", spec.name,
+                                         item, keys_of(*def)));
+        const std::string value = item.substr(eq + 1);
+        int v = 0;
+        const auto [end, ec] = std::from_chars(value.data(), value.data() + value.size(), v);
+        if (ec != std::errc() || end != value.data() + value.size() || v < pd->min || v > pd->max)
+            throw InputError(fmt::format("structure '{}': {}={} is out of range (accepted: {}={}..{}, {})", spec.name,
+                                         key, value, key, pd->min, pd->max, pd->help));
+        spec.params[key] = v;
+        if (comma == std::string::npos) break;
+        pos = comma + 1;
+    }
+    return spec;
+}
+
+std::unique_ptr<Accel> make_accel(const AccelSpec& spec) {
+    const StructureDef* def = find_structure(spec.name);
+    if (!def) throw InputError(fmt::format("unknown structure '{}'", spec.name));
+    return def->make(spec.params);
+}
+
+std::string accel_help() {
+    std::string out;
+    for (const auto& s : structures()) out += fmt::format("  {:<11} {} ({})\n", s.name, s.help, keys_of(s));
+    return out;
+}
+
+}  // namespace lsb

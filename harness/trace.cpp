@@ -1,0 +1,86 @@
+#include "harness/trace.h"
+
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+#include <tbb/task_arena.h>
+
+#include <thread>
+
+namespace lsb {
+namespace {
+
+int resolve_threads(int threads) { return threads > 0 ? threads : int(std::thread::hardware_concurrency()); }
+
+/// Runs body(begin, end, counters) over fixed chunks; per-chunk counters are summed in chunk
+/// order so that the totals do not depend on scheduling.
+template <class Body>
+void for_each_chunk(std::size_t count, int threads, TraceCounters* counters, Body body) {
+    const std::size_t chunks = (count + kChunkRays - 1) / kChunkRays;
+    std::vector<TraceCounters> per_chunk(counters ? chunks : 0);
+    tbb::task_arena arena(resolve_threads(threads));
+    arena.execute([&] {
+        tbb::parallel_for(
+            tbb::blocked_range<std::size_t>(0, chunks, 1),
+            [&](const tbb::blocked_range<std::size_t>& r) {
+                for (std::size_t c = r.begin(); c != r.end(); ++c) {
+                    const std::size_t b = c * kChunkRays, e = std::min(count, b + kChunkRays);
+                    body(b, e, counters ? &per_chunk[c] : nullptr);
+                }
+            },
+            tbb::simple_partitioner());
+    });
+    if (counters)
+        for (const auto& c : per_chunk) *counters += c;
+}
+
+}  // namespace
+
+TraceableRays select_traceable(std::span<const Ray> batch) {
+    TraceableRays out;
+    out.total = batch.size();
+    out.rays.reserve(batch.size());
+    out.index.reserve(batch.size());
+    for (std::size_t i = 0; i < batch.size(); ++i) {
+        if (!is_traceable(batch[i])) continue;
+        out.rays.push_back(batch[i]);
+        out.index.push_back(std::uint32_t(i));
+    }
+    return out;
+}
+
+void trace_closest_compact(const Accel& accel, std::span<const Ray> rays, int threads, std::span<Hit> hits,
+                           TraceCounters* counters) {
+    for_each_chunk(rays.size(), threads, counters, [&](std::size_t b, std::size_t e, TraceCounters* c) {
+        accel.intersect(rays.subspan(b, e - b), hits.subspan(b, e - b), c);
+    });
+}
+
+void trace_occluded_compact(const Accel& accel, std::span<const Ray> rays, int threads,
+                            std::span<std::uint8_t> occluded, TraceCounters* counters) {
+    for_each_chunk(rays.size(), threads, counters, [&](std::size_t b, std::size_t e, TraceCounters* c) {
+        accel.occluded(rays.subspan(b, e - b), occluded.subspan(b, e - b), c);
+    });
+}
+
+void trace_closest(const Accel& accel, const TraceableRays& rays, int threads, std::vector<Hit>& hits,
+                   TraceCounters* counters) {
+    std::vector<Hit> compact(rays.rays.size());
+    trace_closest_compact(accel, rays.rays, threads, compact, counters);
+    hits.assign(rays.total, Hit{});
+    for (std::size_t i = 0; i < compact.size(); ++i) hits[rays.index[i]] = compact[i];
+}
+
+void trace_occluded(const Accel& accel, const TraceableRays& rays, int threads, std::vector<std::uint8_t>& occluded,
+                    TraceCounters* counters) {
+    std::vector<std::uint8_t> compact(rays.rays.size());
+    trace_occluded_compact(accel, rays.rays, threads, compact, counters);
+    occluded.assign(rays.total, 0);
+    for (std::size_t i = 0; i < compact.size(); ++i) occluded[rays.index[i]] = compact[i];
+}
+
+void build_accel(Accel& accel, const Scene& scene, const BuildOptions& options) {
+    tbb::task_arena arena(resolve_threads(options.threads));
+    arena.execute([&] { accel.build(scene, options); });
+}
+
+}  // namespace lsb

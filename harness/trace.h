@@ -1,0 +1,41 @@
+#pragma once
+/// The one way every structure traces a batch: the same oneTBB loop over the same chunks,
+/// in an arena of a pinned thread count. Untraceable rays (NaN/Inf, zero direction,
+/// tnear > tfar) are not handed to any structure; they are misses, and counted.
+#include <cstdint>
+#include <span>
+#include <vector>
+
+#include "harness/core/accel.h"
+
+namespace lsb {
+
+/// Rays per chunk: one virtual call per chunk, small enough to balance two threads.
+inline constexpr std::size_t kChunkRays = 256;
+
+/// A batch split into the traceable rays and the indices of the others.
+struct TraceableRays {
+    std::vector<Ray> rays;               ///< the traceable rays, in batch order
+    std::vector<std::uint32_t> index;    ///< batch index of rays[i]
+    std::size_t total = 0;               ///< rays in the batch
+    std::size_t untraceable() const { return total - rays.size(); }
+};
+TraceableRays select_traceable(std::span<const Ray> batch);
+
+/// Closest hits for the whole batch (misses for untraceable rays). `counters` may be null
+/// (the timed pass); otherwise the counting pass sums into it.
+void trace_closest(const Accel& accel, const TraceableRays& rays, int threads, std::vector<Hit>& hits,
+                   TraceCounters* counters);
+void trace_occluded(const Accel& accel, const TraceableRays& rays, int threads, std::vector<std::uint8_t>& occluded,
+                    TraceCounters* counters);
+
+/// Same as above on the traceable rays only, without scattering: what the timed pass runs.
+void trace_closest_compact(const Accel& accel, std::span<const Ray> rays, int threads, std::span<Hit> hits,
+                           TraceCounters* counters);
+void trace_occluded_compact(const Accel& accel, std::span<const Ray> rays, int threads,
+                            std::span<std::uint8_t> occluded, TraceCounters* counters);
+
+/// Builds the structure inside an arena of `options.threads` threads.
+void build_accel(Accel& accel, const Scene& scene, const BuildOptions& options);
+
+}  // namespace lsb
