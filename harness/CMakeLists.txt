@@ -2,6 +2,7 @@
 file(GLOB LSB_HARNESS_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
 list(REMOVE_ITEM LSB_HARNESS_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/main.cpp)
 add_library(lsb_harness STATIC ${LSB_HARNESS_SOURCES})
+target_compile_definitions(lsb_harness PRIVATE LSB_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 target_link_libraries(lsb_harness PUBLIC lsb_core lsb_io lsb_rays lsb_baselines lsb_linespace
                       TBB::tbb fmt::fmt benchmark::benchmark Threads::Threads)
 find_program(GIT_EXECUTABLE git)

@@ -7,9 +7,9 @@
 #include <thread>
 
 namespace lsb {
-namespace {
-
 int resolve_threads(int threads) { return threads > 0 ? threads : int(std::thread::hardware_concurrency()); }
+
+namespace {
 
 /// Runs body(begin, end, counters) over fixed chunks; per-chunk counters are summed in chunk
 /// order so that the totals do not depend on scheduling.

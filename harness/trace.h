@@ -35,6 +35,9 @@ void trace_closest_compact(const Accel& accel, std::span<const Ray> rays, int th
 void trace_occluded_compact(const Accel& accel, std::span<const Ray> rays, int threads,
                             std::span<std::uint8_t> occluded, TraceCounters* counters);
 
+/// The thread count a request of `threads` means (0: all hardware threads).
+int resolve_threads(int threads);
+
 /// Builds the structure inside an arena of `options.threads` threads.
 void build_accel(Accel& accel, const Scene& scene, const BuildOptions& options);
 

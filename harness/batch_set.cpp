@@ -1,0 +1,31 @@
+#include "harness/batch_set.h"
+
+#include <fmt/format.h>
+
+#include <filesystem>
+
+#include "harness/core/error.h"
+
+namespace lsb {
+
+std::vector<BatchKind> select_batches(const std::string& dir, const std::vector<std::string>& names) {
+    if (!std::filesystem::is_directory(dir)) throw InputError(fmt::format("ray folder '{}' does not exist", dir));
+    std::vector<BatchKind> kinds;
+    if (names.empty()) {
+        for (BatchKind k : all_batch_kinds())
+            if (std::filesystem::exists(batch_path(dir, k))) kinds.push_back(k);
+        if (kinds.empty())
+            throw InputError(fmt::format("ray folder '{}' holds no batches (record them with 'lsbench record')", dir));
+        return kinds;
+    }
+    for (const std::string& n : names) {
+        const auto k = parse_batch_name(n);
+        if (!k) throw InputError(fmt::format("unknown batch '{}' (accepted: primary, bounce1..bounce10, shadow)", n));
+        if (!std::filesystem::exists(batch_path(dir, *k)))
+            throw InputError(fmt::format("batch '{}' is not in ray folder '{}'", n, dir));
+        kinds.push_back(*k);
+    }
+    return kinds;
+}
+
+}  // namespace lsb

@@ -1,0 +1,15 @@
+#pragma once
+/// The batches of a ray folder that a command works on.
+#include <string>
+#include <vector>
+
+#include "rays/batch_file.h"
+
+namespace lsb {
+
+/// The kinds named in `names` (all must exist in `dir`), or every batch present in `dir`
+/// in workload order when `names` is empty. Throws InputError for an unknown name, a
+/// missing folder or file, or a folder without batches.
+std::vector<BatchKind> select_batches(const std::string& dir, const std::vector<std::string>& names);
+
+}  // namespace lsb

@@ -1,0 +1,53 @@
+#pragma once
+/// lsbench's subcommands (HARNESS.md, "Commands"). Each returns the process exit status;
+/// bad input throws InputError, which main() turns into a one-line error and status 2.
+#include <string>
+#include <vector>
+
+namespace lsb {
+
+struct RecordOptions {
+    std::string scene, out;
+    int resolution = 512, bounces = 10, lights = 3, view = 0, threads = 0;
+    std::string tracer = "embree";  ///< the structure that traces while recording
+};
+int run_record(const RecordOptions& o);
+
+struct VerifyOptions {
+    std::string scene, rays, csv;
+    std::vector<std::string> accels;
+    std::vector<std::string> batches;  ///< empty: every batch in the folder
+    int threads = 0;
+    float relative_tolerance = 1e-5f;
+    std::uint64_t memory_budget_bytes = 0;  ///< 0: the default budget
+};
+int run_verify(const VerifyOptions& o);
+
+struct BenchOptions {
+    std::string scene, rays, csv, json;
+    std::vector<std::string> accels;
+    std::vector<std::string> batches;
+    int threads = 0;
+    int repetitions = 3;
+    double min_time_s = 0.5;
+    std::uint64_t memory_budget_bytes = 0;
+};
+int run_bench(const BenchOptions& o);
+
+struct SweepOptions {
+    std::string plan, out;
+    bool resume = false;
+    int threads = 0;
+};
+int run_sweep(const SweepOptions& o);
+
+struct RenderOptions {
+    std::string scene, accel = "embree", out, heatmap;  ///< heatmap: "", "nodes" or "prims"
+    int resolution = 512, view = 0, threads = 0;
+};
+int run_render(const RenderOptions& o);
+
+/// The default memory budget: half of the machine's physical memory.
+std::uint64_t default_memory_budget();
+
+}  // namespace lsb

@@ -1,0 +1,62 @@
+// lsbench record: the paper's workload of one view, written as one file per batch.
+#include <fmt/format.h>
+
+#include <chrono>
+#include <filesystem>
+
+#include "harness/commands.h"
+#include "harness/core/error.h"
+#include "harness/io/scene_loader.h"
+#include "harness/registry.h"
+#include "harness/trace.h"
+#include "rays/recorder.h"
+
+namespace lsb {
+
+int run_record(const RecordOptions& o) {
+    if (o.resolution < 1 || o.resolution > 8192) throw InputError(fmt::format("--res {} is out of range (1..8192)", o.resolution));
+    if (o.bounces < 0 || o.bounces > kMaxBounces)
+        throw InputError(fmt::format("--bounces {} is out of range (0..{})", o.bounces, kMaxBounces));
+    if (o.lights < 0) throw InputError("--lights must be >= 0");
+    const AccelSpec spec = parse_accel_spec(o.tracer);
+
+    const auto t0 = std::chrono::steady_clock::now();
+    const Scene scene = load_scene(o.scene);
+    if (o.view < 0 || std::size_t(o.view) >= scene.views.size())
+        throw InputError(fmt::format("--view {} is out of range: scene '{}' has views 0..{}", o.view, scene.name,
+                                     scene.views.size() - 1));
+    if (std::size_t(o.lights) > scene.lights.size())
+        throw InputError(fmt::format("--lights {}: scene '{}' has {} lights", o.lights, scene.name, scene.lights.size()));
+    std::error_code ec;
+    std::filesystem::create_directories(o.out, ec);
+    if (ec || !std::filesystem::is_directory(o.out))
+        throw InputError(fmt::format("cannot create output folder '{}': {}", o.out, ec ? ec.message() : "not a folder"));
+
+    auto tracer = make_accel(spec);
+    build_accel(*tracer, scene, {o.threads, 0});
+    const auto t1 = std::chrono::steady_clock::now();
+    fmt::print("record {}: {} primitives, loaded and built {} in {:.2f} s\n", scene.name, scene.prim_count(),
+               spec.canonical(), std::chrono::duration<double>(t1 - t0).count());
+
+    const RecordConfig config{o.resolution, o.bounces, o.lights, o.view};
+    const auto trace = [&](std::span<const Ray> rays, std::span<Hit> hits) {
+        trace_closest_compact(*tracer, rays, o.threads, hits, nullptr);
+    };
+    const std::vector<RayBatch> batches = record_workload(scene, trace, config);
+    const auto t2 = std::chrono::steady_clock::now();
+    std::uint64_t total = 0;
+    for (BatchKind kind : all_batch_kinds())  // no stale batch of an earlier, longer recording
+        std::filesystem::remove(batch_path(o.out, kind), ec);
+    for (const RayBatch& b : batches) {
+        write_batch(batch_path(o.out, b.kind), b);
+        fmt::print("record {} {}: {} rays\n", scene.name, batch_name(b.kind), b.rays.size());
+        total += b.rays.size();
+    }
+    const auto t3 = std::chrono::steady_clock::now();
+    fmt::print("record {}: {} rays in {} batches, traced in {:.2f} s, written in {:.2f} s to {}\n", scene.name, total,
+               batches.size(), std::chrono::duration<double>(t2 - t1).count(),
+               std::chrono::duration<double>(t3 - t2).count(), o.out);
+    return 0;
+}
+
+}  // namespace lsb

@@ -1,0 +1,139 @@
+#include "harness/results_csv.h"
+
+#include <fmt/format.h>
+#include <unistd.h>
+
+#include <array>
+#include <cerrno>
+#include <chrono>
+#include <cstring>
+#include <ctime>
+#include <fstream>
+#include <memory>
+
+#include "harness/core/error.h"
+
+#ifndef LSB_SOURCE_DIR
+#define LSB_SOURCE_DIR "."
+#endif
+
+namespace lsb {
+namespace {
+
+std::string run_command(const std::string& cmd) {
+    std::unique_ptr<FILE, int (*)(FILE*)> pipe(popen(cmd.c_str(), "r"), pclose);
+    if (!pipe) return {};
+    std::array<char, 256> buf{};
+    std::string out;
+    while (std::fgets(buf.data(), int(buf.size()), pipe.get())) out += buf.data();
+    while (!out.empty() && (out.back() == '\n' || out.back() == '\r')) out.pop_back();
+    return out;
+}
+
+std::string cpu_model() {
+    std::ifstream in("/proc/cpuinfo");
+    std::string line;
+    while (std::getline(in, line))
+        if (line.rfind("model name", 0) == 0) {
+            const auto colon = line.find(':');
+            return colon == std::string::npos ? line : line.substr(line.find_first_not_of(' ', colon + 1));
+        }
+    return "unknown";
+}
+
+std::string quote(const std::string& s) {
+    if (s.find_first_of(",\"\n") == std::string::npos) return s;
+    std::string out = "\"";
+    for (char c : s) out += c == '"' ? std::string("\"\"") : std::string(1, c);
+    return out + "\"";
+}
+
+template <class T>
+std::string opt(const std::optional<T>& v) {
+    if (!v) return {};
+    if constexpr (std::is_floating_point_v<T>) return fmt::format("{:.6g}", *v);
+    else return fmt::format("{}", *v);
+}
+
+}  // namespace
+
+RunContext RunContext::current() {
+    RunContext c;
+    const std::string dir = LSB_SOURCE_DIR;
+    c.git_sha = run_command("git -C '" + dir + "' rev-parse --short=12 HEAD 2>/dev/null");
+    if (c.git_sha.empty()) c.git_sha = "unknown";
+    else if (!run_command("git -C '" + dir + "' status --porcelain --untracked-files=no 2>/dev/null").empty())
+        c.git_sha += "-dirty";
+    c.cpu = cpu_model();
+    const std::time_t now = std::time(nullptr);
+    char buf[32];
+    std::strftime(buf, sizeof buf, "%Y-%m-%dT%H:%M:%SZ", std::gmtime(&now));
+    c.date = buf;
+    return c;
+}
+
+const std::vector<std::string>& result_columns() {
+    static const std::vector<std::string> cols = {
+        "scene", "prims", "structure", "params", "batch", "rays", "threads", "build_s", "memory_bytes",
+        "mrays_per_s", "node_visits_per_ray", "prim_tests_per_ray", "ls_lookups_per_ray", "ls_skips_per_ray",
+        "mismatches", "ties", "git_sha", "cpu", "date", "view", "mrays_per_s_stddev", "repetitions",
+        "peak_rss_bytes", "untraceable", "status"};
+    return cols;
+}
+
+std::string csv_header() {
+    std::string out;
+    for (const auto& c : result_columns()) out += (out.empty() ? "" : ",") + c;
+    return out;
+}
+
+std::string csv_line(const ResultRow& r) {
+    const std::vector<std::string> f = {
+        quote(r.scene), fmt::format("{}", r.prims), quote(r.structure), quote(r.params), quote(r.batch),
+        fmt::format("{}", r.rays), fmt::format("{}", r.threads), opt(r.build_s), opt(r.memory_bytes),
+        opt(r.mrays_per_s), opt(r.node_visits_per_ray), opt(r.prim_tests_per_ray), opt(r.ls_lookups_per_ray),
+        opt(r.ls_skips_per_ray), opt(r.mismatches), opt(r.ties), quote(r.context.git_sha), quote(r.context.cpu),
+        quote(r.context.date), fmt::format("{}", r.view), opt(r.mrays_per_s_stddev), opt(r.repetitions),
+        opt(r.peak_rss_bytes), fmt::format("{}", r.untraceable), quote(r.status)};
+    std::string out;
+    for (std::size_t i = 0; i < f.size(); ++i) out += (i ? "," : "") + f[i];
+    return out;
+}
+
+std::vector<std::string> split_csv_line(const std::string& line) {
+    std::vector<std::string> fields(1);
+    bool quoted = false;
+    for (std::size_t i = 0; i < line.size(); ++i) {
+        const char c = line[i];
+        if (quoted) {
+            if (c == '"' && i + 1 < line.size() && line[i + 1] == '"') fields.back() += '"', ++i;
+            else if (c == '"') quoted = false;
+            else fields.back() += c;
+        } else if (c == '"') quoted = true;
+        else if (c == ',') fields.emplace_back();
+        else if (c != '\r') fields.back() += c;
+    }
+    return fields;
+}
+
+ResultsCsvWriter::ResultsCsvWriter(const std::string& path) : path_(path) {
+    file_ = std::fopen(path.c_str(), "a");
+    if (!file_) throw InputError(fmt::format("cannot write CSV '{}': {}", path, std::strerror(errno)));
+    if (std::ftell(file_) == 0) {
+        std::fputs((csv_header() + "\n").c_str(), file_);
+        std::fflush(file_);
+    }
+}
+
+ResultsCsvWriter::~ResultsCsvWriter() {
+    if (file_) std::fclose(file_);
+}
+
+void ResultsCsvWriter::write(const ResultRow& row) {
+    const std::string line = csv_line(row) + "\n";
+    if (std::fputs(line.c_str(), file_) < 0 || std::fflush(file_) != 0)
+        throw InputError(fmt::format("cannot write CSV '{}': {}", path_, std::strerror(errno)));
+    ::fsync(fileno(file_));
+}
+
+}  // namespace lsb

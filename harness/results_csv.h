@@ -1,0 +1,57 @@
+#pragma once
+/// The comparison CSV of HARNESS.md: one row per scene x structure x parameters x batch.
+/// Rows are appended and flushed one by one, so an interrupted run loses no finished row.
+#include <cstdint>
+#include <cstdio>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace lsb {
+
+/// Where and when a row was measured.
+struct RunContext {
+    std::string git_sha, cpu, date;
+    static RunContext current();  ///< git commit of the source tree, CPU model, UTC now
+};
+
+struct ResultRow {
+    std::string scene;
+    std::uint64_t prims = 0;
+    std::string structure, params, batch;
+    std::uint64_t rays = 0;
+    int threads = 0;
+    std::optional<double> build_s, memory_bytes, mrays_per_s;
+    std::optional<double> node_visits_per_ray, prim_tests_per_ray, ls_lookups_per_ray, ls_skips_per_ray;
+    std::optional<std::uint64_t> mismatches, ties;
+    RunContext context;
+    // Columns beyond the contract's minimum:
+    int view = 0;
+    std::optional<double> mrays_per_s_stddev, peak_rss_bytes;
+    std::optional<int> repetitions;
+    std::uint64_t untraceable = 0;
+    std::string status = "ok";  ///< ok, mismatch, failed
+};
+
+/// Column names, in order.
+const std::vector<std::string>& result_columns();
+std::string csv_header();
+std::string csv_line(const ResultRow& row);
+/// Splits one CSV line (RFC 4180 quoting) into fields.
+std::vector<std::string> split_csv_line(const std::string& line);
+
+/// Appends rows to a CSV file, writing the header when the file is new or empty.
+class ResultsCsvWriter {
+public:
+    explicit ResultsCsvWriter(const std::string& path);  ///< throws InputError if unwritable
+    ~ResultsCsvWriter();
+    ResultsCsvWriter(const ResultsCsvWriter&) = delete;
+    ResultsCsvWriter& operator=(const ResultsCsvWriter&) = delete;
+    void write(const ResultRow& row);  ///< appended, flushed and synced before it returns
+
+private:
+    std::FILE* file_ = nullptr;
+    std::string path_;
+};
+
+}  // namespace lsb
