@@ -1,0 +1,63 @@
+// The exactness rule against Embree: matches, ties and mismatches are told apart correctly.
+#include <gtest/gtest.h>
+
+#include "harness/exactness.h"
+
+using namespace lsb;
+
+namespace {
+Scene two_triangles() {
+    Scene s;
+    s.name = "two";
+    s.vertices = {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {1, 1, 0}, {0, 0, 1}, {1, 0, 1}, {0, 1, 1}};
+    s.indices = {0, 1, 2, 1, 3, 2, 4, 5, 6};
+    s.spheres.push_back({{5, 5, 5}, 1.0f});
+    s.finalize();
+    return s;
+}
+const Ray kDown{{0.25f, 0.25f, 2}, 0, {0, 0, -1}, 1e30f};
+}  // namespace
+
+TEST(Exactness, SamePrimitiveWithinToleranceMatches) {
+    const Scene s = two_triangles();
+    const auto rule = ExactnessRule::for_scene(s);
+    EXPECT_EQ(compare_closest(s, rule, kDown, {1.0f, 2}, {1.0f, 2}), Verdict::match);
+    EXPECT_EQ(compare_closest(s, rule, kDown, {1.0f, 2}, {1.0f + 1e-6f, 2}), Verdict::match);
+    EXPECT_EQ(compare_closest(s, rule, kDown, {}, {}), Verdict::match);
+}
+
+TEST(Exactness, WrongPrimitiveOrMissIsAMismatch) {
+    const Scene s = two_triangles();
+    const auto rule = ExactnessRule::for_scene(s);
+    EXPECT_EQ(compare_closest(s, rule, kDown, {2.0f, 0}, {1.0f, 2}), Verdict::mismatch);  // missed the nearer one
+    EXPECT_EQ(compare_closest(s, rule, kDown, {}, {1.0f, 2}), Verdict::mismatch);
+    EXPECT_EQ(compare_closest(s, rule, kDown, {1.0f, 2}, {}), Verdict::mismatch);
+    EXPECT_EQ(compare_closest(s, rule, kDown, {1.0f, 2}, {1.5f, 2}), Verdict::mismatch);  // wrong t
+}
+
+TEST(Exactness, CoincidentHitsOnAnotherPrimitiveAreTies) {
+    const Scene s = two_triangles();
+    const auto rule = ExactnessRule::for_scene(s);
+    EXPECT_EQ(compare_closest(s, rule, kDown, {2.0f, 0}, {2.0f, 1}), Verdict::tie);
+}
+
+TEST(Exactness, GrazingTheSharedEdgeIsATie) {
+    const Scene s = two_triangles();
+    const auto rule = ExactnessRule::for_scene(s);
+    const Ray on_edge{{0.5f, 0.5f, 2}, 0, {0, 0, -1}, 1e30f};  // on the diagonal shared by 0 and 1
+    EXPECT_EQ(compare_closest(s, rule, on_edge, {}, {2.0f, 0}), Verdict::tie);
+    const Ray silhouette{{6.0f, 5.0f, 0}, 0, {0, 0, 1}, 1e30f};  // touches the sphere's silhouette
+    EXPECT_EQ(compare_closest(s, rule, silhouette, {5.0f, 3}, {}), Verdict::tie);
+    const Ray through{{5.0f, 5.0f, 0}, 0, {0, 0, 1}, 1e30f};
+    EXPECT_EQ(compare_closest(s, rule, through, {4.0f, 3}, {}), Verdict::mismatch);
+}
+
+TEST(Exactness, OcclusionDisagreements) {
+    const Scene s = two_triangles();
+    const auto rule = ExactnessRule::for_scene(s);
+    const Ray shadow{{0.25f, 0.25f, 2}, 0, {0, 0, -1}, 1.5f};
+    EXPECT_EQ(compare_occluded(s, rule, shadow, true, true, {}), Verdict::match);
+    EXPECT_EQ(compare_occluded(s, rule, shadow, true, false, {1.0f, 2}), Verdict::mismatch);
+    const Ray to_light{{0.25f, 0.25f, 2}, 0, {0, 0, -1}, 1.0f};  // the occluder sits at tfar
+    EXPECT_EQ(compare_occluded(s, rule, to_light, true, false, {1.0f, 2}), Verdict::tie);
+}

@@ -1,0 +1,119 @@
+// The two references agree: bruteforce and Embree on recorded batches of small scenes.
+#include <gtest/gtest.h>
+
+#include "baselines/bruteforce_accel.h"
+#include "baselines/embree_accel.h"
+#include "harness/exactness.h"
+#include "harness/trace.h"
+#include "rays/recorder.h"
+#include "tests/support/test_scenes.h"
+
+#include <cstring>
+
+using namespace lsb;
+
+namespace {
+
+Scene mixed_scene() {
+    Scene s = testing::icosphere(2, Vec3(0.5f, 0.5f, 0.5f), 0.3f);
+    const Scene soup = testing::triangle_soup(200, 0.06f, 21);
+    const auto base = std::uint32_t(s.vertices.size());
+    s.vertices.insert(s.vertices.end(), soup.vertices.begin(), soup.vertices.end());
+    for (std::uint32_t i : soup.indices) s.indices.push_back(base + i);
+    testing::add_random_spheres(s, 60, 0.04f, 22);
+    s.add_default_views_and_lights();
+    return s;
+}
+
+struct Mismatches {
+    std::uint64_t mismatches = 0, ties = 0, hits = 0;
+};
+
+Mismatches compare_all(const Scene& scene, const Accel& a, const Accel& ref, const std::vector<RayBatch>& batches) {
+    const auto rule = ExactnessRule::for_scene(scene);
+    Mismatches m;
+    for (const RayBatch& b : batches) {
+        const auto rays = select_traceable(b.rays);
+        if (is_shadow(b.kind)) {
+            std::vector<std::uint8_t> x, y;
+            trace_occluded(a, rays, 2, x, nullptr);
+            trace_occluded(ref, rays, 2, y, nullptr);
+            for (std::size_t i = 0; i < x.size(); ++i) {
+                Hit occluder;
+                (x[i] ? a : ref).intersect(std::span(&b.rays[i], 1), std::span(&occluder, 1), nullptr);
+                const Verdict v = compare_occluded(scene, rule, b.rays[i], x[i], y[i], occluder);
+                m.mismatches += v == Verdict::mismatch;
+                m.ties += v == Verdict::tie;
+                m.hits += x[i];
+            }
+            continue;
+        }
+        std::vector<Hit> x, y;
+        trace_closest(a, rays, 2, x, nullptr);
+        trace_closest(ref, rays, 2, y, nullptr);
+        for (std::size_t i = 0; i < x.size(); ++i) {
+            const Verdict v = compare_closest(scene, rule, b.rays[i], x[i], y[i]);
+            m.mismatches += v == Verdict::mismatch;
+            m.ties += v == Verdict::tie;
+            m.hits += x[i].found();
+        }
+    }
+    return m;
+}
+
+}  // namespace
+
+TEST(Reference, BruteforceAgreesWithEmbreeOnRecordedBatches) {
+    const Scene scene = mixed_scene();
+    auto bf = make_bruteforce_accel();
+    auto em = make_embree_accel();
+    build_accel(*bf, scene, {2, 0});
+    build_accel(*em, scene, {2, 0});
+    const auto trace = [&](std::span<const Ray> r, std::span<Hit> h) { trace_closest_compact(*bf, r, 2, h, nullptr); };
+    for (int view = 0; view < 3; ++view) {
+        const auto batches = record_workload(scene, trace, {48, 4, 3, view});
+        ASSERT_EQ(batches.size(), 6u);  // primary, bounce1..4, shadow
+        const Mismatches m = compare_all(scene, *bf, *em, batches);
+        EXPECT_EQ(m.mismatches, 0u) << "view " << view;
+        EXPECT_GT(m.hits, 500u) << "the workload must actually hit something";
+    }
+}
+
+TEST(Reference, RecordingIsDeterministicAndThreadCountIndependent) {
+    const Scene scene = mixed_scene();
+    auto bf = make_bruteforce_accel();
+    build_accel(*bf, scene, {2, 0});
+    auto record = [&](int threads) {
+        const auto trace = [&](std::span<const Ray> r, std::span<Hit> h) {
+            trace_closest_compact(*bf, r, threads, h, nullptr);
+        };
+        return record_workload(scene, trace, {32, 3, 3, 0});
+    };
+    const auto a = record(1), b = record(2);
+    ASSERT_EQ(a.size(), b.size());
+    for (std::size_t k = 0; k < a.size(); ++k) {
+        ASSERT_EQ(a[k].rays.size(), b[k].rays.size());
+        EXPECT_EQ(std::memcmp(a[k].rays.data(), b[k].rays.data(), a[k].rays.size() * sizeof(Ray)), 0);
+    }
+}
+
+TEST(Reference, SecondaryRaysDoNotRehitTheirOwnSurface) {
+    const Scene scene = testing::icosphere(3, Vec3(0), 1.0f);
+    auto bf = make_bruteforce_accel();
+    build_accel(*bf, scene, {2, 0});
+    const auto trace = [&](std::span<const Ray> r, std::span<Hit> h) { trace_closest_compact(*bf, r, 2, h, nullptr); };
+    Scene lit = scene;
+    lit.add_default_views_and_lights();
+    const auto batches = record_workload(lit, trace, {32, 1, 3, 0});
+    // Outside a convex sphere, a mirror bounce and a shadow ray towards a lit side hit nothing.
+    for (const RayBatch& b : batches) {
+        if (b.kind == BatchKind::primary) continue;
+        const auto rays = select_traceable(b.rays);
+        std::vector<Hit> hits;
+        trace_closest(*bf, rays, 2, hits, nullptr);
+        std::size_t hit_count = 0;
+        for (const Hit& h : hits) hit_count += h.found() ? 1 : 0;
+        EXPECT_EQ(hit_count, 0u) << batch_name(b.kind);
+        EXPECT_GT(b.rays.size(), 100u);
+    }
+}
