@@ -14,6 +14,9 @@ option(LSB_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer"
 option(LSB_FUZZ "Build the libFuzzer targets (needs clang)" OFF)
 
 add_compile_options(-Wall -Wextra -Wno-unused-parameter)
+# No fused multiply-add contraction: the watertight intersector's edge functions must round
+# the same way in every triangle and in every structure's inlined copy (bit-exact results).
+add_compile_options(-ffp-contract=off)
 if(LSB_NATIVE)
   add_compile_options(-march=native)
 endif()

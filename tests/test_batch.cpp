@@ -35,7 +35,7 @@ struct BatchFileTest : ::testing::Test {
         b.scene_hash = 0x1234abcd5678ef90ull;
         b.view = 2;
         b.resolution = 64;
-        b.rays = testing::random_rays(1000, 9);
+        b.rays = test_scenes::random_rays(1000, 9);
         b.rays[5].tfar = 2.5f;
         return b;
     }

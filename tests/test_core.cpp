@@ -142,7 +142,7 @@ TEST(TieRule, EqualTGoesToSmallerId) {
 }
 
 TEST(Watertight, RaysFromInsideAClosedMeshAlwaysHit) {
-    const Scene sphere = testing::icosphere(3, Vec3(0.1f, -0.2f, 0.3f), 1.0f);
+    const Scene sphere = test_scenes::icosphere(3, Vec3(0.1f, -0.2f, 0.3f), 1.0f);
     auto bf = make_bruteforce_accel();
     bf->build(sphere, {});
     std::mt19937 rng(5);
@@ -172,8 +172,8 @@ TEST(Scene, RejectsBadIndicesAndNaN) {
 }
 
 TEST(Scene, PrimitiveIdsPutTrianglesFirst) {
-    Scene s = testing::triangle_soup(10, 0.1f, 1);
-    testing::add_random_spheres(s, 5, 0.1f, 2);
+    Scene s = test_scenes::triangle_soup(10, 0.1f, 1);
+    test_scenes::add_random_spheres(s, 5, 0.1f, 2);
     EXPECT_EQ(s.prim_count(), 15u);
     EXPECT_FALSE(s.is_sphere(9));
     EXPECT_TRUE(s.is_sphere(10));
@@ -181,11 +181,11 @@ TEST(Scene, PrimitiveIdsPutTrianglesFirst) {
 }
 
 TEST(TraceLoop, SameAnswersForOneAndTwoThreads) {
-    Scene s = testing::triangle_soup(300, 0.08f, 3);
-    testing::add_random_spheres(s, 50, 0.05f, 4);
+    Scene s = test_scenes::triangle_soup(300, 0.08f, 3);
+    test_scenes::add_random_spheres(s, 50, 0.05f, 4);
     auto bf = make_bruteforce_accel();
     bf->build(s, {});
-    const auto rays = select_traceable(testing::random_rays(3000, 6));
+    const auto rays = select_traceable(test_scenes::random_rays(3000, 6));
     std::vector<Hit> one, two;
     TraceCounters c1, c2;
     trace_closest(*bf, rays, 1, one, &c1);

@@ -4,7 +4,7 @@
 #include <cmath>
 #include <map>
 
-namespace lsb::testing {
+namespace lsb::test_scenes {
 
 Scene icosphere(int subdivisions, Vec3 center, float radius) {
     const float t = (1.0f + std::sqrt(5.0f)) / 2.0f;
@@ -97,4 +97,4 @@ std::vector<Ray> aimed_rays(const Scene& scene, int count, std::uint32_t seed) {
     return rays;
 }
 
-}  // namespace lsb::testing
+}  // namespace lsb::test_scenes

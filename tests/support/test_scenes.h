@@ -6,7 +6,7 @@
 
 #include "harness/core/scene.h"
 
-namespace lsb::testing {
+namespace lsb::test_scenes {
 
 /// Closed, watertight icosphere of `subdivisions` levels around `center` (shared vertices).
 Scene icosphere(int subdivisions, Vec3 center = Vec3(0), float radius = 1.0f);
@@ -19,4 +19,4 @@ std::vector<Ray> random_rays(int count, std::uint32_t seed);
 /// Rays through the scene bounds from outside, aimed at random points inside.
 std::vector<Ray> aimed_rays(const Scene& scene, int count, std::uint32_t seed);
 
-}  // namespace lsb::testing
+}  // namespace lsb::test_scenes
