@@ -1,0 +1,126 @@
+// lsbench's outer contract (HARNESS.md): bad input is a one-line error and exit status 2,
+// never a crash; verify prints one line per structure and batch.
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <array>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <memory>
+#include <regex>
+#include <sstream>
+#include <string>
+
+namespace fs = std::filesystem;
+
+namespace {
+
+struct Run {
+    int status = -1;
+    std::string out, err;
+};
+
+Run lsbench(const std::string& args) {
+    const fs::path err_file = fs::temp_directory_path() / ("lsb_cli_err_" + std::to_string(::getpid()));
+    const std::string cmd = std::string(LSB_LSBENCH) + " " + args + " 2>" + err_file.string();
+    Run r;
+    FILE* p = popen(cmd.c_str(), "r");
+    std::array<char, 4096> buf{};
+    while (std::fgets(buf.data(), int(buf.size()), p)) r.out += buf.data();
+    const int st = pclose(p);
+    r.status = WIFEXITED(st) ? WEXITSTATUS(st) : 128 + WTERMSIG(st);
+    std::ifstream in(err_file);
+    std::stringstream ss;
+    ss << in.rdbuf();
+    r.err = ss.str();
+    fs::remove(err_file);
+    return r;
+}
+
+/// Status 2 and exactly one line on stderr that starts with "lsbench: error:".
+void expect_input_error(const Run& r, const std::string& needle) {
+    EXPECT_EQ(r.status, 2) << r.err;
+    EXPECT_EQ(r.err.rfind("lsbench: error: ", 0), 0u) << r.err;
+    EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+    EXPECT_NE(r.err.find(needle), std::string::npos) << r.err;
+}
+
+struct Cli : ::testing::Test {
+    static inline fs::path dir;
+    static void SetUpTestSuite() {
+        dir = fs::temp_directory_path() / ("lsb_cli_" + std::to_string(::getpid()));
+        fs::create_directories(dir);
+        const Run r = lsbench("record --scene sphereflake:2 --out " + (dir / "sf2").string() + " --res 32 --bounces 3");
+        ASSERT_EQ(r.status, 0) << r.err;
+    }
+    static void TearDownTestSuite() { fs::remove_all(dir); }
+    static std::string rays() { return (dir / "sf2").string(); }
+};
+
+}  // namespace
+
+TEST_F(Cli, HelpListsCommandsAndStructures) {
+    const Run r = lsbench("--help");
+    EXPECT_EQ(r.status, 0);
+    for (const char* w : {"record", "verify", "bench", "sweep", "render", "linespace", "octree", "grid", "embree"})
+        EXPECT_NE(r.out.find(w), std::string::npos) << w;
+}
+
+TEST_F(Cli, RecordWritesEveryBatch) {
+    for (const char* b : {"primary", "bounce1", "bounce2", "bounce3", "shadow"})
+        EXPECT_TRUE(fs::exists(dir / "sf2" / (std::string(b) + ".rays"))) << b;
+    EXPECT_FALSE(fs::exists(dir / "sf2" / "bounce4.rays"));
+}
+
+TEST_F(Cli, VerifyBruteforcePrintsOneLinePerBatch) {
+    const Run r = lsbench("verify --scene sphereflake:2 --rays " + rays() + " --accel bruteforce");
+    EXPECT_EQ(r.status, 0) << r.err;
+    const std::regex line(R"(verify bruteforce (primary|bounce[1-3]|shadow): \d+ rays, 0 mismatches, \d+ ties)");
+    int lines = 0;
+    std::istringstream in(r.out);
+    for (std::string l; std::getline(in, l);) {
+        EXPECT_TRUE(std::regex_match(l, line)) << l;
+        ++lines;
+    }
+    EXPECT_EQ(lines, 5);
+}
+
+TEST_F(Cli, UnknownStructureIsAnInputError) {
+    expect_input_error(lsbench("verify --scene sphereflake:2 --rays " + rays() + " --accel kdtree"), "accepted:");
+    expect_input_error(lsbench("verify --scene sphereflake:2 --rays " + rays() + " --accel ntree:N=99"), "out of range");
+    expect_input_error(lsbench("verify --scene sphereflake:2 --rays " + rays() + " --accel grid:foo=1"), "grid");
+}
+
+TEST_F(Cli, MissingFilesAreInputErrors) {
+    expect_input_error(lsbench("verify --scene sphereflake:2 --rays /nonexistent/rays --accel embree"), "/nonexistent/rays");
+    expect_input_error(lsbench("record --scene /nonexistent/mesh.obj --out " + (dir / "x").string()), "/nonexistent/mesh.obj");
+    expect_input_error(lsbench("record --scene nosuchscene --out " + (dir / "x").string()), "nosuchscene");
+    expect_input_error(lsbench("verify --scene sphereflake:2 --rays " + rays() + " --accel embree --batch bounce9"),
+                       "bounce9");
+}
+
+TEST_F(Cli, ForeignAndCorruptBatchesAreInputErrors) {
+    expect_input_error(lsbench("verify --scene sphereflake:1 --rays " + rays() + " --accel embree"), "another scene");
+    const fs::path bad = dir / "corrupt";
+    fs::create_directories(bad);
+    fs::copy_file(dir / "sf2" / "primary.rays", bad / "primary.rays", fs::copy_options::overwrite_existing);
+    {
+        std::fstream f(bad / "primary.rays", std::ios::in | std::ios::out | std::ios::binary);
+        f.seekp(200);
+        f.write("garbage!", 8);
+    }
+    expect_input_error(lsbench("verify --scene sphereflake:2 --rays " + bad.string() + " --accel embree"), "corrupt");
+    fs::resize_file(bad / "primary.rays", 100);
+    expect_input_error(lsbench("verify --scene sphereflake:2 --rays " + bad.string() + " --accel embree"), "truncated");
+}
+
+TEST_F(Cli, BadArgumentsAreInputErrors) {
+    expect_input_error(lsbench("record --scene sphereflake:2 --out " + (dir / "y").string() + " --res 0"), "--res");
+    expect_input_error(lsbench("record --scene sphereflake:2 --out " + (dir / "y").string() + " --bounces 11"), "--bounces");
+    expect_input_error(lsbench("record --scene sphereflake:2 --out " + (dir / "y").string() + " --view 7"), "--view");
+    expect_input_error(lsbench("record --scene sphereflake:2 --out /proc/lsb_cannot_write"), "/proc/lsb_cannot_write");
+    expect_input_error(lsbench("verify --scene sphereflake:2"), "required");
+    expect_input_error(lsbench("frobnicate"), "frobnicate");
+}
