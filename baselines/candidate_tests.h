@@ -1,0 +1,81 @@
+#pragma once
+/// What the grid and the octree do with the primitive ids of one cell or leaf: the leaf
+/// callback of their traversals, so neither structure knows what a triangle is. Both
+/// callbacks answer "stop the walk?" given the t at which the ray leaves the cell.
+#include <cstdint>
+
+#include "harness/core/accel.h"
+#include "harness/core/primitive.h"
+
+namespace lsb {
+
+/// A direct-mapped cache of the last primitives tested by one ray (mailboxing without any
+/// per-primitive state): skipping a primitive already tested cannot change the answer,
+/// because the shared intersector is deterministic and the closest-hit interval only shrinks.
+class RecentlyTested {
+public:
+    RecentlyTested() {
+        for (auto& slot : slots_) slot = kNoHit;
+    }
+    /// True when `prim` was tested already; otherwise records it.
+    bool seen(std::uint32_t prim) {
+        std::uint32_t& slot = slots_[prim & (kSlots - 1)];
+        if (slot == prim) return true;
+        slot = prim;
+        return false;
+    }
+
+private:
+    static constexpr std::uint32_t kSlots = 16;
+    std::uint32_t slots_[kSlots];
+};
+
+/// Closest hit through the shared `update_closest` (tie rule of ray.h). The walk may stop
+/// once the best t is <= the cell's exit t: every primitive hit before that point was binned,
+/// with the margin, into a cell already visited (or this one).
+template <bool kCount>
+struct ClosestHitCandidates {
+    const Scene& scene;
+    const PreparedRay& ray;
+    Hit hit;
+    RecentlyTested recent;
+    std::uint64_t prim_tests = 0;
+
+    ClosestHitCandidates(const Scene& s, const PreparedRay& r) : scene(s), ray(r) {}
+
+    bool operator()(const std::uint32_t* begin, const std::uint32_t* end, float t_exit) {
+        for (const std::uint32_t* p = begin; p != end; ++p) {
+            if (recent.seen(*p)) continue;
+            if constexpr (kCount) ++prim_tests;
+            update_closest(scene, *p, ray, hit);
+        }
+        return hit.t <= t_exit;
+    }
+};
+
+/// Any hit in [tnear, tfar]: the walk stops at the first one.
+template <bool kCount>
+struct AnyHitCandidates {
+    const Scene& scene;
+    const PreparedRay& ray;
+    bool occluded = false;
+    RecentlyTested recent;
+    std::uint64_t prim_tests = 0;
+
+    AnyHitCandidates(const Scene& s, const PreparedRay& r) : scene(s), ray(r) {}
+
+    bool operator()(const std::uint32_t* begin, const std::uint32_t* end, float /*t_exit*/) {
+        float t;
+        for (const std::uint32_t* p = begin; p != end; ++p) {
+            if (recent.seen(*p)) continue;
+            if constexpr (kCount) ++prim_tests;
+            if (intersect_primitive(scene, *p, ray, ray.ray.tnear, ray.ray.tfar, t)) {
+                occluded = true;
+                return true;
+            }
+        }
+        return false;
+    }
+};
+
+}  // namespace lsb

@@ -1,0 +1,153 @@
+// grid[:res=R]: per ray, bit for bit against brute force on small synthetic scenes.
+#include <gtest/gtest.h>
+
+#include <random>
+
+#include "baselines/grid.h"
+#include "baselines/grid_accel.h"
+#include "baselines/grid_builder.h"
+#include "bruteforce_comparison.h"
+#include "harness/core/error.h"
+
+namespace lsb {
+namespace {
+
+using namespace lsb::testing;
+
+/// Cell vertices of the grid the builder makes for (scene, res), a random sample, plus
+/// points on single cell planes: rays start on and pass through exactly these.
+std::vector<Vec3> grid_corners(const Scene& scene, int res, std::uint32_t seed) {
+    std::vector<Vec3> out;
+    if (scene.bounds.is_empty()) return out;
+    const UniformGrid g = build_uniform_grid(scene, res, BuildOptions{});
+    std::mt19937 rng(seed);
+    auto plane = [&](int axis) { return g.plane(axis, std::uniform_int_distribution<int>(0, g.res[axis])(rng)); };
+    for (int i = 0; i < 60; ++i) out.push_back({plane(0), plane(1), plane(2)});
+    for (int i = 0; i < 30; ++i) {  // on one plane only
+        Vec3 p = random_point(rng, g.domain.lo, g.domain.hi);
+        p[i % 3] = plane(i % 3);
+        out.push_back(p);
+    }
+    return out;
+}
+
+void check_grid(const Scene& scene, int res, std::uint32_t seed = 7) {
+    auto grid = make_grid_accel(res);
+    const int r = res > 0 ? res : auto_grid_resolution(scene.prim_count());
+    const auto rays = adversarial_rays(scene, seed, grid_corners(scene, r, seed));
+    const int hits = build_and_compare(*grid, scene, rays);
+    if (scene.prim_count() > 0) {
+        EXPECT_GT(hits, int(rays.size()) / 20) << grid->spec() << " on " << scene.name;
+    }
+}
+
+const int kResolutions[] = {1, 2, 7, 32, 0};
+
+TEST(Grid, MatchesBruteForceOnTriangleSoups) {
+    for (int res : kResolutions) {
+        check_grid(triangle_soup(1, 300, 0.3f), res, 11);
+        check_grid(triangle_soup(2, 120, 1.5f), res, 12);  // long triangles spanning many cells
+    }
+}
+
+TEST(Grid, MatchesBruteForceOnClosedMeshes) {
+    for (int res : kResolutions) {
+        check_grid(subdivided_cube(5, Vec3(-1.0f), Vec3(1.0f)), res);
+        check_grid(icosphere(2, Vec3(0.1f, -0.2f, 0.3f), 0.9f), res);
+    }
+}
+
+TEST(Grid, RaysFromInsideAClosedMeshAllHit) {
+    const Scene cube = subdivided_cube(6, Vec3(-1.0f, -0.5f, -2.0f), Vec3(1.5f, 0.5f, 2.0f));
+    const Scene ball = icosphere(3, Vec3(0.0f), 1.0f);
+    for (int res : {1, 7, 32}) {
+        for (const Scene* s : {&cube, &ball}) {
+            const auto rays = rays_from_inside(5, s->bounds.lo * 0.6f, s->bounds.hi * 0.6f, 800);
+            auto grid = make_grid_accel(res);
+            EXPECT_EQ(build_and_compare(*grid, *s, rays), int(rays.size())) << grid->spec() << " on " << s->name;
+        }
+    }
+}
+
+TEST(Grid, MatchesBruteForceOnSpheresAndMixedScenes) {
+    for (int res : kResolutions) {
+        check_grid(random_spheres(3, 400, 0.08f), res);
+        check_grid(mixed_scene(4), res);
+    }
+}
+
+TEST(Grid, MatchesBruteForceOnAFlatScene) {
+    const Scene flat = flat_scene(5);
+    int r[3];
+    grid_axis_resolution(flat.bounds, 32, r);
+    EXPECT_EQ(r[0], 32);
+    EXPECT_EQ(r[2], 1) << "a flat axis gets one cell, not 32 copies of the same one";
+    for (int res : kResolutions) check_grid(flat, res);
+}
+
+TEST(Grid, MatchesBruteForceOnASingleTriangle) {
+    for (int res : kResolutions) check_grid(single_triangle(), res);
+}
+
+TEST(Grid, EmptySceneMissesEverything) {
+    Scene empty;
+    empty.finalize();
+    auto grid = make_grid_accel(16);
+    const auto rays = adversarial_rays(empty, 3, {});
+    EXPECT_EQ(build_and_compare(*grid, empty, rays), 0);
+    EXPECT_EQ(grid->memory().total(), sizeof(UniformGrid));
+}
+
+TEST(Grid, CoarsestGridStillMatches) {
+    // One cell holding everything: the walk is brute force with a clip, and must agree.
+    check_grid(mixed_scene(9), 1, 21);
+    check_grid(subdivided_cube(3, Vec3(-1.0f), Vec3(1.0f)), 1, 22);
+}
+
+TEST(Grid, RefusesAGridAboveTheMemoryBudget) {
+    const Scene s = triangle_soup(1, 300, 0.3f);
+    auto grid = make_grid_accel(256);  // 256^3 offsets are 64 MiB
+    BuildOptions options;
+    options.memory_budget_bytes = 8u << 20;
+    EXPECT_THROW(grid->build(s, options), InputError);
+    auto small = make_grid_accel(8);
+    EXPECT_NO_THROW(small->build(s, options));
+}
+
+TEST(Grid, ReportsSpecCountersAndExactMemory) {
+    EXPECT_EQ(make_grid_accel(128)->spec(), "grid:res=128");
+    EXPECT_EQ(make_grid_accel(0)->spec(), "grid:res=0");
+    EXPECT_THROW(make_grid_accel(513), InputError);
+    EXPECT_THROW(make_grid_accel(-1), InputError);
+    const auto support = make_grid_accel(4)->counter_support();
+    EXPECT_TRUE(support.node_visits && support.prim_tests && !support.linespace);
+
+    const Scene s = triangle_soup(1, 300, 0.3f);
+    const UniformGrid g = build_uniform_grid(s, 16, BuildOptions{});
+    auto grid = make_grid_accel(16);
+    grid->build(s, BuildOptions{});
+    EXPECT_EQ(grid->memory().total(),
+              (g.cell_begin.size() + g.prim_ids.size()) * sizeof(std::uint32_t) + sizeof(UniformGrid));
+    EXPECT_EQ(g.cell_begin.size(), 16u * 16u * 16u + 1u);
+    EXPECT_EQ(g.cell_begin.back(), g.prim_ids.size());
+}
+
+TEST(Grid, AutomaticResolutionFollowsThePrimitiveCount) {
+    EXPECT_EQ(auto_grid_resolution(0), 1);
+    EXPECT_EQ(auto_grid_resolution(1000), 20);     // cbrt(8 * 1000)
+    EXPECT_EQ(auto_grid_resolution(871306), 191);  // the Dragon
+    EXPECT_EQ(auto_grid_resolution(4000000000u), 512);
+}
+
+TEST(Grid, BuildIsDeterministicAcrossThreadCounts) {
+    const Scene s = mixed_scene(6);
+    BuildOptions one, two;
+    one.threads = 1;
+    two.threads = 2;
+    const UniformGrid a = build_uniform_grid(s, 13, one), b = build_uniform_grid(s, 13, two);
+    EXPECT_EQ(a.cell_begin, b.cell_begin);
+    EXPECT_EQ(a.prim_ids, b.prim_ids);
+}
+
+}  // namespace
+}  // namespace lsb
