@@ -1,6 +1,54 @@
-// Placeholder until 'lsbench bench' lands (issue 5).
+// lsbench bench: throughput (Google Benchmark), memory, build time and cost counters of
+// every structure on every batch of a recorded ray folder.
+#include <fmt/format.h>
+
+#include <memory>
+
+#include "harness/batch_set.h"
+#include "harness/bench.h"
 #include "harness/commands.h"
 #include "harness/core/error.h"
+#include "harness/io/scene_loader.h"
+#include "harness/results_csv.h"
+
 namespace lsb {
-int run_bench(const BenchOptions&) { throw InputError("'lsbench bench' is not built yet"); }
+
+int run_bench(const BenchOptions& o) {
+    // Every argument is checked before any work.
+    if (o.accels.empty()) throw InputError("bench needs at least one --accel");
+    std::vector<AccelSpec> specs;
+    for (const auto& a : o.accels) specs.push_back(parse_accel_spec(a));
+    const TimingSettings settings{o.threads, o.repetitions, o.min_time_s};
+    check_timing_settings(settings);
+    const std::vector<BatchKind> kinds = select_batches(o.rays, o.batches);
+    std::unique_ptr<ResultsCsvWriter> csv;
+    if (!o.csv.empty()) csv = std::make_unique<ResultsCsvWriter>(o.csv);
+    TraceTimer timer(settings, o.json);
+
+    const Scene scene = load_scene(o.scene);
+    const std::vector<LoadedBatch> batches = load_batches(o.rays, kinds, scene.hash);
+    std::vector<const LoadedBatch*> batch_ptrs;
+    for (const LoadedBatch& b : batches) batch_ptrs.push_back(&b);
+    const BuildOptions options{o.threads, o.memory_budget_bytes ? o.memory_budget_bytes : default_memory_budget()};
+    const RunContext context = RunContext::current();
+
+    // One structure at a time: its peak RSS is its own (plus the scene and the rays), and
+    // the machine never holds two structures at once.
+    std::vector<ResultRow> rows;
+    for (const AccelSpec& spec : specs) {
+        reset_peak_rss();
+        const BuiltAccel built = build_within_budget(spec, scene, options);
+        fmt::print(stderr, "built {} in {:.3f} s, {:.1f} MB\n", spec.canonical(), built.build_s,
+                   double(built.accel->memory().total()) / 1e6);
+        for (ResultRow& row : bench_structure(scene, built, batch_ptrs, timer, o.threads, context)) {
+            if (csv) csv->write(row);
+            rows.push_back(std::move(row));
+        }
+    }
+    fmt::print("bench {}: {} primitives, {} threads, {} repetitions of at least {} s\n", scene.name,
+               scene.prim_count(), resolve_threads(o.threads), o.repetitions, o.min_time_s);
+    print_bench_table(stdout, rows);
+    return 0;
 }
+
+}  // namespace lsb

@@ -1,8 +1,12 @@
 #pragma once
 /// lsbench's subcommands (HARNESS.md, "Commands"). Each returns the process exit status;
 /// bad input throws InputError, which main() turns into a one-line error and status 2.
+#include <cstdint>
 #include <string>
 #include <vector>
+
+#include "harness/core/accel.h"
+#include "rays/recorder.h"
 
 namespace lsb {
 
@@ -12,6 +16,11 @@ struct RecordOptions {
     std::string tracer = "embree";  ///< the structure that traces while recording
 };
 int run_record(const RecordOptions& o);
+/// The core of 'lsbench record' on a loaded scene, shared with 'lsbench sweep': checks the
+/// view and lights against the scene, records with `tracer` (built over the scene), replaces
+/// the batches in folder `out` (created) and returns them. Throws InputError.
+std::vector<RayBatch> record_into(const Scene& scene, const Accel& tracer, const RecordConfig& config,
+                                  const std::string& out, int threads);
 
 struct VerifyOptions {
     std::string scene, rays, csv;
@@ -38,6 +47,10 @@ struct SweepOptions {
     std::string plan, out;
     bool resume = false;
     int threads = 0;
+    int repetitions = 3;
+    double min_time_s = 0.5;
+    float relative_tolerance = 1e-5f;
+    std::uint64_t memory_budget_bytes = 0;  ///< 0: the default budget; a plan row may set its own
 };
 int run_sweep(const SweepOptions& o);
 

@@ -55,9 +55,14 @@ void add_bench(CLI::App& app, lsb::BenchOptions& o) {
 void add_sweep(CLI::App& app, lsb::SweepOptions& o) {
     auto* c = app.add_subcommand("sweep", "Run a plan of scene x structure x batch rows into comparison CSVs");
     c->add_option("--plan", o.plan, "plan CSV (see harness/plans/)")->required();
-    c->add_option("--out", o.out, "output folder for ray batches and results")->required();
+    c->add_option("--out", o.out, "output folder: rays/<scene>-r<res>-b<bounces>-v<view>/ and results.csv")->required();
     c->add_flag("--resume", o.resume, "skip rows already in the output CSV");
     c->add_option("--threads", o.threads, "threads (0: all)")->capture_default_str();
+    c->add_option("--repetitions", o.repetitions, "timed repetitions per benchmark")->capture_default_str();
+    c->add_option("--min-time", o.min_time_s, "minimum seconds per repetition")->capture_default_str();
+    c->add_option("--tolerance", o.relative_tolerance, "t tolerance relative to the scene diagonal")->capture_default_str();
+    c->add_option("--memory-budget", o.memory_budget_bytes,
+                  "refuse structures above this many bytes (0: half the RAM; a plan's memory_budget column wins)");
 }
 
 void add_render(CLI::App& app, lsb::RenderOptions& o) {

@@ -12,6 +12,48 @@
 #include "rays/recorder.h"
 
 namespace lsb {
+namespace {
+
+void check_against_scene(const Scene& scene, const RecordConfig& config) {
+    if (config.view < 0 || std::size_t(config.view) >= scene.views.size())
+        throw InputError(fmt::format("--view {} is out of range: scene '{}' has views 0..{}", config.view, scene.name,
+                                     scene.views.size() - 1));
+    if (config.lights < 0 || std::size_t(config.lights) > scene.lights.size())
+        throw InputError(
+            fmt::format("--lights {}: scene '{}' has {} lights", config.lights, scene.name, scene.lights.size()));
+}
+
+}  // namespace
+
+std::vector<RayBatch> record_into(const Scene& scene, const Accel& tracer, const RecordConfig& config,
+                                  const std::string& out, int threads) {
+    check_against_scene(scene, config);
+    std::error_code ec;
+    std::filesystem::create_directories(out, ec);
+    if (ec || !std::filesystem::is_directory(out))
+        throw InputError(fmt::format("cannot create output folder '{}': {}", out, ec ? ec.message() : "not a folder"));
+
+    const auto t1 = std::chrono::steady_clock::now();
+    const auto trace = [&](std::span<const Ray> rays, std::span<Hit> hits) {
+        trace_closest_compact(tracer, rays, threads, hits, nullptr);
+    };
+    std::vector<RayBatch> batches = record_workload(scene, trace, config);
+    const auto t2 = std::chrono::steady_clock::now();
+    std::uint64_t total = 0;
+    for (BatchKind kind : all_batch_kinds())  // no stale batch of an earlier, longer recording
+        std::filesystem::remove(batch_path(out, kind), ec);
+    for (const RayBatch& b : batches) {
+        write_batch(batch_path(out, b.kind), b);
+        fmt::print("record {} {}: {} rays\n", scene.name, batch_name(b.kind), b.rays.size());
+        total += b.rays.size();
+    }
+    const auto t3 = std::chrono::steady_clock::now();
+    fmt::print("record {}: {} rays in {} batches, traced in {:.2f} s, written in {:.2f} s to {}\n", scene.name, total,
+               batches.size(), std::chrono::duration<double>(t2 - t1).count(),
+               std::chrono::duration<double>(t3 - t2).count(), out);
+    std::fflush(stdout);
+    return batches;
+}
 
 int run_record(const RecordOptions& o) {
     if (o.resolution < 1 || o.resolution > 8192) throw InputError(fmt::format("--res {} is out of range (1..8192)", o.resolution));
@@ -22,40 +64,13 @@ int run_record(const RecordOptions& o) {
 
     const auto t0 = std::chrono::steady_clock::now();
     const Scene scene = load_scene(o.scene);
-    if (o.view < 0 || std::size_t(o.view) >= scene.views.size())
-        throw InputError(fmt::format("--view {} is out of range: scene '{}' has views 0..{}", o.view, scene.name,
-                                     scene.views.size() - 1));
-    if (std::size_t(o.lights) > scene.lights.size())
-        throw InputError(fmt::format("--lights {}: scene '{}' has {} lights", o.lights, scene.name, scene.lights.size()));
-    std::error_code ec;
-    std::filesystem::create_directories(o.out, ec);
-    if (ec || !std::filesystem::is_directory(o.out))
-        throw InputError(fmt::format("cannot create output folder '{}': {}", o.out, ec ? ec.message() : "not a folder"));
-
+    const RecordConfig config{o.resolution, o.bounces, o.lights, o.view};
+    check_against_scene(scene, config);  // before any work
     auto tracer = make_accel(spec);
     build_accel(*tracer, scene, {o.threads, 0});
-    const auto t1 = std::chrono::steady_clock::now();
     fmt::print("record {}: {} primitives, loaded and built {} in {:.2f} s\n", scene.name, scene.prim_count(),
-               spec.canonical(), std::chrono::duration<double>(t1 - t0).count());
-
-    const RecordConfig config{o.resolution, o.bounces, o.lights, o.view};
-    const auto trace = [&](std::span<const Ray> rays, std::span<Hit> hits) {
-        trace_closest_compact(*tracer, rays, o.threads, hits, nullptr);
-    };
-    const std::vector<RayBatch> batches = record_workload(scene, trace, config);
-    const auto t2 = std::chrono::steady_clock::now();
-    std::uint64_t total = 0;
-    for (BatchKind kind : all_batch_kinds())  // no stale batch of an earlier, longer recording
-        std::filesystem::remove(batch_path(o.out, kind), ec);
-    for (const RayBatch& b : batches) {
-        write_batch(batch_path(o.out, b.kind), b);
-        fmt::print("record {} {}: {} rays\n", scene.name, batch_name(b.kind), b.rays.size());
-        total += b.rays.size();
-    }
-    const auto t3 = std::chrono::steady_clock::now();
-    fmt::print("record {}: {} rays in {} batches, traced in {:.2f} s, written in {:.2f} s to {}\n", scene.name, total,
-               batches.size(), std::chrono::duration<double>(t2 - t1).count(),
-               std::chrono::duration<double>(t3 - t2).count(), o.out);
+               spec.canonical(), std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
+    record_into(scene, *tracer, config, o.out, o.threads);
     return 0;
 }
 

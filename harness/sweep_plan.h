@@ -1,0 +1,33 @@
+#pragma once
+/// Sweep plans (harness/plans/*.csv): what to run, as data. A CSV with a header; '#' lines
+/// are comments. Columns: scene, accel, batches, res, bounces, view (required), lights,
+/// memory_budget (optional). One row is one structure on one recorded view of a scene.
+#include <cstdint>
+#include <istream>
+#include <string>
+#include <vector>
+
+#include "harness/registry.h"
+#include "rays/batch_file.h"
+
+namespace lsb {
+
+struct PlanRow {
+    int line = 0;                           ///< in the plan file, for messages
+    std::string scene;                      ///< a scene argument (HARNESS.md, "Scenes")
+    AccelSpec accel;
+    std::vector<BatchKind> batches;         ///< "all": primary, bounce1..bounces, shadow
+    int resolution = 0, bounces = 0, view = 0, lights = 3;
+    std::uint64_t memory_budget_bytes = 0;  ///< 0: the sweep's budget
+};
+
+/// Parses a plan; throws InputError "<name> line N: ..." on an unknown or missing column,
+/// a wrong field count, a bad structure, batch or number.
+std::vector<PlanRow> parse_plan(std::istream& in, const std::string& name);
+std::vector<PlanRow> read_plan(const std::string& path);
+
+/// Folder (below DIR/rays) of the batches a row replays: <scene>-r<res>-b<bounces>-v<view>,
+/// plus -l<lights> when not 3. A path scene is named by its file stem and a hash of the path.
+std::string ray_folder_name(const PlanRow& row);
+
+}  // namespace lsb

@@ -1,0 +1,67 @@
+#include "harness/verify_batch.h"
+
+#include <fmt/format.h>
+
+namespace lsb {
+namespace {
+
+constexpr int kReportedMismatches = 3;  ///< per structure and batch, on stderr
+
+Tally compare_closest_batch(const Scene& scene, const ExactnessRule& rule, const RayBatch& batch,
+                            const std::vector<Hit>& ours, const std::vector<Hit>& ref, const std::string& who) {
+    Tally tally;
+    for (std::size_t i = 0; i < batch.rays.size(); ++i) {
+        const Verdict v = compare_closest(scene, rule, batch.rays[i], ours[i], ref[i]);
+        if (v == Verdict::tie) ++tally.ties;
+        if (v != Verdict::mismatch) continue;
+        if (++tally.mismatches <= kReportedMismatches)
+            fmt::print(stderr, "  mismatch {} {} ray {}: prim {} t {:.9g}, embree prim {} t {:.9g}\n", who,
+                       batch_name(batch.kind), i, ours[i].found() ? std::int64_t(ours[i].prim) : -1, ours[i].t,
+                       ref[i].found() ? std::int64_t(ref[i].prim) : -1, ref[i].t);
+    }
+    return tally;
+}
+
+/// Occlusion answers; where they differ, the occluding side's closest hit decides a tie.
+Tally compare_occluded_batch(const Scene& scene, const ExactnessRule& rule, const RayBatch& batch,
+                             const std::vector<std::uint8_t>& ours, const std::vector<std::uint8_t>& ref,
+                             const Accel& accel, const Accel& reference, const std::string& who) {
+    Tally tally;
+    for (std::size_t i = 0; i < batch.rays.size(); ++i) {
+        if (ours[i] == ref[i]) continue;
+        Hit occluder;
+        const Accel& occluding = ours[i] ? accel : reference;
+        occluding.intersect(std::span(&batch.rays[i], 1), std::span(&occluder, 1), nullptr);
+        const Verdict v = compare_occluded(scene, rule, batch.rays[i], ours[i] != 0, ref[i] != 0, occluder);
+        if (v == Verdict::tie) ++tally.ties;
+        if (v != Verdict::mismatch) continue;
+        if (++tally.mismatches <= kReportedMismatches)
+            fmt::print(stderr, "  mismatch {} shadow ray {}: occluded {}, embree {}\n", who, i, int(ours[i]), int(ref[i]));
+    }
+    return tally;
+}
+
+}  // namespace
+
+ReferenceAnswers trace_reference(const Accel& reference, const RayBatch& batch, const TraceableRays& rays,
+                                 int threads) {
+    ReferenceAnswers answers;
+    if (is_shadow(batch.kind)) trace_occluded(reference, rays, threads, answers.occluded, nullptr);
+    else trace_closest(reference, rays, threads, answers.hits, nullptr);
+    return answers;
+}
+
+Tally verify_batch(const Scene& scene, const ExactnessRule& rule, const RayBatch& batch, const TraceableRays& rays,
+                   const Accel& accel, const Accel& reference, const ReferenceAnswers& answers, int threads,
+                   TraceCounters& counters, const std::string& who) {
+    if (is_shadow(batch.kind)) {
+        std::vector<std::uint8_t> occluded;
+        trace_occluded(accel, rays, threads, occluded, &counters);
+        return compare_occluded_batch(scene, rule, batch, occluded, answers.occluded, accel, reference, who);
+    }
+    std::vector<Hit> hits;
+    trace_closest(accel, rays, threads, hits, &counters);
+    return compare_closest_batch(scene, rule, batch, hits, answers.hits, who);
+}
+
+}  // namespace lsb
