@@ -7,8 +7,14 @@
 namespace lsb {
 
 /// Loads `arg`: a manifest name (bunny, dragon, sphereflake, sponza, conference),
-/// `sphereflake:L`, or a path to a .obj/.ply file, optionally .gz. Throws InputError.
+/// `sphereflake:L` (L = 0..7), or a path to a .obj/.ply file, optionally .gz. Throws InputError.
+/// Manifest scenes and every `sphereflake:L` get the manifest's views and lights; any other
+/// file gets Scene::add_default_views_and_lights().
 Scene load_scene(const std::string& arg);
+
+/// Loads one .obj, .ply, .obj.gz or .ply.gz file as a finalized scene named after the file's
+/// stem, without views or lights. Throws InputError naming the file.
+Scene load_mesh_file(const std::string& path);
 
 /// The folder of the bundled scenes: $LSB_SCENE_DIR, else the repository's scenes/.
 std::string scene_dir();

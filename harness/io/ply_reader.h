@@ -1,0 +1,16 @@
+#pragma once
+/// Own PLY reader (ASCII and binary, both byte orders): vertex x, y, z and the face lists
+/// `vertex_indices` (or `vertex_index`); every other element and property is skipped by its
+/// declared type. Every count in the header is checked against the bytes present before
+/// anything is allocated, so a lying or truncated file is an InputError, never a crash.
+#include <string>
+#include <string_view>
+
+#include "indexed_mesh.h"
+
+namespace lsb {
+
+/// Parses a whole PLY file held in memory; `file_name` names it in error messages.
+IndexedMesh read_ply(std::string_view file, const std::string& file_name);
+
+}  // namespace lsb

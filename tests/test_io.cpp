@@ -1,0 +1,600 @@
+// Scene loading: the bundled scenes as scenes/SOURCES.md describes them, the SPD sphereflake,
+// the PLY and OBJ readers on small files written here (valid and malformed), and the
+// manifest's camera views traced with Embree.
+#include <gtest/gtest.h>
+#include <zlib.h>
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <limits>
+#include <random>
+#include <string>
+#include <vector>
+
+#include <unistd.h>
+
+#include "baselines/embree_accel.h"
+#include "harness/core/error.h"
+#include "harness/io/scene_loader.h"
+#include "harness/io/scene_manifest.h"
+#include "harness/io/sphereflake.h"
+
+namespace lsb {
+namespace {
+
+namespace fs = std::filesystem;
+
+// ---------------------------------------------------------------------------------------------
+// Helpers
+
+/// A fresh folder for the files a test writes, removed afterwards.
+class TempDir {
+public:
+    TempDir() : path_(fs::temp_directory_path() / ("lsb_test_io_" + std::to_string(::getpid()) + "_" +
+                                                    std::to_string(counter_++))) {
+        fs::create_directories(path_);
+    }
+    ~TempDir() {
+        std::error_code ec;
+        fs::remove_all(path_, ec);
+    }
+    std::string file(const std::string& name) const { return (path_ / name).string(); }
+
+private:
+    static inline int counter_ = 0;
+    fs::path path_;
+};
+
+std::string write_file(const std::string& path, const std::string& bytes) {
+    std::ofstream out(path, std::ios::binary);
+    out.write(bytes.data(), std::streamsize(bytes.size()));
+    return path;
+}
+
+std::string write_gzip(const std::string& path, const std::string& bytes) {
+    gzFile f = gzopen(path.c_str(), "wb9");
+    EXPECT_NE(f, nullptr);
+    EXPECT_EQ(gzwrite(f, bytes.data(), unsigned(bytes.size())), int(bytes.size()));
+    gzclose(f);
+    return path;
+}
+
+std::string read_bytes(const std::string& path) {
+    std::ifstream in(path, std::ios::binary);
+    return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+}
+
+template <class T>
+void append_binary(std::string& out, T value, bool big_endian = false) {
+    char bytes[sizeof(T)];
+    std::memcpy(bytes, &value, sizeof(T));
+    if (big_endian) std::reverse(bytes, bytes + sizeof(T));
+    out.append(bytes, sizeof(T));
+}
+
+/// load_scene must refuse the file with an InputError whose one-line message names it.
+void expect_input_error(const std::string& arg, const std::string& expected_part = "") {
+    try {
+        load_scene(arg);
+        ADD_FAILURE() << "no InputError for " << arg;
+    } catch (const InputError& e) {
+        const std::string message = e.what();
+        EXPECT_NE(message.find(arg), std::string::npos) << "message does not name the input: " << message;
+        EXPECT_EQ(message.find('\n'), std::string::npos) << "message is not one line: " << message;
+        if (!expected_part.empty()) {
+            EXPECT_NE(message.find(expected_part), std::string::npos) << "message: " << message;
+        }
+    } catch (const std::exception& e) {
+        ADD_FAILURE() << "expected InputError for " << arg << ", got: " << e.what();
+    }
+}
+
+void expect_vec_near(Vec3 actual, Vec3 expected, double relative, const std::string& what) {
+    for (int a = 0; a < 3; ++a)
+        EXPECT_NEAR(actual[a], expected[a], relative * std::max(1.0, double(std::fabs(expected[a])))) << what << " axis " << a;
+}
+
+std::size_t degenerate_count(const Scene& scene) {
+    std::size_t n = 0;
+    for (std::uint8_t d : scene.degenerate) n += d;
+    return n;
+}
+
+/// Union of the sphere bounds only (the scene bounds also hold the floor square).
+Aabb sphere_union(const Scene& scene) {
+    Aabb box;
+    for (const Sphere& s : scene.spheres) box.extend(sphere_bounds(s));
+    return box;
+}
+
+// ---------------------------------------------------------------------------------------------
+// The manifest's views, traced
+
+struct ViewCoverage {
+    double hit = 0;     ///< fraction of the pixels that hit anything
+    double sphere = 0;  ///< fraction that hit a sphere
+};
+
+ViewCoverage trace_view(const Scene& scene, const Accel& accel, const Camera& view, int res = 32) {
+    std::vector<Ray> rays;
+    for (int y = 0; y < res; ++y)
+        for (int x = 0; x < res; ++x) rays.push_back(view.primary_ray(x, y, res));
+    std::vector<Hit> hits(rays.size());
+    accel.intersect(rays, hits, nullptr);
+    ViewCoverage c;
+    for (const Hit& h : hits) {
+        c.hit += h.found();
+        c.sphere += h.found() && scene.is_sphere(h.prim);
+    }
+    c.hit /= double(hits.size());
+    c.sphere /= double(hits.size());
+    return c;
+}
+
+/// An object must be framed (hit by at least 20% of the pixels, missed by at least 5%); an
+/// interior view must stand inside the scene and see walls almost everywhere.
+void expect_views_frame_scene(const Scene& scene, const ManifestScene& entry) {
+    ASSERT_EQ(scene.views.size(), 3u);
+    ASSERT_EQ(scene.lights.size(), 3u);
+    auto accel = make_embree_accel();
+    accel->build(scene, {});
+    for (std::size_t v = 0; v < scene.views.size(); ++v) {
+        SCOPED_TRACE("view " + std::to_string(v));
+        const ViewCoverage c = trace_view(scene, *accel, scene.views[v]);
+        if (entry.interior) {
+            EXPECT_TRUE(scene.bounds.contains(scene.views[v].eye));
+            EXPECT_GE(c.hit, 0.95);
+        } else {
+            EXPECT_GE(c.hit, 0.20);
+            EXPECT_LE(c.hit, 0.95);
+        }
+    }
+    for (const Vec3& light : scene.lights) {
+        EXPECT_TRUE(is_finite(light));
+        if (entry.interior) {
+            EXPECT_TRUE(scene.bounds.contains(light));
+        }
+    }
+}
+
+// ---------------------------------------------------------------------------------------------
+// The four bundled meshes, as scenes/SOURCES.md gives them
+
+struct BundledMesh {
+    const char* name;
+    std::uint32_t triangles;
+    std::size_t vertices;
+    std::size_t degenerate;  ///< zero-area triangles, scenes/SOURCES.md
+    Vec3 lo, hi;
+};
+
+const BundledMesh kBundledMeshes[] = {
+    {"bunny", 69451, 35947, 0, Vec3(-0.0946899f, 0.0329874f, -0.0618736f), Vec3(0.0610091f, 0.187321f, 0.0587997f)},
+    {"dragon", 871414, 437645, 108, Vec3(-0.108324f, 0.0527295f, -0.0504143f), Vec3(0.0965662f, 0.197173f, 0.0412075f)},
+    {"sponza", 66454, 39999, 1, Vec3(-17.40276f, -0.906689f, -7.798512f), Vec3(17.41724f, 15.653312f, 7.801489f)},
+    {"conference", 331179, 194399, 53627, Vec3(-1020.13f, -2.7924f, -1055.66f), Vec3(1685.81f, 650.293f, 668.489f)},
+};
+
+class BundledMeshScene : public ::testing::TestWithParam<BundledMesh> {};
+
+// One load per scene (the dragon is 34 MB of ASCII), then every property of it.
+TEST_P(BundledMeshScene, MatchesSourcesMdAndItsViewsFrameIt) {
+    const BundledMesh& expected = GetParam();
+    const auto start = std::chrono::steady_clock::now();
+    const Scene scene = load_scene(expected.name);
+    const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    RecordProperty("load_seconds", std::to_string(seconds));
+    std::printf("[ load     ] %s: %.2f s\n", expected.name, seconds);
+
+    EXPECT_EQ(scene.name, expected.name);
+    EXPECT_EQ(scene.triangle_count(), expected.triangles);
+    EXPECT_EQ(scene.vertices.size(), expected.vertices);
+    EXPECT_EQ(scene.sphere_count(), 0u);
+    EXPECT_EQ(degenerate_count(scene), expected.degenerate);
+    expect_vec_near(scene.bounds.lo, expected.lo, 1e-5, "bounds.lo");
+    expect_vec_near(scene.bounds.hi, expected.hi, 1e-5, "bounds.hi");
+    EXPECT_NE(scene.hash, 0u);
+
+    const ManifestScene* entry = find_manifest_scene(expected.name);
+    ASSERT_NE(entry, nullptr);
+    expect_views_frame_scene(scene, *entry);
+}
+
+INSTANTIATE_TEST_SUITE_P(Bundled, BundledMeshScene, ::testing::ValuesIn(kBundledMeshes),
+                         [](const auto& info) { return std::string(info.param.name); });
+
+TEST(SceneManifest, HoldsThePapersFiveScenesWithThreeViewsAndLightsEach) {
+    std::vector<std::string> names;
+    for (const ManifestScene& s : scene_manifest()) {
+        names.emplace_back(s.name);
+        EXPECT_EQ(s.views.size(), 3u);
+        EXPECT_EQ(s.lights.size(), 3u);
+        EXPECT_EQ(s.file.empty(), s.sphereflake_level >= 0) << s.name;
+    }
+    EXPECT_EQ(names, (std::vector<std::string>{"bunny", "dragon", "sphereflake", "sponza", "conference"}));
+    EXPECT_EQ(find_manifest_scene("bunnyy"), nullptr);
+}
+
+TEST(SceneDir, FollowsLsbSceneDir) {
+    const char* old = std::getenv("LSB_SCENE_DIR");
+    const std::string saved = old ? old : "";
+    ::setenv("LSB_SCENE_DIR", "/some/where", 1);
+    EXPECT_EQ(scene_dir(), "/some/where");
+    ::unsetenv("LSB_SCENE_DIR");
+    EXPECT_FALSE(scene_dir().empty());
+    if (old) ::setenv("LSB_SCENE_DIR", saved.c_str(), 1);
+}
+
+TEST(SceneDir, MissingManifestFileIsAClearError) {
+    const char* old = std::getenv("LSB_SCENE_DIR");
+    const std::string saved = old ? old : "";
+    TempDir dir;
+    ::setenv("LSB_SCENE_DIR", dir.file("").c_str(), 1);
+    expect_input_error("bunny", "LSB_SCENE_DIR");
+    if (old) ::setenv("LSB_SCENE_DIR", saved.c_str(), 1);
+    else ::unsetenv("LSB_SCENE_DIR");
+}
+
+// ---------------------------------------------------------------------------------------------
+// The SPD sphereflake
+
+TEST(Sphereflake, SphereCountsAreSumsOfPowersOfNine) {
+    const std::pair<int, std::size_t> expected[] = {{0, 1}, {1, 10}, {2, 91}, {3, 820}, {4, 7381}, {6, 597871}};
+    for (const auto& [level, count] : expected) {
+        const Scene scene = load_scene("sphereflake:" + std::to_string(level));
+        EXPECT_EQ(scene.sphere_count(), count) << "level " << level;
+        EXPECT_EQ(sphereflake_sphere_count(level), count);
+        EXPECT_EQ(scene.name, "sphereflake:" + std::to_string(level));
+    }
+}
+
+TEST(Sphereflake, Level6UnionOfSpheresMatchesTheReference) {
+    const Scene scene = load_scene("sphereflake");
+    EXPECT_EQ(scene.name, "sphereflake");
+    EXPECT_EQ(scene.sphere_count(), 597871u);
+    const Aabb box = sphere_union(scene);
+    expect_vec_near(box.lo, Vec3(-0.941988f, -0.941988f, -0.5f), 1e-5, "level 6 lo");
+    expect_vec_near(box.hi, Vec3(0.955161f, 0.955161f, 0.834781f), 1e-5, "level 6 hi");
+}
+
+TEST(Sphereflake, Level4UnionOfSpheresMatchesTheReference) {
+    const Aabb box = sphere_union(load_scene("sphereflake:4"));
+    expect_vec_near(box.lo, Vec3(-0.937166f, -0.937166f, -0.5f), 1e-5, "level 4 lo");
+    expect_vec_near(box.hi, Vec3(0.950805f, 0.950805f, 0.830567f), 1e-5, "level 4 hi");
+}
+
+TEST(Sphereflake, RootThenFirstChildAtTheSpdPosition) {
+    const Scene scene = load_scene("sphereflake:1");
+    expect_vec_near(scene.spheres[0].center, Vec3(0, 0, 0), 1e-7, "root");
+    EXPECT_FLOAT_EQ(scene.spheres[0].radius, 0.5f);
+    expect_vec_near(scene.spheres[1].center, Vec3(0.272166f, 0.272166f, 0.544331f), 1e-6, "first child");
+    EXPECT_FLOAT_EQ(scene.spheres[1].radius, 1.0f / 6.0f);
+    for (std::size_t i = 1; i < 10; ++i) {
+        // Every child touches its parent: distance 2/3 from the origin.
+        EXPECT_NEAR(length(scene.spheres[i].center), 2.0 / 3.0, 1e-6) << "child " << i;
+        EXPECT_FLOAT_EQ(scene.spheres[i].radius, 1.0f / 6.0f);
+    }
+}
+
+TEST(Sphereflake, IsDepthFirstWithEachSphereBeforeItsChildren) {
+    const Scene scene = load_scene("sphereflake:2");
+    // root, child 0, its 9 children, child 1, ...
+    EXPECT_FLOAT_EQ(scene.spheres[1].radius, 1.0f / 6.0f);
+    for (std::size_t i = 2; i < 11; ++i) EXPECT_FLOAT_EQ(scene.spheres[i].radius, 1.0f / 18.0f) << i;
+    EXPECT_FLOAT_EQ(scene.spheres[11].radius, 1.0f / 6.0f);
+    // Grandchildren touch their parent, child 0.
+    for (std::size_t i = 2; i < 11; ++i)
+        EXPECT_NEAR(length(scene.spheres[i].center - scene.spheres[1].center), 1.0 / 6.0 + 1.0 / 18.0, 1e-6) << i;
+}
+
+TEST(Sphereflake, HasTheSpdFloorSquareAsTwoTriangles) {
+    const Scene scene = load_scene("sphereflake:0");
+    ASSERT_EQ(scene.triangle_count(), 2u);
+    for (const Triangle& t : scene.triangles)
+        for (Vec3 p : {t.a, t.b, t.c}) {
+            EXPECT_EQ(p.z, -0.5f);
+            EXPECT_EQ(std::fabs(p.x), 12.0f);
+            EXPECT_EQ(std::fabs(p.y), 12.0f);
+        }
+    EXPECT_EQ(degenerate_count(scene), 0u);
+    EXPECT_GT(triangle_normal(scene.triangles[0]).z, 0.0f);  // counter-clockwise seen from above
+    expect_vec_near(scene.bounds.lo, Vec3(-12, -12, -0.5f), 1e-7, "bounds lo");
+}
+
+TEST(Sphereflake, UsesTheSpdCameraAndLightsAtEveryLevel) {
+    for (const char* arg : {"sphereflake", "sphereflake:3"}) {
+        const Scene scene = load_scene(arg);
+        ASSERT_EQ(scene.views.size(), 3u);
+        EXPECT_EQ(scene.views[0].eye, Vec3(2.1f, 1.3f, 1.7f));
+        EXPECT_EQ(scene.views[0].target, Vec3(0, 0, 0));
+        EXPECT_EQ(scene.views[0].up, Vec3(0, 0, 1));
+        EXPECT_EQ(scene.views[0].fov_y_deg, 45.0f);
+        ASSERT_EQ(scene.lights.size(), 3u);
+        EXPECT_EQ(scene.lights[0], Vec3(4, 3, 2));
+        EXPECT_EQ(scene.lights[1], Vec3(1, -4, 4));
+        EXPECT_EQ(scene.lights[2], Vec3(-3, 1, 5));
+    }
+}
+
+TEST(Sphereflake, ViewsFrameTheSpheres) {
+    const Scene scene = load_scene("sphereflake");
+    auto accel = make_embree_accel();
+    accel->build(scene, {});
+    for (std::size_t v = 0; v < scene.views.size(); ++v) {
+        // The floor fills most views, so framing is judged on the spheres.
+        const ViewCoverage c = trace_view(scene, *accel, scene.views[v]);
+        EXPECT_GE(c.sphere, 0.20) << "view " << v;
+        EXPECT_GE(1.0 - c.sphere, 0.05) << "view " << v;
+    }
+}
+
+TEST(Sphereflake, Level7IsAcceptedAndOthersAreRefused) {
+    EXPECT_EQ(load_scene("sphereflake:7").sphere_count(), 5380840u);
+    for (const char* bad : {"sphereflake:8", "sphereflake:-1", "sphereflake:", "sphereflake:x", "sphereflake:6x",
+                            "sphereflake:+3", "sphereflake:99999999999"})
+        expect_input_error(bad, "0 to 7");
+}
+
+// ---------------------------------------------------------------------------------------------
+// PLY
+
+const char* kAsciiPly =
+    "ply\n"
+    "format ascii 1.0\n"
+    "comment a quad and a triangle, with extra properties to skip\n"
+    "element vertex 5\n"
+    "property float x\n"
+    "property float nx\n"
+    "property float y\n"
+    "property float z\n"
+    "property uchar red\n"
+    "element face 2\n"
+    "property uchar flags\n"
+    "property list uchar int vertex_indices\n"
+    "element edge 1\n"
+    "property int vertex1\n"
+    "property list uchar float weights\n"
+    "end_header\n"
+    "0 9 0 0 255\n"
+    "1 9 0 0 0\n"
+    "1 9 1 0 7\n"
+    "0 9 1 0 1\n"
+    "0.5 9 0.5 1.25e0 3\n"
+    "7 4 0 1 2 3\n"
+    "0 3 0 1 4\n"
+    "0 2 0.5 0.25\n";
+
+void expect_quad_and_triangle(const Scene& scene) {
+    ASSERT_EQ(scene.vertices.size(), 5u);
+    EXPECT_EQ(scene.vertices[2], Vec3(1, 1, 0));
+    EXPECT_EQ(scene.vertices[4], Vec3(0.5f, 0.5f, 1.25f));
+    // The quad is fanned from its first corner.
+    EXPECT_EQ(scene.indices, (std::vector<std::uint32_t>{0, 1, 2, 0, 2, 3, 0, 1, 4}));
+}
+
+TEST(PlyReader, AsciiWithExtraPropertiesAndAQuad) {
+    TempDir dir;
+    const Scene scene = load_scene(write_file(dir.file("tiny.ply"), kAsciiPly));
+    expect_quad_and_triangle(scene);
+    EXPECT_EQ(scene.name, "tiny");
+    EXPECT_EQ(scene.views.size(), 3u);  // not in the manifest: default views and lights
+    EXPECT_EQ(scene.lights.size(), 3u);
+}
+
+TEST(PlyReader, AsciiWithCrLfLineEnds) {
+    TempDir dir;
+    std::string crlf;
+    for (const char* p = kAsciiPly; *p; ++p) {
+        if (*p == '\n') crlf += '\r';
+        crlf += *p;
+    }
+    expect_quad_and_triangle(load_scene(write_file(dir.file("crlf.ply"), crlf)));
+}
+
+std::string binary_ply(bool big_endian) {
+    std::string out = std::string("ply\nformat ") + (big_endian ? "binary_big_endian" : "binary_little_endian") +
+                      " 1.0\n"
+                      "element vertex 5\n"
+                      "property double x\n"
+                      "property short s\n"
+                      "property double y\n"
+                      "property list uchar float extra\n"
+                      "property double z\n"
+                      "property uint u\n"
+                      "element face 2\n"
+                      "property list uchar uint vertex_index\n"
+                      "property float quality\n"
+                      "end_header\n";
+    const double xyz[5][3] = {{0, 0, 0}, {1, 0, 0}, {1, 1, 0}, {0, 1, 0}, {0.5, 0.5, 1.25}};
+    for (const auto& v : xyz) {
+        append_binary<double>(out, v[0], big_endian);
+        append_binary<std::int16_t>(out, -3, big_endian);
+        append_binary<double>(out, v[1], big_endian);
+        append_binary<std::uint8_t>(out, 2, big_endian);
+        append_binary<float>(out, 1.5f, big_endian);
+        append_binary<float>(out, 2.5f, big_endian);
+        append_binary<double>(out, v[2], big_endian);
+        append_binary<std::uint32_t>(out, 0xdeadbeefu, big_endian);
+    }
+    append_binary<std::uint8_t>(out, 4, big_endian);
+    for (std::uint32_t i : {0u, 1u, 2u, 3u}) append_binary<std::uint32_t>(out, i, big_endian);
+    append_binary<float>(out, 0.5f, big_endian);
+    append_binary<std::uint8_t>(out, 3, big_endian);
+    for (std::uint32_t i : {0u, 1u, 4u}) append_binary<std::uint32_t>(out, i, big_endian);
+    append_binary<float>(out, 0.5f, big_endian);
+    return out;
+}
+
+TEST(PlyReader, BinaryLittleEndianWithDoublesListsAndVertexIndex) {
+    TempDir dir;
+    expect_quad_and_triangle(load_scene(write_file(dir.file("le.ply"), binary_ply(false))));
+}
+
+TEST(PlyReader, BinaryBigEndian) {
+    TempDir dir;
+    expect_quad_and_triangle(load_scene(write_file(dir.file("be.ply"), binary_ply(true))));
+}
+
+TEST(PlyReader, GzipCompressedThroughZlib) {
+    TempDir dir;
+    const Scene ascii = load_scene(write_gzip(dir.file("tiny.ply.gz"), kAsciiPly));
+    expect_quad_and_triangle(ascii);
+    EXPECT_EQ(ascii.name, "tiny");
+    expect_quad_and_triangle(load_scene(write_gzip(dir.file("bin.PLY.GZ"), binary_ply(false))));
+}
+
+TEST(PlyReader, MalformedFilesAreInputErrorsNeverCrashes) {
+    TempDir dir;
+    const std::string good_binary = binary_ply(false);
+    const std::string header_end = "end_header\n";
+    const std::size_t body = good_binary.find(header_end) + header_end.size();
+    std::string ascii = kAsciiPly;
+    auto replaced = [&](const std::string& from, const std::string& to) {
+        std::string s = ascii;
+        s.replace(s.find(from), from.size(), to);
+        return s;
+    };
+    std::mt19937 rng(7);
+    std::string garbage(4096, '\0');
+    for (char& c : garbage) c = char(rng());
+
+    const std::pair<std::string, std::string> cases[] = {
+        {"empty.ply", ""},
+        {"truncated_binary.ply", good_binary.substr(0, body + 50)},
+        {"binary_trailing_bytes.ply", good_binary + "xyz"},
+        {"more_vertices_than_data.ply", replaced("element vertex 5", "element vertex 6")},
+        {"huge_vertex_count.ply", replaced("element vertex 5", "element vertex 18446744073709551615")},
+        {"huge_face_count_binary.ply", [&] {
+             std::string s = good_binary;
+             s.replace(s.find("element face 2"), 14, "element face 4000000000");
+             return s;
+         }()},
+        {"count_overflow.ply", replaced("element vertex 5", "element vertex 99999999999999999999999")},
+        {"unknown_type.ply", replaced("property uchar red", "property uchar24 red")},
+        {"face_index_out_of_range.ply", replaced("0 3 0 1 4", "0 3 0 1 5")},
+        {"negative_face_index.ply", replaced("0 3 0 1 4", "0 3 0 -1 4")},
+        {"nan_coordinate.ply", replaced("0.5 9 0.5 1.25e0 3", "0.5 9 nan 1.25e0 3")},
+        {"inf_coordinate.ply", replaced("0.5 9 0.5 1.25e0 3", "0.5 9 1e39 1.25e0 3")},
+        {"not_a_number.ply", replaced("0.5 9 0.5 1.25e0 3", "0.5 9 0.5z 1.25e0 3")},
+        {"uchar_out_of_range.ply", replaced("0.5 9 0.5 1.25e0 3", "0.5 9 0.5 1.25e0 300")},
+        {"two_corner_face.ply", replaced("0 3 0 1 4", "0 2 0 1 4")},
+        {"trailing_data.ply", ascii + "1 2 3\n"},
+        {"no_end_header.ply", "ply\nformat ascii 1.0\nelement vertex 1\nproperty float x\n"},
+        {"no_format.ply", "ply\nelement vertex 0\nend_header\n"},
+        {"no_faces.ply", "ply\nformat ascii 1.0\nelement vertex 1\nproperty float x\nproperty float y\n"
+                         "property float z\nend_header\n0 0 0\n"},
+        {"no_z.ply", replaced("property float z\n", "")},
+        {"list_coordinate.ply", replaced("property float x\n", "property list uchar float x\n")},
+        {"float_indices.ply", replaced("property list uchar int vertex_indices", "property list uchar float vertex_indices")},
+        {"float_list_count.ply", replaced("property list uchar int vertex_indices", "property list float int vertex_indices")},
+        {"unknown_format.ply", replaced("format ascii 1.0", "format binary_middle_endian 1.0")},
+        {"unknown_keyword.ply", replaced("comment", "commentary")},
+        {"garbage.ply", garbage},
+        {"ply_then_garbage.ply", "ply\n" + garbage},
+    };
+    for (const auto& [name, bytes] : cases) {
+        SCOPED_TRACE(name);
+        expect_input_error(write_file(dir.file(name), bytes));
+    }
+}
+
+/// Loading must succeed or throw InputError; anything else (a crash, another exception) fails.
+void expect_loads_or_input_error(const std::string& path) {
+    try {
+        load_scene(path);
+    } catch (const InputError&) {
+    } catch (const std::exception& e) {
+        ADD_FAILURE() << path << ": not an InputError: " << e.what();
+    }
+}
+
+TEST(PlyReader, RandomCorruptionsAreInputErrorsNeverCrashes) {
+    TempDir dir;
+    std::mt19937 rng(17);
+    const std::string originals[] = {kAsciiPly, binary_ply(false)};
+    for (int trial = 0; trial < 400; ++trial) {
+        std::string bytes = originals[trial % 2];
+        switch (rng() % 3) {
+            case 0: bytes.resize(rng() % bytes.size()); break;                          // truncate
+            case 1: for (int k = 0; k < 3; ++k) bytes[rng() % bytes.size()] = char(rng()); break;  // overwrite
+            default: bytes.insert(rng() % bytes.size(), 1, char("0123456789 -\n"[rng() % 13])); break;
+        }
+        expect_loads_or_input_error(write_file(dir.file("mutant.ply"), bytes));
+    }
+}
+
+TEST(GzipFile, CorruptOrTruncatedGzipIsAnInputError) {
+    TempDir dir;
+    std::mt19937 rng(11);
+    std::string garbage(2048, '\0');
+    for (char& c : garbage) c = char(rng());
+    expect_input_error(write_file(dir.file("garbage.ply.gz"), garbage), "gzip");
+    expect_input_error(write_file(dir.file("magic_then_garbage.ply.gz"), "\x1f\x8b" + garbage));
+    const std::string good = read_bytes(write_gzip(dir.file("good.ply.gz"), kAsciiPly));
+    expect_input_error(write_file(dir.file("truncated.ply.gz"), good.substr(0, good.size() / 2)), "truncated");
+    std::string flipped = good;
+    flipped[flipped.size() - 6] ^= 0x55;  // the CRC-32 trailer
+    expect_input_error(write_file(dir.file("bad_crc.ply.gz"), flipped));
+    expect_input_error(write_file(dir.file("trailing.ply.gz"), good + "junk"), "trailing");
+    expect_input_error(write_file(dir.file("empty.obj.gz"), ""));
+    // Concatenated gzip members are one valid stream.
+    const std::string half1 = read_bytes(write_gzip(dir.file("a.gz"), std::string(kAsciiPly).substr(0, 100)));
+    const std::string half2 = read_bytes(write_gzip(dir.file("b.gz"), std::string(kAsciiPly).substr(100)));
+    expect_quad_and_triangle(load_scene(write_file(dir.file("members.ply.gz"), half1 + half2)));
+}
+
+TEST(SceneArgument, MissingFilesAndUnknownFormsAreInputErrors) {
+    TempDir dir;
+    expect_input_error(dir.file("missing.ply"), "no such file");
+    expect_input_error(dir.file("missing.obj.gz"), "no such file");
+    fs::create_directories(dir.file("folder.obj"));
+    expect_input_error(dir.file("folder.obj"), "directory");
+    expect_input_error(write_file(dir.file("mesh.stl"), "solid"), ".obj.gz");
+    expect_input_error("bunnyy", ".ply.gz");
+    expect_input_error("", "sphereflake:L");
+}
+
+// ---------------------------------------------------------------------------------------------
+// OBJ
+
+TEST(ObjReader, PositionsAndFanTriangulatedFaces) {
+    TempDir dir;
+    const std::string obj =
+        "# a quad and a triangle\n"
+        "v 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nv 0.5 0.5 1.25\n"
+        "vt 0 0\nvn 0 0 1\n"
+        "g quad\ns 1\n"
+        "f 1/1/1 2/1/1 3/1/1 4/1/1\n"
+        "g tri\n"
+        "f -5//1 -4//1 -1//1\n";  // relative indices: vertices 1, 2, 5
+    const Scene scene = load_scene(write_file(dir.file("tiny.obj"), obj));
+    expect_quad_and_triangle(scene);
+    EXPECT_EQ(scene.name, "tiny");
+    expect_quad_and_triangle(load_scene(write_gzip(dir.file("tiny.obj.gz"), obj)));
+}
+
+TEST(ObjReader, MalformedFilesAreInputErrors) {
+    TempDir dir;
+    std::mt19937 rng(13);
+    std::string garbage(4096, '\0');
+    for (char& c : garbage) c = char(rng());
+    const std::pair<std::string, std::string> cases[] = {
+        {"empty.obj", ""},
+        {"no_faces.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\n"},
+        {"index_out_of_range.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 4\n"},
+        {"relative_index_out_of_range.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 -4\n"},
+        {"zero_index.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 0 1 2\n"},
+        {"garbage.obj", garbage},
+    };
+    for (const auto& [name, bytes] : cases) {
+        SCOPED_TRACE(name);
+        expect_input_error(write_file(dir.file(name), bytes));
+    }
+}
+
+}  // namespace
+}  // namespace lsb
