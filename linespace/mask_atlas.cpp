@@ -1,0 +1,140 @@
+#include "linespace/mask_atlas.h"
+
+#include <tbb/parallel_for.h>
+
+#include <array>
+
+#include "linespace/ntree_node.h"
+#include "linespace/shaft.h"
+
+namespace lsb {
+namespace {
+
+/// num / den with den > 0; numbers stay below 2^10, products fit easily.
+struct Fraction {
+    std::int32_t num, den;
+};
+bool less_equal(Fraction a, Fraction b) { return std::int64_t(a.num) * b.den <= std::int64_t(b.num) * a.den; }
+
+/// A closed interval of lambda, the weight of patch A; empty when lo > hi.
+struct LambdaRange {
+    Fraction lo{0, 1}, hi{1, 1};
+
+    bool empty() const { return !less_equal(lo, hi); }
+    /// Adds the constraint alpha * lambda <= beta.
+    void require(std::int32_t alpha, std::int32_t beta) {
+        if (alpha > 0) {
+            if (less_equal({beta, alpha}, hi)) hi = {beta, alpha};
+        } else if (alpha < 0) {
+            if (less_equal(lo, {-beta, -alpha})) lo = {-beta, -alpha};
+        } else if (beta < 0) {
+            lo = {1, 1};
+            hi = {0, 1};
+        }
+    }
+    LambdaRange intersect(const LambdaRange& o) const {
+        return {less_equal(lo, o.lo) ? o.lo : lo, less_equal(hi, o.hi) ? hi : o.hi};
+    }
+};
+
+/// An axis-aligned box in scaled atlas coordinates.
+struct IntBox {
+    std::array<std::int32_t, 3> lo, hi;
+};
+
+IntBox patch_box(int n, std::uint32_t patch) {
+    const PatchCoord p = patch_coord(n, patch);
+    const int a = face_axis(p.face), b = (a + 1) % 3, c = (a + 2) % 3;
+    IntBox box;
+    box.lo[a] = box.hi[a] = face_side(p.face) * n * kAtlasScale;
+    box.lo[b] = p.u * kAtlasScale;
+    box.hi[b] = (p.u + 1) * kAtlasScale;
+    box.lo[c] = p.v * kAtlasScale;
+    box.hi[c] = (p.v + 1) * kAtlasScale;
+    return box;
+}
+
+/// The lambdas for which lambda*A + (1-lambda)*B meets [cell_lo, cell_hi] on one axis.
+LambdaRange axis_range(const IntBox& a, const IntBox& b, int axis, std::int32_t cell_lo, std::int32_t cell_hi) {
+    LambdaRange r;
+    r.require(a.lo[axis] - b.lo[axis], cell_hi - b.lo[axis]);  // lower end of the box <= cell_hi
+    r.require(b.hi[axis] - a.hi[axis], b.hi[axis] - cell_lo);  // upper end of the box >= cell_lo
+    return r;
+}
+
+/// Per axis and child index, the lambda range of one shaft.
+struct ShaftRanges {
+    std::array<std::array<LambdaRange, kNTreeMaxN>, 3> axis;
+
+    ShaftRanges(int n, std::uint32_t patch_a, std::uint32_t patch_b, int margin) {
+        const IntBox a = patch_box(n, patch_a), b = patch_box(n, patch_b);
+        for (int ax = 0; ax < 3; ++ax)
+            for (int i = 0; i < n; ++i)
+                axis[ax][i] = axis_range(a, b, ax, i * kAtlasScale - margin, (i + 1) * kAtlasScale + margin);
+    }
+};
+
+/// Calls touched(cell) for every child cell the shaft's hull touches. The cells touched along
+/// one axis, for fixed indices on the slower axes, are contiguous (they meet one interval:
+/// the hull's extent there), so each scan stops at the first miss after a hit.
+template <class Touched>
+void for_each_touched_cell(int n, const ShaftRanges& r, Touched touched) {
+    for (int z = 0; z < n; ++z) {
+        const LambdaRange& rz = r.axis[2][z];
+        if (rz.empty()) continue;
+        bool any_y = false;
+        for (int y = 0; y < n; ++y) {
+            const LambdaRange ryz = rz.intersect(r.axis[1][y]);
+            if (ryz.empty()) {
+                if (any_y) break;
+                continue;
+            }
+            any_y = true;
+            bool any_x = false;
+            for (int x = 0; x < n; ++x) {
+                if (ryz.intersect(r.axis[0][x]).empty()) {
+                    if (any_x) break;
+                    continue;
+                }
+                any_x = true;
+                touched(cell_index(n, x, y, z));
+            }
+        }
+    }
+}
+
+}  // namespace
+
+bool shaft_touches_cell(int n, std::uint32_t patch_a, std::uint32_t patch_b, int x, int y, int z, int margin) {
+    const IntBox a = patch_box(n, patch_a), b = patch_box(n, patch_b);
+    const int c[3] = {x, y, z};
+    LambdaRange r;
+    for (int ax = 0; ax < 3; ++ax)
+        r = r.intersect(axis_range(a, b, ax, c[ax] * kAtlasScale - margin, (c[ax] + 1) * kAtlasScale + margin));
+    return !r.empty();
+}
+
+std::uint64_t MaskAtlas::bytes_for(int n) {
+    return std::uint64_t(n) * n * n * shaft_words(n) * sizeof(std::uint64_t);
+}
+
+MaskAtlas::MaskAtlas(int n, int margin) : n_(n), words_(shaft_words(n)) {
+    const std::uint32_t cells = std::uint32_t(n) * n * n, shafts = shaft_count(n);
+    bits_.assign(std::size_t(cells) * words_, 0);
+    // One task per 8 words (512 shafts): every task writes its own cache line of each mask.
+    const std::uint32_t groups = (shafts + 511) / 512;
+    tbb::parallel_for(std::uint32_t(0), groups, [&](std::uint32_t g) {
+        const std::uint32_t end = std::min(shafts, (g + 1) * 512);
+        for (std::uint32_t s = g * 512; s < end; ++s) {
+            const auto [pa, pb] = shaft_patches(n, s);
+            const ShaftRanges ranges(n, pa, pb, margin);
+            for_each_touched_cell(n, ranges, [&](std::uint32_t cell) {
+                bits_[std::size_t(cell) * words_ + (s >> 6)] |= std::uint64_t(1) << (s & 63u);
+            });
+        }
+    });
+}
+
+bool MaskAtlas::touches(std::uint32_t shaft, std::uint32_t cell) const { return shaft_bit(mask(cell), shaft); }
+
+}  // namespace lsb

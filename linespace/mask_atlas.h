@@ -1,0 +1,49 @@
+#pragma once
+/// The mask atlas (paper, section 3.3): for each of the N^3 child positions of a node, the
+/// set of shafts whose hull touches that child cell. It depends on N only, is computed once
+/// per structure in parallel (oneTBB) and reused by the set-up of every node (Algorithm 2).
+///
+/// Exactness: a shaft is the convex hull of its two closed patches A and B, which is the union
+/// over lambda in [0, 1] of the boxes lambda*A + (1 - lambda)*B (both patches are axis-aligned
+/// boxes, flat along their face's axis). Such a box meets a closed cell iff it does on each
+/// axis, and on each axis that is two inequalities linear in lambda, so "hull touches cell" is
+/// a one-variable linear program, solved exactly in integers: the node is [0, N]^3 in child
+/// cells, scaled by kAtlasScale so that every corner is an integer. Cells are enlarged by
+/// kAtlasCellMargin / kAtlasScale of a cell, which makes the masks conservative for lookups
+/// whose entry and exit points are off by float rounding (see ntree_traversal.h).
+#include <cstdint>
+#include <vector>
+
+namespace lsb {
+
+inline constexpr int kAtlasScale = 16;
+inline constexpr int kAtlasCellMargin = 1;
+
+/// Exact: does the hull of the two closed patches (on different faces) touch the closed child
+/// cell (x, y, z) enlarged by `margin` / kAtlasScale of a cell on every side?
+bool shaft_touches_cell(int n, std::uint32_t patch_a, std::uint32_t patch_b, int x, int y, int z,
+                        int margin = kAtlasCellMargin);
+
+class MaskAtlas {
+public:
+    MaskAtlas() = default;
+    /// Computes the N^3 masks, parallel over groups of 512 shafts (whole cache lines).
+    explicit MaskAtlas(int n, int margin = kAtlasCellMargin);
+
+    /// Bytes the atlas of N holds: N^3 masks of shaft_words(N) words (N = 10: 18.75 MB).
+    static std::uint64_t bytes_for(int n);
+
+    int n() const { return n_; }
+    std::uint32_t words_per_mask() const { return words_; }
+    /// Mask of child cell `cell` (cell_index order): shaft_words(N) words.
+    const std::uint64_t* mask(std::uint32_t cell) const { return bits_.data() + std::size_t(cell) * words_; }
+    bool touches(std::uint32_t shaft, std::uint32_t cell) const;
+    std::uint64_t bytes() const { return bits_.capacity() * sizeof(std::uint64_t); }
+
+private:
+    int n_ = 0;
+    std::uint32_t words_ = 0;
+    std::vector<std::uint64_t> bits_;
+};
+
+}  // namespace lsb

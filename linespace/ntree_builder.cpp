@@ -1,0 +1,221 @@
+#include "linespace/ntree_builder.h"
+
+#include <tbb/parallel_for.h>
+
+#include <algorithm>
+#include <atomic>
+#include <span>
+
+#include "harness/core/error.h"
+#include "harness/core/overlap.h"
+
+namespace lsb {
+namespace {
+
+/// Primitives per parallel binning task of one node.
+constexpr std::size_t kBinChunk = 4096;
+
+/// A node of the level being built, with the primitives binned into it.
+struct PendingNode {
+    std::uint32_t node = 0;
+    std::vector<std::uint32_t> prims;
+};
+
+/// The primitives of every child of one node, as ranges of one array (cell order).
+struct ChildBins {
+    std::vector<std::uint32_t> offsets;  ///< N^3 + 1
+    std::vector<std::uint32_t> prims;
+};
+
+/// Inner node `index`; its child slots follow those of the nodes before it.
+NTreeNode make_node(const Aabb& box, int n, std::uint32_t index, std::uint32_t depth) {
+    NTreeNode node;
+    node.first_child = index * std::uint32_t(n) * std::uint32_t(n) * std::uint32_t(n);
+    node.lo = box.lo;
+    node.hi = box.hi;
+    const Vec3 ext = box.hi - box.lo;
+    node.cell = ext / float(n);
+    node.inv_cell = Vec3(float(n) / ext.x, float(n) / ext.y, float(n) / ext.z);
+    node.depth = depth;
+    return node;
+}
+
+bool prim_overlaps_box(const Scene& scene, std::uint32_t prim, const Aabb& box) {
+    if (prim < scene.triangle_count()) return triangle_overlaps_box(scene.triangles[prim], box);
+    return sphere_overlaps_box(scene.sphere(prim), box);
+}
+
+/// Child index range along `axis` that can overlap [lo, hi] enlarged by the margin; one more
+/// margin of slack absorbs the rounding of the index computation (the exact test decides).
+void candidate_range(const NTreeNode& node, int n, int axis, float lo, float hi, float margin, int& i0, int& i1) {
+    auto index = [&](float x) {
+        const float f = (x - node.lo[axis]) * node.inv_cell[axis];
+        return int(std::clamp(f, 0.0f, float(n - 1)));
+    };
+    i0 = index(lo - 2.0f * margin);
+    i1 = index(hi + 2.0f * margin);
+}
+
+/// Bins a node's primitives into its N^3 children with the exact overlap tests; stable
+/// (each child keeps the node's primitive order), parallel over chunks of primitives.
+ChildBins bin_into_children(const Scene& scene, const NTreeNode& node, int n, float margin,
+                            std::span<const std::uint32_t> prims) {
+    struct CellPrim {
+        std::uint32_t cell, prim;
+    };
+    const std::size_t chunks = (prims.size() + kBinChunk - 1) / kBinChunk;
+    std::vector<std::vector<CellPrim>> pairs(chunks);
+    tbb::parallel_for(std::size_t(0), chunks, [&](std::size_t c) {
+        const std::size_t end = std::min(prims.size(), (c + 1) * kBinChunk);
+        for (std::size_t i = c * kBinChunk; i < end; ++i) {
+            const std::uint32_t prim = prims[i];
+            const Aabb b = scene.prim_bounds(prim);
+            int lo[3], hi[3];
+            for (int a = 0; a < 3; ++a) candidate_range(node, n, a, b.lo[a], b.hi[a], margin, lo[a], hi[a]);
+            for (int z = lo[2]; z <= hi[2]; ++z)
+                for (int y = lo[1]; y <= hi[1]; ++y)
+                    for (int x = lo[0]; x <= hi[0]; ++x)
+                        if (prim_overlaps_box(scene, prim, enlarged(child_box(node, n, x, y, z), margin)))
+                            pairs[c].push_back({cell_index(n, x, y, z), prim});
+        }
+    });
+    ChildBins bins;
+    const std::uint32_t cells = std::uint32_t(n) * n * n;
+    bins.offsets.assign(cells + 1, 0);
+    for (const auto& chunk : pairs)
+        for (const CellPrim& cp : chunk) ++bins.offsets[cp.cell + 1];
+    for (std::uint32_t c = 0; c < cells; ++c) bins.offsets[c + 1] += bins.offsets[c];
+    bins.prims.resize(bins.offsets[cells]);
+    std::vector<std::uint32_t> cursor(bins.offsets.begin(), bins.offsets.end() - 1);
+    for (const auto& chunk : pairs)
+        for (const CellPrim& cp : chunk) bins.prims[cursor[cp.cell]++] = cp.prim;
+    return bins;
+}
+
+/// Refuses the build with the estimate in the message.
+[[noreturn]] void refuse(const NTreeBuildConfig& config, std::uint64_t needed, const char* what) {
+    auto mb = [](std::uint64_t b) { return std::to_string((b + (1u << 20) - 1) >> 20); };
+    throw InputError("structure '" + config.spec + "' needs at least " + std::to_string(needed) + " bytes (" +
+                     mb(needed) + " MB; " + what + ") but the memory budget is " +
+                     std::to_string(config.memory_budget_bytes) + " bytes (" + mb(config.memory_budget_bytes) +
+                     " MB)");
+}
+
+/// What the structure will hold at least, given the tree so far and the pending references.
+struct BudgetLedger {
+    const NTreeBuildConfig& config;
+    std::uint64_t per_inner;
+    std::uint64_t at_least(std::uint64_t inner_nodes, std::uint64_t prim_refs) const {
+        return config.reserved_bytes + inner_nodes * per_inner + prim_refs * sizeof(std::uint32_t);
+    }
+    bool over(std::uint64_t bytes) const { return config.memory_budget_bytes != 0 && bytes > config.memory_budget_bytes; }
+};
+
+}  // namespace
+
+std::uint64_t ntree_inner_node_bytes(int n) {
+    const std::uint64_t cells = std::uint64_t(n) * n * n;
+    return sizeof(NTreeNode) + cells * sizeof(NTreeChild) + (cells + 63) / 64 * sizeof(std::uint64_t);
+}
+
+Aabb ntree_root_box(const Aabb& bounds) {
+    const float margin = binning_margin(bounds);
+    const Vec3 ext = bounds.extent();
+    const float floor = std::max(max_component(ext) / 16.0f, 8.0f * margin);
+    Aabb box = bounds;
+    for (int a = 0; a < 3; ++a) {
+        if (ext[a] >= floor) continue;
+        const float c = 0.5f * (bounds.lo[a] + bounds.hi[a]);
+        box.lo[a] = std::min(bounds.lo[a], c - 0.5f * floor);
+        box.hi[a] = std::max(bounds.hi[a], c + 0.5f * floor);
+    }
+    return enlarged(box, margin);
+}
+
+NTree build_ntree(const Scene& scene, const NTreeBuildConfig& config) {
+    const int n = config.n;
+    NTree tree;
+    tree.n = n;
+    tree.max_depth = config.max_depth;
+    tree.occupancy_words = (tree.cells_per_node() + 63) / 64;
+    const BudgetLedger ledger{config, ntree_inner_node_bytes(n) + config.extra_bytes_per_inner};
+
+    PendingNode root;
+    for (std::uint32_t p = 0; p < scene.prim_count(); ++p)
+        if (p >= scene.triangle_count() || !scene.degenerate[p]) root.prims.push_back(p);  // never hit otherwise
+    // Even an empty tree is refused when the rest of the structure alone is over the budget.
+    if (ledger.over(ledger.at_least(root.prims.empty() ? 0 : 1, root.prims.size())))
+        refuse(config, ledger.at_least(root.prims.empty() ? 0 : 1, root.prims.size()),
+               "the rest of the structure, the root node and one reference per primitive");
+    if (root.prims.empty()) return tree;
+
+    const float margin = binning_margin(scene.bounds);
+    tree.root_box = ntree_root_box(scene.bounds);
+    tree.root_max_abs = max_component(max(abs(tree.root_box.lo), abs(tree.root_box.hi)));
+    tree.nodes.push_back(make_node(tree.root_box, n, 0, 0));
+    std::vector<PendingNode> level;
+    level.push_back(std::move(root));
+    const std::uint32_t cells = tree.cells_per_node();
+
+    while (!level.empty()) {
+        tree.children.resize(tree.nodes.size() * std::size_t(cells));
+        tree.occupancy.resize(tree.nodes.size() * std::size_t(tree.occupancy_words), 0);
+        std::uint64_t pending_refs = 0;
+        for (const PendingNode& p : level) pending_refs += p.prims.size();
+        const std::uint64_t committed = ledger.at_least(tree.nodes.size(), tree.prim_ids.size() + pending_refs);
+
+        // Bin every node of the level; stop early once the references alone exceed the budget.
+        std::vector<ChildBins> bins(level.size());
+        std::atomic<std::uint64_t> binned_refs{0};
+        std::atomic<bool> over{false};
+        tbb::parallel_for(std::size_t(0), level.size(), [&](std::size_t i) {
+            if (over.load(std::memory_order_relaxed)) return;
+            bins[i] = bin_into_children(scene, tree.nodes[level[i].node], n, margin, level[i].prims);
+            const std::uint64_t refs = binned_refs += bins[i].prims.size();
+            if (ledger.over(committed + refs * sizeof(std::uint32_t))) over = true;
+        });
+        if (over) refuse(config, committed + binned_refs * sizeof(std::uint32_t), "tree so far");
+
+        // Flatten: leaves append their ids, subdivided children become the next level.
+        std::vector<PendingNode> next;
+        for (std::size_t i = 0; i < level.size(); ++i) {
+            const std::uint32_t parent = level[i].node;
+            level[i].prims = {};
+            const std::uint32_t depth = tree.nodes[parent].depth + 1;
+            for (std::uint32_t c = 0; c < cells; ++c) {
+                const std::uint32_t begin = bins[i].offsets[c], count = bins[i].offsets[c + 1] - begin;
+                if (count == 0) continue;
+                tree.occupancy[std::size_t(parent) * tree.occupancy_words + (c >> 6)] |= std::uint64_t(1) << (c & 63u);
+                NTreeChild& slot = tree.children[std::size_t(parent) * cells + c];
+                const int x = int(c % n), y = int(c / n % n), z = int(c / (n * n));
+                const Aabb box = child_box(tree.nodes[parent], n, x, y, z);
+                const bool split = int(depth) < config.max_depth && count > config.max_leaf_prims &&
+                                   min_component(box.extent()) / float(n) >= 2.0f * margin;
+                if (split) {
+                    if ((tree.nodes.size() + 1) * std::uint64_t(cells) > 0xffffffffull)
+                        throw InputError("structure '" + config.spec + "': more inner nodes than 32-bit slots address");
+                    slot = {std::uint32_t(tree.nodes.size()), kInnerChild};
+                    tree.nodes.push_back(make_node(box, n, slot.first, depth));
+                    next.push_back({slot.first, {bins[i].prims.begin() + begin, bins[i].prims.begin() + begin + count}});
+                } else {
+                    slot = {std::uint32_t(tree.prim_ids.size()), count};
+                    tree.prim_ids.insert(tree.prim_ids.end(), bins[i].prims.begin() + begin,
+                                         bins[i].prims.begin() + begin + count);
+                }
+            }
+            bins[i] = {};
+        }
+        level = std::move(next);
+        std::uint64_t refs = tree.prim_ids.size();
+        for (const PendingNode& p : level) refs += p.prims.size();
+        if (ledger.over(ledger.at_least(tree.nodes.size(), refs)))
+            refuse(config, ledger.at_least(tree.nodes.size(), refs), "tree so far");
+    }
+    tree.nodes.shrink_to_fit();
+    tree.children.shrink_to_fit();
+    tree.occupancy.shrink_to_fit();
+    tree.prim_ids.shrink_to_fit();
+    return tree;
+}
+
+}  // namespace lsb

@@ -1,0 +1,82 @@
+#pragma once
+/// The flattened N-tree (paper, section 3.1): plain data, written by ntree_builder and read
+/// by ntree_traversal. Every inner node has N x N x N equal children; only leaves hold
+/// primitive ids; an empty child is never entered. The root, when the tree is not empty, is
+/// inner node 0 (it is always subdivided), and inner nodes are numbered level by level.
+#include <cstdint>
+#include <vector>
+
+#include "harness/core/aabb.h"
+
+namespace lsb {
+
+inline constexpr int kNTreeMinN = 2, kNTreeMaxN = 16;
+inline constexpr int kNTreeMinDepth = 1, kNTreeMaxDepth = 8;
+
+/// One child slot of an inner node: empty (count 0), a leaf (count > 0 primitive ids from
+/// prim_ids[first]) or an inner node (count == kInnerChild, first = its node index).
+struct NTreeChild {
+    std::uint32_t first = 0;
+    std::uint32_t count = 0;
+};
+inline constexpr std::uint32_t kInnerChild = 0xffffffffu;
+
+/// An inner node with the box data the traversal needs precomputed.
+struct NTreeNode {
+    Vec3 lo, hi;                  ///< the node's box
+    Vec3 cell;                    ///< extent of one child cell, (hi - lo) / N
+    Vec3 inv_cell;                ///< N / (hi - lo)
+    std::uint32_t first_child = 0;  ///< index of its N^3 child slots in NTree::children
+    std::uint32_t depth = 0;        ///< 0 for the root
+};
+
+/// Child cell (x, y, z) of a node, x fastest: the order of child slots, occupancy bits and
+/// atlas masks.
+constexpr std::uint32_t cell_index(int n, int x, int y, int z) {
+    return std::uint32_t(x) + std::uint32_t(n) * (std::uint32_t(y) + std::uint32_t(n) * std::uint32_t(z));
+}
+
+/// Coordinate of the k-th of n equal splits of [lo, hi]; exact at both ends, and the same
+/// float for a cell's upper bound and its neighbour's lower bound, so children tile the node.
+inline float split_coordinate(float lo, float hi, int k, int n) {
+    if (k <= 0) return lo;
+    if (k >= n) return hi;
+    return lo + (hi - lo) * (float(k) / float(n));
+}
+
+inline Aabb child_box(const NTreeNode& node, int n, int x, int y, int z) {
+    const int c[3] = {x, y, z};
+    Aabb b;
+    for (int a = 0; a < 3; ++a) {
+        b.lo[a] = split_coordinate(node.lo[a], node.hi[a], c[a], n);
+        b.hi[a] = split_coordinate(node.lo[a], node.hi[a], c[a] + 1, n);
+    }
+    return b;
+}
+
+struct NTree {
+    int n = 0;                                ///< children per axis
+    int max_depth = 0;                        ///< d: leaves are at depth <= d
+    Aabb root_box;                            ///< padded scene bounds (empty for an empty tree)
+    float root_max_abs = 0;                   ///< largest |coordinate| of the root box
+    std::vector<NTreeNode> nodes;             ///< inner nodes, root first
+    std::vector<NTreeChild> children;         ///< N^3 slots per inner node
+    std::vector<std::uint64_t> occupancy;     ///< per inner node, one bit per non-empty child
+    std::uint32_t occupancy_words = 0;        ///< words of occupancy per node
+    std::vector<std::uint32_t> prim_ids;      ///< the leaves' primitive ids
+
+    bool empty() const { return nodes.empty(); }
+    std::uint32_t cells_per_node() const { return std::uint32_t(n) * std::uint32_t(n) * std::uint32_t(n); }
+    const std::uint64_t* occupancy_of(std::uint32_t node) const {
+        return occupancy.data() + std::size_t(node) * occupancy_words;
+    }
+    static bool is_occupied(const std::uint64_t* occ, std::uint32_t cell) { return (occ[cell >> 6] >> (cell & 63u)) & 1u; }
+    /// Bytes of the node records, child slots and occupancy bits.
+    std::uint64_t node_bytes() const {
+        return nodes.capacity() * sizeof(NTreeNode) + children.capacity() * sizeof(NTreeChild) +
+               occupancy.capacity() * sizeof(std::uint64_t);
+    }
+    std::uint64_t prim_id_bytes() const { return prim_ids.capacity() * sizeof(std::uint32_t); }
+};
+
+}  // namespace lsb

@@ -1,0 +1,216 @@
+#include "linespace/ntree_traversal.h"
+
+#include <algorithm>
+#include <limits>
+
+#include "harness/core/primitive.h"
+#include "linespace/shaft.h"
+
+namespace lsb {
+namespace {
+
+constexpr float kInf = std::numeric_limits<float>::infinity();
+
+/// The 3D-DDA over one inner node's child grid (Algorithm 1, line 7).
+struct Walk {
+    const NTreeNode* node;
+    const std::uint64_t* occupancy;
+    int cell[3];
+    float t_next[3];  ///< t where the ray leaves the current cell along each axis
+    float t_in;       ///< t where it entered the current cell
+    float t_end;      ///< end of the ray's interval in the node
+};
+
+/// Per-ray constants of the walk.
+struct RayFrame {
+    Vec3 org, dir, inv_dir;
+    int step[3];
+    float tnear, tfar;
+    float scale;  ///< |origin| + |root box|, max norm: the scale of its float errors
+
+    explicit RayFrame(const Ray& r, const NTree& tree)
+        : org(r.org), dir(r.dir), inv_dir(1.0f / r.dir.x, 1.0f / r.dir.y, 1.0f / r.dir.z), tnear(r.tnear),
+          tfar(r.tfar), scale(max_component(abs(r.org)) + tree.root_max_abs) {
+        for (int a = 0; a < 3; ++a) step[a] = r.dir[a] > 0.0f ? 1 : (r.dir[a] < 0.0f ? -1 : 0);
+    }
+
+    /// t where the ray crosses the far plane of child `c` along axis a (inf if parallel).
+    float crossing(const NTreeNode& node, int a, int c) const {
+        if (step[a] == 0) return kInf;
+        const float plane = node.lo[a] + float(step[a] > 0 ? c + 1 : c) * node.cell[a];
+        return (plane - org[a]) * inv_dir[a];
+    }
+
+    /// Patch of `face` that holds the point at t of the line, clamped into the face.
+    std::uint32_t patch_at(const NTreeNode& node, int n, int face, float t) const {
+        const int a = face_axis(face), b = (a + 1) % 3, c = (a + 2) % 3;
+        auto index = [&](int ax) {
+            const float f = (org[ax] + t * dir[ax] - node.lo[ax]) * node.inv_cell[ax];
+            return int(std::clamp(f, 0.0f, float(n - 1)));
+        };
+        return patch_index(n, face, index(b), index(c));
+    }
+};
+
+template <bool kLineSpace, bool kCount, bool kAnyHit>
+class Traversal {
+public:
+    Traversal(const NTreeView& view, const PreparedRay& pr, TraceCounters& counters)
+        : tree_(*view.tree), scene_(*view.scene), ls_(view.line_spaces), pr_(pr), ray_(pr.ray, tree_),
+          counters_(counters) {}
+
+    /// Closest hit into `hit`; for any hit, returns whether something was hit.
+    bool run(Hit& hit) {
+        const int n = tree_.n;
+        if (tree_.empty() || !enter(0)) return false;
+        while (depth_ > 0) {
+            Walk& w = stack_[depth_ - 1];
+            if (!kAnyHit && hit.t <= w.t_in) return true;  // everything before w.t_in is tested
+            if constexpr (kCount) ++counters_.node_visits;
+            const std::uint32_t cell = cell_index(n, w.cell[0], w.cell[1], w.cell[2]);
+            const bool occupied = NTree::is_occupied(w.occupancy, cell);
+            const std::uint32_t slot = w.node->first_child + cell;
+            const int axis = w.t_next[0] <= w.t_next[1] ? (w.t_next[0] <= w.t_next[2] ? 0 : 2)
+                                                        : (w.t_next[1] <= w.t_next[2] ? 1 : 2);
+            const float t_out = w.t_next[axis];
+            // Step the walk first, so that an entered child resumes it at the next cell.
+            w.cell[axis] += ray_.step[axis];
+            if (w.cell[axis] < 0 || w.cell[axis] >= n || t_out > w.t_end) {
+                --depth_;
+            } else {
+                w.t_in = t_out;
+                w.t_next[axis] = ray_.crossing(*w.node, axis, w.cell[axis]);
+            }
+            if (!occupied) continue;  // Algorithm 1, line 8: empty children are never entered
+            const NTreeChild child = tree_.children[slot];
+            if (child.count == kInnerChild) {
+                enter(child.first);
+                continue;
+            }
+            if constexpr (kCount) counters_.prim_tests += child.count;
+            const std::uint32_t* ids = tree_.prim_ids.data() + child.first;
+            for (std::uint32_t i = 0; i < child.count; ++i) {
+                if constexpr (kAnyHit) {
+                    float t;
+                    if (intersect_primitive(scene_, ids[i], pr_, ray_.tnear, ray_.tfar, t)) return true;
+                } else {
+                    update_closest(scene_, ids[i], pr_, hit);
+                }
+            }
+            if (!kAnyHit && hit.t <= t_out) return true;
+        }
+        return false;
+    }
+
+private:
+    /// Clips the ray to an inner node, applies the line-space skip and pushes its walk.
+    /// Returns false when the node is not walked (missed or skipped).
+    bool enter(std::uint32_t index) {
+        const NTreeNode& node = tree_.nodes[index];
+        float line_in = -kInf, line_out = kInf;
+        int axis_in = 0, axis_out = 0;
+        for (int a = 0; a < 3; ++a) {
+            if (ray_.step[a] == 0) {  // parallel: inside the closed slab or a miss
+                if (ray_.org[a] < node.lo[a] || ray_.org[a] > node.hi[a]) return false;
+                continue;
+            }
+            float t_lo = (node.lo[a] - ray_.org[a]) * ray_.inv_dir[a];
+            float t_hi = (node.hi[a] - ray_.org[a]) * ray_.inv_dir[a];
+            if (ray_.step[a] < 0) std::swap(t_lo, t_hi);
+            if (t_lo > line_in) line_in = t_lo, axis_in = a;
+            if (t_hi < line_out) line_out = t_hi, axis_out = a;
+        }
+        const float t0 = std::max(line_in, ray_.tnear), t1 = std::min(line_out, ray_.tfar);
+        if (!(t0 <= t1)) return false;
+        if constexpr (kCount) counters_.node_visits += index == 0;  // other nodes count as cells of their parent
+        if constexpr (kLineSpace) {
+            if (ray_.scale <= ls_->max_ray_scale[node.depth] && skip_by_line_space(index, node, line_in, axis_in,
+                                                                                  line_out, axis_out))
+                return false;
+        }
+        Walk& w = stack_[depth_++];
+        w.node = &node;
+        w.occupancy = tree_.occupancy_of(index);
+        w.t_in = t0;
+        w.t_end = t1;
+        for (int a = 0; a < 3; ++a) {
+            const float f = (ray_.org[a] + t0 * ray_.dir[a] - node.lo[a]) * node.inv_cell[a];
+            w.cell[a] = int(std::clamp(f, 0.0f, float(tree_.n - 1)));
+            w.t_next[a] = ray_.crossing(node, a, w.cell[a]);
+        }
+        return true;
+    }
+
+    /// Section 3.4: the shaft between the patches of the line's entry and exit points.
+    bool skip_by_line_space(std::uint32_t index, const NTreeNode& node, float line_in, int axis_in, float line_out,
+                            int axis_out) {
+        const int face_in = face_of(axis_in, ray_.step[axis_in] > 0 ? 0 : 1);
+        const int face_out = face_of(axis_out, ray_.step[axis_out] > 0 ? 1 : 0);
+        if (face_in == face_out) return false;  // a coplanar pair has no shaft: traverse
+        const int n = tree_.n;
+        const std::uint32_t shaft =
+            shaft_index(n, ray_.patch_at(node, n, face_in, line_in), ray_.patch_at(node, n, face_out, line_out));
+        if constexpr (kCount) ++counters_.ls_lookups;
+        if (!ls_->shaft_is_empty(index, shaft)) return false;
+        if constexpr (kCount) ++counters_.ls_skips;
+        return true;
+    }
+
+    const NTree& tree_;
+    const Scene& scene_;
+    const LineSpaces* ls_;
+    const PreparedRay& pr_;
+    const RayFrame ray_;
+    TraceCounters& counters_;
+    Walk stack_[kNTreeMaxDepth + 1];
+    int depth_ = 0;
+};
+
+template <bool kLineSpace, bool kCount>
+void intersect_all(const NTreeView& view, std::span<const Ray> rays, std::span<Hit> hits, TraceCounters& counters) {
+    for (std::size_t i = 0; i < rays.size(); ++i) {
+        const PreparedRay pr(rays[i]);
+        Hit hit;
+        Traversal<kLineSpace, kCount, false>(view, pr, counters).run(hit);
+        hits[i] = hit;
+    }
+}
+
+template <bool kLineSpace, bool kCount>
+void occluded_all(const NTreeView& view, std::span<const Ray> rays, std::span<std::uint8_t> occluded,
+                  TraceCounters& counters) {
+    for (std::size_t i = 0; i < rays.size(); ++i) {
+        const PreparedRay pr(rays[i]);
+        Hit unused;
+        occluded[i] = Traversal<kLineSpace, kCount, true>(view, pr, counters).run(unused) ? 1 : 0;
+    }
+}
+
+}  // namespace
+
+void ntree_intersect(const NTreeView& view, std::span<const Ray> rays, std::span<Hit> hits, TraceCounters* counters) {
+    TraceCounters local;
+    const bool ls = view.line_spaces != nullptr;
+    if (counters) {
+        ls ? intersect_all<true, true>(view, rays, hits, local) : intersect_all<false, true>(view, rays, hits, local);
+        *counters += local;
+    } else {
+        ls ? intersect_all<true, false>(view, rays, hits, local) : intersect_all<false, false>(view, rays, hits, local);
+    }
+}
+
+void ntree_occluded(const NTreeView& view, std::span<const Ray> rays, std::span<std::uint8_t> occluded,
+                    TraceCounters* counters) {
+    TraceCounters local;
+    const bool ls = view.line_spaces != nullptr;
+    if (counters) {
+        ls ? occluded_all<true, true>(view, rays, occluded, local)
+           : occluded_all<false, true>(view, rays, occluded, local);
+        *counters += local;
+    } else {
+        ls ? occluded_all<true, false>(view, rays, occluded, local)
+           : occluded_all<false, false>(view, rays, occluded, local);
+    }
+}
+
+}  // namespace lsb

@@ -1,0 +1,79 @@
+#pragma once
+/// Patches and shafts of one N-tree node (paper, section 3.2). Each of the 6 faces of the
+/// node's box is split into N x N patches; a shaft is an unordered pair of patches on two
+/// different faces (same-face pairs are coplanar and omitted), so a node has 15 N^4 shafts,
+/// one bit each, packed into 64-bit words. (s, e) and (e, s) share one index.
+///
+/// Conventions shared by the atlas, the set-up and the traversal:
+///   face = 2 * axis + side, side 0 at the box's low coordinate, 1 at the high one;
+///   on a face of axis a, u runs along axis (a + 1) % 3 and v along (a + 2) % 3.
+#include <cstdint>
+#include <utility>
+
+namespace lsb {
+
+inline constexpr int kFaceCount = 6;
+inline constexpr std::uint32_t kNoShaft = 0xffffffffu;
+
+constexpr int face_of(int axis, int side) { return 2 * axis + side; }
+constexpr int face_axis(int face) { return face >> 1; }
+constexpr int face_side(int face) { return face & 1; }
+
+constexpr std::uint32_t patch_count(int n) { return 6u * std::uint32_t(n) * std::uint32_t(n); }
+constexpr std::uint32_t shaft_count(int n) {
+    const std::uint32_t n2 = std::uint32_t(n) * std::uint32_t(n);
+    return 15u * n2 * n2;
+}
+
+/// Patch (u, v) of `face`, u and v in [0, n).
+constexpr std::uint32_t patch_index(int n, int face, int u, int v) {
+    return (std::uint32_t(face) * std::uint32_t(n) + std::uint32_t(u)) * std::uint32_t(n) + std::uint32_t(v);
+}
+
+struct PatchCoord {
+    int face, u, v;
+};
+constexpr PatchCoord patch_coord(int n, std::uint32_t patch) {
+    const std::uint32_t n2 = std::uint32_t(n) * std::uint32_t(n), local = patch % n2;
+    return {int(patch / n2), int(local / std::uint32_t(n)), int(local % std::uint32_t(n))};
+}
+
+/// Index of the unordered face pair {fa, fb}, fa < fb, in [0, 15): pairs in lexicographic order.
+constexpr int face_pair_index(int fa, int fb) { return 5 * fa - fa * (fa - 1) / 2 + (fb - fa - 1); }
+
+/// The shaft between two patches: symmetric, a bijection from the unordered pairs of patches
+/// on different faces onto [0, 15 n^4); kNoShaft for two patches of the same face.
+/// Layout: face pair, then the patch on the lower face, then the patch on the higher face.
+constexpr std::uint32_t shaft_index(int n, std::uint32_t patch_a, std::uint32_t patch_b) {
+    const std::uint32_t n2 = std::uint32_t(n) * std::uint32_t(n);
+    std::uint32_t fa = patch_a / n2, fb = patch_b / n2;
+    if (fa == fb) return kNoShaft;
+    if (fa > fb) {
+        std::swap(fa, fb);
+        std::swap(patch_a, patch_b);
+    }
+    return (std::uint32_t(face_pair_index(int(fa), int(fb))) * n2 + patch_a % n2) * n2 + patch_b % n2;
+}
+
+/// Inverse of shaft_index: the two patches, the one on the lower face first.
+constexpr std::pair<std::uint32_t, std::uint32_t> shaft_patches(int n, std::uint32_t shaft) {
+    const std::uint32_t n2 = std::uint32_t(n) * std::uint32_t(n);
+    const std::uint32_t pair = shaft / (n2 * n2), local = shaft % (n2 * n2);
+    int fa = 0;
+    while (fa < 4 && face_pair_index(fa + 1, fa + 2) <= int(pair)) ++fa;
+    const int fb = int(pair) - face_pair_index(fa, fa + 1) + fa + 1;
+    return {std::uint32_t(fa) * n2 + local / n2, std::uint32_t(fb) * n2 + local % n2};
+}
+
+/// 64-bit words of one packed line space (or one atlas mask), padded to whole cache lines
+/// so that masks can be OR-ed and written by different threads without sharing a line.
+constexpr std::uint32_t shaft_words(int n) { return (shaft_count(n) + 511u) / 512u * 8u; }
+
+inline bool shaft_bit(const std::uint64_t* words, std::uint32_t shaft) {
+    return (words[shaft >> 6] >> (shaft & 63u)) & 1u;
+}
+inline void set_shaft_bit(std::uint64_t* words, std::uint32_t shaft) {
+    words[shaft >> 6] |= std::uint64_t(1) << (shaft & 63u);
+}
+
+}  // namespace lsb

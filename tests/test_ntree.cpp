@@ -1,0 +1,377 @@
+// `ntree` and `linespace` against the brute-force reference, bit for bit (HARNESS.md,
+// "Exactness"), on small synthetic scenes and rays chosen to hit the corner cases of the
+// traversal: origins inside, on the root boundary and on child-cell planes, axis-parallel
+// directions, tnear > 0 and finite tfar.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstring>
+#include <random>
+#include <string>
+#include <vector>
+
+#include "baselines/bruteforce_accel.h"
+#include "harness/core/error.h"
+#include "harness/registry.h"
+#include "linespace/linespace_accel.h"
+#include "linespace/ntree_builder.h"
+
+namespace lsb {
+namespace {
+
+using Rng = std::mt19937;
+
+float uniform(Rng& rng, float lo, float hi) { return std::uniform_real_distribution<float>(lo, hi)(rng); }
+Vec3 uniform_in(Rng& rng, const Aabb& b) {
+    return {uniform(rng, b.lo.x, b.hi.x), uniform(rng, b.lo.y, b.hi.y), uniform(rng, b.lo.z, b.hi.z)};
+}
+Vec3 random_direction(Rng& rng) {
+    for (;;) {
+        const Vec3 d(uniform(rng, -1, 1), uniform(rng, -1, 1), uniform(rng, -1, 1));
+        if (dot(d, d) > 1e-4f && dot(d, d) <= 1.0f) return d;
+    }
+}
+
+void add_triangle(Scene& s, Vec3 a, Vec3 b, Vec3 c) {
+    const auto base = std::uint32_t(s.vertices.size());
+    s.vertices.insert(s.vertices.end(), {a, b, c});
+    s.indices.insert(s.indices.end(), {base, base + 1, base + 2});
+}
+
+void add_soup(Scene& s, Rng& rng, const Aabb& region, int count, float size) {
+    for (int i = 0; i < count; ++i) {
+        const Vec3 c = uniform_in(rng, region);
+        add_triangle(s, c + random_direction(rng) * size, c + random_direction(rng) * size,
+                     c + random_direction(rng) * size);
+    }
+}
+
+/// A closed UV sphere with shared vertices: watertight under the shared intersector.
+void add_closed_sphere_mesh(Scene& s, Vec3 center, float radius, int stacks, int slices) {
+    const auto base = std::uint32_t(s.vertices.size());
+    s.vertices.push_back(center + Vec3(0, radius, 0));
+    for (int i = 1; i < stacks; ++i) {
+        const float phi = 3.14159265f * float(i) / float(stacks);
+        for (int j = 0; j < slices; ++j) {
+            const float theta = 2.0f * 3.14159265f * float(j) / float(slices);
+            s.vertices.push_back(center + Vec3(std::sin(phi) * std::cos(theta), std::cos(phi),
+                                               std::sin(phi) * std::sin(theta)) * radius);
+        }
+    }
+    s.vertices.push_back(center - Vec3(0, radius, 0));
+    auto ring = [&](int i, int j) { return base + 1 + std::uint32_t((i - 1) * slices + (j % slices)); };
+    const std::uint32_t bottom = std::uint32_t(s.vertices.size() - 1);
+    for (int j = 0; j < slices; ++j) {
+        s.indices.insert(s.indices.end(), {base, ring(1, j + 1), ring(1, j)});
+        s.indices.insert(s.indices.end(), {bottom, ring(stacks - 1, j), ring(stacks - 1, j + 1)});
+        for (int i = 1; i + 1 < stacks; ++i) {
+            s.indices.insert(s.indices.end(), {ring(i, j), ring(i, j + 1), ring(i + 1, j)});
+            s.indices.insert(s.indices.end(), {ring(i, j + 1), ring(i + 1, j + 1), ring(i + 1, j)});
+        }
+    }
+}
+
+struct Case {
+    std::string name;
+    Scene scene;
+    std::vector<Ray> rays;
+    bool rays_from_inside_must_hit = false;  ///< the first `inside_rays` rays
+    std::size_t inside_rays = 0;
+};
+
+/// Child-cell planes of the root at depth 1 and 2 along an axis, with the builder's floats.
+std::vector<float> cell_planes(const Aabb& root, int axis, int n) {
+    std::vector<float> planes;
+    for (int k = 0; k <= n; ++k) planes.push_back(split_coordinate(root.lo[axis], root.hi[axis], k, n));
+    for (int k = 0; k < n; k += 2) {
+        const float lo = planes[k], hi = planes[k + 1];
+        for (int j = 1; j < n; ++j) planes.push_back(split_coordinate(lo, hi, j, n));
+    }
+    return planes;
+}
+
+/// Rays of every kind the traversal must handle, for a scene and the root box of N.
+std::vector<Ray> make_rays(const Scene& scene, Rng& rng, int count) {
+    std::vector<Ray> rays;
+    if (scene.bounds.is_empty()) {
+        for (int i = 0; i < count; ++i) rays.push_back({Vec3(uniform(rng, -1, 1)), 0.0f, random_direction(rng)});
+        return rays;
+    }
+    const Aabb root = ntree_root_box(scene.bounds);
+    const float diag = root.diagonal();
+    const Vec3 center = root.center();
+    auto pick = [&](const std::vector<float>& v) { return v[std::uniform_int_distribution<std::size_t>(0, v.size() - 1)(rng)]; };
+    std::vector<float> planes[3];
+    for (int a = 0; a < 3; ++a) {
+        for (int n : {2, 3, 4, 7}) {
+            const auto p = cell_planes(root, a, n);
+            planes[a].insert(planes[a].end(), p.begin(), p.end());
+        }
+    }
+    for (int i = 0; i < count; ++i) {
+        Ray r;
+        const int kind = i % 6;
+        if (kind == 0) {  // from outside towards the scene
+            r.org = center + normalize(random_direction(rng)) * diag * uniform(rng, 0.6f, 2.0f);
+            r.dir = uniform_in(rng, scene.bounds) - r.org;
+        } else if (kind == 1) {  // from inside the root
+            r.org = uniform_in(rng, root);
+            r.dir = random_direction(rng);
+        } else if (kind == 2) {  // on the root boundary: a face, an edge or a corner
+            r.org = uniform_in(rng, root);
+            const int fixed = 1 + i % 3;
+            for (int k = 0; k < fixed; ++k) {
+                const int a = (i / 3 + k) % 3;
+                r.org[a] = (rng() & 1) ? root.lo[a] : root.hi[a];
+            }
+            r.dir = random_direction(rng);
+        } else if (kind == 3) {  // on child-cell planes of the first two levels
+            r.org = uniform_in(rng, root);
+            for (int a = 0; a < 3; ++a)
+                if (rng() % 3 != 0) r.org[a] = pick(planes[a]);
+            r.dir = random_direction(rng);
+        } else {  // axis-parallel, often inside a cell plane
+            r.org = (kind == 4) ? uniform_in(rng, root) : center + normalize(random_direction(rng)) * diag;
+            for (int a = 0; a < 3; ++a)
+                if (rng() % 2 == 0) r.org[a] = pick(planes[a]);
+            const int zeros = 1 + int(rng() % 2);
+            r.dir = (kind == 4) ? random_direction(rng) : center - r.org + random_direction(rng) * (0.2f * diag);
+            for (int k = 0; k < zeros; ++k) r.dir[(i + k) % 3] = 0.0f;
+            if (r.dir.x == 0 && r.dir.y == 0 && r.dir.z == 0) r.dir.x = 1.0f;
+        }
+        if (rng() % 4 == 0) r.tnear = uniform(rng, 0.0f, 0.5f * diag / length(r.dir));
+        if (rng() % 4 == 0) r.tfar = r.tnear + uniform(rng, 0.0f, diag / length(r.dir));
+        rays.push_back(r);
+    }
+    return rays;
+}
+
+std::vector<Case> make_cases() {
+    std::vector<Case> cases;
+    Rng rng(2016);
+    const Aabb unit{Vec3(-1), Vec3(1)};
+    {
+        Case c;
+        c.name = "soup";
+        add_soup(c.scene, rng, unit, 400, 0.15f);
+        cases.push_back(std::move(c));
+    }
+    {
+        Case c;
+        c.name = "closed mesh";
+        add_closed_sphere_mesh(c.scene, Vec3(0.1f, -0.2f, 0.05f), 0.9f, 12, 16);
+        add_soup(c.scene, rng, {Vec3(-0.3f), Vec3(0.3f)}, 40, 0.1f);
+        c.rays_from_inside_must_hit = true;
+        cases.push_back(std::move(c));
+    }
+    {
+        Case c;
+        c.name = "triangles and spheres";
+        add_soup(c.scene, rng, unit, 150, 0.2f);
+        for (int i = 0; i < 120; ++i) c.scene.spheres.push_back({uniform_in(rng, unit), uniform(rng, 0.01f, 0.15f)});
+        cases.push_back(std::move(c));
+    }
+    {
+        Case c;
+        c.name = "clusters";  // dense corners, empty middle: where the line space skips
+        add_soup(c.scene, rng, {Vec3(-1), Vec3(-0.8f)}, 150, 0.03f);
+        add_soup(c.scene, rng, {Vec3(0.8f), Vec3(1)}, 150, 0.03f);
+        add_soup(c.scene, rng, {Vec3(0.8f, -1, -1), Vec3(1, -0.8f, -0.8f)}, 30, 0.03f);
+        for (int i = 0; i < 20; ++i) c.scene.spheres.push_back({uniform_in(rng, {Vec3(-1, 0.8f, 0.8f), Vec3(-0.8f, 1, 1)}), 0.02f});
+        cases.push_back(std::move(c));
+    }
+    {
+        Case c;
+        c.name = "flat";  // zero extent along z
+        for (int i = 0; i < 200; ++i) {
+            const Vec3 p(uniform(rng, -1, 1), uniform(rng, -1, 1), 0.25f);
+            add_triangle(c.scene, p, p + Vec3(uniform(rng, -0.2f, 0.2f), uniform(rng, -0.2f, 0.2f), 0),
+                         p + Vec3(uniform(rng, -0.2f, 0.2f), uniform(rng, -0.2f, 0.2f), 0));
+        }
+        cases.push_back(std::move(c));
+    }
+    {
+        Case c;
+        c.name = "far from the origin";
+        add_soup(c.scene, rng, {Vec3(1000.0f), Vec3(1001.0f)}, 200, 0.05f);
+        cases.push_back(std::move(c));
+    }
+    {
+        Case c;
+        c.name = "one triangle";
+        add_triangle(c.scene, Vec3(-0.5f, -0.4f, 0.1f), Vec3(0.6f, -0.3f, 0.2f), Vec3(0.0f, 0.7f, -0.1f));
+        cases.push_back(std::move(c));
+    }
+    {
+        Case c;
+        c.name = "degenerate only";
+        add_triangle(c.scene, Vec3(0), Vec3(1, 0, 0), Vec3(2, 0, 0));
+        cases.push_back(std::move(c));
+    }
+    cases.emplace_back();
+    cases.back().name = "empty";
+    for (Case& c : cases) {
+        c.scene.name = c.name;
+        c.scene.finalize();
+        if (c.rays_from_inside_must_hit) {
+            for (int i = 0; i < 300; ++i)
+                c.rays.push_back({Vec3(0.1f, -0.2f, 0.05f) + random_direction(rng) * 0.3f, 0.0f, random_direction(rng)});
+            c.inside_rays = c.rays.size();
+        }
+        const auto more = make_rays(c.scene, rng, 1200);
+        c.rays.insert(c.rays.end(), more.begin(), more.end());
+    }
+    return cases;
+}
+
+const std::vector<Case>& cases() {
+    static const std::vector<Case> all = make_cases();
+    return all;
+}
+
+struct Reference {
+    std::vector<Hit> hits;
+    std::vector<std::uint8_t> occluded;
+};
+
+Reference trace(const Accel& accel, const std::vector<Ray>& rays, TraceCounters* counters = nullptr) {
+    Reference out;
+    out.hits.resize(rays.size());
+    out.occluded.resize(rays.size());
+    accel.intersect(rays, out.hits, counters);
+    accel.occluded(rays, out.occluded, counters);
+    return out;
+}
+
+bool same_bits(float a, float b) { return std::memcmp(&a, &b, sizeof a) == 0; }
+
+void expect_identical(const Reference& ref, const Reference& got, const std::vector<Ray>& rays, const std::string& what) {
+    int reported = 0;
+    for (std::size_t i = 0; i < rays.size() && reported < 5; ++i) {
+        const bool same = ref.hits[i].prim == got.hits[i].prim && same_bits(ref.hits[i].t, got.hits[i].t) &&
+                          ref.occluded[i] == got.occluded[i];
+        if (same) continue;
+        const Ray& r = rays[i];
+        ADD_FAILURE() << what << " ray " << i << " org (" << r.org.x << "," << r.org.y << "," << r.org.z << ") dir ("
+                      << r.dir.x << "," << r.dir.y << "," << r.dir.z << ") [" << r.tnear << "," << r.tfar
+                      << "]: reference prim " << ref.hits[i].prim << " t " << ref.hits[i].t << " occluded "
+                      << int(ref.occluded[i]) << ", got prim " << got.hits[i].prim << " t " << got.hits[i].t
+                      << " occluded " << int(got.occluded[i]);
+        ++reported;
+    }
+}
+
+TEST(NTree, AgreesBitForBitWithBruteForce) {
+    for (const Case& c : cases()) {
+        auto brute = make_bruteforce_accel();
+        brute->build(c.scene, {});
+        const Reference ref = trace(*brute, c.rays);
+        for (std::size_t i = 0; i < c.inside_rays; ++i) ASSERT_TRUE(ref.hits[i].found()) << c.name << " leaks";
+        for (int n : {2, 3, 4, 7}) {
+            for (int d : {1, 2, 3}) {
+                for (bool ls : {false, true}) {
+                    auto accel = make_ntree_accel(n, d, ls);
+                    accel->build(c.scene, {});
+                    const std::string what = c.name + " " + accel->spec();
+                    TraceCounters counters;
+                    expect_identical(ref, trace(*accel, c.rays), c.rays, what);
+                    expect_identical(ref, trace(*accel, c.rays, &counters), c.rays, what + " (counting)");
+                    if (c.scene.prim_count() > 0 && c.name != "degenerate only") {
+                        EXPECT_GT(counters.node_visits, 0u) << what;
+                    }
+                    if (!ls) {
+                        EXPECT_EQ(counters.ls_lookups, 0u) << what;
+                    }
+                    EXPECT_LE(counters.ls_skips, counters.ls_lookups) << what;
+                }
+            }
+        }
+    }
+}
+
+TEST(LineSpace, SkipsEmptyShaftsWhereTheSceneLeavesSpace) {
+    const Case& c = cases()[3];
+    ASSERT_EQ(c.name, "clusters");
+    for (int n : {3, 4, 7}) {
+        for (int d : {1, 2, 3}) {
+            auto accel = make_ntree_accel(n, d, true);
+            accel->build(c.scene, {});
+            TraceCounters counters;
+            trace(*accel, c.rays, &counters);
+            EXPECT_GT(counters.ls_lookups, 0u) << accel->spec();
+            EXPECT_GT(counters.ls_skips, 0u) << accel->spec();
+            // Skips save work: fewer nodes and primitive tests than without the line space.
+            auto plain = make_ntree_accel(n, d, false);
+            plain->build(c.scene, {});
+            TraceCounters plain_counters;
+            trace(*plain, c.rays, &plain_counters);
+            EXPECT_LE(counters.prim_tests, plain_counters.prim_tests) << accel->spec();
+            EXPECT_LT(counters.node_visits, plain_counters.node_visits) << accel->spec();
+        }
+    }
+}
+
+TEST(LineSpace, FarFromTheOriginTheSkipIsOnlyUsedWhereItIsProvablySafe) {
+    // |origin| + |root box| is about 2000 here, so the error bound of a float point is about
+    // 2000 * 32 ulp = 0.004: the 1/16-cell atlas margin covers three of them in the root's
+    // children for N = 2 (cells of 0.5) but not for N = 7 (cells of 0.14).
+    const Case& c = cases()[5];
+    ASSERT_EQ(c.name, "far from the origin");
+    for (int n : {2, 7}) {
+        auto accel = make_ntree_accel(n, 3, true);
+        accel->build(c.scene, {});
+        TraceCounters counters;
+        trace(*accel, c.rays, &counters);
+        if (n == 2) {
+            EXPECT_GT(counters.ls_lookups, 0u);
+        } else {
+            EXPECT_EQ(counters.ls_lookups, 0u);
+        }
+    }
+}
+
+TEST(NTree, ReportsSpecCountersAndMemoryByPart) {
+    auto spec = parse_accel_spec("linespace:N=9,d=3");
+    auto accel = make_accel(spec);
+    EXPECT_EQ(accel->spec(), "linespace:N=9,d=3");
+    EXPECT_EQ(make_ntree_accel(9, 3, false)->spec(), "ntree:N=9,d=3");
+    const Scene& scene = cases()[0].scene;
+    accel->build(scene, {});
+    const MemoryReport m = accel->memory();
+    ASSERT_EQ(m.parts.size(), 4u);
+    EXPECT_EQ(m.parts[0].first, "nodes");
+    EXPECT_EQ(m.parts[1].first, "primitive ids");
+    EXPECT_EQ(m.parts[2].first, "line-space bits");
+    EXPECT_EQ(m.parts[3].first, "mask atlas");
+    for (const auto& p : m.parts) EXPECT_GT(p.second, 0u) << p.first;
+    const CounterSupport cs = accel->counter_support();
+    EXPECT_TRUE(cs.node_visits && cs.prim_tests && cs.linespace);
+    EXPECT_FALSE(make_ntree_accel(4, 2, false)->counter_support().linespace);
+    EXPECT_THROW(make_ntree_accel(1, 2, false), InputError);
+    EXPECT_THROW(make_ntree_accel(17, 2, true), InputError);
+    EXPECT_THROW(make_ntree_accel(4, 9, true), InputError);
+}
+
+TEST(NTree, MemoryBudgetRefusesWithTheEstimate) {
+    const Scene& scene = cases()[0].scene;
+    BuildOptions options;
+    options.memory_budget_bytes = 100000;  // below the N = 8 mask atlas alone (3.9 MB)
+    auto ls = make_ntree_accel(8, 3, true);
+    try {
+        ls->build(scene, options);
+        FAIL() << "built over the budget";
+    } catch (const InputError& e) {
+        EXPECT_NE(std::string(e.what()).find("needs at least"), std::string::npos) << e.what();
+        EXPECT_NE(std::string(e.what()).find("budget"), std::string::npos) << e.what();
+    }
+    // The tree alone: refused while growing, with the same kind of message.
+    options.memory_budget_bytes = 20000;
+    EXPECT_THROW(make_ntree_accel(4, 3, false)->build(scene, options), InputError);
+    // Within a generous budget both build.
+    options.memory_budget_bytes = 1ull << 30;
+    EXPECT_NO_THROW(make_ntree_accel(4, 3, false)->build(scene, options));
+    EXPECT_NO_THROW(make_ntree_accel(4, 3, true)->build(scene, options));
+}
+
+}  // namespace
+}  // namespace lsb
