@@ -267,18 +267,19 @@ int run_sweep(const SweepOptions& o) {
     int run_rows = 0;
     for (std::size_t k = 0; k < plan.size(); ++k) {
         const PlanRow& row = plan[k];
+        const std::string scene = std::filesystem::path(row.scene).filename().string();  // short for paths
         const auto t0 = clock::now();
         const bool ran = sweep.run(row);
         const double elapsed = std::chrono::duration<double>(clock::now() - start).count();
         if (!ran) {
-            fmt::print(stderr, "[{}/{}] {} {}: already in {}, skipped\n", k + 1, plan.size(), row.scene,
+            fmt::print(stderr, "[{}/{}] {} {}: already in {}, skipped\n", k + 1, plan.size(), scene,
                        row.accel.canonical(), results);
             continue;
         }
         run_seconds += std::chrono::duration<double>(clock::now() - t0).count();
         ++run_rows;
         const double remaining = run_seconds / run_rows * double(plan.size() - k - 1);
-        fmt::print(stderr, "[{}/{}] {} {}: elapsed {:.1f} s, ~{:.0f} s remaining\n", k + 1, plan.size(), row.scene,
+        fmt::print(stderr, "[{}/{}] {} {}: elapsed {:.1f} s, ~{:.0f} s remaining\n", k + 1, plan.size(), scene,
                    row.accel.canonical(), elapsed, remaining);
     }
     fmt::print(stderr, "sweep: {} rows written to {}, {} failed{}\n", sweep.written(), results, sweep.failed(),

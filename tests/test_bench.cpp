@@ -1,0 +1,142 @@
+// lsbench bench: one row per structure and batch, with the contract's columns; counters
+// only where the structure fills them (empty, not zero, elsewhere); no verification columns.
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <string>
+#include <vector>
+
+#include "harness/bench.h"
+#include "harness/commands.h"
+#include "harness/core/error.h"
+#include "harness/results_csv.h"
+
+namespace {
+
+namespace fs = std::filesystem;
+
+using CsvRow = std::map<std::string, std::string>;
+
+/// Rows of a results CSV by column name; the header must be the writer's.
+std::vector<CsvRow> read_rows(const fs::path& path) {
+    std::ifstream in(path);
+    std::string line;
+    std::getline(in, line);
+    EXPECT_EQ(line, lsb::csv_header());
+    const std::vector<std::string> columns = lsb::split_csv_line(line);
+    std::vector<CsvRow> rows;
+    while (std::getline(in, line)) {
+        const std::vector<std::string> f = lsb::split_csv_line(line);
+        EXPECT_EQ(f.size(), columns.size()) << line;
+        CsvRow row;
+        for (std::size_t i = 0; i < columns.size() && i < f.size(); ++i) row[columns[i]] = f[i];
+        rows.push_back(row);
+    }
+    return rows;
+}
+
+class BenchCommand : public ::testing::Test {
+protected:
+    void SetUp() override {
+        dir_ = fs::temp_directory_path() / ("lsb_test_bench_" + std::to_string(::getpid()));
+        fs::create_directories(dir_);
+        lsb::RecordOptions r;
+        r.scene = kScene;
+        r.out = (dir_ / "rays").string();
+        r.resolution = 16;
+        r.bounces = 1;
+        ASSERT_EQ(lsb::run_record(r), 0);
+    }
+    void TearDown() override { fs::remove_all(dir_); }
+
+    lsb::BenchOptions options() const {
+        lsb::BenchOptions o;
+        o.scene = kScene;
+        o.rays = (dir_ / "rays").string();
+        o.csv = (dir_ / "bench.csv").string();
+        o.repetitions = 2;
+        o.min_time_s = 0.01;
+        return o;
+    }
+
+    static constexpr const char* kScene = "sphereflake:1";
+    fs::path dir_;
+};
+
+TEST_F(BenchCommand, WritesOneRowPerStructureAndBatchWithTheContractsColumns) {
+    lsb::BenchOptions o = options();
+    o.accels = {"embree", "bruteforce"};
+    o.json = (dir_ / "bench.json").string();
+    ASSERT_EQ(lsb::run_bench(o), 0);
+
+    const std::vector<CsvRow> rows = read_rows(o.csv);
+    ASSERT_EQ(rows.size(), 2u * 3u);  // primary, bounce1, shadow
+    const std::vector<std::string> batches = {"primary", "bounce1", "shadow"};
+    for (std::size_t i = 0; i < rows.size(); ++i) {
+        const CsvRow& r = rows[i];
+        EXPECT_EQ(r.at("scene"), kScene);
+        EXPECT_EQ(r.at("structure"), i < 3 ? "embree" : "bruteforce");
+        EXPECT_EQ(r.at("batch"), batches[i % 3]);
+        EXPECT_EQ(r.at("threads"), std::to_string(lsb::resolve_threads(0)));
+        EXPECT_EQ(r.at("status"), "ok");
+        EXPECT_EQ(r.at("repetitions"), "2");
+        EXPECT_FALSE(r.at("mrays_per_s").empty());  // measured (its size is not tested)
+        EXPECT_FALSE(r.at("mrays_per_s_stddev").empty());
+        EXPECT_FALSE(r.at("build_s").empty());
+        EXPECT_FALSE(r.at("memory_bytes").empty());
+        EXPECT_GT(std::stod(r.at("peak_rss_bytes")), 0.0);
+        EXPECT_TRUE(r.at("mismatches").empty()) << "bench does not verify";
+        EXPECT_TRUE(r.at("ties").empty());
+        EXPECT_TRUE(r.at("ls_lookups_per_ray").empty()) << "neither structure has a line space";
+        EXPECT_TRUE(r.at("node_visits_per_ray").empty()) << "neither structure counts nodes";
+        if (r.at("structure") == "embree") {
+            EXPECT_TRUE(r.at("prim_tests_per_ray").empty()) << "Embree counts nothing";
+        } else {
+            // Brute force tests every primitive on every closest-hit ray.
+            ASSERT_FALSE(r.at("prim_tests_per_ray").empty());
+            if (r.at("batch") != "shadow") EXPECT_EQ(std::stod(r.at("prim_tests_per_ray")), std::stod(r.at("prims")));
+        }
+    }
+
+    // Google Benchmark's JSON lists every benchmark by our name.
+    std::ifstream json(o.json);
+    const std::string text((std::istreambuf_iterator<char>(json)), std::istreambuf_iterator<char>());
+    EXPECT_NE(text.find("\"benchmarks\""), std::string::npos);
+    EXPECT_NE(text.find("sphereflake:1/bruteforce/bounce1"), std::string::npos);
+    EXPECT_EQ(text.find_last_not_of(" \n"), text.rfind('}'));  // closed once, after the last run
+}
+
+TEST_F(BenchCommand, BadStructureIsRefusedBeforeAnyWork) {
+    lsb::BenchOptions o = options();
+    o.accels = {"embree", "linespace:N=99"};
+    EXPECT_THROW(lsb::run_bench(o), lsb::InputError);
+    EXPECT_FALSE(fs::exists(o.csv)) << "no row (not even a header) before the arguments are checked";
+    o.accels = {"embree"};
+    o.repetitions = 0;
+    EXPECT_THROW(lsb::run_bench(o), lsb::InputError);
+}
+
+TEST_F(BenchCommand, StructureAboveTheMemoryBudgetIsRefused) {
+    lsb::BenchOptions o = options();
+    o.accels = {"embree"};
+    o.memory_budget_bytes = 1;  // Embree's BVH takes more than a byte
+    EXPECT_THROW(lsb::run_bench(o), lsb::InputError);
+}
+
+TEST(BenchCore, CountersAreEmptyWhereTheStructureDoesNotFillThem) {
+    lsb::ResultRow row;
+    lsb::TraceCounters c;
+    c.node_visits = 30;
+    c.prim_tests = 10;
+    lsb::set_counters(row, {true, false, false}, c, 10);
+    ASSERT_TRUE(row.node_visits_per_ray);
+    EXPECT_EQ(*row.node_visits_per_ray, 3.0);
+    EXPECT_FALSE(row.prim_tests_per_ray);
+    EXPECT_FALSE(row.ls_lookups_per_ray);
+    EXPECT_FALSE(row.ls_skips_per_ray);
+}
+
+}  // namespace

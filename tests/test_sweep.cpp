@@ -1,0 +1,317 @@
+// lsbench sweep: plans are checked up front with line numbers; a sweep verifies, times and
+// appends row by row; an interrupted sweep resumed with --resume ends with the same rows as
+// an uninterrupted one; a structure that refuses is a "failed" row, not the end of the sweep.
+#include <gtest/gtest.h>
+#include <fcntl.h>
+#include <signal.h>
+#include <spawn.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <set>
+#include <sstream>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "harness/commands.h"
+#include "harness/core/error.h"
+#include "harness/results_csv.h"
+#include "harness/sweep_plan.h"
+
+extern char** environ;
+
+namespace {
+
+namespace fs = std::filesystem;
+
+// ---- plans ----
+
+std::vector<lsb::PlanRow> parse(const std::string& text) {
+    std::istringstream in(text);
+    return lsb::parse_plan(in, "test.csv");
+}
+
+/// The InputError message of parsing `text` (empty when it parses).
+std::string parse_error(const std::string& text) {
+    try {
+        parse(text);
+    } catch (const lsb::InputError& e) {
+        return e.what();
+    }
+    return {};
+}
+
+constexpr const char* kHeader = "scene,accel,batches,res,bounces,view\n";
+
+TEST(SweepPlan, ParsesCommentsQuotedStructuresAndBatchLists) {
+    const auto rows = parse(std::string("# the paper's bunny\n") + kHeader +
+                            "bunny,\"linespace:N=9,d=3\",all,256,10,0\n"
+                            "\n"
+                            "  # a comment between rows\n"
+                            "sphereflake:3, embree , primary;bounce2;shadow ,64,3,1\n");
+    ASSERT_EQ(rows.size(), 2u);
+    EXPECT_EQ(rows[0].line, 3);
+    EXPECT_EQ(rows[0].accel.canonical(), "linespace:N=9,d=3");
+    EXPECT_EQ(rows[0].batches.size(), 12u);  // primary, bounce1..10, shadow
+    EXPECT_EQ(rows[0].resolution, 256);
+    EXPECT_EQ(rows[0].lights, 3);
+    EXPECT_EQ(rows[1].line, 6);
+    EXPECT_EQ(rows[1].scene, "sphereflake:3");
+    EXPECT_EQ(rows[1].accel.name, "embree");
+    EXPECT_EQ(rows[1].batches,
+              (std::vector<lsb::BatchKind>{lsb::BatchKind::primary, lsb::bounce_kind(2), lsb::BatchKind::shadow}));
+    EXPECT_EQ(rows[1].view, 1);
+}
+
+TEST(SweepPlan, OptionalColumnsLightsAndMemoryBudget) {
+    const auto rows = parse("scene,accel,batches,res,bounces,view,lights,memory_budget\n"
+                            "bunny,embree,all,64,1,0,1,512M\n"
+                            "bunny,grid,all,64,1,1,,\n");
+    EXPECT_EQ(rows[0].lights, 1);
+    EXPECT_EQ(rows[0].memory_budget_bytes, 512ull << 20);
+    EXPECT_EQ(rows[1].lights, 3);
+    EXPECT_EQ(rows[1].memory_budget_bytes, 0u);
+}
+
+TEST(SweepPlan, MalformedPlansNameTheLine) {
+    const std::string row = "bunny,embree,all,64,3,0\n";
+    {
+        const std::string e = parse_error("scene,accel,batches,res,bounces,view,colour\n" + row);
+        EXPECT_NE(e.find("line 1"), std::string::npos) << e;
+        EXPECT_NE(e.find("unknown column 'colour'"), std::string::npos) << e;
+    }
+    EXPECT_NE(parse_error("scene,accel,batches,res,view\n" + row).find("missing column 'bounces'"), std::string::npos);
+    const std::string bad_structure = parse_error(std::string(kHeader) + row + "bunny,octree:depth=99,all,64,3,0\n");
+    EXPECT_NE(bad_structure.find("line 3"), std::string::npos) << bad_structure;
+    EXPECT_NE(bad_structure.find("depth"), std::string::npos) << bad_structure;
+    EXPECT_NE(parse_error(std::string(kHeader) + "# c\n" + row + "bunny,kdtree,all,64,3,0\n").find("line 4"),
+              std::string::npos);
+    const std::string bad_number = parse_error(std::string(kHeader) + "bunny,embree,all,6x4,3,0\n");
+    EXPECT_NE(bad_number.find("line 2"), std::string::npos) << bad_number;
+    EXPECT_NE(bad_number.find("res '6x4'"), std::string::npos) << bad_number;
+    EXPECT_NE(parse_error(std::string(kHeader) + "bunny,embree,all,64,11,0\n").find("out of range"), std::string::npos);
+    // An unquoted structure with commas splits into too many fields.
+    const std::string unquoted = parse_error(std::string(kHeader) + "bunny,linespace:N=9,d=3,all,64,3,0\n");
+    EXPECT_NE(unquoted.find("line 2: 7 fields"), std::string::npos) << unquoted;
+    EXPECT_NE(parse_error(std::string(kHeader) + "bunny,embree,primary;bounce4,64,3,0\n").find("bounces=3"),
+              std::string::npos);
+    EXPECT_NE(parse_error(std::string(kHeader) + "bunny,embree,primary;reflections,64,3,0\n").find("unknown batch"),
+              std::string::npos);
+    const std::string repeated = parse_error(std::string(kHeader) + row + "bunny,embree,primary,128,3,0\n");
+    EXPECT_NE(repeated.find("line 3"), std::string::npos) << repeated;
+    EXPECT_NE(repeated.find("already on line 2"), std::string::npos) << repeated;
+    EXPECT_NE(parse_error(kHeader).find("no rows"), std::string::npos);
+    EXPECT_NE(parse_error("# only a comment\n").find("empty"), std::string::npos);
+    EXPECT_NE(parse_error("scene,accel,batches,res,bounces,view,memory_budget\nbunny,embree,all,64,3,0,12T\n")
+                  .find("memory_budget"),
+              std::string::npos);
+}
+
+TEST(SweepPlan, RayFoldersNameSceneResolutionBouncesAndView) {
+    auto rows = parse(std::string(kHeader) + "sphereflake:3,embree,all,64,3,2\n/data/a.b/mesh.obj.gz,embree,all,8,0,0\n");
+    EXPECT_EQ(lsb::ray_folder_name(rows[0]), "sphereflake_3-r64-b3-v2");
+    const std::string path_name = lsb::ray_folder_name(rows[1]);
+    EXPECT_EQ(path_name.rfind("mesh-", 0), 0u) << path_name;
+    EXPECT_NE(path_name.find("-r8-b0-v0"), std::string::npos) << path_name;
+}
+
+TEST(SweepPlan, ShippedPlansParse) {
+    for (const char* plan : {"paper-table1.csv", "paper-table2.csv", "ci.csv", "perf.csv"})
+        EXPECT_NO_THROW(lsb::read_plan(std::string(LSB_SOURCE_DIR) + "/harness/plans/" + plan)) << plan;
+}
+
+// ---- running sweeps ----
+
+using CsvRow = std::map<std::string, std::string>;
+
+std::vector<CsvRow> read_rows(const fs::path& path) {
+    std::ifstream in(path);
+    std::string line;
+    std::getline(in, line);
+    EXPECT_EQ(line, lsb::csv_header());
+    const std::vector<std::string> columns = lsb::split_csv_line(line);
+    std::vector<CsvRow> rows;
+    while (std::getline(in, line)) {
+        const std::vector<std::string> f = lsb::split_csv_line(line);
+        EXPECT_EQ(f.size(), columns.size()) << line;
+        CsvRow row;
+        for (std::size_t i = 0; i < columns.size() && i < f.size(); ++i) row[columns[i]] = f[i];
+        rows.push_back(row);
+    }
+    return rows;
+}
+
+/// The columns a rerun must reproduce exactly (times, memory and dates may differ).
+std::vector<std::string> deterministic(const CsvRow& r) {
+    std::vector<std::string> out;
+    for (const char* c : {"scene", "prims", "structure", "params", "batch", "view", "rays", "untraceable", "threads",
+                          "node_visits_per_ray", "prim_tests_per_ray", "ls_lookups_per_ray", "ls_skips_per_ray",
+                          "mismatches", "ties", "status"})
+        out.push_back(r.at(c));
+    return out;
+}
+
+std::size_t data_lines(const fs::path& csv) {
+    std::ifstream in(csv);
+    std::size_t n = 0;
+    std::string line;
+    while (std::getline(in, line)) ++n;
+    return n > 0 ? n - 1 : 0;
+}
+
+/// A ground quad and a cube above it: every batch kind has rays, bounces included.
+constexpr const char* kObj =
+    "v -4 0 -4\nv 4 0 -4\nv 4 0 4\nv -4 0 4\n"
+    "v -1 1 -1\nv 1 1 -1\nv 1 3 -1\nv -1 3 -1\nv -1 1 1\nv 1 1 1\nv 1 3 1\nv -1 3 1\n"
+    "f 1 3 2\nf 1 4 3\n"
+    "f 5 7 6\nf 5 8 7\nf 9 10 11\nf 9 11 12\nf 5 6 10\nf 5 10 9\n"
+    "f 8 11 7\nf 8 12 11\nf 5 9 12\nf 5 12 8\nf 6 7 11\nf 6 11 10\n";
+
+class SweepRun : public ::testing::Test {
+protected:
+    void SetUp() override {
+        dir_ = fs::temp_directory_path() / ("lsb_test_sweep_" + std::to_string(::getpid()) + "_" +
+                                            ::testing::UnitTest::GetInstance()->current_test_info()->name());
+        fs::remove_all(dir_);
+        fs::create_directories(dir_);
+        scene_ = (dir_ / "box on ground.obj").string();  // a path with a space, on purpose
+        std::ofstream(scene_) << kObj;
+    }
+    void TearDown() override { fs::remove_all(dir_); }
+
+    std::string write_plan(const std::string& body) const {
+        const std::string path = (dir_ / "plan.csv").string();
+        std::ofstream(path) << "scene,accel,batches,res,bounces,view,memory_budget\n" << body;
+        return path;
+    }
+    std::string row(const std::string& accel, const std::string& batches, int view, const std::string& budget = "") {
+        return "\"" + scene_ + "\"," + accel + "," + batches + ",24,2," + std::to_string(view) + "," + budget + "\n";
+    }
+
+    fs::path dir_;
+    std::string scene_;
+};
+
+TEST_F(SweepRun, VerifiesTimesAndRecordsARefusedStructureAsFailed) {
+    lsb::SweepOptions o;
+    o.plan = write_plan(row("embree", "all", 0) + row("bruteforce", "primary;shadow", 0) +
+                        row("embree", "primary", 1, "1"));  // a 1-byte budget: Embree is refused
+    o.out = (dir_ / "out").string();
+    o.repetitions = 1;
+    o.min_time_s = 0.01;
+    ASSERT_EQ(lsb::run_sweep(o), 0);
+
+    const std::vector<CsvRow> rows = read_rows(dir_ / "out" / "results.csv");
+    ASSERT_EQ(rows.size(), 4u + 2u + 1u);
+    for (std::size_t i = 0; i < 6; ++i) {
+        EXPECT_EQ(rows[i].at("status"), "ok");
+        EXPECT_EQ(rows[i].at("scene"), "box on ground");
+        EXPECT_EQ(rows[i].at("mismatches"), "0") << "verified against Embree";
+        EXPECT_FALSE(rows[i].at("ties").empty());
+        EXPECT_FALSE(rows[i].at("mrays_per_s").empty()) << "timed";
+        EXPECT_GT(std::stoull(rows[i].at("rays")), 0u);
+    }
+    EXPECT_EQ(rows[4].at("structure"), "bruteforce");
+    EXPECT_FALSE(rows[4].at("prim_tests_per_ray").empty());
+    EXPECT_TRUE(rows[0].at("prim_tests_per_ray").empty()) << "Embree counts nothing";
+    EXPECT_EQ(rows[6].at("status"), "failed");
+    EXPECT_EQ(rows[6].at("view"), "1");
+    EXPECT_TRUE(rows[6].at("mrays_per_s").empty());
+    EXPECT_TRUE(fs::exists(dir_ / "out" / "rays"));
+
+    // The same folder again: refused without --resume; with it, nothing is redone.
+    EXPECT_THROW(lsb::run_sweep(o), lsb::InputError);
+    o.resume = true;
+    EXPECT_EQ(lsb::run_sweep(o), 0);
+    EXPECT_EQ(data_lines(dir_ / "out" / "results.csv"), rows.size());
+}
+
+TEST_F(SweepRun, BadPlanIsRefusedBeforeAnyWork) {
+    lsb::SweepOptions o;
+    o.plan = write_plan(row("embree", "all", 0) + row("grid:res=9999", "all", 0));
+    o.out = (dir_ / "out").string();
+    try {
+        lsb::run_sweep(o);
+        FAIL() << "the plan has a bad structure";
+    } catch (const lsb::InputError& e) {
+        EXPECT_NE(std::string(e.what()).find("line 3"), std::string::npos) << e.what();
+    }
+    EXPECT_FALSE(fs::exists(dir_ / "out")) << "nothing written before the plan is checked";
+}
+
+/// Starts `lsbench` with `args`, its output to `log`; returns the child's pid.
+pid_t spawn_lsbench(const std::vector<std::string>& args, const std::string& log) {
+    std::vector<std::string> argv_s = {LSB_LSBENCH};
+    argv_s.insert(argv_s.end(), args.begin(), args.end());
+    std::vector<char*> argv;
+    for (auto& a : argv_s) argv.push_back(a.data());
+    argv.push_back(nullptr);
+    posix_spawn_file_actions_t actions;
+    posix_spawn_file_actions_init(&actions);
+    posix_spawn_file_actions_addopen(&actions, 1, log.c_str(), O_WRONLY | O_CREAT | O_APPEND, 0644);
+    posix_spawn_file_actions_adddup2(&actions, 1, 2);
+    pid_t pid = -1;
+    const int rc = posix_spawn(&pid, argv[0], &actions, nullptr, argv.data(), environ);
+    posix_spawn_file_actions_destroy(&actions);
+    EXPECT_EQ(rc, 0) << "cannot start " << LSB_LSBENCH;
+    return pid;
+}
+
+int wait_exit(pid_t pid) {
+    int status = 0;
+    ::waitpid(pid, &status, 0);
+    return WIFEXITED(status) ? WEXITSTATUS(status) : -WTERMSIG(status);
+}
+
+TEST_F(SweepRun, KilledSweepResumedGivesTheRowsOfAnUninterruptedOne) {
+    const std::string plan = write_plan(row("embree", "all", 0) + row("bruteforce", "all", 0) +
+                                        row("embree", "all", 1) + row("bruteforce", "all", 1) +
+                                        row("embree", "all", 2, "1"));  // the last one is refused
+    const std::vector<std::string> timing = {"--repetitions", "1", "--min-time", "0.05"};
+    const auto sweep_args = [&](const fs::path& out, bool resume) {
+        std::vector<std::string> a = {"sweep", "--plan", plan, "--out", out.string()};
+        a.insert(a.end(), timing.begin(), timing.end());
+        if (resume) a.push_back("--resume");
+        return a;
+    };
+    const std::string log = (dir_ / "lsbench.log").string();
+    const std::size_t total_rows = 4 * 4 + 4;  // 4 rows of 4 batches, and 4 failed batches
+
+    // Interrupted: SIGKILL once the first rows are in results.csv.
+    const fs::path interrupted = dir_ / "interrupted";
+    const pid_t child = spawn_lsbench(sweep_args(interrupted, false), log);
+    const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(20);
+    while (data_lines(interrupted / "results.csv") < 2 && std::chrono::steady_clock::now() < deadline)
+        std::this_thread::sleep_for(std::chrono::milliseconds(5));
+    ::kill(child, SIGKILL);
+    EXPECT_EQ(wait_exit(child), -SIGKILL);
+    const std::size_t at_kill = data_lines(interrupted / "results.csv");
+    ASSERT_GE(at_kill, 2u);
+    ASSERT_LT(at_kill, total_rows) << "the sweep ended before it was killed; the test proves nothing";
+    // As if the kill had cut a row short: resume must drop the partial line.
+    std::ofstream(interrupted / "results.csv", std::ios::app) << "box on ground.obj,14,embree,,bounce";
+
+    EXPECT_EQ(wait_exit(spawn_lsbench(sweep_args(interrupted, true), log)), 0);
+    const fs::path whole = dir_ / "whole";
+    EXPECT_EQ(wait_exit(spawn_lsbench(sweep_args(whole, false), log)), 0);
+
+    const std::vector<CsvRow> resumed = read_rows(interrupted / "results.csv");
+    const std::vector<CsvRow> reference = read_rows(whole / "results.csv");
+    ASSERT_EQ(reference.size(), total_rows);
+    ASSERT_EQ(resumed.size(), reference.size());
+    std::set<std::vector<std::string>> keys;
+    for (std::size_t i = 0; i < reference.size(); ++i) {
+        EXPECT_EQ(deterministic(resumed[i]), deterministic(reference[i])) << "row " << i;
+        keys.insert({resumed[i].at("scene"), resumed[i].at("structure"), resumed[i].at("params"),
+                     resumed[i].at("batch"), resumed[i].at("view")});
+    }
+    EXPECT_EQ(keys.size(), resumed.size()) << "no row twice";
+    EXPECT_EQ(reference.back().at("status"), "failed");
+}
+
+}  // namespace
