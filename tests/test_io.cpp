@@ -145,6 +145,7 @@ void expect_views_frame_scene(const Scene& scene, const ManifestScene& entry) {
     for (std::size_t v = 0; v < scene.views.size(); ++v) {
         SCOPED_TRACE("view " + std::to_string(v));
         const ViewCoverage c = trace_view(scene, *accel, scene.views[v]);
+        std::printf("[ view     ] %s view %zu: %.1f%% of the pixels hit\n", scene.name.c_str(), v, 100.0 * c.hit);
         if (entry.interior) {
             EXPECT_TRUE(scene.bounds.contains(scene.views[v].eye));
             EXPECT_GE(c.hit, 0.95);
@@ -327,6 +328,8 @@ TEST(Sphereflake, ViewsFrameTheSpheres) {
     for (std::size_t v = 0; v < scene.views.size(); ++v) {
         // The floor fills most views, so framing is judged on the spheres.
         const ViewCoverage c = trace_view(scene, *accel, scene.views[v]);
+        std::printf("[ view     ] sphereflake view %zu: %.1f%% of the pixels hit a sphere, %.1f%% anything\n", v,
+                    100.0 * c.sphere, 100.0 * c.hit);
         EXPECT_GE(c.sphere, 0.20) << "view " << v;
         EXPECT_GE(1.0 - c.sphere, 0.05) << "view " << v;
     }
@@ -465,7 +468,13 @@ TEST(PlyReader, MalformedFilesAreInputErrorsNeverCrashes) {
     const std::pair<std::string, std::string> cases[] = {
         {"empty.ply", ""},
         {"truncated_binary.ply", good_binary.substr(0, body + 50)},
+        {"truncated_binary_tail.ply", good_binary.substr(0, good_binary.size() - 4)},
         {"binary_trailing_bytes.ply", good_binary + "xyz"},
+        {"binary_more_vertices_than_data.ply", [&] {
+             std::string s = good_binary;
+             s.replace(s.find("element vertex 5"), 16, "element vertex 6");
+             return s;
+         }()},
         {"more_vertices_than_data.ply", replaced("element vertex 5", "element vertex 6")},
         {"huge_vertex_count.ply", replaced("element vertex 5", "element vertex 18446744073709551615")},
         {"huge_face_count_binary.ply", [&] {

@@ -28,8 +28,11 @@ std::string read_raw_file(const std::string& path) {
     std::unique_ptr<std::FILE, FileCloser> file(std::fopen(path.c_str(), "rb"));
     if (!file) throw InputError(path + ": cannot open (" + std::strerror(errno) + ")");
 
-    // Read in chunks rather than trusting file_size(): it lies for pipes and special files.
+    // Read in chunks rather than trusting file_size(), which lies for pipes and special
+    // files; it only sizes the first allocation.
     std::string bytes;
+    const auto size_hint = std::filesystem::file_size(path, ec);
+    if (!ec) bytes.reserve(std::size_t(std::min<std::uintmax_t>(size_hint, kMaxSceneFileBytes)) + 1);
     constexpr std::size_t kChunk = std::size_t(1) << 20;
     for (;;) {
         const std::size_t old = bytes.size();
@@ -46,6 +49,17 @@ std::string read_raw_file(const std::string& path) {
 
 bool only_zero_bytes(const unsigned char* p, std::size_t n) {
     return std::all_of(p, p + n, [](unsigned char c) { return c == 0; });
+}
+
+/// The gzip trailer's ISIZE (size mod 2^32 of the last member) sizes the buffer in one go,
+/// clamped to deflate's 1032:1 ceiling so a lying trailer cannot make us allocate gigabytes.
+std::size_t initial_output_size(std::string_view compressed) {
+    std::uint64_t isize = 0;
+    if (compressed.size() >= 18)  // a gzip member is at least 18 bytes; ISIZE is little endian
+        for (int i = 1; i <= 4; ++i) isize = (isize << 8) | static_cast<unsigned char>(compressed[compressed.size() - i]);
+    const std::uint64_t ceiling = std::uint64_t(compressed.size()) * 1032 + (1 << 16);
+    const std::uint64_t hint = std::max<std::uint64_t>(isize + 1, compressed.size() * 4ull);
+    return std::size_t(std::min({hint, ceiling, kMaxSceneFileBytes}));
 }
 
 }  // namespace
@@ -69,7 +83,7 @@ std::string gunzip(std::string_view compressed, const std::string& name) {
     const auto* in = reinterpret_cast<const unsigned char*>(compressed.data());
     std::size_t in_left = compressed.size();
     std::string out;
-    out.resize(std::min<std::size_t>(std::max<std::size_t>(compressed.size() * 4, 1 << 16), kMaxSceneFileBytes));
+    out.resize(initial_output_size(compressed));
     std::size_t produced = 0;
 
     for (;;) {

@@ -1,7 +1,7 @@
 #pragma once
-/// Own PLY reader (ASCII and binary, both byte orders): vertex x, y, z and the face lists
-/// `vertex_indices` (or `vertex_index`); every other element and property is skipped by its
-/// declared type. Every count in the header is checked against the bytes present before
+/// Own PLY reader (ASCII and binary, both byte orders): vertex x, y, z (any scalar type) and
+/// the face lists `vertex_indices` (or `vertex_index`), fan-triangulated; every other element
+/// and property is skipped by its declared type. ASCII records are one per line. Every count in the header is checked against the bytes present before
 /// anything is allocated, so a lying or truncated file is an InputError, never a crash.
 #include <string>
 #include <string_view>
