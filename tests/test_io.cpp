@@ -11,6 +11,7 @@
 #include <filesystem>
 #include <fstream>
 #include <limits>
+#include <ostream>
 #include <random>
 #include <string>
 #include <vector>
@@ -179,6 +180,9 @@ const BundledMesh kBundledMeshes[] = {
     {"sponza", 66454, 39999, 1, Vec3(-17.40276f, -0.906689f, -7.798512f), Vec3(17.41724f, 15.653312f, 7.801489f)},
     {"conference", 331179, 194399, 53627, Vec3(-1020.13f, -2.7924f, -1055.66f), Vec3(1685.81f, 650.293f, 668.489f)},
 };
+
+/// Names the parameter in gtest and CTest output instead of dumping its bytes.
+void PrintTo(const BundledMesh& mesh, std::ostream* out) { *out << mesh.name; }
 
 class BundledMeshScene : public ::testing::TestWithParam<BundledMesh> {};
 
