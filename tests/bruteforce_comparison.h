@@ -149,6 +149,54 @@ inline Scene single_triangle() {
     return finalized(std::move(s), "one-triangle");
 }
 
+/// `frame` plus primitives placed exactly on the given cell planes (per axis, strictly inside
+/// the frame's bounds, so the bounds and hence the cells do not change): axis-aligned
+/// triangles lying in a plane, triangles whose edges run along cell edges, spheres touching a
+/// plane. Hit points then fall exactly on cell boundaries, where conservative binning matters.
+inline Scene with_geometry_on_planes(const Scene& frame, const std::vector<float> (&planes)[3], std::uint32_t seed,
+                                     std::vector<Vec3>& targets) {
+    std::mt19937 rng(seed);
+    Scene s = frame;
+    s.triangles.clear();
+    s.degenerate.clear();
+    const Aabb b = frame.bounds;
+    auto pick = [&](int axis) {
+        return planes[axis][std::uniform_int_distribution<std::size_t>(0, planes[axis].size() - 1)(rng)];
+    };
+    auto inside = [&](Vec3 p) { return b.contains(p); };
+    for (int i = 0; i < 24; ++i) {
+        const int axis = i % 3, u = (axis + 1) % 3, v = (axis + 2) % 3;
+        if (planes[axis].empty() || planes[u].empty() || planes[v].empty()) continue;
+        // In the plane axis = c, corners on the cell lines u = cu and v = cv (a cell vertex).
+        Vec3 a, e1, e2;
+        a[axis] = pick(axis);
+        a[u] = pick(u);
+        a[v] = pick(v);
+        e1 = a;
+        e2 = a;
+        e1[u] = pick(u);
+        e2[v] = pick(v);
+        if (e1[u] == a[u] || e2[v] == a[v]) continue;
+        if (inside(a) && inside(e1) && inside(e2)) {
+            add_triangle(s, a, e1, e2);
+            Vec3 d = a;  // the fourth corner of the cell-aligned rectangle
+            d[u] = e1[u];
+            d[v] = e2[v];
+            add_triangle(s, e1, d, e2);  // the other half: a shared edge
+            targets.insert(targets.end(), {a, e1, e2, (a + e1) * 0.5f, (a + e1 + e2) * (1.0f / 3.0f)});
+        }
+        // A sphere whose extreme point in +axis touches the plane.
+        const float r = 0.05f + 0.1f * std::uniform_real_distribution<float>(0.0f, 1.0f)(rng);
+        Vec3 c = a;
+        c[axis] -= r;
+        if (inside(c - Vec3(r)) && inside(c + Vec3(r))) {
+            s.spheres.push_back({c, r});
+            targets.push_back(a);
+        }
+    }
+    return finalized(std::move(s), frame.name + "+planes");
+}
+
 /// Rays that stress a spatial structure: random origins inside and outside the bounds,
 /// origins on the bounds' faces and at given plane coordinates (cell boundaries), axis-parallel
 /// and axis-plane-parallel directions, rays aimed at vertices and at `corners` (cell vertices),

@@ -69,6 +69,24 @@ TEST(Grid, RaysFromInsideAClosedMeshAllHit) {
     }
 }
 
+TEST(Grid, MatchesBruteForceWithGeometryOnCellPlanes) {
+    const Scene frame = triangle_soup(8, 100, 0.3f);
+    for (int res : {3, 7, 32}) {  // at least two interior planes per axis
+        const UniformGrid g = build_uniform_grid(frame, res, BuildOptions{});
+        std::vector<float> planes[3];
+        for (int a = 0; a < 3; ++a)
+            for (int i = 1; i < g.res[a]; ++i) planes[a].push_back(g.plane(a, i));
+        std::vector<Vec3> targets;
+        const Scene s = with_geometry_on_planes(frame, planes, std::uint32_t(res), targets);
+        ASSERT_TRUE(s.bounds.lo == frame.bounds.lo && s.bounds.hi == frame.bounds.hi) << "the cells must not move";
+        ASSERT_GT(s.prim_count(), frame.prim_count() + 10);
+        std::vector<Vec3> corners = grid_corners(s, res, 3);
+        corners.insert(corners.end(), targets.begin(), targets.end());
+        auto grid = make_grid_accel(res);
+        build_and_compare(*grid, s, adversarial_rays(s, std::uint32_t(res), corners));
+    }
+}
+
 TEST(Grid, MatchesBruteForceOnSpheresAndMixedScenes) {
     for (int res : kResolutions) {
         check_grid(random_spheres(3, 400, 0.08f), res);
