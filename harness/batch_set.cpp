@@ -28,4 +28,8 @@ std::vector<BatchKind> select_batches(const std::string& dir, const std::vector<
     return kinds;
 }
 
+void check_batch_headers(const std::string& dir, const std::vector<BatchKind>& kinds, std::uint64_t scene_hash) {
+    for (BatchKind k : kinds) read_batch_header(batch_path(dir, k), scene_hash);
+}
+
 }  // namespace lsb

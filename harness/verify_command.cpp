@@ -26,6 +26,7 @@ int run_verify(const VerifyOptions& o) {
     if (!o.csv.empty()) csv = std::make_unique<ResultsCsvWriter>(o.csv);
 
     const Scene scene = load_scene(o.scene);
+    check_batch_headers(o.rays, kinds, scene.hash);
     const ExactnessRule rule = ExactnessRule::for_scene(scene, o.relative_tolerance);
     const BuildOptions options{o.threads, o.memory_budget_bytes ? o.memory_budget_bytes : default_memory_budget()};
     const RunContext context = RunContext::current();

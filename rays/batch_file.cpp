@@ -93,8 +93,11 @@ void write_batch(const std::string& path, const RayBatch& batch) {
     }
 }
 
-RayBatch read_batch(const std::string& path, std::optional<std::uint64_t> expected_scene_hash) {
-    File f(std::fopen(path.c_str(), "rb"));
+namespace {
+
+/// Opens the file and validates its header against its size; leaves the stream at the rays.
+BatchHeader open_and_check(const std::string& path, std::optional<std::uint64_t> expected_scene_hash, File& f) {
+    f.reset(std::fopen(path.c_str(), "rb"));
     if (!f) throw InputError(fmt::format("cannot read ray batch '{}': {}", path, std::strerror(errno)));
     std::error_code ec;
     const auto size = std::filesystem::file_size(path, ec);
@@ -112,14 +115,25 @@ RayBatch read_batch(const std::string& path, std::optional<std::uint64_t> expect
                                      h.version, kBatchVersion));
     if (h.kind > std::uint32_t(BatchKind::shadow))
         throw InputError(fmt::format("ray batch '{}' has an unknown batch kind {}", path, h.kind));
-    const std::uint64_t expected = sizeof h + h.count * sizeof(Ray);
-    if (h.count > (size - sizeof h) / sizeof(Ray) || size != expected)
+    if (h.count > (size - sizeof h) / sizeof(Ray) || size != sizeof h + h.count * sizeof(Ray))
         throw InputError(fmt::format("ray batch '{}' is truncated or padded: header says {} rays ({} bytes), file has {} bytes",
-                                     path, h.count, expected, size));
+                                     path, h.count, sizeof h + h.count * sizeof(Ray), size));
     if (expected_scene_hash && *expected_scene_hash != h.scene_hash)
         throw InputError(fmt::format("ray batch '{}' was recorded on another scene (scene hash {:016x}, expected {:016x})",
                                      path, h.scene_hash, *expected_scene_hash));
+    return h;
+}
 
+}  // namespace
+
+BatchHeader read_batch_header(const std::string& path, std::optional<std::uint64_t> expected_scene_hash) {
+    File f;
+    return open_and_check(path, expected_scene_hash, f);
+}
+
+RayBatch read_batch(const std::string& path, std::optional<std::uint64_t> expected_scene_hash) {
+    File f;
+    const BatchHeader h = open_and_check(path, expected_scene_hash, f);
     RayBatch batch;
     batch.kind = BatchKind(h.kind);
     batch.scene_hash = h.scene_hash;

@@ -52,6 +52,9 @@ void write_batch(const std::string& path, const RayBatch& batch);
 /// Throws InputError on a missing, truncated or corrupt file, or (when expected_scene_hash
 /// is given) a file recorded on another scene.
 RayBatch read_batch(const std::string& path, std::optional<std::uint64_t> expected_scene_hash = std::nullopt);
+/// The checks of read_batch that need only the header and the file size (not the payload
+/// checksum): cheap enough to run on every batch before any long work starts.
+BatchHeader read_batch_header(const std::string& path, std::optional<std::uint64_t> expected_scene_hash = std::nullopt);
 
 /// Path of a batch in a ray folder: DIR/<name>.rays.
 std::string batch_path(const std::string& dir, BatchKind kind);

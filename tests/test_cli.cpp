@@ -17,15 +17,15 @@ namespace fs = std::filesystem;
 
 namespace {
 
-struct Run {
+struct CliResult {
     int status = -1;
     std::string out, err;
 };
 
-Run lsbench(const std::string& args) {
+CliResult lsbench(const std::string& args) {
     const fs::path err_file = fs::temp_directory_path() / ("lsb_cli_err_" + std::to_string(::getpid()));
     const std::string cmd = std::string(LSB_LSBENCH) + " " + args + " 2>" + err_file.string();
-    Run r;
+    CliResult r;
     FILE* p = popen(cmd.c_str(), "r");
     std::array<char, 4096> buf{};
     while (std::fgets(buf.data(), int(buf.size()), p)) r.out += buf.data();
@@ -39,12 +39,16 @@ Run lsbench(const std::string& args) {
     return r;
 }
 
-/// Status 2 and exactly one line on stderr that starts with "lsbench: error:".
-void expect_input_error(const Run& r, const std::string& needle) {
+/// Status 2, and stderr ends with one error line "lsbench: error: ..." naming `needle`
+/// (progress lines may come before it).
+void expect_input_error(const CliResult& r, const std::string& needle) {
     EXPECT_EQ(r.status, 2) << r.err;
-    EXPECT_EQ(r.err.rfind("lsbench: error: ", 0), 0u) << r.err;
-    EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
-    EXPECT_NE(r.err.find(needle), std::string::npos) << r.err;
+    ASSERT_FALSE(r.err.empty());
+    ASSERT_EQ(r.err.back(), '\n') << r.err;
+    const auto start = r.err.rfind('\n', r.err.size() - 2);
+    const std::string last = r.err.substr(start == std::string::npos ? 0 : start + 1);
+    EXPECT_EQ(last.rfind("lsbench: error: ", 0), 0u) << r.err;
+    EXPECT_NE(last.find(needle), std::string::npos) << r.err;
 }
 
 struct Cli : ::testing::Test {
@@ -52,7 +56,7 @@ struct Cli : ::testing::Test {
     static void SetUpTestSuite() {
         dir = fs::temp_directory_path() / ("lsb_cli_" + std::to_string(::getpid()));
         fs::create_directories(dir);
-        const Run r = lsbench("record --scene sphereflake:2 --out " + (dir / "sf2").string() + " --res 32 --bounces 3");
+        const CliResult r = lsbench("record --scene sphereflake:2 --out " + (dir / "sf2").string() + " --res 32 --bounces 3");
         ASSERT_EQ(r.status, 0) << r.err;
     }
     static void TearDownTestSuite() { fs::remove_all(dir); }
@@ -62,7 +66,7 @@ struct Cli : ::testing::Test {
 }  // namespace
 
 TEST_F(Cli, HelpListsCommandsAndStructures) {
-    const Run r = lsbench("--help");
+    const CliResult r = lsbench("--help");
     EXPECT_EQ(r.status, 0);
     for (const char* w : {"record", "verify", "bench", "sweep", "render", "linespace", "octree", "grid", "embree"})
         EXPECT_NE(r.out.find(w), std::string::npos) << w;
@@ -75,7 +79,7 @@ TEST_F(Cli, RecordWritesEveryBatch) {
 }
 
 TEST_F(Cli, VerifyBruteforcePrintsOneLinePerBatch) {
-    const Run r = lsbench("verify --scene sphereflake:2 --rays " + rays() + " --accel bruteforce");
+    const CliResult r = lsbench("verify --scene sphereflake:2 --rays " + rays() + " --accel bruteforce");
     EXPECT_EQ(r.status, 0) << r.err;
     const std::regex line(R"(verify bruteforce (primary|bounce[1-3]|shadow): \d+ rays, 0 mismatches, \d+ ties)");
     int lines = 0;
