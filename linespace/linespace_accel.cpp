@@ -13,8 +13,8 @@ namespace {
 
 class NTreeAccel final : public Accel {
 public:
-    NTreeAccel(int n, int max_depth, bool with_linespace)
-        : n_(n), max_depth_(max_depth), with_linespace_(with_linespace) {}
+    NTreeAccel(int n, int max_depth, bool with_linespace, std::uint32_t max_leaf_prims)
+        : n_(n), max_depth_(max_depth), with_linespace_(with_linespace), max_leaf_prims_(max_leaf_prims) {}
 
     std::string spec() const override {
         return std::string(with_linespace_ ? "linespace" : "ntree") + ":N=" + std::to_string(n_) +
@@ -29,6 +29,7 @@ public:
         NTreeBuildConfig config;
         config.n = n_;
         config.max_depth = max_depth_;
+        config.max_leaf_prims = max_leaf_prims_;
         config.memory_budget_bytes = options.memory_budget_bytes;
         config.spec = spec();
         if (with_linespace_) {
@@ -69,6 +70,7 @@ private:
 
     int n_, max_depth_;
     bool with_linespace_;
+    std::uint32_t max_leaf_prims_;
     const Scene* scene_ = nullptr;
     NTree tree_;
     MaskAtlas atlas_;
@@ -77,14 +79,14 @@ private:
 
 }  // namespace
 
-std::unique_ptr<Accel> make_ntree_accel(int n, int max_depth, bool with_linespace) {
+std::unique_ptr<Accel> make_ntree_accel(int n, int max_depth, bool with_linespace, std::uint32_t max_leaf_prims) {
     const char* name = with_linespace ? "linespace" : "ntree";
     if (n < kNTreeMinN || n > kNTreeMaxN)
         throw InputError(std::string("structure '") + name + "': N=" + std::to_string(n) + " is out of range (2..16)");
     if (max_depth < kNTreeMinDepth || max_depth > kNTreeMaxDepth)
         throw InputError(std::string("structure '") + name + "': d=" + std::to_string(max_depth) +
                          " is out of range (1..8)");
-    return std::make_unique<NTreeAccel>(n, max_depth, with_linespace);
+    return std::make_unique<NTreeAccel>(n, max_depth, with_linespace, max_leaf_prims);
 }
 
 }  // namespace lsb

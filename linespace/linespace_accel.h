@@ -4,7 +4,11 @@
 #include <memory>
 
 #include "harness/core/accel.h"
+#include "linespace/ntree_builder.h"
 
 namespace lsb {
-std::unique_ptr<Accel> make_ntree_accel(int n, int max_depth, bool with_linespace);
+/// N in 2..16, d in 1..8 (InputError otherwise). `max_leaf_prims` is the subdivision
+/// threshold (tests lower it to build deep trees on small scenes).
+std::unique_ptr<Accel> make_ntree_accel(int n, int max_depth, bool with_linespace,
+                                        std::uint32_t max_leaf_prims = kDefaultMaxLeafPrims);
 }

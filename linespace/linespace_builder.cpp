@@ -17,7 +17,7 @@ LineSpaces build_line_spaces(const NTree& tree, const MaskAtlas& atlas) {
     // the loop over all inner nodes): OR the masks of the non-empty children.
     tbb::parallel_for(std::size_t(0), tree.nodes.size(), [&](std::size_t node) {
         std::uint64_t* out = ls.bits.data() + node * words;
-        const std::uint64_t* occ = tree.occupancy_of(std::uint32_t(node));
+        const OccupancyWord* occ = tree.occupancy_of(std::uint32_t(node));
         for (std::uint32_t c = 0; c < cells; ++c) {
             if (!NTree::is_occupied(occ, c)) continue;
             const std::uint64_t* mask = atlas.mask(c);

@@ -27,10 +27,8 @@ struct ChildBins {
     std::vector<std::uint32_t> prims;
 };
 
-/// Inner node `index`; its child slots follow those of the nodes before it.
-NTreeNode make_node(const Aabb& box, int n, std::uint32_t index, std::uint32_t depth) {
+NTreeNode make_node(const Aabb& box, int n, std::uint32_t depth) {
     NTreeNode node;
-    node.first_child = index * std::uint32_t(n) * std::uint32_t(n) * std::uint32_t(n);
     node.lo = box.lo;
     node.hi = box.hi;
     const Vec3 ext = box.hi - box.lo;
@@ -105,8 +103,9 @@ ChildBins bin_into_children(const Scene& scene, const NTreeNode& node, int n, fl
 struct BudgetLedger {
     const NTreeBuildConfig& config;
     std::uint64_t per_inner;
-    std::uint64_t at_least(std::uint64_t inner_nodes, std::uint64_t prim_refs) const {
-        return config.reserved_bytes + inner_nodes * per_inner + prim_refs * sizeof(std::uint32_t);
+    std::uint64_t at_least(std::uint64_t inner_nodes, std::uint64_t slots, std::uint64_t prim_refs) const {
+        return config.reserved_bytes + inner_nodes * per_inner + slots * sizeof(NTreeChild) +
+               prim_refs * sizeof(std::uint32_t);
     }
     bool over(std::uint64_t bytes) const { return config.memory_budget_bytes != 0 && bytes > config.memory_budget_bytes; }
 };
@@ -115,7 +114,7 @@ struct BudgetLedger {
 
 std::uint64_t ntree_inner_node_bytes(int n) {
     const std::uint64_t cells = std::uint64_t(n) * n * n;
-    return sizeof(NTreeNode) + cells * sizeof(NTreeChild) + (cells + 63) / 64 * sizeof(std::uint64_t);
+    return sizeof(NTreeNode) + (cells + 63) / 64 * sizeof(OccupancyWord);
 }
 
 Aabb ntree_root_box(const Aabb& bounds) {
@@ -144,25 +143,24 @@ NTree build_ntree(const Scene& scene, const NTreeBuildConfig& config) {
     for (std::uint32_t p = 0; p < scene.prim_count(); ++p)
         if (p >= scene.triangle_count() || !scene.degenerate[p]) root.prims.push_back(p);  // never hit otherwise
     // Even an empty tree is refused when the rest of the structure alone is over the budget.
-    if (ledger.over(ledger.at_least(root.prims.empty() ? 0 : 1, root.prims.size())))
-        refuse(config, ledger.at_least(root.prims.empty() ? 0 : 1, root.prims.size()),
-               "the rest of the structure, the root node and one reference per primitive");
+    const std::uint64_t minimum = ledger.at_least(root.prims.empty() ? 0 : 1, 0, root.prims.size());
+    if (ledger.over(minimum)) refuse(config, minimum, "the rest of the structure, the root and one id per primitive");
     if (root.prims.empty()) return tree;
 
     const float margin = binning_margin(scene.bounds);
     tree.root_box = ntree_root_box(scene.bounds);
     tree.root_max_abs = max_component(max(abs(tree.root_box.lo), abs(tree.root_box.hi)));
-    tree.nodes.push_back(make_node(tree.root_box, n, 0, 0));
+    tree.nodes.push_back(make_node(tree.root_box, n, 0));
     std::vector<PendingNode> level;
     level.push_back(std::move(root));
     const std::uint32_t cells = tree.cells_per_node();
 
     while (!level.empty()) {
-        tree.children.resize(tree.nodes.size() * std::size_t(cells));
-        tree.occupancy.resize(tree.nodes.size() * std::size_t(tree.occupancy_words), 0);
+        tree.occupancy.resize(tree.nodes.size() * std::size_t(tree.occupancy_words));
         std::uint64_t pending_refs = 0;
         for (const PendingNode& p : level) pending_refs += p.prims.size();
-        const std::uint64_t committed = ledger.at_least(tree.nodes.size(), tree.prim_ids.size() + pending_refs);
+        const std::uint64_t committed =
+            ledger.at_least(tree.nodes.size(), tree.children.size(), tree.prim_ids.size() + pending_refs);
 
         // Bin every node of the level; stop early once the references alone exceed the budget.
         std::vector<ChildBins> bins(level.size());
@@ -176,40 +174,44 @@ NTree build_ntree(const Scene& scene, const NTreeBuildConfig& config) {
         });
         if (over) refuse(config, committed + binned_refs * sizeof(std::uint32_t), "tree so far");
 
-        // Flatten: leaves append their ids, subdivided children become the next level.
+        // Flatten: each node's non-empty children get consecutive slots in cell order; leaves
+        // append their ids, subdivided children become nodes of the next level.
         std::vector<PendingNode> next;
         for (std::size_t i = 0; i < level.size(); ++i) {
             const std::uint32_t parent = level[i].node;
             level[i].prims = {};
-            const std::uint32_t depth = tree.nodes[parent].depth + 1;
+            const NTreeNode node = tree.nodes[parent];  // a copy: nodes grows below
+            tree.nodes[parent].first_child = std::uint32_t(tree.children.size());
+            OccupancyWord* occ = tree.occupancy.data() + std::size_t(parent) * tree.occupancy_words;
+            std::uint32_t rank = 0;
             for (std::uint32_t c = 0; c < cells; ++c) {
+                if ((c & 63u) == 0) occ[c >> 6].rank = rank;
                 const std::uint32_t begin = bins[i].offsets[c], count = bins[i].offsets[c + 1] - begin;
                 if (count == 0) continue;
-                tree.occupancy[std::size_t(parent) * tree.occupancy_words + (c >> 6)] |= std::uint64_t(1) << (c & 63u);
-                NTreeChild& slot = tree.children[std::size_t(parent) * cells + c];
-                const int x = int(c % n), y = int(c / n % n), z = int(c / (n * n));
-                const Aabb box = child_box(tree.nodes[parent], n, x, y, z);
-                const bool split = int(depth) < config.max_depth && count > config.max_leaf_prims &&
+                occ[c >> 6].bits |= std::uint64_t(1) << (c & 63u);
+                ++rank;
+                const Aabb box = child_box(node, n, int(c % n), int(c / n % n), int(c / (n * n)));
+                const bool split = int(node.depth) + 1 < config.max_depth && count > config.max_leaf_prims &&
                                    min_component(box.extent()) / float(n) >= 2.0f * margin;
+                const auto ids = bins[i].prims.begin() + begin;
                 if (split) {
-                    if ((tree.nodes.size() + 1) * std::uint64_t(cells) > 0xffffffffull)
-                        throw InputError("structure '" + config.spec + "': more inner nodes than 32-bit slots address");
-                    slot = {std::uint32_t(tree.nodes.size()), kInnerChild};
-                    tree.nodes.push_back(make_node(box, n, slot.first, depth));
-                    next.push_back({slot.first, {bins[i].prims.begin() + begin, bins[i].prims.begin() + begin + count}});
+                    tree.children.push_back({std::uint32_t(tree.nodes.size()), kInnerChild});
+                    tree.nodes.push_back(make_node(box, n, node.depth + 1));
+                    next.push_back({tree.children.back().first, {ids, ids + count}});
                 } else {
-                    slot = {std::uint32_t(tree.prim_ids.size()), count};
-                    tree.prim_ids.insert(tree.prim_ids.end(), bins[i].prims.begin() + begin,
-                                         bins[i].prims.begin() + begin + count);
+                    tree.children.push_back({std::uint32_t(tree.prim_ids.size()), count});
+                    tree.prim_ids.insert(tree.prim_ids.end(), ids, ids + count);
                 }
             }
+            if (tree.children.size() > 0xffffffffull || tree.prim_ids.size() > 0xffffffffull)
+                throw InputError("structure '" + config.spec + "': more slots than 32-bit indices address");
             bins[i] = {};
         }
         level = std::move(next);
         std::uint64_t refs = tree.prim_ids.size();
         for (const PendingNode& p : level) refs += p.prims.size();
-        if (ledger.over(ledger.at_least(tree.nodes.size(), refs)))
-            refuse(config, ledger.at_least(tree.nodes.size(), refs), "tree so far");
+        const std::uint64_t needed = ledger.at_least(tree.nodes.size(), tree.children.size(), refs);
+        if (ledger.over(needed)) refuse(config, needed, "tree so far");
     }
     tree.nodes.shrink_to_fit();
     tree.children.shrink_to_fit();

@@ -11,9 +11,12 @@
 namespace lsb {
 
 /// A node is subdivided while its depth is below d and it holds more than this many
-/// primitives: with N^3 children per subdivision, splitting a handful of primitives costs
-/// far more in empty slots than it saves in intersection tests.
-inline constexpr std::uint32_t kDefaultMaxLeafPrims = 4;
+/// primitives ("d is the maximal depth, not always needed", paper section 4). Each split
+/// costs N^3 child cells, so splitting a handful of primitives (or primitives larger than the
+/// children) multiplies references and steps for little gain. Measured on the bunny, primary
+/// rays: at N=9,d=3 a threshold of 4 makes 21,590 inner nodes and 3.4M references and traces
+/// about 1.5x slower than 16 (636 inner nodes, 0.3M references); 12..32 is flat for N=5..10.
+inline constexpr std::uint32_t kDefaultMaxLeafPrims = 16;
 
 struct NTreeBuildConfig {
     int n = 8;
@@ -28,7 +31,8 @@ struct NTreeBuildConfig {
     std::string spec;                          ///< structure name for error messages
 };
 
-/// Bytes an inner node costs in the tree: its record, N^3 child slots and occupancy bits.
+/// Bytes an inner node costs in the tree besides its children's slots: its record and its
+/// occupancy words.
 std::uint64_t ntree_inner_node_bytes(int n);
 
 /// The root box: the scene bounds with a thin or flat axis widened to 1/16 of the largest

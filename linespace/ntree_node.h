@@ -3,6 +3,9 @@
 /// by ntree_traversal. Every inner node has N x N x N equal children; only leaves hold
 /// primitive ids; an empty child is never entered. The root, when the tree is not empty, is
 /// inner node 0 (it is always subdivided), and inner nodes are numbered level by level.
+/// Only non-empty children have a slot, so a sparse node costs its occupancy bits, not N^3
+/// slots.
+#include <bit>
 #include <cstdint>
 #include <vector>
 
@@ -13,24 +16,32 @@ namespace lsb {
 inline constexpr int kNTreeMinN = 2, kNTreeMaxN = 16;
 inline constexpr int kNTreeMinDepth = 1, kNTreeMaxDepth = 8;
 
-/// One child slot of an inner node: empty (count 0), a leaf (count > 0 primitive ids from
-/// prim_ids[first]) or an inner node (count == kInnerChild, first = its node index).
+/// A non-empty child of an inner node: a leaf (count > 0 primitive ids from prim_ids[first])
+/// or an inner node (count == kInnerChild, first = its node index). Empty children have no
+/// slot: a node's slots are stored densely in cell order, found through its occupancy bits.
 struct NTreeChild {
     std::uint32_t first = 0;
     std::uint32_t count = 0;
 };
 inline constexpr std::uint32_t kInnerChild = 0xffffffffu;
 
+/// 64 child cells of a node: one bit per non-empty child, and how many of the node's
+/// children before these 64 are non-empty (the rank of the first slot of this word).
+struct OccupancyWord {
+    std::uint64_t bits = 0;
+    std::uint32_t rank = 0;
+};
+
 /// An inner node with the box data the traversal needs precomputed.
 struct NTreeNode {
-    Vec3 lo, hi;                  ///< the node's box
-    Vec3 cell;                    ///< extent of one child cell, (hi - lo) / N
-    Vec3 inv_cell;                ///< N / (hi - lo)
-    std::uint32_t first_child = 0;  ///< index of its N^3 child slots in NTree::children
+    Vec3 lo, hi;                    ///< the node's box
+    Vec3 cell;                      ///< extent of one child cell, (hi - lo) / N
+    Vec3 inv_cell;                  ///< N / (hi - lo)
+    std::uint32_t first_child = 0;  ///< slot of its first non-empty child in NTree::children
     std::uint32_t depth = 0;        ///< 0 for the root
 };
 
-/// Child cell (x, y, z) of a node, x fastest: the order of child slots, occupancy bits and
+/// Child cell (x, y, z) of a node, x fastest: the order of occupancy bits, child slots and
 /// atlas masks.
 constexpr std::uint32_t cell_index(int n, int x, int y, int z) {
     return std::uint32_t(x) + std::uint32_t(n) * (std::uint32_t(y) + std::uint32_t(n) * std::uint32_t(z));
@@ -60,21 +71,29 @@ struct NTree {
     Aabb root_box;                            ///< padded scene bounds (empty for an empty tree)
     float root_max_abs = 0;                   ///< largest |coordinate| of the root box
     std::vector<NTreeNode> nodes;             ///< inner nodes, root first
-    std::vector<NTreeChild> children;         ///< N^3 slots per inner node
-    std::vector<std::uint64_t> occupancy;     ///< per inner node, one bit per non-empty child
-    std::uint32_t occupancy_words = 0;        ///< words of occupancy per node
+    std::vector<OccupancyWord> occupancy;     ///< occupancy_words per inner node
+    std::uint32_t occupancy_words = 0;        ///< ceil(N^3 / 64)
+    std::vector<NTreeChild> children;         ///< the non-empty children of every inner node
     std::vector<std::uint32_t> prim_ids;      ///< the leaves' primitive ids
 
     bool empty() const { return nodes.empty(); }
     std::uint32_t cells_per_node() const { return std::uint32_t(n) * std::uint32_t(n) * std::uint32_t(n); }
-    const std::uint64_t* occupancy_of(std::uint32_t node) const {
+    const OccupancyWord* occupancy_of(std::uint32_t node) const {
         return occupancy.data() + std::size_t(node) * occupancy_words;
     }
-    static bool is_occupied(const std::uint64_t* occ, std::uint32_t cell) { return (occ[cell >> 6] >> (cell & 63u)) & 1u; }
-    /// Bytes of the node records, child slots and occupancy bits.
+    static bool is_occupied(const OccupancyWord* occ, std::uint32_t cell) {
+        return (occ[cell >> 6].bits >> (cell & 63u)) & 1u;
+    }
+    /// Slot of an occupied child cell: the node's first slot plus the cell's rank.
+    static std::uint32_t slot_of(const NTreeNode& node, const OccupancyWord* occ, std::uint32_t cell) {
+        const OccupancyWord& w = occ[cell >> 6];
+        const std::uint64_t below = (std::uint64_t(1) << (cell & 63u)) - 1;
+        return node.first_child + w.rank + std::uint32_t(std::popcount(w.bits & below));
+    }
+    /// Bytes of the node records, occupancy words and child slots.
     std::uint64_t node_bytes() const {
-        return nodes.capacity() * sizeof(NTreeNode) + children.capacity() * sizeof(NTreeChild) +
-               occupancy.capacity() * sizeof(std::uint64_t);
+        return nodes.capacity() * sizeof(NTreeNode) + occupancy.capacity() * sizeof(OccupancyWord) +
+               children.capacity() * sizeof(NTreeChild);
     }
     std::uint64_t prim_id_bytes() const { return prim_ids.capacity() * sizeof(std::uint32_t); }
 };

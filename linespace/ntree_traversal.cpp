@@ -14,7 +14,7 @@ constexpr float kInf = std::numeric_limits<float>::infinity();
 /// The 3D-DDA over one inner node's child grid (Algorithm 1, line 7).
 struct Walk {
     const NTreeNode* node;
-    const std::uint64_t* occupancy;
+    const OccupancyWord* occupancy;
     int cell[3];
     float t_next[3];  ///< t where the ray leaves the current cell along each axis
     float t_in;       ///< t where it entered the current cell
@@ -69,7 +69,7 @@ public:
             if constexpr (kCount) ++counters_.node_visits;
             const std::uint32_t cell = cell_index(n, w.cell[0], w.cell[1], w.cell[2]);
             const bool occupied = NTree::is_occupied(w.occupancy, cell);
-            const std::uint32_t slot = w.node->first_child + cell;
+            const std::uint32_t slot = occupied ? NTree::slot_of(*w.node, w.occupancy, cell) : 0;
             const int axis = w.t_next[0] <= w.t_next[1] ? (w.t_next[0] <= w.t_next[2] ? 0 : 2)
                                                         : (w.t_next[1] <= w.t_next[2] ? 1 : 2);
             const float t_out = w.t_next[axis];

@@ -270,20 +270,68 @@ TEST(NTree, AgreesBitForBitWithBruteForce) {
         for (int n : {2, 3, 4, 7}) {
             for (int d : {1, 2, 3}) {
                 for (bool ls : {false, true}) {
-                    auto accel = make_ntree_accel(n, d, ls);
-                    accel->build(c.scene, {});
-                    const std::string what = c.name + " " + accel->spec();
-                    TraceCounters counters;
-                    expect_identical(ref, trace(*accel, c.rays), c.rays, what);
-                    expect_identical(ref, trace(*accel, c.rays, &counters), c.rays, what + " (counting)");
-                    if (c.scene.prim_count() > 0 && c.name != "degenerate only") {
-                        EXPECT_GT(counters.node_visits, 0u) << what;
+                    for (std::uint32_t leaf : {1u, kDefaultMaxLeafPrims}) {  // deep trees, and the default
+                        auto accel = make_ntree_accel(n, d, ls, leaf);
+                        accel->build(c.scene, {});
+                        const std::string what = c.name + " " + accel->spec() + " leaf>" + std::to_string(leaf);
+                        TraceCounters counters;
+                        expect_identical(ref, trace(*accel, c.rays), c.rays, what);
+                        expect_identical(ref, trace(*accel, c.rays, &counters), c.rays, what + " (counting)");
+                        if (c.scene.prim_count() > 0 && c.name != "degenerate only") {
+                            EXPECT_GT(counters.node_visits, 0u) << what;
+                        }
+                        if (!ls) {
+                            EXPECT_EQ(counters.ls_lookups, 0u) << what;
+                        }
+                        EXPECT_LE(counters.ls_skips, counters.ls_lookups) << what;
                     }
-                    if (!ls) {
-                        EXPECT_EQ(counters.ls_lookups, 0u) << what;
-                    }
-                    EXPECT_LE(counters.ls_skips, counters.ls_lookups) << what;
                 }
+            }
+        }
+    }
+}
+
+TEST(NTreeBuilder, FlattenedTreeIsConsistent) {
+    for (const Case& c : cases()) {
+        for (std::uint32_t leaf : {1u, kDefaultMaxLeafPrims}) {
+            NTreeBuildConfig config;
+            config.n = 3;
+            config.max_depth = 3;
+            config.max_leaf_prims = leaf;
+            const NTree tree = build_ntree(c.scene, config);
+            if (tree.empty()) continue;
+            const std::string what = c.name + " leaf>" + std::to_string(leaf);
+            EXPECT_GT(min_component(tree.root_box.extent()), 0.0f) << what;  // flat scenes are padded
+            std::uint32_t deepest = 0;
+            for (std::uint32_t i = 0; i < tree.nodes.size(); ++i) {
+                const NTreeNode& node = tree.nodes[i];
+                deepest = std::max(deepest, node.depth);
+                EXPECT_LT(int(node.depth), config.max_depth) << what;
+                const OccupancyWord* occ = tree.occupancy_of(i);
+                std::uint32_t rank = 0;
+                for (std::uint32_t cell = 0; cell < tree.cells_per_node(); ++cell) {
+                    if ((cell & 63u) == 0) {
+                        ASSERT_EQ(occ[cell >> 6].rank, rank) << what;
+                    }
+                    if (!NTree::is_occupied(occ, cell)) continue;
+                    const std::uint32_t slot = NTree::slot_of(node, occ, cell);
+                    ASSERT_EQ(slot, node.first_child + rank++) << what;
+                    const NTreeChild& child = tree.children[slot];
+                    if (child.count == kInnerChild) {
+                        const NTreeNode& sub = tree.nodes[child.first];
+                        EXPECT_EQ(sub.depth, node.depth + 1) << what;
+                        const Aabb box = child_box(node, tree.n, int(cell % 3), int(cell / 3 % 3), int(cell / 9));
+                        EXPECT_TRUE(sub.lo == box.lo && sub.hi == box.hi) << what;
+                    } else {
+                        EXPECT_GT(child.count, 0u) << what;
+                        EXPECT_LE(std::uint64_t(child.first) + child.count, tree.prim_ids.size()) << what;
+                    }
+                }
+                const std::size_t end = i + 1 < tree.nodes.size() ? tree.nodes[i + 1].first_child : tree.children.size();
+                EXPECT_EQ(end - node.first_child, rank) << what;
+            }
+            if (leaf == 1 && c.scene.prim_count() >= 100) {
+                EXPECT_EQ(deepest, 2u) << what << ": deep tree expected";
             }
         }
     }
@@ -366,7 +414,7 @@ TEST(NTree, MemoryBudgetRefusesWithTheEstimate) {
     }
     // The tree alone: refused while growing, with the same kind of message.
     options.memory_budget_bytes = 20000;
-    EXPECT_THROW(make_ntree_accel(4, 3, false)->build(scene, options), InputError);
+    EXPECT_THROW(make_ntree_accel(4, 3, false, 1)->build(scene, options), InputError);
     // Within a generous budget both build.
     options.memory_budget_bytes = 1ull << 30;
     EXPECT_NO_THROW(make_ntree_accel(4, 3, false)->build(scene, options));
