@@ -53,7 +53,10 @@ void add_bench(CLI::App& app, lsb::BenchOptions& o) {
 }
 
 void add_sweep(CLI::App& app, lsb::SweepOptions& o) {
-    auto* c = app.add_subcommand("sweep", "Run a plan of scene x structure x batch rows into comparison CSVs");
+    auto* c = app.add_subcommand("sweep",
+                                 "Run a plan of scene x structure x batch rows into DIR/results.csv: record once, "
+                                 "verify against Embree, time. Exit 1 when a row mismatches; a structure that "
+                                 "refuses (memory budget) is a 'failed' row and the sweep goes on");
     c->add_option("--plan", o.plan, "plan CSV (see harness/plans/)")->required();
     c->add_option("--out", o.out, "output folder: rays/<scene>-r<res>-b<bounces>-v<view>/ and results.csv")->required();
     c->add_flag("--resume", o.resume, "skip rows already in the output CSV");
