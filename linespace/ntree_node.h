@@ -84,11 +84,15 @@ struct NTree {
     static bool is_occupied(const OccupancyWord* occ, std::uint32_t cell) {
         return (occ[cell >> 6].bits >> (cell & 63u)) & 1u;
     }
-    /// Slot of an occupied child cell: the node's first slot plus the cell's rank.
-    static std::uint32_t slot_of(const NTreeNode& node, const OccupancyWord* occ, std::uint32_t cell) {
+    /// Non-empty children before `cell` in its node.
+    static std::uint32_t rank_of(const OccupancyWord* occ, std::uint32_t cell) {
         const OccupancyWord& w = occ[cell >> 6];
         const std::uint64_t below = (std::uint64_t(1) << (cell & 63u)) - 1;
-        return node.first_child + w.rank + std::uint32_t(std::popcount(w.bits & below));
+        return w.rank + std::uint32_t(std::popcount(w.bits & below));
+    }
+    /// Slot of an occupied child cell: the node's first slot plus the cell's rank.
+    static std::uint32_t slot_of(const NTreeNode& node, const OccupancyWord* occ, std::uint32_t cell) {
+        return node.first_child + rank_of(occ, cell);
     }
     /// Bytes of the node records, occupancy words and child slots.
     std::uint64_t node_bytes() const {

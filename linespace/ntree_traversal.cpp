@@ -11,14 +11,33 @@ namespace {
 
 constexpr float kInf = std::numeric_limits<float>::infinity();
 
-/// The 3D-DDA over one inner node's child grid (Algorithm 1, line 7).
+/// The 3D-DDA over one inner node's child grid (Algorithm 1, line 7). The crossing of the
+/// plane k of axis a is t_base[a] + k * t_delta[a], evaluated afresh at every step (no
+/// accumulated rounding); a parallel axis has t_base = inf and t_delta = 0.
 struct Walk {
-    const NTreeNode* node;
     const OccupancyWord* occupancy;
+    std::uint32_t first_child;
     int cell[3];
     float t_next[3];  ///< t where the ray leaves the current cell along each axis
+    float t_base[3], t_delta[3];
     float t_in;       ///< t where it entered the current cell
     float t_end;      ///< end of the ray's interval in the node
+};
+
+/// Primitive ids tested last by a ray: a primitive in several leaves along the ray is tested
+/// once per visit otherwise. Skipping a repeat cannot change a result (same primitive, same t).
+class Mailbox {
+public:
+    bool seen_or_insert(std::uint32_t prim) {
+        for (std::uint32_t id : ids_)
+            if (id == prim) return true;
+        ids_[next_++ & 7u] = prim;
+        return false;
+    }
+
+private:
+    std::uint32_t ids_[8] = {kNoHit, kNoHit, kNoHit, kNoHit, kNoHit, kNoHit, kNoHit, kNoHit};
+    std::uint32_t next_ = 0;
 };
 
 /// Per-ray constants of the walk.
@@ -34,12 +53,8 @@ struct RayFrame {
         for (int a = 0; a < 3; ++a) step[a] = r.dir[a] > 0.0f ? 1 : (r.dir[a] < 0.0f ? -1 : 0);
     }
 
-    /// t where the ray crosses the far plane of child `c` along axis a (inf if parallel).
-    float crossing(const NTreeNode& node, int a, int c) const {
-        if (step[a] == 0) return kInf;
-        const float plane = node.lo[a] + float(step[a] > 0 ? c + 1 : c) * node.cell[a];
-        return (plane - org[a]) * inv_dir[a];
-    }
+    /// The far plane of child c along axis a: c + 1 for a positive direction, c otherwise.
+    int far_plane(int a, int c) const { return step[a] > 0 ? c + 1 : c; }
 
     /// Patch of `face` that holds the point at t of the line, clamped into the face.
     std::uint32_t patch_at(const NTreeNode& node, int n, int face, float t) const {
@@ -69,7 +84,7 @@ public:
             if constexpr (kCount) ++counters_.node_visits;
             const std::uint32_t cell = cell_index(n, w.cell[0], w.cell[1], w.cell[2]);
             const bool occupied = NTree::is_occupied(w.occupancy, cell);
-            const std::uint32_t slot = occupied ? NTree::slot_of(*w.node, w.occupancy, cell) : 0;
+            const std::uint32_t slot = occupied ? w.first_child + NTree::rank_of(w.occupancy, cell) : 0;
             const int axis = w.t_next[0] <= w.t_next[1] ? (w.t_next[0] <= w.t_next[2] ? 0 : 2)
                                                         : (w.t_next[1] <= w.t_next[2] ? 1 : 2);
             const float t_out = w.t_next[axis];
@@ -79,7 +94,7 @@ public:
                 --depth_;
             } else {
                 w.t_in = t_out;
-                w.t_next[axis] = ray_.crossing(*w.node, axis, w.cell[axis]);
+                w.t_next[axis] = w.t_base[axis] + float(ray_.far_plane(axis, w.cell[axis])) * w.t_delta[axis];
             }
             if (!occupied) continue;  // Algorithm 1, line 8: empty children are never entered
             const NTreeChild child = tree_.children[slot];
@@ -87,9 +102,10 @@ public:
                 enter(child.first);
                 continue;
             }
-            if constexpr (kCount) counters_.prim_tests += child.count;
             const std::uint32_t* ids = tree_.prim_ids.data() + child.first;
             for (std::uint32_t i = 0; i < child.count; ++i) {
+                if (mailbox_.seen_or_insert(ids[i])) continue;
+                if constexpr (kCount) ++counters_.prim_tests;
                 if constexpr (kAnyHit) {
                     float t;
                     if (intersect_primitive(scene_, ids[i], pr_, ray_.tnear, ray_.tfar, t)) return true;
@@ -129,14 +145,16 @@ private:
                 return false;
         }
         Walk& w = stack_[depth_++];
-        w.node = &node;
         w.occupancy = tree_.occupancy_of(index);
+        w.first_child = node.first_child;
         w.t_in = t0;
         w.t_end = t1;
         for (int a = 0; a < 3; ++a) {
             const float f = (ray_.org[a] + t0 * ray_.dir[a] - node.lo[a]) * node.inv_cell[a];
             w.cell[a] = int(std::clamp(f, 0.0f, float(tree_.n - 1)));
-            w.t_next[a] = ray_.crossing(node, a, w.cell[a]);
+            w.t_base[a] = ray_.step[a] == 0 ? kInf : (node.lo[a] - ray_.org[a]) * ray_.inv_dir[a];
+            w.t_delta[a] = ray_.step[a] == 0 ? 0.0f : node.cell[a] * ray_.inv_dir[a];
+            w.t_next[a] = w.t_base[a] + float(ray_.far_plane(a, w.cell[a])) * w.t_delta[a];
         }
         return true;
     }
@@ -164,6 +182,7 @@ private:
     TraceCounters& counters_;
     Walk stack_[kNTreeMaxDepth + 1];
     int depth_ = 0;
+    Mailbox mailbox_;
 };
 
 template <bool kLineSpace, bool kCount>
