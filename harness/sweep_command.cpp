@@ -129,6 +129,7 @@ private:
 
     void use_scene(const std::string& arg) {
         if (arg == state_.scene_arg) return;
+        state_.reference.reset();  // before the scene it was built over
         state_ = SweepState{};
         state_.scene_arg = arg;
         try {
