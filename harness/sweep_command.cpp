@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 
 #include <chrono>
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <map>
@@ -253,6 +254,8 @@ private:
 
 int run_sweep(const SweepOptions& o) {
     check_timing_settings({o.threads, o.repetitions, o.min_time_s});
+    if (!(o.relative_tolerance >= 0) || !std::isfinite(o.relative_tolerance))
+        throw InputError(fmt::format("--tolerance {} must be a number >= 0", o.relative_tolerance));
     const std::vector<PlanRow> plan = read_plan(o.plan);
     std::error_code ec;
     std::filesystem::create_directories(o.out + "/rays", ec);
