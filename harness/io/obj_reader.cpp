@@ -33,7 +33,7 @@ IndexedMesh read_obj(const std::string& file, const std::string& file_name) {
     IndexedMesh mesh;
     mesh.vertices.reserve(vertex_count);
     for (std::size_t i = 0; i < vertex_count; ++i) {
-        const Vec3 v(float(positions[3 * i]), float(positions[3 * i + 1]), float(positions[3 * i + 2]));
+        const Vec3 v{float(positions[3 * i]), float(positions[3 * i + 1]), float(positions[3 * i + 2])};
         if (!is_finite(v)) throw InputError(file_name + ": OBJ vertex " + std::to_string(i + 1) + " has a NaN or infinite coordinate");
         mesh.vertices.push_back(v);
     }
