@@ -12,8 +12,8 @@ namespace {
 
 constexpr float kInf = std::numeric_limits<float>::infinity();
 
-/// Revelles et al. (2000), table 3: the next child after `child` when the ray leaves it
-/// through its far plane normal to x, y or z; 8 = it leaves the parent. Indices are in the
+/// The next-node table of Revelles et al. (2000): the next child after `child` when the ray
+/// leaves it through its far plane normal to x, y or z; 8 = it leaves the parent. Indices are in the
 /// mirrored frame, where every direction component is >= 0.
 constexpr std::uint8_t kNextChild[8][3] = {
     {4, 2, 1}, {5, 3, 8}, {6, 8, 3}, {7, 8, 8}, {8, 6, 5}, {8, 7, 8}, {8, 8, 7}, {8, 8, 8},
@@ -58,7 +58,9 @@ inline void set_midplanes(NodeSpan& s, const OctreeRay& r) {
 }
 
 /// Revelles' first_node: the entry plane is the one of the largest t0; the first child lies
-/// in the upper half of each axis whose midplane is crossed before that entry.
+/// in the upper half of each axis whose midplane is crossed before that entry. tm = -inf (a
+/// parallel ray in the upper half) counts as crossed even when the entry itself is -inf,
+/// which happens only when every component of the direction is parallel (denormal).
 inline int first_child(const NodeSpan& s) {
     const int entry = s.t0[0] > s.t0[1] && s.t0[0] > s.t0[2] ? 0 : (s.t0[1] > s.t0[2] ? 1 : 2);
     const float t_entry = s.t0[entry];
