@@ -96,6 +96,14 @@ int main(int argc, char** argv) {
     add_bench(app, bench);
     add_sweep(app, sweep);
     add_render(app, render);
+    bool known = argc < 2 || argv[1][0] == '-';
+    for (const CLI::App* sub : app.get_subcommands([](const CLI::App*) { return true; }))
+        known |= argc > 1 && sub->get_name() == argv[1];
+    if (!known) {
+        fmt::print(stderr, "lsbench: error: unknown command '{}' (accepted: record, verify, bench, sweep, render)\n",
+                   argv[1]);
+        return 2;
+    }
     try {
         app.parse(argc, argv);
     } catch (const CLI::CallForHelp& e) {
