@@ -35,6 +35,7 @@ public:
         if (with_linespace_) {
             // Charged before anything is allocated: the atlas and one line space per inner node.
             config.reserved_bytes = MaskAtlas::bytes_for(n_);
+            config.reserved_what = "mask atlas";
             config.extra_bytes_per_inner = line_space_bytes(n_);
         }
         tree_ = build_ntree(scene, config);

@@ -30,7 +30,9 @@ public:
     /// Computes the N^3 masks, parallel over groups of 512 shafts (whole cache lines).
     explicit MaskAtlas(int n, int margin = kAtlasCellMargin);
 
-    /// Bytes the atlas of N holds: N^3 masks of shaft_words(N) words (N = 10: 18.75 MB).
+    /// Bytes the atlas of N holds: N^3 masks of shaft_words(N) words, about 15 N^7 bits
+    /// (N = 10: 18.75 MB; N = 16: 503 MB, i.e. 4 Gbit). Every N is computed in full; the
+    /// build's memory budget is what refuses a large one.
     static std::uint64_t bytes_for(int n);
 
     int n() const { return n_; }

@@ -90,24 +90,31 @@ ChildBins bin_into_children(const Scene& scene, const NTreeNode& node, int n, fl
     return bins;
 }
 
-/// Refuses the build with the estimate in the message.
-[[noreturn]] void refuse(const NTreeBuildConfig& config, std::uint64_t needed, const char* what) {
-    auto mb = [](std::uint64_t b) { return std::to_string((b + (1u << 20) - 1) >> 20); };
-    throw InputError("structure '" + config.spec + "' needs at least " + std::to_string(needed) + " bytes (" +
-                     mb(needed) + " MB; " + what + ") but the memory budget is " +
-                     std::to_string(config.memory_budget_bytes) + " bytes (" + mb(config.memory_budget_bytes) +
-                     " MB)");
-}
-
-/// What the structure will hold at least, given the tree so far and the pending references.
+/// What the structure will hold at least, given the tree so far and the pending references;
+/// refuses the build, with that estimate by part, once it is over the budget.
 struct BudgetLedger {
     const NTreeBuildConfig& config;
     std::uint64_t per_inner;
+
     std::uint64_t at_least(std::uint64_t inner_nodes, std::uint64_t slots, std::uint64_t prim_refs) const {
         return config.reserved_bytes + inner_nodes * per_inner + slots * sizeof(NTreeChild) +
                prim_refs * sizeof(std::uint32_t);
     }
     bool over(std::uint64_t bytes) const { return config.memory_budget_bytes != 0 && bytes > config.memory_budget_bytes; }
+
+    void check(std::uint64_t inner_nodes, std::uint64_t slots, std::uint64_t prim_refs) const {
+        const std::uint64_t needed = at_least(inner_nodes, slots, prim_refs);
+        if (!over(needed)) return;
+        auto mb = [](std::uint64_t b) { return std::to_string((b + (1u << 20) - 1) >> 20) + " MB"; };
+        const char* nodes = config.extra_bytes_per_inner ? " inner nodes with line spaces " : " inner nodes ";
+        std::string parts = std::to_string(inner_nodes) + nodes + mb(inner_nodes * per_inner) + ", " +
+                            std::to_string(slots) + " child slots " + mb(slots * sizeof(NTreeChild)) + ", " +
+                            std::to_string(prim_refs) + " primitive ids " + mb(prim_refs * sizeof(std::uint32_t));
+        if (config.reserved_bytes) parts = config.reserved_what + " " + mb(config.reserved_bytes) + ", " + parts;
+        throw InputError("structure '" + config.spec + "' needs at least " + std::to_string(needed) + " bytes (" +
+                         mb(needed) + ": " + parts + ") but the memory budget is " +
+                         std::to_string(config.memory_budget_bytes) + " bytes (" + mb(config.memory_budget_bytes) + ")");
+    }
 };
 
 }  // namespace
@@ -143,8 +150,7 @@ NTree build_ntree(const Scene& scene, const NTreeBuildConfig& config) {
     for (std::uint32_t p = 0; p < scene.prim_count(); ++p)
         if (p >= scene.triangle_count() || !scene.degenerate[p]) root.prims.push_back(p);  // never hit otherwise
     // Even an empty tree is refused when the rest of the structure alone is over the budget.
-    const std::uint64_t minimum = ledger.at_least(root.prims.empty() ? 0 : 1, 0, root.prims.size());
-    if (ledger.over(minimum)) refuse(config, minimum, "the rest of the structure, the root and one id per primitive");
+    ledger.check(root.prims.empty() ? 0 : 1, 0, root.prims.size());
     if (root.prims.empty()) return tree;
 
     const float margin = binning_margin(scene.bounds);
@@ -159,8 +165,8 @@ NTree build_ntree(const Scene& scene, const NTreeBuildConfig& config) {
         tree.occupancy.resize(tree.nodes.size() * std::size_t(tree.occupancy_words));
         std::uint64_t pending_refs = 0;
         for (const PendingNode& p : level) pending_refs += p.prims.size();
-        const std::uint64_t committed =
-            ledger.at_least(tree.nodes.size(), tree.children.size(), tree.prim_ids.size() + pending_refs);
+        const std::uint64_t refs_so_far = tree.prim_ids.size() + pending_refs;
+        const std::uint64_t committed = ledger.at_least(tree.nodes.size(), tree.children.size(), refs_so_far);
 
         // Bin every node of the level; stop early once the references alone exceed the budget.
         std::vector<ChildBins> bins(level.size());
@@ -172,7 +178,7 @@ NTree build_ntree(const Scene& scene, const NTreeBuildConfig& config) {
             const std::uint64_t refs = binned_refs += bins[i].prims.size();
             if (ledger.over(committed + refs * sizeof(std::uint32_t))) over = true;
         });
-        if (over) refuse(config, committed + binned_refs * sizeof(std::uint32_t), "tree so far");
+        if (over) ledger.check(tree.nodes.size(), tree.children.size(), refs_so_far + binned_refs);
 
         // Flatten: each node's non-empty children get consecutive slots in cell order; leaves
         // append their ids, subdivided children become nodes of the next level.
@@ -210,8 +216,7 @@ NTree build_ntree(const Scene& scene, const NTreeBuildConfig& config) {
         level = std::move(next);
         std::uint64_t refs = tree.prim_ids.size();
         for (const PendingNode& p : level) refs += p.prims.size();
-        const std::uint64_t needed = ledger.at_least(tree.nodes.size(), tree.children.size(), refs);
-        if (ledger.over(needed)) refuse(config, needed, "tree so far");
+        ledger.check(tree.nodes.size(), tree.children.size(), refs);
     }
     tree.nodes.shrink_to_fit();
     tree.children.shrink_to_fit();

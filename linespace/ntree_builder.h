@@ -23,10 +23,11 @@ struct NTreeBuildConfig {
     int max_depth = 3;
     std::uint32_t max_leaf_prims = kDefaultMaxLeafPrims;
     /// Budget check (0: none). The structure's other parts (the mask atlas, one line space
-    /// per inner node) are charged through the two fields below so that the build is
+    /// per inner node) are charged through the fields below so that the build is
     /// refused before they are allocated.
     std::uint64_t memory_budget_bytes = 0;
     std::uint64_t reserved_bytes = 0;          ///< bytes the structure holds besides the tree
+    std::string reserved_what;                 ///< what they are, for the message
     std::uint64_t extra_bytes_per_inner = 0;   ///< bytes per inner node besides its slots
     std::string spec;                          ///< structure name for error messages
 };
