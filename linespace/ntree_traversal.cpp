@@ -139,12 +139,7 @@ private:
         const float t0 = std::max(line_in, ray_.tnear), t1 = std::min(line_out, ray_.tfar);
         if (!(t0 <= t1)) return false;
         if constexpr (kCount) counters_.node_visits += index == 0;  // other nodes count as cells of their parent
-        if constexpr (kLineSpace) {
-            if (ray_.scale <= ls_->max_ray_scale[node.depth] && skip_by_line_space(index, node, line_in, axis_in,
-                                                                                  line_out, axis_out))
-                return false;
-        }
-        Walk& w = stack_[depth_++];
+        Walk& w = stack_[depth_];
         w.occupancy = tree_.occupancy_of(index);
         w.first_child = node.first_child;
         w.t_in = t0;
@@ -156,6 +151,16 @@ private:
             w.t_delta[a] = ray_.step[a] == 0 ? 0.0f : node.cell[a] * ray_.inv_dir[a];
             w.t_next[a] = w.t_base[a] + float(ray_.far_plane(a, w.cell[a])) * w.t_delta[a];
         }
+        if constexpr (kLineSpace) {
+            // When the first cell is non-empty the shaft touches it, so the lookup cannot skip:
+            // save it (a ray leaving a surface starts in such a cell at every level).
+            const bool first_cell_empty =
+                !NTree::is_occupied(w.occupancy, cell_index(tree_.n, w.cell[0], w.cell[1], w.cell[2]));
+            if (first_cell_empty && ray_.scale <= ls_->max_ray_scale[node.depth] &&
+                skip_by_line_space(index, node, line_in, axis_in, line_out, axis_out))
+                return false;
+        }
+        ++depth_;
         return true;
     }
 

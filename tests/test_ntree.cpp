@@ -192,8 +192,9 @@ std::vector<Case> make_cases() {
     }
     {
         Case c;
-        c.name = "far from the origin";
-        add_soup(c.scene, rng, {Vec3(1000.0f), Vec3(1001.0f)}, 200, 0.05f);
+        c.name = "far from the origin";  // two clusters in opposite corners of [1000, 1001]^3
+        add_soup(c.scene, rng, {Vec3(1000.0f), Vec3(1000.3f)}, 100, 0.05f);
+        add_soup(c.scene, rng, {Vec3(1000.7f), Vec3(1001.0f)}, 100, 0.05f);
         cases.push_back(std::move(c));
     }
     {
