@@ -590,6 +590,14 @@ TEST(ObjReader, PositionsAndFanTriangulatedFaces) {
     expect_quad_and_triangle(load_scene(write_gzip(dir.file("tiny.obj.gz"), obj)));
 }
 
+TEST(ObjReader, LongExponentsWithinNineDigitsStillLoad) {
+    TempDir dir;
+    const Scene scene = load_scene(write_file(dir.file("exponents.obj"), "v 0 0 0\nv 1e0 0 0\nv 0 1E-000000000000001 0\n"
+                                                                        "v 1e-999999999 0 1\ng e12345678901\nf 1 2 3 4\n"));
+    EXPECT_EQ(scene.vertices[2], Vec3(0, 0.1f, 0));
+    EXPECT_EQ(scene.vertices[3], Vec3(0, 0, 1));  // underflows to 0, as tinyobjloader reads it
+}
+
 TEST(ObjReader, MalformedFilesAreInputErrors) {
     TempDir dir;
     std::mt19937 rng(13);
@@ -601,6 +609,9 @@ TEST(ObjReader, MalformedFilesAreInputErrors) {
         {"index_out_of_range.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 4\n"},
         {"relative_index_out_of_range.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 -4\n"},
         {"zero_index.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 0 1 2\n"},
+        // tinyobjloader overflows an int on this exponent (UBSan, tests/fuzz) or reads it as 0.
+        {"overlong_exponent.obj", "v 0 0 0\nv 1 0 0\nv 0 1e2147483648 0\nf 1 2 3\n"},
+        {"overlong_exponent_vn.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nvn 0 0 1.E-00009999999999\nf 1 2 3\n"},
         {"garbage.obj", garbage},
     };
     for (const auto& [name, bytes] : cases) {

@@ -2,6 +2,7 @@
 
 #include <tiny_obj_loader.h>
 
+#include <algorithm>
 #include <limits>
 
 #include "harness/core/error.h"
@@ -16,12 +17,31 @@ std::string first_line(const std::string& message) {
     return message.substr(0, end);
 }
 
+/// tinyobjloader's number parser overflows a signed int (undefined behaviour) on exponents
+/// of 2147483648 and up, and silently reads other over-long exponents as 0: refuse any
+/// exponent of more than 9 significant digits before it sees one (found by tests/fuzz).
+void refuse_overlong_exponents(const std::string& file, const std::string& file_name) {
+    for (std::size_t i = 1; i < file.size(); ++i) {
+        const char c = file[i], before = file[i - 1];
+        if ((c != 'e' && c != 'E') || !((before >= '0' && before <= '9') || before == '.')) continue;
+        std::size_t j = i + 1;
+        if (j < file.size() && (file[j] == '+' || file[j] == '-')) ++j;
+        while (j < file.size() && file[j] == '0') ++j;
+        std::size_t digits = 0;
+        while (j + digits < file.size() && file[j + digits] >= '0' && file[j + digits] <= '9') ++digits;
+        if (digits > 9)
+            throw InputError(file_name + ": OBJ line " + std::to_string(1 + std::count(file.begin(), file.begin() + i, '\n')) +
+                             " has a number with an exponent of more than 9 digits");
+    }
+}
+
 }  // namespace
 
 IndexedMesh read_obj(const std::string& file, const std::string& file_name) {
     tinyobj::ObjReaderConfig config;
     config.triangulate = false;  // fan-triangulated below, as SOURCES.md counts triangles
     config.vertex_color = false;
+    refuse_overlong_exponents(file, file_name);
     tinyobj::ObjReader reader;
     if (!reader.ParseFromString(file, std::string(), config))
         throw InputError(file_name + ": invalid OBJ file (" + first_line(reader.Error()) + ")");
