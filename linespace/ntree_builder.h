@@ -15,7 +15,9 @@ namespace lsb {
 /// costs N^3 child cells, so splitting a handful of primitives (or primitives larger than the
 /// children) multiplies references and steps for little gain. Measured on the bunny, primary
 /// rays: at N=9,d=3 a threshold of 4 makes 21,590 inner nodes and 3.4M references and traces
-/// about 1.5x slower than 16 (636 inner nodes, 0.3M references); 12..32 is flat for N=5..10.
+/// about 1.3x slower than 16 (636 inner nodes, 0.3M references); 12..32 is flat for N=5..10.
+/// A node whose children would be narrower than twice the binning margin is not split either
+/// (below that, every primitive lands in the neighbours as well).
 inline constexpr std::uint32_t kDefaultMaxLeafPrims = 16;
 
 struct NTreeBuildConfig {

@@ -5,7 +5,8 @@
 /// with an explicit stack of such walks; empty children are stepped over, inner children are
 /// entered, leaves are tested with the shared intersector. Closest hit stops once the best t is
 /// at or before the entry of the next cell (everything before it has been tested); any hit
-/// stops at the first hit in [tnear, tfar].
+/// stops at the first hit in [tnear, tfar]. An 8-entry mailbox skips re-testing a primitive
+/// met again in the next leaves (same primitive, same t: the result cannot change).
 ///
 /// Counters: node_visits counts the root and every child cell a walk steps through, empty
 /// ones included (as a grid counts its cells); a skip saves the cells of the skipped node.
@@ -16,7 +17,8 @@
 /// patches of the slab faces they lie on (clamped into the face: a point on a patch edge, box
 /// edge or corner lies in every closed patch that contains it, and any one of them gives a
 /// shaft whose hull holds the segment), and an empty shaft skips all children. Entry and exit
-/// faces are the faces of the entry and exit slab axes, so they always differ.
+/// faces are the faces of the entry and exit slab axes, so they always differ. No lookup is
+/// made when the walk's first cell is non-empty: the shaft touches that cell, it cannot skip.
 ///
 /// Why a skip never loses a hit: a primitive hit at t in the node's interval has a point q of
 /// the exact ray within float error e of it; q lies in (or within e of) some child C, and C
