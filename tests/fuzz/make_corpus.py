@@ -1,0 +1,102 @@
+#!/usr/bin/env python3
+"""Writes the seed corpus of the fuzz targets into corpus/<target>/: small valid files of every
+form each reader accepts (the fuzzer mutates from there). Deterministic; rerun after a change.
+corpus/<target>/regression_* are inputs that once crashed a target: not generated, keep them."""
+import gzip
+import os
+import struct
+import zlib
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+
+
+def put(target, name, data):
+    folder = os.path.join(HERE, "corpus", target)
+    os.makedirs(folder, exist_ok=True)
+    with open(os.path.join(folder, name), "wb") as f:
+        f.write(data if isinstance(data, bytes) else data.encode())
+
+
+VERTS = [(0, 0, 0), (1, 0, 0), (1, 1, 0), (0, 1, 0), (0.5, 0.5, 1.25)]
+FACES = [(0, 1, 2, 3), (0, 1, 4)]
+
+ASCII_PLY = (
+    "ply\nformat ascii 1.0\ncomment a quad and a triangle\n"
+    "element vertex 5\nproperty float x\nproperty float y\nproperty float z\nproperty uchar red\n"
+    "element face 2\nproperty list uchar int vertex_indices\n"
+    "element edge 1\nproperty int vertex1\nproperty list uchar float weights\n"
+    "end_header\n"
+    + "".join(f"{x} {y} {z} 7\n" for x, y, z in VERTS)
+    + "".join(f"{len(f)} {' '.join(map(str, f))}\n" for f in FACES)
+    + "3 2 0.5 0.25\n"
+)
+
+
+def binary_ply(order, xyz_type="d", index_type="I", index_name="uint"):
+    fmt = "binary_little_endian" if order == "<" else "binary_big_endian"
+    type_name = {"d": "double", "f": "float", "h": "short"}[xyz_type]
+    head = (
+        f"ply\nformat {fmt} 1.0\nelement vertex 5\n"
+        f"property {type_name} x\nproperty short s\nproperty {type_name} y\nproperty list uchar float extra\n"
+        f"property {type_name} z\nelement face 2\nproperty list uchar {index_name} vertex_index\n"
+        "property float quality\nend_header\n"
+    ).encode()
+    body = b""
+    for x, y, z in VERTS:
+        body += struct.pack(order + xyz_type, x if xyz_type != "h" else int(x))
+        body += struct.pack(order + "h", -3)
+        body += struct.pack(order + xyz_type, y if xyz_type != "h" else int(y))
+        body += struct.pack(order + "Bff", 2, 1.5, 2.5)
+        body += struct.pack(order + xyz_type, z if xyz_type != "h" else int(z))
+    for f in FACES:
+        body += struct.pack(order + "B", len(f)) + b"".join(struct.pack(order + index_type, i) for i in f)
+        body += struct.pack(order + "f", 0.5)
+    return head + body
+
+
+put("fuzz_ply", "ascii.ply", ASCII_PLY)
+put("fuzz_ply", "ascii_crlf.ply", ASCII_PLY.replace("\n", "\r\n"))
+put("fuzz_ply", "triangle.ply",
+    "ply\nformat ascii 1.0\nelement vertex 3\nproperty double x\nproperty double y\nproperty double z\n"
+    "element face 1\nproperty list uint8 uint32 vertex_indices\nend_header\n0 0 0\n1 0 0\n0 1 -1e-3\n3 0 1 2\n")
+put("fuzz_ply", "binary_le.ply", binary_ply("<"))
+put("fuzz_ply", "binary_be.ply", binary_ply(">", "f", "i", "int"))
+put("fuzz_ply", "binary_short.ply", binary_ply("<", "h", "H", "ushort"))
+
+OBJ = (
+    "# a quad and a triangle\nmtllib none.mtl\no thing\n"
+    + "".join(f"v {x} {y} {z}\n" for x, y, z in VERTS)
+    + "vt 0 0\nvt 1 0.5\nvn 0 0 1\ng quad\nusemtl red\ns 1\nf 1/1/1 2/2/1 3/1/1 4/2/1\n"
+    "g tri\ns off\nf -5//1 -4//1 -1//1\nl 1 2\n"
+)
+put("fuzz_obj", "quad_and_triangle.obj", OBJ)
+put("fuzz_obj", "crlf.obj", OBJ.replace("\n", "\r\n"))
+put("fuzz_obj", "pentagon.obj",
+    "v 0 0 0\nv 1 0 0\nv 1.5 1 0\nv 0.5 1.5 0\nv -0.5 1 0\nv 0 0 1 1\nf 1 2 3 4 5\nf 1/1 2/1 6/1\n"
+    "v 1e-3 2e+2 -3.5e-1\nf 7 1 2 \\\n")
+
+put("fuzz_gzip", "ascii_ply.gz", gzip.compress(ASCII_PLY.encode(), mtime=0))
+put("fuzz_gzip", "obj.gz", gzip.compress(OBJ.encode(), mtime=0))
+put("fuzz_gzip", "two_members.gz", gzip.compress(b"ply\n", mtime=0) + gzip.compress(b"format ascii 1.0\n", mtime=0))
+put("fuzz_gzip", "empty_member.gz", gzip.compress(b"", mtime=0))
+put("fuzz_gzip", "stored.gz", gzip.compress(OBJ.encode(), compresslevel=0, mtime=0))
+
+
+# Named .batch, not .rays: the repository ignores *.rays (recorded batches).
+def batch(kind, rays, scene_hash=0x1234ABCD5678EF90, view=0, resolution=2):
+    payload = b"".join(struct.pack("<8f", *r) for r in rays)
+    head = struct.pack("<8sIIQQIII", b"LSBRAYS\0", 1, kind, len(rays), scene_hash, view, resolution, zlib.crc32(payload))
+    return head + struct.pack("<I", zlib.crc32(head)) + payload
+
+
+INF = float("inf")
+RAYS = [
+    (0, 0, 5, 0, 0, 0, -1, INF),
+    (0.25, 0.5, 5, 0.001, 0.1, 0, -1, 10),
+    (-1, -1, -1, 0, 1, 1, 1, INF),
+    (0, 0, 0, 0, 0, 0, 0, INF),  # untraceable: zero direction
+]
+put("fuzz_batch", "primary.batch", batch(0, RAYS))
+put("fuzz_batch", "bounce3.batch", batch(3, RAYS[:2], view=2))
+put("fuzz_batch", "shadow.batch", batch(11, RAYS[1:3]))
+put("fuzz_batch", "empty.batch", batch(0, []))
