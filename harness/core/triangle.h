@@ -11,11 +11,11 @@ namespace lsb {
 
 /// Per-ray set-up of the watertight test: the axis permutation and shear.
 struct WatertightRay {
-    Vec3 org;
+    Vec3 org, dir;
     int kx = 0, ky = 1, kz = 2;
     float sx = 0, sy = 0, sz = 1;
 
-    explicit WatertightRay(const Ray& r) : org(r.org) {
+    explicit WatertightRay(const Ray& r) : org(r.org), dir(r.dir) {
         kz = max_axis(abs(r.dir));
         kx = (kz + 1) % 3;
         ky = (kx + 1) % 3;
@@ -29,6 +29,24 @@ struct WatertightRay {
 struct Triangle {
     Vec3 a, b, c;
 };
+
+/// t of a hit the watertight edge test has accepted. The float form of the paper loses
+/// accuracy at grazing incidence (its error grows as 1 / cos of the angle to the normal;
+/// 0.06 units in the conference room at 89.6 degrees), so t comes from the plane equation in
+/// double: the differences of float coordinates are exact there. The float form remains for
+/// a ray lying in the triangle's plane.
+inline float hit_distance(const WatertightRay& w, const Triangle& tri, float u, float v, float e, float det) {
+    const double ox = w.org.x, oy = w.org.y, oz = w.org.z;
+    const double e1x = double(tri.b.x) - tri.a.x, e1y = double(tri.b.y) - tri.a.y, e1z = double(tri.b.z) - tri.a.z;
+    const double e2x = double(tri.c.x) - tri.a.x, e2y = double(tri.c.y) - tri.a.y, e2z = double(tri.c.z) - tri.a.z;
+    const double nx = e1y * e2z - e1z * e2y, ny = e1z * e2x - e1x * e2z, nz = e1x * e2y - e1y * e2x;
+    const double dn = double(w.dir.x) * nx + double(w.dir.y) * ny + double(w.dir.z) * nz;
+    if (dn != 0.0)
+        return float(((tri.a.x - ox) * nx + (tri.a.y - oy) * ny + (tri.a.z - oz) * nz) / dn);
+    const Vec3 a = tri.a - w.org, b = tri.b - w.org, c = tri.c - w.org;
+    const float az = w.sz * a[w.kz], bz = w.sz * b[w.kz], cz = w.sz * c[w.kz];
+    return (u * az + v * bz + e * cz) / det;
+}
 
 /// Distance t along the ray to the triangle, or false on a miss. The caller filters t
 /// against its interval, so the value never depends on traversal state.
@@ -49,9 +67,7 @@ inline bool intersect_triangle(const WatertightRay& w, const Triangle& tri, floa
     if ((u < 0.0f || v < 0.0f || e < 0.0f) && (u > 0.0f || v > 0.0f || e > 0.0f)) return false;
     const float det = u + v + e;
     if (det == 0.0f) return false;
-    const float az = w.sz * a[w.kz], bz = w.sz * b[w.kz], cz = w.sz * c[w.kz];
-    const float tn = u * az + v * bz + e * cz;
-    t_out = tn / det;
+    t_out = hit_distance(w, tri, u, v, e, det);
     return !std::isnan(t_out);
 }
 
