@@ -126,8 +126,11 @@ private:
         float line_in = -kInf, line_out = kInf;
         int axis_in = 0, axis_out = 0;
         for (int a = 0; a < 3; ++a) {
-            if (ray_.step[a] == 0) {  // parallel: inside the closed slab or a miss
-                if (ray_.org[a] < node.lo[a] || ray_.org[a] > node.hi[a]) return false;
+            if (ray_.step[a] == 0) {
+                // Parallel: inside the closed slab or a miss. Only the root decides this: a
+                // child was chosen by its parent's walk, and a ray lying on a split plane may
+                // sit an ulp outside the child's rounded box while its hits are in the child.
+                if (index == 0 && (ray_.org[a] < node.lo[a] || ray_.org[a] > node.hi[a])) return false;
                 continue;
             }
             float t_lo = (node.lo[a] - ray_.org[a]) * ray_.inv_dir[a];
