@@ -2,6 +2,9 @@
 // line-space set-up and the traversal kernel.
 #include "linespace/linespace_accel.h"
 
+#include <cstdlib>
+#include <string_view>
+
 #include "harness/core/error.h"
 #include "linespace/linespace_builder.h"
 #include "linespace/mask_atlas.h"
@@ -10,6 +13,20 @@
 
 namespace lsb {
 namespace {
+
+/// Deliberate breakage for the CI gate's own tests (tests/test_ci_gate.cpp), chosen by the
+/// environment at build time so the traversal is untouched: `linespace-full` marks every
+/// shaft non-empty (exact, but no skips: the counters regress), `linespace-inverted` flips
+/// every bit (wrong skips: mismatches against Embree).
+void inject_fault(LineSpaces& ls) {
+    const char* fault = std::getenv("LSB_FAULT_INJECTION");
+    if (!fault) return;
+    const std::string_view f(fault);
+    if (f == "linespace-full")
+        for (auto& w : ls.bits) w = ~std::uint64_t(0);
+    else if (f == "linespace-inverted")
+        for (auto& w : ls.bits) w = ~w;
+}
 
 class NTreeAccel final : public Accel {
 public:
@@ -42,6 +59,7 @@ public:
         if (with_linespace_ && !tree_.empty()) {
             atlas_ = MaskAtlas(n_);
             line_spaces_ = build_line_spaces(tree_, atlas_);
+            inject_fault(line_spaces_);
         }
     }
 
