@@ -3,6 +3,7 @@
 /// callback of their traversals, so neither structure knows what a triangle is. Both
 /// callbacks answer "stop the walk?" given the t at which the ray leaves the cell.
 #include <cstdint>
+#include <span>
 
 #include "harness/core/accel.h"
 #include "harness/core/primitive.h"
@@ -77,5 +78,36 @@ struct AnyHitCandidates {
         return false;
     }
 };
+
+/// The per-ray loop the grid and the octree share: `walk(ray, candidates)` visits the cells
+/// (nodes) along the ray and returns how many it entered; counters are summed only in the
+/// counting pass (kCount).
+template <bool kCount, class Walk>
+void closest_hits(const Scene& scene, std::span<const Ray> rays, std::span<Hit> hits, TraceCounters* counters,
+                  Walk walk) {
+    TraceCounters sum;
+    for (std::size_t i = 0; i < rays.size(); ++i) {
+        const PreparedRay pr(rays[i]);
+        ClosestHitCandidates<kCount> candidates(scene, pr);
+        sum.node_visits += walk(rays[i], candidates);
+        hits[i] = candidates.hit;
+        sum.prim_tests += candidates.prim_tests;
+    }
+    if constexpr (kCount) *counters += sum;
+}
+
+template <bool kCount, class Walk>
+void any_hits(const Scene& scene, std::span<const Ray> rays, std::span<std::uint8_t> occluded,
+              TraceCounters* counters, Walk walk) {
+    TraceCounters sum;
+    for (std::size_t i = 0; i < rays.size(); ++i) {
+        const PreparedRay pr(rays[i]);
+        AnyHitCandidates<kCount> candidates(scene, pr);
+        sum.node_visits += walk(rays[i], candidates);
+        occluded[i] = candidates.occluded ? 1 : 0;
+        sum.prim_tests += candidates.prim_tests;
+    }
+    if constexpr (kCount) *counters += sum;
+}
 
 }  // namespace lsb

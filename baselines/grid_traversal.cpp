@@ -61,45 +61,26 @@ std::uint64_t walk_cells(const UniformGrid& g, const Ray& r, Visit& visit) {
 }
 
 template <bool kCount>
-void intersect_batch(const UniformGrid& g, const Scene& scene, std::span<const Ray> rays, std::span<Hit> hits,
-                     TraceCounters* counters) {
-    TraceCounters sum;
-    for (std::size_t i = 0; i < rays.size(); ++i) {
-        const PreparedRay pr(rays[i]);
-        ClosestHitCandidates<kCount> candidates(scene, pr);
-        if (!g.is_empty()) sum.node_visits += walk_cells<kCount>(g, rays[i], candidates);
-        hits[i] = candidates.hit;
-        sum.prim_tests += candidates.prim_tests;
-    }
-    if constexpr (kCount) *counters += sum;
-}
-
-template <bool kCount>
-void occluded_batch(const UniformGrid& g, const Scene& scene, std::span<const Ray> rays,
-                    std::span<std::uint8_t> occluded, TraceCounters* counters) {
-    TraceCounters sum;
-    for (std::size_t i = 0; i < rays.size(); ++i) {
-        const PreparedRay pr(rays[i]);
-        AnyHitCandidates<kCount> candidates(scene, pr);
-        if (!g.is_empty()) sum.node_visits += walk_cells<kCount>(g, rays[i], candidates);
-        occluded[i] = candidates.occluded ? 1 : 0;
-        sum.prim_tests += candidates.prim_tests;
-    }
-    if constexpr (kCount) *counters += sum;
+std::uint64_t walk(const UniformGrid& grid, const Ray& r, auto& candidates) {
+    return grid.is_empty() ? 0 : walk_cells<kCount>(grid, r, candidates);
 }
 
 }  // namespace
 
 void grid_intersect(const UniformGrid& grid, const Scene& scene, std::span<const Ray> rays, std::span<Hit> hits,
                     TraceCounters* counters) {
-    if (counters) intersect_batch<true>(grid, scene, rays, hits, counters);
-    else intersect_batch<false>(grid, scene, rays, hits, nullptr);
+    if (counters)
+        closest_hits<true>(scene, rays, hits, counters, [&](const Ray& r, auto& c) { return walk<true>(grid, r, c); });
+    else
+        closest_hits<false>(scene, rays, hits, nullptr, [&](const Ray& r, auto& c) { return walk<false>(grid, r, c); });
 }
 
 void grid_occluded(const UniformGrid& grid, const Scene& scene, std::span<const Ray> rays,
                    std::span<std::uint8_t> occluded, TraceCounters* counters) {
-    if (counters) occluded_batch<true>(grid, scene, rays, occluded, counters);
-    else occluded_batch<false>(grid, scene, rays, occluded, nullptr);
+    if (counters)
+        any_hits<true>(scene, rays, occluded, counters, [&](const Ray& r, auto& c) { return walk<true>(grid, r, c); });
+    else
+        any_hits<false>(scene, rays, occluded, nullptr, [&](const Ray& r, auto& c) { return walk<false>(grid, r, c); });
 }
 
 }  // namespace lsb

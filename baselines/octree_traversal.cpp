@@ -167,45 +167,26 @@ std::uint64_t walk_octree(const Octree& tree, const Ray& ray, Visit& visit) {
 }
 
 template <bool kCount>
-void intersect_batch(const Octree& tree, const Scene& scene, std::span<const Ray> rays, std::span<Hit> hits,
-                     TraceCounters* counters) {
-    TraceCounters sum;
-    for (std::size_t i = 0; i < rays.size(); ++i) {
-        const PreparedRay pr(rays[i]);
-        ClosestHitCandidates<kCount> candidates(scene, pr);
-        if (!tree.is_empty()) sum.node_visits += walk_octree<kCount>(tree, rays[i], candidates);
-        hits[i] = candidates.hit;
-        sum.prim_tests += candidates.prim_tests;
-    }
-    if constexpr (kCount) *counters += sum;
-}
-
-template <bool kCount>
-void occluded_batch(const Octree& tree, const Scene& scene, std::span<const Ray> rays,
-                    std::span<std::uint8_t> occluded, TraceCounters* counters) {
-    TraceCounters sum;
-    for (std::size_t i = 0; i < rays.size(); ++i) {
-        const PreparedRay pr(rays[i]);
-        AnyHitCandidates<kCount> candidates(scene, pr);
-        if (!tree.is_empty()) sum.node_visits += walk_octree<kCount>(tree, rays[i], candidates);
-        occluded[i] = candidates.occluded ? 1 : 0;
-        sum.prim_tests += candidates.prim_tests;
-    }
-    if constexpr (kCount) *counters += sum;
+std::uint64_t walk(const Octree& tree, const Ray& r, auto& candidates) {
+    return tree.is_empty() ? 0 : walk_octree<kCount>(tree, r, candidates);
 }
 
 }  // namespace
 
 void octree_intersect(const Octree& tree, const Scene& scene, std::span<const Ray> rays, std::span<Hit> hits,
                       TraceCounters* counters) {
-    if (counters) intersect_batch<true>(tree, scene, rays, hits, counters);
-    else intersect_batch<false>(tree, scene, rays, hits, nullptr);
+    if (counters)
+        closest_hits<true>(scene, rays, hits, counters, [&](const Ray& r, auto& c) { return walk<true>(tree, r, c); });
+    else
+        closest_hits<false>(scene, rays, hits, nullptr, [&](const Ray& r, auto& c) { return walk<false>(tree, r, c); });
 }
 
 void octree_occluded(const Octree& tree, const Scene& scene, std::span<const Ray> rays,
                      std::span<std::uint8_t> occluded, TraceCounters* counters) {
-    if (counters) occluded_batch<true>(tree, scene, rays, occluded, counters);
-    else occluded_batch<false>(tree, scene, rays, occluded, nullptr);
+    if (counters)
+        any_hits<true>(scene, rays, occluded, counters, [&](const Ray& r, auto& c) { return walk<true>(tree, r, c); });
+    else
+        any_hits<false>(scene, rays, occluded, nullptr, [&](const Ray& r, auto& c) { return walk<false>(tree, r, c); });
 }
 
 }  // namespace lsb
