@@ -13,30 +13,14 @@
 #include "harness/commands.h"
 #include "harness/core/error.h"
 #include "harness/results_csv.h"
+#include "tests/support/results_rows.h"
 
 namespace {
 
 namespace fs = std::filesystem;
 
-using CsvRow = std::map<std::string, std::string>;
-
-/// Rows of a results CSV by column name; the header must be the writer's.
-std::vector<CsvRow> read_rows(const fs::path& path) {
-    std::ifstream in(path);
-    std::string line;
-    std::getline(in, line);
-    EXPECT_EQ(line, lsb::csv_header());
-    const std::vector<std::string> columns = lsb::split_csv_line(line);
-    std::vector<CsvRow> rows;
-    while (std::getline(in, line)) {
-        const std::vector<std::string> f = lsb::split_csv_line(line);
-        EXPECT_EQ(f.size(), columns.size()) << line;
-        CsvRow row;
-        for (std::size_t i = 0; i < columns.size() && i < f.size(); ++i) row[columns[i]] = f[i];
-        rows.push_back(row);
-    }
-    return rows;
-}
+using lsb::testing::CsvRow;
+using lsb::testing::read_rows;
 
 class BenchCommand : public ::testing::Test {
 protected:

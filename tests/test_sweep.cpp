@@ -21,6 +21,7 @@
 #include "harness/commands.h"
 #include "harness/core/error.h"
 #include "harness/results_csv.h"
+#include "tests/support/results_rows.h"
 #include "harness/sweep_plan.h"
 
 extern char** environ;
@@ -127,24 +128,8 @@ TEST(SweepPlan, ShippedPlansParse) {
 
 // ---- running sweeps ----
 
-using CsvRow = std::map<std::string, std::string>;
-
-std::vector<CsvRow> read_rows(const fs::path& path) {
-    std::ifstream in(path);
-    std::string line;
-    std::getline(in, line);
-    EXPECT_EQ(line, lsb::csv_header());
-    const std::vector<std::string> columns = lsb::split_csv_line(line);
-    std::vector<CsvRow> rows;
-    while (std::getline(in, line)) {
-        const std::vector<std::string> f = lsb::split_csv_line(line);
-        EXPECT_EQ(f.size(), columns.size()) << line;
-        CsvRow row;
-        for (std::size_t i = 0; i < columns.size() && i < f.size(); ++i) row[columns[i]] = f[i];
-        rows.push_back(row);
-    }
-    return rows;
-}
+using lsb::testing::CsvRow;
+using lsb::testing::read_rows;
 
 /// The columns a rerun must reproduce exactly (times, memory and dates may differ).
 std::vector<std::string> deterministic(const CsvRow& r) {
