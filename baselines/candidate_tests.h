@@ -6,6 +6,7 @@
 #include <span>
 
 #include "harness/core/accel.h"
+#include "harness/core/candidate_filter.h"
 #include "harness/core/primitive.h"
 
 namespace lsb {
@@ -38,18 +39,22 @@ template <bool kCount>
 struct ClosestHitCandidates {
     const Scene& scene;
     const PreparedRay& ray;
+    const CandidateFilter filter;
     Hit hit;
     RecentlyTested recent;
+    RecentlyTested counted;  ///< the counting pass's own: prim_tests counts first meetings
     std::uint64_t prim_tests = 0;
 
-    ClosestHitCandidates(const Scene& s, const PreparedRay& r) : scene(s), ray(r) {}
+    ClosestHitCandidates(const Scene& s, const PreparedRay& r) : scene(s), ray(r), filter(s, r) {}
 
     bool operator()(const std::uint32_t* begin, const std::uint32_t* end, float t_exit) {
-        for (const std::uint32_t* p = begin; p != end; ++p) {
-            if (recent.seen(*p)) continue;
-            if constexpr (kCount) ++prim_tests;
-            update_closest(scene, *p, ray, hit);
-        }
+        const auto count = std::uint32_t(end - begin);
+        if constexpr (kCount)
+            for (const std::uint32_t* p = begin; p != end; ++p) prim_tests += !counted.seen(*p);
+        first_possible_hit(filter, begin, count, [&](std::uint32_t prim) {
+            if (!recent.seen(prim)) update_closest(scene, prim, ray, hit);
+            return false;
+        });
         return hit.t <= t_exit;
     }
 };
@@ -59,23 +64,24 @@ template <bool kCount>
 struct AnyHitCandidates {
     const Scene& scene;
     const PreparedRay& ray;
+    const CandidateFilter filter;
     bool occluded = false;
     RecentlyTested recent;
+    RecentlyTested counted;  ///< the counting pass's own: prim_tests counts first meetings
     std::uint64_t prim_tests = 0;
 
-    AnyHitCandidates(const Scene& s, const PreparedRay& r) : scene(s), ray(r) {}
+    AnyHitCandidates(const Scene& s, const PreparedRay& r) : scene(s), ray(r), filter(s, r) {}
 
     bool operator()(const std::uint32_t* begin, const std::uint32_t* end, float /*t_exit*/) {
-        float t;
-        for (const std::uint32_t* p = begin; p != end; ++p) {
-            if (recent.seen(*p)) continue;
-            if constexpr (kCount) ++prim_tests;
-            if (intersect_primitive(scene, *p, ray, ray.ray.tnear, ray.ray.tfar, t)) {
-                occluded = true;
-                return true;
-            }
-        }
-        return false;
+        const auto count = std::uint32_t(end - begin);
+        const std::uint32_t hit_at = first_possible_hit(filter, begin, count, [&](std::uint32_t prim) {
+            float t;
+            return !recent.seen(prim) && intersect_primitive(scene, prim, ray, ray.ray.tnear, ray.ray.tfar, t);
+        });
+        if constexpr (kCount)  // the candidates up to the hit
+            for (std::uint32_t i = 0; i < count && i <= hit_at; ++i) prim_tests += !counted.seen(begin[i]);
+        occluded = hit_at < count;
+        return occluded;
     }
 };
 

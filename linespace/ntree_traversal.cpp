@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <limits>
 
+#include "harness/core/candidate_filter.h"
 #include "harness/core/primitive.h"
 #include "linespace/shaft.h"
 
@@ -72,7 +73,7 @@ class Traversal {
 public:
     Traversal(const NTreeView& view, const PreparedRay& pr, TraceCounters& counters)
         : tree_(*view.tree), scene_(*view.scene), ls_(view.line_spaces), pr_(pr), ray_(pr.ray, tree_),
-          counters_(counters) {}
+          filter_(*view.scene, pr), counters_(counters) {}
 
     /// Closest hit into `hit`; for any hit, returns whether something was hit.
     bool run(Hit& hit) {
@@ -103,15 +104,20 @@ public:
                 continue;
             }
             const std::uint32_t* ids = tree_.prim_ids.data() + child.first;
-            for (std::uint32_t i = 0; i < child.count; ++i) {
-                if (mailbox_.seen_or_insert(ids[i])) continue;
-                if constexpr (kCount) ++counters_.prim_tests;
-                if constexpr (kAnyHit) {
+            if constexpr (kAnyHit) {
+                const std::uint32_t hit_at = first_possible_hit(filter_, ids, child.count, [&](std::uint32_t prim) {
                     float t;
-                    if (intersect_primitive(scene_, ids[i], pr_, ray_.tnear, ray_.tfar, t)) return true;
-                } else {
-                    update_closest(scene_, ids[i], pr_, hit);
-                }
+                    return !mailbox_.seen_or_insert(prim) &&
+                           intersect_primitive(scene_, prim, pr_, ray_.tnear, ray_.tfar, t);
+                });
+                count_prim_tests(ids, hit_at < child.count ? hit_at + 1 : child.count);
+                if (hit_at < child.count) return true;
+            } else {
+                first_possible_hit(filter_, ids, child.count, [&](std::uint32_t prim) {
+                    if (!mailbox_.seen_or_insert(prim)) update_closest(scene_, prim, pr_, hit);
+                    return false;
+                });
+                count_prim_tests(ids, child.count);
             }
             if (!kAnyHit && hit.t <= t_out) return true;
         }
@@ -119,6 +125,12 @@ public:
     }
 
 private:
+    /// Counts the candidates a scalar loop with the mailbox would have tested (first meetings).
+    void count_prim_tests(const std::uint32_t* ids, std::uint32_t count) {
+        if constexpr (kCount)
+            for (std::uint32_t i = 0; i < count; ++i) counters_.prim_tests += !counted_.seen_or_insert(ids[i]);
+    }
+
     /// Clips the ray to an inner node, applies the line-space skip and pushes its walk.
     /// Returns false when the node is not walked (missed or skipped).
     bool enter(std::uint32_t index) {
@@ -187,10 +199,12 @@ private:
     const LineSpaces* ls_;
     const PreparedRay& pr_;
     const RayFrame ray_;
+    const CandidateFilter filter_;
     TraceCounters& counters_;
     Walk stack_[kNTreeMaxDepth + 1];
     int depth_ = 0;
     Mailbox mailbox_;
+    Mailbox counted_;  ///< the counting pass's own mailbox: prim_tests counts first meetings
 };
 
 template <bool kLineSpace, bool kCount>

@@ -1,0 +1,151 @@
+#pragma once
+/// The shared intersectors' first test, eight candidates at a time (AVX2), shared by every
+/// in-house structure's leaf loop. A lane is rejected only where the scalar intersector
+/// rejects the same primitive at the same point, computed with the same float operations in
+/// the same order (no FMA: the build uses -ffp-contract=off), so dropping it cannot change a
+/// result; every other lane is decided by the scalar intersector itself (primitive.h), which
+/// keeps every structure bit for bit equal to bruteforce.
+///   triangle (triangle.h): the edge functions u, v, e are all non-zero and of mixed signs;
+///   sphere (sphere.h): the discriminant is negative or NaN.
+/// Without AVX2 every lane goes to the scalar test.
+#include <bit>
+#include <cstdint>
+
+#if defined(__AVX2__)
+#include <immintrin.h>
+#endif
+
+#include "primitive.h"
+
+namespace lsb {
+
+inline constexpr std::uint32_t kFilterLanes = 8;
+
+/// Per-ray constants of the pre-test.
+class CandidateFilter {
+public:
+    CandidateFilter(const Scene& scene, const PreparedRay& pr) {
+#if defined(__AVX2__)
+        const WatertightRay& w = pr.watertight;
+        triangles_ = reinterpret_cast<const float*>(scene.triangles.data());
+        spheres_ = reinterpret_cast<const float*>(scene.spheres.data());
+        triangle_count_ = scene.triangle_count();
+        kx_ = w.kx;
+        ky_ = w.ky;
+        kz_ = w.kz;
+        org_k_[0] = _mm256_set1_ps(w.org[w.kx]);
+        org_k_[1] = _mm256_set1_ps(w.org[w.ky]);
+        org_k_[2] = _mm256_set1_ps(w.org[w.kz]);
+        sx_ = _mm256_set1_ps(w.sx);
+        sy_ = _mm256_set1_ps(w.sy);
+        const Ray& r = pr.ray;
+        for (int k = 0; k < 3; ++k) {
+            org_[k] = _mm256_set1_ps(r.org[k]);
+            dir_[k] = _mm256_set1_ps(r.dir[k]);
+        }
+        dir_dot_ = _mm256_set1_ps(dot(r.dir, r.dir));  // a of sphere.h, the same float
+#else
+        (void)scene;
+        (void)pr;
+#endif
+    }
+
+    /// Bit i set when ids[i] (i < count <= 8) may be hit: the scalar test must decide it.
+    std::uint32_t maybe_hit(const std::uint32_t* ids, std::uint32_t count) const {
+        const std::uint32_t valid = count >= kFilterLanes ? 0xffu : (1u << count) - 1u;
+#if defined(__AVX2__)
+        // Lanes past `count` read id 0 (masked load: no access past the list), a valid
+        // primitive whose lane is dropped below.
+        const __m256i lane = _mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7);
+        const __m256i load_mask = _mm256_cmpgt_epi32(_mm256_set1_epi32(std::int32_t(count)), lane);
+        const __m256i id = _mm256_maskload_epi32(reinterpret_cast<const int*>(ids), load_mask);
+        // Triangles come first in the id space; ids stay far below 2^31 (32-bit slots).
+        const __m256i is_tri = _mm256_cmpgt_epi32(_mm256_set1_epi32(std::int32_t(triangle_count_)), id);
+        const std::uint32_t tri_lanes = std::uint32_t(_mm256_movemask_ps(_mm256_castsi256_ps(is_tri))) & valid;
+        std::uint32_t keep = 0;
+        if (tri_lanes) keep |= triangle_lanes(id, is_tri) & tri_lanes;
+        if (tri_lanes != valid) keep |= sphere_lanes(id, is_tri) & valid & ~tri_lanes;
+        return keep;
+#else
+        (void)ids;
+        return valid;
+#endif
+    }
+
+private:
+#if defined(__AVX2__)
+    /// Lanes the watertight test does not reject at its edge-sign test (triangle.h).
+    std::uint32_t triangle_lanes(__m256i id, __m256i is_tri) const {
+        const __m256i tri = _mm256_and_si256(id, is_tri);  // sphere lanes read triangle 0
+        const __m256i base = _mm256_add_epi32(_mm256_slli_epi32(tri, 3), tri);  // 9 floats per triangle
+        // p[v] = vertex v - origin, in the ray's permuted axes: a[kx], a[ky], a[kz] of triangle.h.
+        auto coord = [&](int vertex, int axis, __m256 org) {
+            const __m256 x = _mm256_i32gather_ps(triangles_ + 3 * vertex + axis, base, 4);
+            return _mm256_sub_ps(x, org);
+        };
+        __m256 px[3], py[3];
+        for (int v = 0; v < 3; ++v) {
+            const __m256 kx = coord(v, kx_, org_k_[0]), ky = coord(v, ky_, org_k_[1]), kz = coord(v, kz_, org_k_[2]);
+            px[v] = _mm256_sub_ps(kx, _mm256_mul_ps(sx_, kz));
+            py[v] = _mm256_sub_ps(ky, _mm256_mul_ps(sy_, kz));
+        }
+        // u = cx*by - cy*bx, v = ax*cy - ay*cx, e = bx*ay - by*ax
+        const __m256 u = _mm256_sub_ps(_mm256_mul_ps(px[2], py[1]), _mm256_mul_ps(py[2], px[1]));
+        const __m256 v = _mm256_sub_ps(_mm256_mul_ps(px[0], py[2]), _mm256_mul_ps(py[0], px[2]));
+        const __m256 e = _mm256_sub_ps(_mm256_mul_ps(px[1], py[0]), _mm256_mul_ps(py[1], px[0]));
+        const __m256 zero = _mm256_setzero_ps();
+        const __m256 any_zero = _mm256_or_ps(_mm256_or_ps(_mm256_cmp_ps(u, zero, _CMP_EQ_OQ), _mm256_cmp_ps(v, zero, _CMP_EQ_OQ)),
+                                             _mm256_cmp_ps(e, zero, _CMP_EQ_OQ));
+        const __m256 any_neg = _mm256_or_ps(_mm256_or_ps(_mm256_cmp_ps(u, zero, _CMP_LT_OQ), _mm256_cmp_ps(v, zero, _CMP_LT_OQ)),
+                                            _mm256_cmp_ps(e, zero, _CMP_LT_OQ));
+        const __m256 any_pos = _mm256_or_ps(_mm256_or_ps(_mm256_cmp_ps(u, zero, _CMP_GT_OQ), _mm256_cmp_ps(v, zero, _CMP_GT_OQ)),
+                                            _mm256_cmp_ps(e, zero, _CMP_GT_OQ));
+        // Rejected: no zero (the double re-evaluation would run) and mixed signs.
+        const __m256 rejected = _mm256_andnot_ps(any_zero, _mm256_and_ps(any_neg, any_pos));
+        return ~std::uint32_t(_mm256_movemask_ps(rejected)) & 0xffu;
+    }
+
+    /// Lanes whose discriminant is >= 0 (sphere.h).
+    std::uint32_t sphere_lanes(__m256i id, __m256i is_tri) const {
+        const __m256i index = _mm256_andnot_si256(is_tri, _mm256_sub_epi32(id, _mm256_set1_epi32(std::int32_t(triangle_count_))));
+        const __m256i base = _mm256_slli_epi32(index, 2);  // 4 floats per sphere
+        __m256 f[3];
+        for (int k = 0; k < 3; ++k) f[k] = _mm256_sub_ps(org_[k], _mm256_i32gather_ps(spheres_ + k, base, 4));
+        const __m256 radius = _mm256_i32gather_ps(spheres_ + 3, base, 4);
+        auto dot3 = [](const __m256* p, const __m256* q) {
+            return _mm256_add_ps(_mm256_add_ps(_mm256_mul_ps(p[0], q[0]), _mm256_mul_ps(p[1], q[1])), _mm256_mul_ps(p[2], q[2]));
+        };
+        const __m256 sign = _mm256_set1_ps(-0.0f);
+        const __m256 b = _mm256_xor_ps(dot3(f, dir_), sign);  // -dot(f, dir)
+        const __m256 s = _mm256_div_ps(b, dir_dot_);
+        __m256 l[3];
+        for (int k = 0; k < 3; ++k) l[k] = _mm256_add_ps(f[k], _mm256_mul_ps(dir_[k], s));
+        const __m256 disc = _mm256_mul_ps(dir_dot_, _mm256_sub_ps(_mm256_mul_ps(radius, radius), dot3(l, l)));
+        return std::uint32_t(_mm256_movemask_ps(_mm256_cmp_ps(disc, _mm256_setzero_ps(), _CMP_GE_OQ)));
+    }
+
+    const float* triangles_ = nullptr;
+    const float* spheres_ = nullptr;
+    std::uint32_t triangle_count_ = 0;
+    int kx_ = 0, ky_ = 1, kz_ = 2;
+    __m256 org_k_[3], sx_, sy_;
+    __m256 org_[3], dir_[3], dir_dot_;
+#endif
+};
+
+/// Calls test(prim) for the candidates of ids[0, count) that the pre-test cannot reject, in
+/// order, until it returns true; returns the index of that candidate, or count.
+template <class Test>
+std::uint32_t first_possible_hit(const CandidateFilter& filter, const std::uint32_t* ids, std::uint32_t count,
+                                 Test&& test) {
+    for (std::uint32_t i = 0; i < count; i += kFilterLanes) {
+        const std::uint32_t lanes = count - i < kFilterLanes ? count - i : kFilterLanes;
+        for (std::uint32_t keep = filter.maybe_hit(ids + i, lanes); keep != 0; keep &= keep - 1) {
+            const std::uint32_t k = i + std::uint32_t(std::countr_zero(keep));
+            if (test(ids[k])) return k;
+        }
+    }
+    return count;
+}
+
+}  // namespace lsb
