@@ -1,5 +1,5 @@
-// `ntree` and `linespace`: the Accel wrapper around the N-tree builder, the line-space table
-// (mask atlas by shaft) and the traversal kernel.
+// `ntree` and `linespace`: the Accel wrapper around the N-tree builder, the mask atlas, the
+// line-space set-up and the traversal kernel.
 #include "linespace/linespace_accel.h"
 
 #include <cstdlib>
@@ -15,17 +15,17 @@ namespace lsb {
 namespace {
 
 /// Deliberate breakage for the CI gate's own tests (tests/test_ci_gate.cpp), chosen by the
-/// environment at build time so the traversal is untouched: `linespace-full` makes every
-/// shaft touch every cell (exact, but no skips: the counters regress), `linespace-inverted`
-/// flips every bit of the atlas rows (wrong skips: mismatches against Embree).
-void inject_fault(LineSpaceTable& ls) {
+/// environment at build time so the traversal is untouched: `linespace-full` marks every
+/// shaft non-empty (exact, but no skips: the counters regress), `linespace-inverted` flips
+/// every bit (wrong skips: mismatches against Embree).
+void inject_fault(LineSpaces& ls) {
     const char* fault = std::getenv("LSB_FAULT_INJECTION");
     if (!fault) return;
     const std::string_view f(fault);
     if (f == "linespace-full")
-        for (auto& w : ls.atlas.mutable_bits()) w = ~std::uint64_t(0);
+        for (auto& w : ls.bits) w = ~std::uint64_t(0);
     else if (f == "linespace-inverted")
-        for (auto& w : ls.atlas.mutable_bits()) w = ~w;
+        for (auto& w : ls.bits) w = ~w;
 }
 
 class NTreeAccel final : public Accel {
@@ -41,6 +41,7 @@ public:
     void build(const Scene& scene, const BuildOptions& options) override {
         scene_ = &scene;
         tree_ = {};
+        atlas_ = {};
         line_spaces_ = {};
         NTreeBuildConfig config;
         config.n = n_;
@@ -49,15 +50,15 @@ public:
         config.memory_budget_bytes = options.memory_budget_bytes;
         config.spec = spec();
         if (with_linespace_) {
-            // Charged before anything is allocated: the smallest line-space table; the one
-            // built costs at most kLineSpaceShare of the tree on top of it.
-            config.reserved_bytes = MaskAtlas::bytes_for(n_, 2);
-            config.reserved_what = "line-space table";
+            // Charged before anything is allocated: the atlas and one line space per inner node.
+            config.reserved_bytes = MaskAtlas::bytes_for(n_);
+            config.reserved_what = "mask atlas";
+            config.extra_bytes_per_inner = line_space_bytes(n_);
         }
         tree_ = build_ntree(scene, config);
         if (with_linespace_ && !tree_.empty()) {
-            const int m = line_space_resolution(n_, tree_.node_bytes() + tree_.prim_id_bytes());
-            line_spaces_ = build_line_space_table(tree_, m);
+            atlas_ = MaskAtlas(n_);
+            line_spaces_ = build_line_spaces(tree_, atlas_);
             inject_fault(line_spaces_);
         }
     }
@@ -74,7 +75,10 @@ public:
         MemoryReport report;
         report.parts.emplace_back("nodes", tree_.node_bytes());
         report.parts.emplace_back("primitive ids", tree_.prim_id_bytes());
-        if (with_linespace_) report.parts.emplace_back("line-space table", line_spaces_.bytes());
+        if (with_linespace_) {
+            report.parts.emplace_back("line-space bits", line_spaces_.bytes());
+            report.parts.emplace_back("mask atlas", atlas_.bytes());
+        }
         return report;
     }
 
@@ -88,7 +92,8 @@ private:
     std::uint32_t max_leaf_prims_;
     const Scene* scene_ = nullptr;
     NTree tree_;
-    LineSpaceTable line_spaces_;
+    MaskAtlas atlas_;
+    LineSpaces line_spaces_;
 };
 
 }  // namespace

@@ -121,7 +121,7 @@ struct BudgetLedger {
 
 std::uint64_t ntree_inner_node_bytes(int n) {
     const std::uint64_t cells = std::uint64_t(n) * n * n;
-    return sizeof(NTreeNode) + (cells + 63) / 64 * (sizeof(std::uint64_t) + sizeof(std::uint32_t));
+    return sizeof(NTreeNode) + (cells + 63) / 64 * sizeof(OccupancyWord);
 }
 
 Aabb ntree_root_box(const Aabb& bounds) {
@@ -143,7 +143,7 @@ NTree build_ntree(const Scene& scene, const NTreeBuildConfig& config) {
     NTree tree;
     tree.n = n;
     tree.max_depth = config.max_depth;
-    tree.occupancy_words = cell_words(n);
+    tree.occupancy_words = (tree.cells_per_node() + 63) / 64;
     const BudgetLedger ledger{config, ntree_inner_node_bytes(n) + config.extra_bytes_per_inner};
 
     PendingNode root;
@@ -163,7 +163,6 @@ NTree build_ntree(const Scene& scene, const NTreeBuildConfig& config) {
 
     while (!level.empty()) {
         tree.occupancy.resize(tree.nodes.size() * std::size_t(tree.occupancy_words));
-        tree.occupancy_rank.resize(tree.occupancy.size());
         std::uint64_t pending_refs = 0;
         for (const PendingNode& p : level) pending_refs += p.prims.size();
         const std::uint64_t refs_so_far = tree.prim_ids.size() + pending_refs;
@@ -189,14 +188,13 @@ NTree build_ntree(const Scene& scene, const NTreeBuildConfig& config) {
             level[i].prims = {};
             const NTreeNode node = tree.nodes[parent];  // a copy: nodes grows below
             tree.nodes[parent].first_child = std::uint32_t(tree.children.size());
-            std::uint64_t* occ = tree.occupancy.data() + std::size_t(parent) * tree.occupancy_words;
-            std::uint32_t* occ_rank = tree.occupancy_rank.data() + std::size_t(parent) * tree.occupancy_words;
+            OccupancyWord* occ = tree.occupancy.data() + std::size_t(parent) * tree.occupancy_words;
             std::uint32_t rank = 0;
             for (std::uint32_t c = 0; c < cells; ++c) {
-                if ((c & 63u) == 0) occ_rank[c >> 6] = rank;
+                if ((c & 63u) == 0) occ[c >> 6].rank = rank;
                 const std::uint32_t begin = bins[i].offsets[c], count = bins[i].offsets[c + 1] - begin;
                 if (count == 0) continue;
-                occ[c >> 6] |= std::uint64_t(1) << (c & 63u);
+                occ[c >> 6].bits |= std::uint64_t(1) << (c & 63u);
                 ++rank;
                 const Aabb box = child_box(node, n, int(c % n), int(c / n % n), int(c / (n * n)));
                 const bool split = int(node.depth) + 1 < config.max_depth && count > config.max_leaf_prims &&
@@ -223,7 +221,6 @@ NTree build_ntree(const Scene& scene, const NTreeBuildConfig& config) {
     tree.nodes.shrink_to_fit();
     tree.children.shrink_to_fit();
     tree.occupancy.shrink_to_fit();
-    tree.occupancy_rank.shrink_to_fit();
     tree.prim_ids.shrink_to_fit();
     return tree;
 }

@@ -25,22 +25,11 @@ struct NTreeChild {
 };
 inline constexpr std::uint32_t kInnerChild = 0xffffffffu;
 
-/// 64-bit words of a set of the N^3 child cells of a node (cell_index order): its occupancy,
-/// a mask-atlas row.
-constexpr std::uint32_t cell_words(int n) { return (std::uint32_t(n) * std::uint32_t(n) * std::uint32_t(n) + 63u) / 64u; }
-
-/// A node's occupancy: one bit per non-empty child cell, and per 64-bit word how many of the
-/// node's children before it are non-empty (the rank of the first slot of that word).
-struct OccupancyView {
-    const std::uint64_t* bits;
-    const std::uint32_t* ranks;
-
-    bool occupied(std::uint32_t cell) const { return (bits[cell >> 6] >> (cell & 63u)) & 1u; }
-    /// Non-empty children before `cell` in its node.
-    std::uint32_t rank(std::uint32_t cell) const {
-        const std::uint64_t below = (std::uint64_t(1) << (cell & 63u)) - 1;
-        return ranks[cell >> 6] + std::uint32_t(std::popcount(bits[cell >> 6] & below));
-    }
+/// 64 child cells of a node: one bit per non-empty child, and how many of the node's
+/// children before these 64 are non-empty (the rank of the first slot of this word).
+struct OccupancyWord {
+    std::uint64_t bits = 0;
+    std::uint32_t rank = 0;
 };
 
 /// An inner node with the box data the traversal needs precomputed.
@@ -82,26 +71,33 @@ struct NTree {
     Aabb root_box;                            ///< padded scene bounds (empty for an empty tree)
     float root_max_abs = 0;                   ///< largest |coordinate| of the root box
     std::vector<NTreeNode> nodes;             ///< inner nodes, root first
-    std::vector<std::uint64_t> occupancy;     ///< occupancy_words bits per inner node
-    std::vector<std::uint32_t> occupancy_rank;  ///< a rank per occupancy word
-    std::uint32_t occupancy_words = 0;        ///< cell_words(N)
+    std::vector<OccupancyWord> occupancy;     ///< occupancy_words per inner node
+    std::uint32_t occupancy_words = 0;        ///< ceil(N^3 / 64)
     std::vector<NTreeChild> children;         ///< the non-empty children of every inner node
     std::vector<std::uint32_t> prim_ids;      ///< the leaves' primitive ids
 
     bool empty() const { return nodes.empty(); }
     std::uint32_t cells_per_node() const { return std::uint32_t(n) * std::uint32_t(n) * std::uint32_t(n); }
-    OccupancyView occupancy_of(std::uint32_t node) const {
-        const std::size_t at = std::size_t(node) * occupancy_words;
-        return {occupancy.data() + at, occupancy_rank.data() + at};
+    const OccupancyWord* occupancy_of(std::uint32_t node) const {
+        return occupancy.data() + std::size_t(node) * occupancy_words;
+    }
+    static bool is_occupied(const OccupancyWord* occ, std::uint32_t cell) {
+        return (occ[cell >> 6].bits >> (cell & 63u)) & 1u;
+    }
+    /// Non-empty children before `cell` in its node.
+    static std::uint32_t rank_of(const OccupancyWord* occ, std::uint32_t cell) {
+        const OccupancyWord& w = occ[cell >> 6];
+        const std::uint64_t below = (std::uint64_t(1) << (cell & 63u)) - 1;
+        return w.rank + std::uint32_t(std::popcount(w.bits & below));
     }
     /// Slot of an occupied child cell: the node's first slot plus the cell's rank.
-    static std::uint32_t slot_of(const NTreeNode& node, const OccupancyView& occ, std::uint32_t cell) {
-        return node.first_child + occ.rank(cell);
+    static std::uint32_t slot_of(const NTreeNode& node, const OccupancyWord* occ, std::uint32_t cell) {
+        return node.first_child + rank_of(occ, cell);
     }
-    /// Bytes of the node records, occupancy words and ranks, and child slots.
+    /// Bytes of the node records, occupancy words and child slots.
     std::uint64_t node_bytes() const {
-        return nodes.capacity() * sizeof(NTreeNode) + occupancy.capacity() * sizeof(std::uint64_t) +
-               occupancy_rank.capacity() * sizeof(std::uint32_t) + children.capacity() * sizeof(NTreeChild);
+        return nodes.capacity() * sizeof(NTreeNode) + occupancy.capacity() * sizeof(OccupancyWord) +
+               children.capacity() * sizeof(NTreeChild);
     }
     std::uint64_t prim_id_bytes() const { return prim_ids.capacity() * sizeof(std::uint32_t); }
 };

@@ -1,12 +1,7 @@
 #include "linespace/ntree_traversal.h"
 
 #include <algorithm>
-#include <array>
 #include <limits>
-
-#if defined(__AVX2__)
-#include <immintrin.h>
-#endif
 
 #include "harness/core/candidate_filter.h"
 #include "harness/core/primitive.h"
@@ -17,50 +12,18 @@ namespace {
 
 constexpr float kInf = std::numeric_limits<float>::infinity();
 
-/// Line-space state of a walk.
-enum class ShaftState : std::uint8_t {
-    kNone,     ///< no lookups in this walk (plain N-tree, untrusted scale, coplanar faces)
-    kPending,  ///< allowed, the shaft is not computed yet (done at the first lookup)
-    kReady,    ///< `shaft_cells` is the row of the walk's shaft
-};
-
 /// The 3D-DDA over one inner node's child grid (Algorithm 1, line 7). The crossing of the
 /// plane k of axis a is t_base[a] + k * t_delta[a], evaluated afresh at every step (no
 /// accumulated rounding); a parallel axis has t_base = inf and t_delta = 0.
 struct Walk {
-    OccupancyView occupancy;
+    const OccupancyWord* occupancy;
     std::uint32_t first_child;
     int cell[3];
     float t_next[3];  ///< t where the ray leaves the current cell along each axis
     float t_base[3], t_delta[3];
     float t_in;       ///< t where it entered the current cell
     float t_end;      ///< end of the ray's interval in the node
-    // Line space: the shaft of the line's chord through the node, computed on first use.
-    ShaftState shaft_state;
-    bool passed_occupied;                ///< an occupied cell was passed since the last lookup
-    std::uint8_t axis_in, axis_out;      ///< slab axes of the line's entry and exit
-    float line_in, line_out;             ///< t of the line's entry and exit
-    std::uint32_t node;
-    const std::uint64_t* shaft_cells;    ///< atlas row of the shaft (kReady)
 };
-
-/// Whether the five cell sets of `words` words have a cell in common.
-inline bool cells_meet(const std::uint64_t* a, const std::uint64_t* b, const std::uint64_t* c, const std::uint64_t* d,
-                       const std::uint64_t* e, std::uint32_t words) {
-    std::uint32_t k = 0;
-#if defined(__AVX2__)
-    __m256i any4 = _mm256_setzero_si256();
-    auto load = [](const std::uint64_t* p) { return _mm256_loadu_si256(reinterpret_cast<const __m256i*>(p)); };
-    for (; k + 4 <= words; k += 4)
-        any4 = _mm256_or_si256(any4, _mm256_and_si256(_mm256_and_si256(_mm256_and_si256(load(a + k), load(b + k)),
-                                                                        _mm256_and_si256(load(c + k), load(d + k))),
-                                                       load(e + k)));
-    if (!_mm256_testz_si256(any4, any4)) return true;
-#endif
-    std::uint64_t any = 0;
-    for (; k < words; ++k) any |= a[k] & b[k] & c[k] & d[k] & e[k];
-    return any != 0;
-}
 
 /// Primitive ids tested last by a ray: a primitive in several leaves along the ray is tested
 /// once per visit otherwise. Skipping a repeat cannot change a result (same primitive, same t).
@@ -94,33 +57,23 @@ struct RayFrame {
     /// The far plane of child c along axis a: c + 1 for a positive direction, c otherwise.
     int far_plane(int a, int c) const { return step[a] > 0 ? c + 1 : c; }
 
-    /// Child-cell coordinates of the point at t of the line, clamped into the node: on a face
-    /// of axis a, entries (a + 1) % 3 and (a + 2) % 3 are the point's fine patch (u, v).
-    void cell_at(const NTreeNode& node, int n, float t, int (&c)[3]) const {
-        for (int a = 0; a < 3; ++a) {
-            const float f = (org[a] + t * dir[a] - node.lo[a]) * node.inv_cell[a];
-            c[a] = int(std::clamp(f, 0.0f, float(n - 1)));
-        }
+    /// Patch of `face` that holds the point at t of the line, clamped into the face.
+    std::uint32_t patch_at(const NTreeNode& node, int n, int face, float t) const {
+        const int a = face_axis(face), b = (a + 1) % 3, c = (a + 2) % 3;
+        auto index = [&](int ax) {
+            const float f = (org[ax] + t * dir[ax] - node.lo[ax]) * node.inv_cell[ax];
+            return int(std::clamp(f, 0.0f, float(n - 1)));
+        };
+        return patch_index(n, face, index(b), index(c));
     }
 };
-
-/// face_pair_index(fa, fb) for fa < fb.
-constexpr std::array<std::array<std::uint8_t, kFaceCount>, kFaceCount> kFacePair = [] {
-    std::array<std::array<std::uint8_t, kFaceCount>, kFaceCount> t{};
-    for (int a = 0; a < kFaceCount; ++a)
-        for (int b = a + 1; b < kFaceCount; ++b) t[a][b] = std::uint8_t(face_pair_index(a, b));
-    return t;
-}();
 
 template <bool kLineSpace, bool kCount, bool kAnyHit>
 class Traversal {
 public:
     Traversal(const NTreeView& view, const PreparedRay& pr, TraceCounters& counters)
         : tree_(*view.tree), scene_(*view.scene), ls_(view.line_spaces), pr_(pr), ray_(pr.ray, tree_),
-          filter_(*view.scene, pr), counters_(counters) {
-        if constexpr (kLineSpace)
-            for (int a = 0; a < 3; ++a) ahead_[a] = ls_->ahead_of(a, ray_.step[a] < 0 ? 1 : 0, 0);
-    }
+          filter_(*view.scene, pr), counters_(counters) {}
 
     /// Closest hit into `hit`; for any hit, returns whether something was hit.
     bool run(Hit& hit) {
@@ -129,21 +82,10 @@ public:
         while (depth_ > 0) {
             Walk& w = stack_[depth_ - 1];
             if (!kAnyHit && hit.t <= w.t_in) return true;  // everything before w.t_in is tested
-            const std::uint32_t cell = cell_index(n, w.cell[0], w.cell[1], w.cell[2]);
-            const bool occupied = w.occupancy.occupied(cell);
-            if constexpr (kLineSpace) {
-                // At the first empty cell past an occupied one, ask the line space about the
-                // rest of the walk (at an occupied cell the answer is "not empty").
-                if (w.passed_occupied && !occupied) {
-                    w.passed_occupied = false;
-                    if (rest_is_empty(w)) {
-                        --depth_;
-                        continue;
-                    }
-                }
-            }
             if constexpr (kCount) ++counters_.node_visits;
-            const std::uint32_t slot = occupied ? w.first_child + w.occupancy.rank(cell) : 0;
+            const std::uint32_t cell = cell_index(n, w.cell[0], w.cell[1], w.cell[2]);
+            const bool occupied = NTree::is_occupied(w.occupancy, cell);
+            const std::uint32_t slot = occupied ? w.first_child + NTree::rank_of(w.occupancy, cell) : 0;
             const int axis = w.t_next[0] <= w.t_next[1] ? (w.t_next[0] <= w.t_next[2] ? 0 : 2)
                                                         : (w.t_next[1] <= w.t_next[2] ? 1 : 2);
             const float t_out = w.t_next[axis];
@@ -156,7 +98,6 @@ public:
                 w.t_next[axis] = w.t_base[axis] + float(ray_.far_plane(axis, w.cell[axis])) * w.t_delta[axis];
             }
             if (!occupied) continue;  // Algorithm 1, line 8: empty children are never entered
-            if constexpr (kLineSpace) w.passed_occupied = w.shaft_state != ShaftState::kNone;
             const NTreeChild child = tree_.children[slot];
             if (child.count == kInnerChild) {
                 enter(child.first);
@@ -177,8 +118,8 @@ public:
                     return false;
                 });
                 count_prim_tests(ids, child.count);
-                if (hit.t <= t_out) return true;
             }
+            if (!kAnyHit && hit.t <= t_out) return true;
         }
         return false;
     }
@@ -226,75 +167,40 @@ private:
             w.t_next[a] = w.t_base[a] + float(ray_.far_plane(a, w.cell[a])) * w.t_delta[a];
         }
         if constexpr (kLineSpace) {
-            const bool allowed = ray_.scale <= ls_->max_ray_scale[node.depth];
-            w.shaft_state = allowed ? ShaftState::kPending : ShaftState::kNone;
-            w.passed_occupied = false;
-            w.axis_in = std::uint8_t(axis_in);
-            w.axis_out = std::uint8_t(axis_out);
-            w.line_in = line_in;
-            w.line_out = line_out;
-            w.node = index;
-            // When the first cell is non-empty the shaft touches it, so a lookup now cannot
-            // skip: the first one is made once the walk has passed it.
-            const bool first_cell_empty = !w.occupancy.occupied(cell_index(tree_.n, w.cell[0], w.cell[1], w.cell[2]));
-            if (first_cell_empty && allowed && rest_is_empty(w)) return false;
+            // When the first cell is non-empty the shaft touches it, so the lookup cannot skip:
+            // save it (a ray leaving a surface starts in such a cell at every level).
+            const bool first_cell_empty =
+                !NTree::is_occupied(w.occupancy, cell_index(tree_.n, w.cell[0], w.cell[1], w.cell[2]));
+            if (first_cell_empty && ray_.scale <= ls_->max_ray_scale[node.depth] &&
+                skip_by_line_space(index, node, line_in, axis_in, line_out, axis_out))
+                return false;
         }
         ++depth_;
         return true;
     }
 
-    /// Section 3.4, asked of the rest of a walk: does the hull of the line's shaft hold a
-    /// non-empty child in the cells ahead of the current one (coordinates >= the current cell's
-    /// along every axis the ray goes up, <= where it goes down)? Those cells hold every cell
-    /// the rest of the walk visits (the DDA is monotone per axis), so "no" means the rest of the
-    /// walk would only step through empty cells. At the walk's first cell this is the paper's
-    /// lookup of the node's shaft (restricted to the part of the node ahead of the ray).
-    bool rest_is_empty(Walk& w) {
-        if (w.shaft_state == ShaftState::kPending) {
-            // The shaft of the patches holding the line's entry and exit points (clamped into
-            // their faces; a point on a patch edge lies in every closed patch containing it).
-            const NTreeNode& node = tree_.nodes[w.node];
-            const int n = tree_.n;
-            int c_in[3], c_out[3];
-            ray_.cell_at(node, n, w.line_in, c_in);
-            ray_.cell_at(node, n, w.line_out, c_out);
-            int fa = face_of(w.axis_in, ray_.step[w.axis_in] > 0 ? 0 : 1);
-            int fb = face_of(w.axis_out, ray_.step[w.axis_out] > 0 ? 1 : 0);
-            if (fa == fb) {  // a coplanar pair has no shaft: traverse
-                w.shaft_state = ShaftState::kNone;
-                return false;
-            }
-            constexpr int kNext[3] = {1, 2, 0}, kNextNext[3] = {2, 0, 1};
-            const std::uint8_t* coarse = ls_->coarse.data();
-            const std::uint32_t m = std::uint32_t(ls_->m), m2 = m * m;
-            std::uint32_t pa = coarse[c_in[kNext[w.axis_in]]] * m + coarse[c_in[kNextNext[w.axis_in]]];
-            std::uint32_t pb = coarse[c_out[kNext[w.axis_out]]] * m + coarse[c_out[kNextNext[w.axis_out]]];
-            if (fa > fb) {
-                std::swap(fa, fb);
-                std::swap(pa, pb);
-            }
-            w.shaft_cells = ls_->atlas.row((kFacePair[fa][fb] * m2 + pa) * m2 + pb);
-            w.shaft_state = ShaftState::kReady;
-        }
+    /// Section 3.4: the shaft between the patches of the line's entry and exit points.
+    bool skip_by_line_space(std::uint32_t index, const NTreeNode& node, float line_in, int axis_in, float line_out,
+                            int axis_out) {
+        const int face_in = face_of(axis_in, ray_.step[axis_in] > 0 ? 0 : 1);
+        const int face_out = face_of(axis_out, ray_.step[axis_out] > 0 ? 1 : 0);
+        if (face_in == face_out) return false;  // a coplanar pair has no shaft: traverse
+        const int n = tree_.n;
+        const std::uint32_t shaft =
+            shaft_index(n, ray_.patch_at(node, n, face_in, line_in), ray_.patch_at(node, n, face_out, line_out));
         if constexpr (kCount) ++counters_.ls_lookups;
-        const std::uint32_t words = ls_->words;
-        const std::size_t stride = words;
-        const std::uint64_t* ax = ahead_[0] + std::size_t(w.cell[0]) * stride;
-        const std::uint64_t* ay = ahead_[1] + std::size_t(w.cell[1]) * stride;
-        const std::uint64_t* az = ahead_[2] + std::size_t(w.cell[2]) * stride;
-        if (cells_meet(w.occupancy.bits, w.shaft_cells, ax, ay, az, words)) return false;
+        if (!ls_->shaft_is_empty(index, shaft)) return false;
         if constexpr (kCount) ++counters_.ls_skips;
         return true;
     }
 
     const NTree& tree_;
     const Scene& scene_;
-    const LineSpaceTable* ls_;
+    const LineSpaces* ls_;
     const PreparedRay& pr_;
     const RayFrame ray_;
     const CandidateFilter filter_;
     TraceCounters& counters_;
-    const std::uint64_t* ahead_[3] = {};  ///< the ray's ahead masks per axis, at index 0
     Walk stack_[kNTreeMaxDepth + 1];
     int depth_ = 0;
     Mailbox mailbox_;

@@ -1,9 +1,8 @@
 #pragma once
 /// Patches and shafts of one N-tree node (paper, section 3.2). Each of the 6 faces of the
 /// node's box is split into N x N patches; a shaft is an unordered pair of patches on two
-/// different faces (same-face pairs are coplanar and omitted), so a node has 15 N^4 shafts.
-/// (s, e) and (e, s) share one index. The same indexing serves any patch resolution M: the
-/// functions below take the number of patches per face side.
+/// different faces (same-face pairs are coplanar and omitted), so a node has 15 N^4 shafts,
+/// one bit each, packed into 64-bit words. (s, e) and (e, s) share one index.
 ///
 /// Conventions shared by the atlas, the set-up and the traversal:
 ///   face = 2 * axis + side, side 0 at the box's low coordinate, 1 at the high one;
@@ -64,6 +63,17 @@ constexpr std::pair<std::uint32_t, std::uint32_t> shaft_patches(int n, std::uint
     while (fa < 4 && face_pair_index(fa + 1, fa + 2) <= int(pair)) ++fa;
     const int fb = int(pair) - face_pair_index(fa, fa + 1) + fa + 1;
     return {std::uint32_t(fa) * n2 + local / n2, std::uint32_t(fb) * n2 + local % n2};
+}
+
+/// 64-bit words of one packed line space (or one atlas mask), padded to whole cache lines
+/// so that masks can be OR-ed and written by different threads without sharing a line.
+constexpr std::uint32_t shaft_words(int n) { return (shaft_count(n) + 511u) / 512u * 8u; }
+
+inline bool shaft_bit(const std::uint64_t* words, std::uint32_t shaft) {
+    return (words[shaft >> 6] >> (shaft & 63u)) & 1u;
+}
+inline void set_shaft_bit(std::uint64_t* words, std::uint32_t shaft) {
+    words[shaft >> 6] |= std::uint64_t(1) << (shaft & 63u);
 }
 
 }  // namespace lsb

@@ -110,17 +110,8 @@ std::vector<Ray> make_rays(const Scene& scene, Rng& rng, int count) {
     }
     for (int i = 0; i < count; ++i) {
         Ray r;
-        const int kind = i % 7;
-        if (kind == 6 && scene.triangle_count() > 0) {  // leaving a surface, as bounce rays do
-            const Triangle& t = scene.triangles[std::uniform_int_distribution<std::uint32_t>(0, scene.triangle_count() - 1)(rng)];
-            const float u = uniform(rng, 0, 1), v = uniform(rng, 0, 1 - u);
-            r.org = t.a + (t.b - t.a) * u + (t.c - t.a) * v;
-            r.dir = random_direction(rng);
-            if (rng() % 2) r.org = r.org + triangle_normal(t) * (dot(triangle_normal(t), r.dir) > 0 ? 1e-4f : -1e-4f);
-            rays.push_back(r);
-            continue;
-        }
-        if (kind == 0 || kind == 6) {  // from outside towards the scene
+        const int kind = i % 6;
+        if (kind == 0) {  // from outside towards the scene
             r.org = center + normalize(random_direction(rng)) * diag * uniform(rng, 0.6f, 2.0f);
             r.dir = uniform_in(rng, scene.bounds) - r.org;
         } else if (kind == 1) {  // from inside the root
@@ -317,13 +308,13 @@ TEST(NTreeBuilder, FlattenedTreeIsConsistent) {
                 const NTreeNode& node = tree.nodes[i];
                 deepest = std::max(deepest, node.depth);
                 EXPECT_LT(int(node.depth), config.max_depth) << what;
-                const OccupancyView occ = tree.occupancy_of(i);
+                const OccupancyWord* occ = tree.occupancy_of(i);
                 std::uint32_t rank = 0;
                 for (std::uint32_t cell = 0; cell < tree.cells_per_node(); ++cell) {
                     if ((cell & 63u) == 0) {
-                        ASSERT_EQ(occ.ranks[cell >> 6], rank) << what;
+                        ASSERT_EQ(occ[cell >> 6].rank, rank) << what;
                     }
-                    if (!occ.occupied(cell)) continue;
+                    if (!NTree::is_occupied(occ, cell)) continue;
                     const std::uint32_t slot = NTree::slot_of(node, occ, cell);
                     ASSERT_EQ(slot, node.first_child + rank++) << what;
                     const NTreeChild& child = tree.children[slot];
@@ -396,12 +387,12 @@ TEST(NTree, ReportsSpecCountersAndMemoryByPart) {
     const Scene& scene = cases()[0].scene;
     accel->build(scene, {});
     const MemoryReport m = accel->memory();
-    ASSERT_EQ(m.parts.size(), 3u);
+    ASSERT_EQ(m.parts.size(), 4u);
     EXPECT_EQ(m.parts[0].first, "nodes");
     EXPECT_EQ(m.parts[1].first, "primitive ids");
-    EXPECT_EQ(m.parts[2].first, "line-space table");
+    EXPECT_EQ(m.parts[2].first, "line-space bits");
+    EXPECT_EQ(m.parts[3].first, "mask atlas");
     for (const auto& p : m.parts) EXPECT_GT(p.second, 0u) << p.first;
-    EXPECT_EQ(make_ntree_accel(9, 3, false)->memory().parts.size(), 2u);
     const CounterSupport cs = accel->counter_support();
     EXPECT_TRUE(cs.node_visits && cs.prim_tests && cs.linespace);
     EXPECT_FALSE(make_ntree_accel(4, 2, false)->counter_support().linespace);
@@ -413,7 +404,7 @@ TEST(NTree, ReportsSpecCountersAndMemoryByPart) {
 TEST(NTree, MemoryBudgetRefusesWithTheEstimate) {
     const Scene& scene = cases()[0].scene;
     BuildOptions options;
-    options.memory_budget_bytes = 10000;  // below the N = 8 line-space table alone (M = 2: 15 kB)
+    options.memory_budget_bytes = 100000;  // below the N = 8 mask atlas alone (3.9 MB)
     auto ls = make_ntree_accel(8, 3, true);
     try {
         ls->build(scene, options);

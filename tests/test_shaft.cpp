@@ -6,7 +6,6 @@
 #include <random>
 #include <vector>
 
-#include "linespace/linespace_builder.h"
 #include "linespace/mask_atlas.h"
 #include "linespace/ntree_node.h"
 #include "linespace/shaft.h"
@@ -146,7 +145,7 @@ TEST(MaskAtlas, IsConservativeForSegmentsBetweenThePatches) {
 TEST(MaskAtlas, WithoutCellMarginIsStillConservativeOnSampledSegments) {
     std::mt19937 rng(11);
     for (int n : {2, 3, 5}) {
-        const MaskAtlas atlas(n, n, 0);
+        const MaskAtlas atlas(n, 0);
         expect_conservative(n, atlas, 3000, false, rng);
     }
 }
@@ -158,7 +157,7 @@ TEST(MaskAtlas, StraightPrismTouchesOnlyItsColumnAndTheNeighboursItsBoundaryTouc
     // neighbouring columns; nothing else, with or without the 1/16-cell margin.
     const int n = 4;
     for (int margin : {0, kAtlasCellMargin}) {
-        const MaskAtlas atlas(n, n, margin);
+        const MaskAtlas atlas(n, margin);
         for (int u = 0; u < n; ++u)
             for (int v = 0; v < n; ++v) {
                 const std::uint32_t s =
@@ -184,10 +183,10 @@ TEST(MaskAtlas, IsNotTriviallyFull) {
     const double fraction = double(set) / (double(n * n * n) * shaft_count(n));
     EXPECT_GT(fraction, 0.01);
     EXPECT_LT(fraction, 0.5) << "a shaft should touch a small part of the node";
-    // Padding bits past the last cell stay clear.
-    for (std::uint32_t s = 0; s < shaft_count(n); ++s)
-        for (std::uint32_t cell = std::uint32_t(n * n * n); cell < atlas.words_per_row() * 64; ++cell)
-            ASSERT_FALSE(atlas.touches(s, cell));
+    // Padding bits past the last shaft stay clear.
+    for (std::uint32_t cell = 0; cell < std::uint32_t(n * n * n); ++cell)
+        for (std::uint32_t s = shaft_count(n); s < atlas.words_per_mask() * 64; ++s)
+            ASSERT_FALSE(shaft_bit(atlas.mask(cell), s));
 }
 
 /// Independent exact decision: separating-axis test in integers (atlas coordinates) between
@@ -248,7 +247,7 @@ bool sat_touches(int n, std::uint32_t patch_a, std::uint32_t patch_b, int x, int
 TEST(MaskAtlas, MatchesAnIndependentExactSeparatingAxisTest) {
     for (int n : {2, 3}) {
         for (int margin : {0, kAtlasCellMargin}) {
-            const MaskAtlas atlas(n, n, margin);
+            const MaskAtlas atlas(n, margin);
             int mismatches = 0;
             for (std::uint32_t s = 0; s < shaft_count(n) && mismatches < 5; ++s) {
                 const auto [pa, pb] = shaft_patches(n, s);
@@ -256,7 +255,7 @@ TEST(MaskAtlas, MatchesAnIndependentExactSeparatingAxisTest) {
                     for (int y = 0; y < n; ++y)
                         for (int x = 0; x < n; ++x) {
                             const bool sat = sat_touches(n, pa, pb, x, y, z, margin);
-                            const bool lp = shaft_touches_cell(n, n, pa, pb, x, y, z, margin);
+                            const bool lp = shaft_touches_cell(n, pa, pb, x, y, z, margin);
                             const bool bit = atlas.touches(s, cell_index(n, x, y, z));
                             if (sat != lp || lp != bit) {
                                 ADD_FAILURE() << "N=" << n << " margin " << margin << " shaft " << s << " cell " << x
@@ -270,99 +269,11 @@ TEST(MaskAtlas, MatchesAnIndependentExactSeparatingAxisTest) {
     }
 }
 
-TEST(MaskAtlas, BytesAreOneRowOfCellsPerShaft) {
-    EXPECT_EQ(MaskAtlas::bytes_for(10, 10), 150000ull * 16 * 8);  // 19.2 MB
-    EXPECT_EQ(MaskAtlas::bytes_for(10, 5), 9375ull * 16 * 8);     // 1.2 MB
-    EXPECT_EQ(MaskAtlas::bytes_for(7, 7), 36015ull * 6 * 8);
-    const MaskAtlas atlas(4, 3);
-    EXPECT_EQ(atlas.bytes(), MaskAtlas::bytes_for(4, 3));
-}
-
-/// First fine patch of coarse patch k (of m per side, n fine ones).
-int coarse_begin(int n, int m, int k) { return (k * n + m - 1) / m; }
-
-TEST(MaskAtlas, CoarseShaftTouchesExactlyTheCellsOfItsFineShafts) {
-    // conv(A u B) of two convex patches is the union of the segments from A to B, so the
-    // coarse shaft's row is the OR of the rows of the fine shafts between its fine patches.
-    for (auto [n, m] : {std::pair{4, 2}, std::pair{5, 3}, std::pair{7, 4}, std::pair{6, 6}}) {
-        const MaskAtlas coarse(n, m), fine(n);
-        int failures = 0;
-        for (std::uint32_t s = 0; s < shaft_count(m) && failures < 5; ++s) {
-            const auto [pa, pb] = shaft_patches(m, s);
-            const PatchCoord a = patch_coord(m, pa), b = patch_coord(m, pb);
-            std::vector<std::uint64_t> pooled(fine.words_per_row(), 0);
-            for (int u1 = coarse_begin(n, m, a.u); u1 < coarse_begin(n, m, a.u + 1); ++u1)
-                for (int v1 = coarse_begin(n, m, a.v); v1 < coarse_begin(n, m, a.v + 1); ++v1)
-                    for (int u2 = coarse_begin(n, m, b.u); u2 < coarse_begin(n, m, b.u + 1); ++u2)
-                        for (int v2 = coarse_begin(n, m, b.v); v2 < coarse_begin(n, m, b.v + 1); ++v2) {
-                            const std::uint32_t f =
-                                shaft_index(n, patch_index(n, a.face, u1, v1), patch_index(n, b.face, u2, v2));
-                            for (std::uint32_t w = 0; w < fine.words_per_row(); ++w) pooled[w] |= fine.row(f)[w];
-                        }
-            for (std::uint32_t w = 0; w < fine.words_per_row(); ++w)
-                if (pooled[w] != coarse.row(s)[w]) {
-                    ADD_FAILURE() << "N=" << n << " M=" << m << " shaft " << s << " word " << w;
-                    ++failures;
-                }
-        }
-    }
-}
-
-TEST(MaskAtlas, CoarseShaftIsConservativeForSegmentsBetweenItsPatches) {
-    std::mt19937 rng(13);
-    std::uniform_real_distribution<double> unit(0.0, 1.0);
-    for (auto [n, m] : {std::pair{5, 2}, std::pair{9, 3}, std::pair{10, 4}}) {
-        const MaskAtlas atlas(n, m);
-        std::uniform_int_distribution<std::uint32_t> pick(0, shaft_count(m) - 1);
-        auto point = [&](std::uint32_t patch) {
-            const PatchCoord p = patch_coord(m, patch);
-            const int a = face_axis(p.face), b = (a + 1) % 3, c = (a + 2) % 3;
-            auto coordinate = [&](int k) {
-                const double lo = coarse_begin(n, m, k), hi = coarse_begin(n, m, k + 1), r = unit(rng);
-                return r < 0.2 ? lo : r < 0.4 ? hi : lo + unit(rng) * (hi - lo);
-            };
-            std::array<double, 3> x{};
-            x[a] = face_side(p.face) * n;
-            x[b] = coordinate(p.u);
-            x[c] = coordinate(p.v);
-            return x;
-        };
-        int failures = 0;
-        for (int i = 0; i < 1500 && failures < 5; ++i) {
-            const std::uint32_t s = pick(rng);
-            const auto [pa, pb] = shaft_patches(m, s);
-            const auto p = point(pa), q = point(pb);
-            for (int z = 0; z < n; ++z)
-                for (int y = 0; y < n; ++y)
-                    for (int x = 0; x < n; ++x)
-                        if (segment_meets_cell(p, q, x, y, z) && !atlas.touches(s, cell_index(n, x, y, z))) {
-                            ADD_FAILURE() << "N=" << n << " M=" << m << " shaft " << s << " misses cell " << x << ","
-                                          << y << "," << z;
-                            ++failures;
-                        }
-        }
-    }
-}
-
-TEST(LineSpaceTable, AheadMasksHoldTheCellsAtOrBeyondAnIndexAlongTheDirection) {
-    NTree tree;
-    tree.n = 5;
-    const LineSpaceTable t = build_line_space_table(tree, 3);
-    EXPECT_EQ(t.m, 3);
-    for (int axis = 0; axis < 3; ++axis)
-        for (int side = 0; side < 2; ++side)
-            for (int i = 0; i < tree.n; ++i) {
-                const std::uint64_t* mask = t.ahead_of(axis, side, i);
-                for (int z = 0; z < tree.n; ++z)
-                    for (int y = 0; y < tree.n; ++y)
-                        for (int x = 0; x < tree.n; ++x) {
-                            const int c[3] = {x, y, z};
-                            const std::uint32_t cell = cell_index(tree.n, x, y, z);
-                            const bool bit = (mask[cell >> 6] >> (cell & 63u)) & 1u;
-                            EXPECT_EQ(bit, side == 0 ? c[axis] >= i : c[axis] <= i);
-                        }
-            }
-    for (int u = 0; u < tree.n; ++u) EXPECT_EQ(t.coarse[u], u * 3 / 5);
+TEST(MaskAtlas, BytesMatchTheBrief) {
+    EXPECT_EQ(MaskAtlas::bytes_for(10), 1000ull * shaft_words(10) * 8);
+    EXPECT_NEAR(double(MaskAtlas::bytes_for(10)), 18.75e6, 0.01e6);
+    const MaskAtlas atlas(4);
+    EXPECT_EQ(atlas.bytes(), MaskAtlas::bytes_for(4));
 }
 
 }  // namespace
