@@ -4,6 +4,9 @@
 #include <tbb/parallel_for.h>
 #include <tbb/task_arena.h>
 
+#include <map>
+#include <memory>
+#include <mutex>
 #include <thread>
 
 namespace lsb {
@@ -11,14 +14,24 @@ int resolve_threads(int threads) { return threads > 0 ? threads : int(std::threa
 
 namespace {
 
+/// One arena per thread count, made on first use and kept: constructing an arena and waking
+/// its workers on every trace costs tens of microseconds, as much as tracing a small batch.
+tbb::task_arena& arena_for(int threads) {
+    static std::mutex mutex;
+    static std::map<int, std::unique_ptr<tbb::task_arena>> arenas;
+    const std::lock_guard<std::mutex> lock(mutex);
+    std::unique_ptr<tbb::task_arena>& arena = arenas[threads];
+    if (!arena) arena = std::make_unique<tbb::task_arena>(threads);
+    return *arena;
+}
+
 /// Runs body(begin, end, counters) over fixed chunks; per-chunk counters are summed in chunk
 /// order so that the totals do not depend on scheduling.
 template <class Body>
 void for_each_chunk(std::size_t count, int threads, TraceCounters* counters, Body body) {
     const std::size_t chunks = (count + kChunkRays - 1) / kChunkRays;
     std::vector<TraceCounters> per_chunk(counters ? chunks : 0);
-    tbb::task_arena arena(resolve_threads(threads));
-    arena.execute([&] {
+    arena_for(resolve_threads(threads)).execute([&] {
         tbb::parallel_for(
             tbb::blocked_range<std::size_t>(0, chunks, 1),
             [&](const tbb::blocked_range<std::size_t>& r) {

@@ -18,6 +18,7 @@ constexpr float kInf = std::numeric_limits<float>::infinity();
 struct Walk {
     const OccupancyWord* occupancy;
     std::uint32_t first_child;
+    std::uint32_t index;  ///< cell_index of `cell`
     int cell[3];
     float t_next[3];  ///< t where the ray leaves the current cell along each axis
     float t_base[3], t_delta[3];
@@ -45,17 +46,26 @@ private:
 struct RayFrame {
     Vec3 org, dir, inv_dir;
     int step[3];
+    int far_offset[3];     ///< the far plane of child c along axis a is c + far_offset[a]
+    int index_step[3];     ///< change of cell_index for a step along each axis
+    bool any_parallel;     ///< a direction component is zero
     float tnear, tfar;
     float scale;  ///< |origin| + |root box|, max norm: the scale of its float errors
 
     explicit RayFrame(const Ray& r, const NTree& tree)
         : org(r.org), dir(r.dir), inv_dir(1.0f / r.dir.x, 1.0f / r.dir.y, 1.0f / r.dir.z), tnear(r.tnear),
           tfar(r.tfar), scale(max_component(abs(r.org)) + tree.root_max_abs) {
-        for (int a = 0; a < 3; ++a) step[a] = r.dir[a] > 0.0f ? 1 : (r.dir[a] < 0.0f ? -1 : 0);
+        const int stride[3] = {1, tree.n, tree.n * tree.n};
+        for (int a = 0; a < 3; ++a) {
+            step[a] = r.dir[a] > 0.0f ? 1 : (r.dir[a] < 0.0f ? -1 : 0);
+            far_offset[a] = step[a] > 0 ? 1 : 0;
+            index_step[a] = step[a] * stride[a];
+        }
+        any_parallel = step[0] == 0 || step[1] == 0 || step[2] == 0;
     }
 
     /// The far plane of child c along axis a: c + 1 for a positive direction, c otherwise.
-    int far_plane(int a, int c) const { return step[a] > 0 ? c + 1 : c; }
+    int far_plane(int a, int c) const { return c + far_offset[a]; }
 
     /// Patch of `face` that holds the point at t of the line, clamped into the face.
     std::uint32_t patch_at(const NTreeNode& node, int n, int face, float t) const {
@@ -83,15 +93,17 @@ public:
             Walk& w = stack_[depth_ - 1];
             if (!kAnyHit && hit.t <= w.t_in) return true;  // everything before w.t_in is tested
             if constexpr (kCount) ++counters_.node_visits;
-            const std::uint32_t cell = cell_index(n, w.cell[0], w.cell[1], w.cell[2]);
+            const std::uint32_t cell = w.index;
             const bool occupied = NTree::is_occupied(w.occupancy, cell);
             const std::uint32_t slot = occupied ? w.first_child + NTree::rank_of(w.occupancy, cell) : 0;
-            const int axis = w.t_next[0] <= w.t_next[1] ? (w.t_next[0] <= w.t_next[2] ? 0 : 2)
-                                                        : (w.t_next[1] <= w.t_next[2] ? 1 : 2);
+            // The axis of the nearest crossing, the first axis on ties (without branches).
+            const bool x_first = w.t_next[0] <= w.t_next[1], y_before_z = w.t_next[1] <= w.t_next[2];
+            const int axis = 2 - 2 * int(x_first & (w.t_next[0] <= w.t_next[2])) - int(!x_first & y_before_z);
             const float t_out = w.t_next[axis];
             // Step the walk first, so that an entered child resumes it at the next cell.
             w.cell[axis] += ray_.step[axis];
-            if (w.cell[axis] < 0 || w.cell[axis] >= n || t_out > w.t_end) {
+            w.index += std::uint32_t(ray_.index_step[axis]);
+            if (std::uint32_t(w.cell[axis]) >= std::uint32_t(n) || t_out > w.t_end) {
                 --depth_;
             } else {
                 w.t_in = t_out;
@@ -137,19 +149,39 @@ private:
         const NTreeNode& node = tree_.nodes[index];
         float line_in = -kInf, line_out = kInf;
         int axis_in = 0, axis_out = 0;
-        for (int a = 0; a < 3; ++a) {
-            if (ray_.step[a] == 0) {
-                // Parallel: inside the closed slab or a miss. Only the root decides this: a
-                // child was chosen by its parent's walk, and a ray lying on a split plane may
-                // sit an ulp outside the child's rounded box while its hits are in the child.
-                if (index == 0 && (ray_.org[a] < node.lo[a] || ray_.org[a] > node.hi[a])) return false;
-                continue;
+        if (!ray_.any_parallel) {
+            // The slab test without branches: with a finite 1/d, the lower plane's t is the
+            // smaller one when d > 0 and the larger one when d < 0 (rounding is monotone).
+            float t_near[3], t_far[3];
+            for (int a = 0; a < 3; ++a) {
+                const float t_lo = (node.lo[a] - ray_.org[a]) * ray_.inv_dir[a];
+                const float t_hi = (node.hi[a] - ray_.org[a]) * ray_.inv_dir[a];
+                t_near[a] = std::min(t_lo, t_hi);
+                t_far[a] = std::max(t_lo, t_hi);
             }
-            float t_lo = (node.lo[a] - ray_.org[a]) * ray_.inv_dir[a];
-            float t_hi = (node.hi[a] - ray_.org[a]) * ray_.inv_dir[a];
-            if (ray_.step[a] < 0) std::swap(t_lo, t_hi);
-            if (t_lo > line_in) line_in = t_lo, axis_in = a;
-            if (t_hi < line_out) line_out = t_hi, axis_out = a;
+            line_in = t_near[0];
+            line_out = t_far[0];
+            for (int a = 1; a < 3; ++a) {
+                axis_in = t_near[a] > line_in ? a : axis_in;
+                line_in = std::max(line_in, t_near[a]);
+                axis_out = t_far[a] < line_out ? a : axis_out;
+                line_out = std::min(line_out, t_far[a]);
+            }
+        } else {
+            for (int a = 0; a < 3; ++a) {
+                if (ray_.step[a] == 0) {
+                    // Parallel: inside the closed slab or a miss. Only the root decides this: a
+                    // child was chosen by its parent's walk, and a ray lying on a split plane may
+                    // sit an ulp outside the child's rounded box while its hits are in the child.
+                    if (index == 0 && (ray_.org[a] < node.lo[a] || ray_.org[a] > node.hi[a])) return false;
+                    continue;
+                }
+                float t_lo = (node.lo[a] - ray_.org[a]) * ray_.inv_dir[a];
+                float t_hi = (node.hi[a] - ray_.org[a]) * ray_.inv_dir[a];
+                if (ray_.step[a] < 0) std::swap(t_lo, t_hi);
+                if (t_lo > line_in) line_in = t_lo, axis_in = a;
+                if (t_hi < line_out) line_out = t_hi, axis_out = a;
+            }
         }
         const float t0 = std::max(line_in, ray_.tnear), t1 = std::min(line_out, ray_.tfar);
         if (!(t0 <= t1)) return false;
@@ -166,11 +198,12 @@ private:
             w.t_delta[a] = ray_.step[a] == 0 ? 0.0f : node.cell[a] * ray_.inv_dir[a];
             w.t_next[a] = w.t_base[a] + float(ray_.far_plane(a, w.cell[a])) * w.t_delta[a];
         }
+        w.index = cell_index(tree_.n, w.cell[0], w.cell[1], w.cell[2]);
         if constexpr (kLineSpace) {
             // When the first cell is non-empty the shaft touches it, so the lookup cannot skip:
             // save it (a ray leaving a surface starts in such a cell at every level).
             const bool first_cell_empty =
-                !NTree::is_occupied(w.occupancy, cell_index(tree_.n, w.cell[0], w.cell[1], w.cell[2]));
+                !NTree::is_occupied(w.occupancy, w.index);
             if (first_cell_empty && ray_.scale <= ls_->max_ray_scale[node.depth] &&
                 skip_by_line_space(index, node, line_in, axis_in, line_out, axis_out))
                 return false;

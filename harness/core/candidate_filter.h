@@ -33,9 +33,10 @@ public:
         kx_ = w.kx;
         ky_ = w.ky;
         kz_ = w.kz;
-        org_k_[0] = _mm256_set1_ps(w.org[w.kx]);
-        org_k_[1] = _mm256_set1_ps(w.org[w.ky]);
-        org_k_[2] = _mm256_set1_ps(w.org[w.kz]);
+        const float org[3] = {w.org.x, w.org.y, w.org.z};
+        org_k_[0] = _mm256_set1_ps(org[w.kx]);
+        org_k_[1] = _mm256_set1_ps(org[w.ky]);
+        org_k_[2] = _mm256_set1_ps(org[w.kz]);
         sx_ = _mm256_set1_ps(w.sx);
         sy_ = _mm256_set1_ps(w.sy);
         const Ray& r = pr.ray;
