@@ -116,7 +116,7 @@ std::vector<std::optional<Throughput>> TraceTimer::time(const std::vector<TimedT
         if (t.batch->traceable.rays.empty()) continue;  // nothing to time
         if (!index.emplace(t.name, i).second) throw std::logic_error("duplicate benchmark name " + t.name);
         auto warmed = std::make_shared<bool>(false);
-        const int threads = s.threads;
+        const int threads = t.threads.value_or(s.threads);
         benchmark::RegisterBenchmark(t.name.c_str(), [t, threads, warmed](benchmark::State& state) {
             const std::vector<Ray>& rays = t.batch->traceable.rays;
             const bool shadow = is_shadow(t.batch->batch.kind);
@@ -225,7 +225,7 @@ std::vector<ResultRow> bench_structure(const Scene& scene, const BuiltAccel& bui
                                        int threads, const RunContext& context) {
     std::vector<TimedTrace> traces;
     for (const LoadedBatch* b : batches)
-        traces.push_back({benchmark_name(scene.name, built.spec, b->batch.kind), built.accel.get(), b});
+        traces.push_back({benchmark_name(scene.name, built.spec, b->batch.kind), built.accel.get(), b, threads});
     const std::vector<std::optional<Throughput>> times = timer.time(traces);
     const CounterSupport support = built.accel->counter_support();
     std::vector<ResultRow> rows;

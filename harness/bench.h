@@ -44,6 +44,7 @@ struct TimedTrace {
     std::string name;  ///< scene/structure/batch, e.g. "bunny/linespace:N=9,d=3/bounce1"
     const Accel* accel = nullptr;
     const LoadedBatch* batch = nullptr;
+    std::optional<int> threads;  ///< trace threads (0: all); empty: the timer's settings
 };
 std::string benchmark_name(const std::string& scene, const AccelSpec& spec, BatchKind kind);
 

@@ -21,11 +21,12 @@
 namespace lsb {
 namespace {
 
-/// What identifies a row of results.csv for --resume: scene, structure, params, batch, view.
+/// What identifies a row of results.csv for --resume: scene, structure, params, batch, view
+/// and the number of threads it ran with.
 using RowKey = std::string;
 RowKey row_key(const std::string& scene, const std::string& structure, const std::string& params,
-               const std::string& batch, int view) {
-    return fmt::format("{}\x1f{}\x1f{}\x1f{}\x1f{}", scene, structure, params, batch, view);
+               const std::string& batch, int view, int threads) {
+    return fmt::format("{}\x1f{}\x1f{}\x1f{}\x1f{}\x1f{}", scene, structure, params, batch, view, threads);
 }
 
 /// Rows already in results.csv, with their status. A last line cut short by a kill is
@@ -59,7 +60,7 @@ std::map<RowKey, std::string> read_finished_rows(const std::string& path) {
         }
         if (f.size() != col.size()) throw InputError(fmt::format("{}: malformed row '{}'", path, line));
         done[row_key(f[col["scene"]], f[col["structure"]], f[col["params"]], f[col["batch"]],
-                     std::stoi(f[col["view"]]))] = f[col["status"]];
+                     std::stoi(f[col["view"]]), std::stoi(f[col["threads"]]))] = f[col["status"]];
     }
     return done;
 }
@@ -105,7 +106,7 @@ public:
         std::unique_ptr<BuiltAccel> built;
         try {
             reset_peak_rss();
-            built = std::make_unique<BuiltAccel>(build_within_budget(row.accel, *state_.scene, {o_.threads, budget}));
+            built = std::make_unique<BuiltAccel>(build_within_budget(row.accel, *state_.scene, {threads(row), budget}));
         } catch (const std::exception& e) {  // refused (budget), not built yet, out of memory: a failed row
             return fail(row, pending, e.what()), true;
         }
@@ -125,8 +126,13 @@ public:
 
 private:
     RowKey key(const std::string& scene, const PlanRow& row, BatchKind kind) const {
-        return row_key(scene, row.accel.name, params_of(row.accel), batch_name(kind), row.view);
+        return row_key(scene, row.accel.name, params_of(row.accel), batch_name(kind), row.view,
+                       resolve_threads(threads(row)));
     }
+
+    /// The row's own thread count, else the sweep's. The reference (Embree) and the
+    /// recording always use the sweep's: they are shared by every row.
+    int threads(const PlanRow& row) const { return row.threads ? row.threads : o_.threads; }
 
     void use_scene(const std::string& arg) {
         if (arg == state_.scene_arg) return;
@@ -190,12 +196,13 @@ private:
         TraceCounters counters;
         const Tally tally =
             verify_batch(scene, ExactnessRule::for_scene(scene, o_.relative_tolerance), batch.batch, batch.traceable,
-                         *built.accel, *reference().accel, answers->second, o_.threads, counters, built.spec.canonical());
+                         *built.accel, *reference().accel, answers->second, threads(row), counters,
+                         built.spec.canonical());
         ResultRow out;
         if (tally.mismatches == 0) {
-            out = bench_structure(scene, built, {&batch}, timer_, o_.threads, context_).front();
+            out = bench_structure(scene, built, {&batch}, timer_, threads(row), context_).front();
         } else {  // a wrong answer is not timed
-            out = batch_row(scene, built, batch, o_.threads, context_);
+            out = batch_row(scene, built, batch, threads(row), context_);
             set_counters(out, built.accel->counter_support(), counters, batch.traceable.rays.size());
             out.peak_rss_bytes = double(peak_rss_bytes());
             out.status = "mismatch";
@@ -204,8 +211,8 @@ private:
         out.mismatches = tally.mismatches;
         out.ties = tally.ties;
         write(out);
-        fmt::print("sweep {} {} {}: {} rays, {} mismatches, {} ties, {}\n", scene.name, built.spec.canonical(),
-                   batch_name(kind), batch.batch.rays.size(), tally.mismatches, tally.ties,
+        fmt::print("sweep {} {} {} ({} threads): {} rays, {} mismatches, {} ties, {}\n", scene.name,
+                   built.spec.canonical(), batch_name(kind), out.threads, batch.batch.rays.size(), tally.mismatches, tally.ties,
                    out.mrays_per_s ? fmt::format("{:.3f} Mrays/s", *out.mrays_per_s) : std::string("not timed"));
         std::fflush(stdout);
     }
@@ -225,7 +232,7 @@ private:
                 out.rays = b->second.batch.rays.size();
                 out.untraceable = b->second.traceable.untraceable();
             }
-            out.threads = resolve_threads(o_.threads);
+            out.threads = resolve_threads(threads(row));
             out.context = context_;
             out.view = row.view;
             out.status = "failed";
@@ -236,7 +243,7 @@ private:
 
     void write(const ResultRow& r) {
         csv_.write(r);
-        finished_[row_key(r.scene, r.structure, r.params, r.batch, r.view)] = r.status;
+        finished_[row_key(r.scene, r.structure, r.params, r.batch, r.view, r.threads)] = r.status;
         ++written_;
     }
 
@@ -283,8 +290,9 @@ int run_sweep(const SweepOptions& o) {
         run_seconds += std::chrono::duration<double>(clock::now() - t0).count();
         ++run_rows;
         const double remaining = run_seconds / run_rows * double(plan.size() - k - 1);
-        fmt::print(stderr, "[{}/{}] {} {}: elapsed {:.1f} s, ~{:.0f} s remaining\n", k + 1, plan.size(), scene,
-                   row.accel.canonical(), elapsed, remaining);
+        fmt::print(stderr, "[{}/{}] {} {}{}: elapsed {:.1f} s, ~{:.0f} s remaining\n", k + 1, plan.size(), scene,
+                   row.accel.canonical(), row.threads ? fmt::format(" ({} threads)", row.threads) : std::string(),
+                   elapsed, remaining);
     }
     fmt::print(stderr, "sweep: {} rows written to {}, {} failed{}\n", sweep.written(), results, sweep.failed(),
                sweep.any_mismatch() ? ", MISMATCHES against Embree (exit 1)" : "");

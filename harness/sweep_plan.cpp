@@ -15,7 +15,7 @@ namespace lsb {
 namespace {
 
 const std::vector<std::string> kRequired = {"scene", "accel", "batches", "res", "bounces", "view"};
-const std::vector<std::string> kOptional = {"lights", "memory_budget"};
+const std::vector<std::string> kOptional = {"lights", "memory_budget", "threads"};
 
 std::string trim(const std::string& s) {
     const auto b = s.find_first_not_of(" \t\r");
@@ -123,7 +123,7 @@ std::vector<PlanRow> parse_plan(std::istream& in, const std::string& name) {
         if (!column.count(c)) reader.fail(fmt::format("missing column '{}' (columns: {})", c, joined(kRequired)));
 
     std::vector<PlanRow> rows;
-    std::map<std::string, int> first_line;  // results.csv keys rows by scene, structure, batch, view
+    std::map<std::string, int> first_line;  // results.csv keys rows by scene, structure, batch, view, threads
     while (reader.next(fields)) {
         if (fields.size() != header.size())
             reader.fail(fmt::format("{} fields, the header has {} (quote a structure with commas: "
@@ -147,14 +147,20 @@ std::vector<PlanRow> parse_plan(std::istream& in, const std::string& name) {
         if (column.count("lights") && !field("lights").empty())
             row.lights = reader.integer("lights", field("lights"), 0, 1000);
         row.memory_budget_bytes = reader.bytes(field("memory_budget"));
+        if (column.count("threads") && !field("threads").empty())
+            row.threads = reader.integer("threads", field("threads"), 1, 1024);
         row.batches = parse_batches(reader, field("batches"), row.bounces);
         for (BatchKind kind : row.batches) {
-            const std::string key = fmt::format("{} {} {} {}", row.scene, row.accel.canonical(), batch_name(kind), row.view);
+            const std::string key = fmt::format("{} {} {} {} {}", row.scene, row.accel.canonical(), batch_name(kind),
+                                                row.view, row.threads);
             const auto [it, fresh] = first_line.emplace(key, row.line);
             if (!fresh)
-                reader.fail(fmt::format("{} {} batch {} view {} is already on line {} (results are keyed by scene, "
-                                        "structure, batch and view: use another --out for another resolution)",
-                                        row.scene, row.accel.canonical(), batch_name(kind), row.view, it->second));
+                reader.fail(fmt::format("{} {} batch {} view {}{} is already on line {} (results are keyed by scene, "
+                                        "structure, batch, view and threads: use another --out for another "
+                                        "resolution)",
+                                        row.scene, row.accel.canonical(), batch_name(kind), row.view,
+                                        row.threads ? fmt::format(" threads {}", row.threads) : std::string(),
+                                        it->second));
         }
         rows.push_back(std::move(row));
     }

@@ -1,7 +1,7 @@
 #pragma once
 /// Sweep plans (harness/plans/*.csv): what to run, as data. A CSV with a header; '#' lines
 /// are comments. Columns: scene, accel, batches, res, bounces, view (required), lights,
-/// memory_budget (optional). One row is one structure on one recorded view of a scene.
+/// memory_budget, threads (optional). One row is one structure on one recorded view of a scene.
 #include <cstdint>
 #include <istream>
 #include <string>
@@ -19,6 +19,7 @@ struct PlanRow {
     std::vector<BatchKind> batches;         ///< "all": primary, bounce1..bounces, shadow
     int resolution = 0, bounces = 0, view = 0, lights = 3;
     std::uint64_t memory_budget_bytes = 0;  ///< 0: the sweep's budget
+    int threads = 0;                        ///< build and trace threads; 0: the sweep's --threads
 };
 
 /// Parses a plan; throws InputError "<name> line N: ..." on an unknown or missing column,

@@ -81,7 +81,9 @@ TEST_F(BenchCommand, WritesOneRowPerStructureAndBatchWithTheContractsColumns) {
         } else {
             // Brute force tests every primitive on every closest-hit ray.
             ASSERT_FALSE(r.at("prim_tests_per_ray").empty());
-            if (r.at("batch") != "shadow") EXPECT_EQ(std::stod(r.at("prim_tests_per_ray")), std::stod(r.at("prims")));
+            if (r.at("batch") != "shadow") {
+                EXPECT_EQ(std::stod(r.at("prim_tests_per_ray")), std::stod(r.at("prims")));
+            }
         }
     }
 

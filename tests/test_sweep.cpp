@@ -79,6 +79,23 @@ TEST(SweepPlan, OptionalColumnsLightsAndMemoryBudget) {
     EXPECT_EQ(rows[1].memory_budget_bytes, 0u);
 }
 
+TEST(SweepPlan, OptionalThreadsColumnKeysRowsByThreadCount) {
+    const auto rows = parse("scene,accel,batches,res,bounces,view,threads\n"
+                            "bunny,embree,all,64,1,0,1\n"
+                            "bunny,embree,all,64,1,0,2\n"
+                            "bunny,grid,all,64,1,0,\n");
+    ASSERT_EQ(rows.size(), 3u);
+    EXPECT_EQ(rows[0].threads, 1);
+    EXPECT_EQ(rows[1].threads, 2) << "the same structure with another thread count is another row";
+    EXPECT_EQ(rows[2].threads, 0) << "empty: the sweep's --threads";
+    const std::string header = "scene,accel,batches,res,bounces,view,threads\n";
+    const std::string zero = parse_error(header + "bunny,embree,all,64,1,0,0\n");
+    EXPECT_NE(zero.find("threads 0 is out of range"), std::string::npos) << zero;
+    EXPECT_NE(parse_error(header + "bunny,embree,all,64,1,0,two\n").find("threads 'two'"), std::string::npos);
+    const std::string repeated = parse_error(header + "bunny,embree,all,64,1,0,2\nbunny,embree,primary,64,1,0,2\n");
+    EXPECT_NE(repeated.find("threads 2 is already on line 2"), std::string::npos) << repeated;
+}
+
 TEST(SweepPlan, MalformedPlansNameTheLine) {
     const std::string row = "bunny,embree,all,64,3,0\n";
     {
@@ -214,6 +231,36 @@ TEST_F(SweepRun, VerifiesTimesAndRecordsARefusedStructureAsFailed) {
     o.resume = true;
     EXPECT_EQ(lsb::run_sweep(o), 0);
     EXPECT_EQ(data_lines(dir_ / "out" / "results.csv"), rows.size());
+}
+
+TEST_F(SweepRun, RowsRunWithTheirOwnThreadCountAndResumeByIt) {
+    lsb::SweepOptions o;
+    const std::string path = (dir_ / "plan.csv").string();
+    const std::string scene = "\"" + scene_ + "\"";
+    std::ofstream(path) << "scene,accel,batches,res,bounces,view,threads\n"
+                        << scene << ",\"ntree:N=3,d=2\",primary;shadow,24,2,0,1\n"
+                        << scene << ",\"ntree:N=3,d=2\",primary;shadow,24,2,0,2\n";
+    o.plan = path;
+    o.out = (dir_ / "out").string();
+    o.repetitions = 1;
+    o.min_time_s = 0.01;
+    ASSERT_EQ(lsb::run_sweep(o), 0);
+    const std::vector<CsvRow> rows = read_rows(dir_ / "out" / "results.csv");
+    ASSERT_EQ(rows.size(), 4u);
+    EXPECT_EQ(rows[0].at("threads"), "1");
+    EXPECT_EQ(rows[1].at("threads"), "1");
+    EXPECT_EQ(rows[2].at("threads"), "2");
+    EXPECT_EQ(rows[3].at("threads"), "2");
+    for (const CsvRow& r : rows) {
+        EXPECT_EQ(r.at("status"), "ok");
+        EXPECT_EQ(r.at("mismatches"), "0");
+    }
+    // Same work whatever the thread count: the counters agree.
+    EXPECT_EQ(rows[0].at("node_visits_per_ray"), rows[2].at("node_visits_per_ray"));
+    EXPECT_EQ(rows[1].at("prim_tests_per_ray"), rows[3].at("prim_tests_per_ray"));
+    o.resume = true;
+    EXPECT_EQ(lsb::run_sweep(o), 0);
+    EXPECT_EQ(data_lines(dir_ / "out" / "results.csv"), rows.size()) << "both thread counts count as finished";
 }
 
 TEST_F(SweepRun, BadPlanIsRefusedBeforeAnyWork) {
