@@ -60,7 +60,10 @@ void add_sweep(CLI::App& app, lsb::SweepOptions& o) {
     c->add_option("--plan", o.plan, "plan CSV (see harness/plans/)")->required();
     c->add_option("--out", o.out, "output folder: rays/<scene>-r<res>-b<bounces>-v<view>/ and results.csv")->required();
     c->add_flag("--resume", o.resume, "skip rows already in the output CSV");
-    c->add_option("--threads", o.threads, "threads (0: all)")->capture_default_str();
+    c->add_option("--threads", o.threads,
+                  "threads (0: all); a plan's threads column wins for its rows (not for recording and Embree's "
+                  "reference answers)")
+        ->capture_default_str();
     c->add_option("--repetitions", o.repetitions, "timed repetitions per benchmark")->capture_default_str();
     c->add_option("--min-time", o.min_time_s, "minimum seconds per repetition")->capture_default_str();
     c->add_option("--tolerance", o.relative_tolerance, "t tolerance relative to the scene diagonal")->capture_default_str();
