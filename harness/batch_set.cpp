@@ -9,7 +9,12 @@
 namespace lsb {
 
 std::vector<BatchKind> select_batches(const std::string& dir, const std::vector<std::string>& names) {
-    if (!std::filesystem::is_directory(dir)) throw InputError(fmt::format("ray folder '{}' does not exist", dir));
+    if (!std::filesystem::is_directory(dir)) {
+        if (std::filesystem::exists(dir))
+            throw InputError(fmt::format("--rays '{}' is a file; it takes the folder 'lsbench record --out' wrote "
+                                         "(holding primary.rays, bounce1.rays, ...)", dir));
+        throw InputError(fmt::format("ray folder '{}' does not exist", dir));
+    }
     std::vector<BatchKind> kinds;
     if (names.empty()) {
         for (BatchKind k : all_batch_kinds())

@@ -267,7 +267,10 @@ TEST_F(BadInput, EmptyAndUnreadableBatchFiles) {
     expect_batch_refused(folder, "primary.rays");
     expect_input_error(lsbench("verify --scene sphereflake:1 --rays " + write_file(dir / "plain_file", "x") +
                                " --accel bruteforce"),
-                       "plain_file");
+                       "plain_file' is a file; it takes the folder");
+    expect_input_error(lsbench("verify --scene sphereflake:1 --rays " + (dir / "no_such_folder").string() +
+                               " --accel bruteforce"),
+                       "no_such_folder' does not exist");
     fs::create_directories(dir / "no_batches");
     expect_batch_refused(dir / "no_batches", "holds no batches");
 }
