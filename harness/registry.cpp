@@ -40,9 +40,13 @@ const std::vector<StructureDef>& structures() {
          [](auto& p) { return make_octree_accel(p.at("depth"), p.at("leaf")); }},
         {"ntree", {{"N", 2, 16, 8, "children per axis"}, {"d", 1, 8, 3, "maximum depth"}}, "N-tree (paper 3.1)",
          [](auto& p) { return make_ntree_accel(p.at("N"), p.at("d"), false); }},
-        {"linespace", {{"N", 2, 16, 8, "children per axis"}, {"d", 1, 8, 3, "maximum depth"}},
+        {"linespace",
+         {{"N", 2, 16, 8, "children per axis"},
+          {"d", 1, 8, 3, "maximum depth"},
+          {"share", 0, kMaxLineSpaceShare, 0,
+           "line spaces only where they pay most, within this % of the tree's bytes; 0 = every inner node"}},
          "N-tree with line-space skips (paper 3.2-3.4)",
-         [](auto& p) { return make_ntree_accel(p.at("N"), p.at("d"), true); }},
+         [](auto& p) { return make_ntree_accel(p.at("N"), p.at("d"), true, kDefaultMaxLeafPrims, p.at("share")); }},
         {"bruteforce", {}, "every primitive per ray (tests, small scenes)", [](auto&) { return make_bruteforce_accel(); }},
     };
     return defs;

@@ -16,8 +16,8 @@ namespace {
 
 /// Deliberate breakage for the CI gate's own tests (tests/test_ci_gate.cpp), chosen by the
 /// environment at build time so the traversal is untouched: `linespace-full` marks every
-/// shaft non-empty (exact, but no skips: the counters regress), `linespace-inverted` flips
-/// every bit (wrong skips: mismatches against Embree).
+/// stored shaft non-empty (exact, but no skips: the counters regress), `linespace-inverted`
+/// flips every stored bit (wrong skips: mismatches against Embree).
 void inject_fault(LineSpaces& ls) {
     const char* fault = std::getenv("LSB_FAULT_INJECTION");
     if (!fault) return;
@@ -30,18 +30,19 @@ void inject_fault(LineSpaces& ls) {
 
 class NTreeAccel final : public Accel {
 public:
-    NTreeAccel(int n, int max_depth, bool with_linespace, std::uint32_t max_leaf_prims)
-        : n_(n), max_depth_(max_depth), with_linespace_(with_linespace), max_leaf_prims_(max_leaf_prims) {}
+    NTreeAccel(int n, int max_depth, bool with_linespace, std::uint32_t max_leaf_prims, int share_percent)
+        : n_(n), max_depth_(max_depth), share_(share_percent), with_linespace_(with_linespace),
+          max_leaf_prims_(max_leaf_prims) {}
 
+    /// The registry's canonical form (harness/registry.cpp): every key, in declaration order.
     std::string spec() const override {
-        return std::string(with_linespace_ ? "linespace" : "ntree") + ":N=" + std::to_string(n_) +
-               ",d=" + std::to_string(max_depth_);
+        const std::string nd = ":N=" + std::to_string(n_) + ",d=" + std::to_string(max_depth_);
+        return with_linespace_ ? "linespace" + nd + ",share=" + std::to_string(share_) : "ntree" + nd;
     }
 
     void build(const Scene& scene, const BuildOptions& options) override {
         scene_ = &scene;
         tree_ = {};
-        atlas_ = {};
         line_spaces_ = {};
         NTreeBuildConfig config;
         config.n = n_;
@@ -50,15 +51,18 @@ public:
         config.memory_budget_bytes = options.memory_budget_bytes;
         config.spec = spec();
         if (with_linespace_) {
-            // Charged before anything is allocated: the atlas and one line space per inner node.
+            // Charged before anything is allocated: the atlas (freed after the set-up, but held
+            // with everything else at its peak) and, for share 0, one line space and its index
+            // entry per inner node. A share is charged once the tree's size is known.
             config.reserved_bytes = MaskAtlas::bytes_for(n_);
             config.reserved_what = "mask atlas";
-            config.extra_bytes_per_inner = line_space_bytes(n_);
+            if (share_ == 0) config.extra_bytes_per_inner = line_space_bytes(n_) + sizeof(std::uint32_t);
         }
         tree_ = build_ntree(scene, config);
         if (with_linespace_ && !tree_.empty()) {
-            atlas_ = MaskAtlas(n_);
-            line_spaces_ = build_line_spaces(tree_, atlas_);
+            if (share_ != 0) check_share_budget(config);
+            const MaskAtlas atlas(n_);  // set-up data only (section 3.3): the lookups never read it
+            line_spaces_ = build_line_spaces(tree_, atlas, share_);
             inject_fault(line_spaces_);
         }
     }
@@ -77,7 +81,7 @@ public:
         report.parts.emplace_back("primitive ids", tree_.prim_id_bytes());
         if (with_linespace_) {
             report.parts.emplace_back("line-space bits", line_spaces_.bytes());
-            report.parts.emplace_back("mask atlas", atlas_.bytes());
+            report.parts.emplace_back("line-space index", line_spaces_.index_bytes());
         }
         return report;
     }
@@ -85,27 +89,47 @@ public:
     CounterSupport counter_support() const override { return {true, true, with_linespace_}; }
 
 private:
-    NTreeView view() const { return {&tree_, scene_, with_linespace_ && !tree_.empty() ? &line_spaces_ : nullptr}; }
+    /// The set-up's peak (tree, atlas and the share's line spaces) against the budget.
+    void check_share_budget(const NTreeBuildConfig& config) const {
+        if (config.memory_budget_bytes == 0) return;
+        const std::uint64_t tree = tree_.node_bytes() + tree_.prim_id_bytes();
+        const std::uint64_t ls = line_space_budget(tree_, share_), atlas = MaskAtlas::bytes_for(n_);
+        const std::uint64_t needed = tree + atlas + ls;
+        if (needed <= config.memory_budget_bytes) return;
+        auto mb = [](std::uint64_t b) { return std::to_string((b + (1u << 20) - 1) >> 20) + " MB"; };
+        throw InputError("structure '" + config.spec + "' needs at least " + std::to_string(needed) + " bytes (" +
+                         mb(needed) + ": mask atlas " + mb(atlas) + ", tree " + mb(tree) + ", line spaces " + mb(ls) +
+                         ") but the memory budget is " + std::to_string(config.memory_budget_bytes) + " bytes (" +
+                         mb(config.memory_budget_bytes) + ")");
+    }
 
-    int n_, max_depth_;
+    NTreeView view() const {
+        const bool looked_up = with_linespace_ && line_spaces_.stored() > 0;  // none stored: the plain walk
+        return {&tree_, scene_, looked_up ? &line_spaces_ : nullptr};
+    }
+
+    int n_, max_depth_, share_;
     bool with_linespace_;
     std::uint32_t max_leaf_prims_;
     const Scene* scene_ = nullptr;
     NTree tree_;
-    MaskAtlas atlas_;
     LineSpaces line_spaces_;
 };
 
 }  // namespace
 
-std::unique_ptr<Accel> make_ntree_accel(int n, int max_depth, bool with_linespace, std::uint32_t max_leaf_prims) {
+std::unique_ptr<Accel> make_ntree_accel(int n, int max_depth, bool with_linespace, std::uint32_t max_leaf_prims,
+                                        int share_percent) {
     const char* name = with_linespace ? "linespace" : "ntree";
     if (n < kNTreeMinN || n > kNTreeMaxN)
         throw InputError(std::string("structure '") + name + "': N=" + std::to_string(n) + " is out of range (2..16)");
     if (max_depth < kNTreeMinDepth || max_depth > kNTreeMaxDepth)
         throw InputError(std::string("structure '") + name + "': d=" + std::to_string(max_depth) +
                          " is out of range (1..8)");
-    return std::make_unique<NTreeAccel>(n, max_depth, with_linespace, max_leaf_prims);
+    if (share_percent < 0 || share_percent > kMaxLineSpaceShare || (!with_linespace && share_percent != 0))
+        throw InputError(std::string("structure '") + name + "': share=" + std::to_string(share_percent) +
+                         (with_linespace ? " is out of range (0..1000)" : " needs the line space"));
+    return std::make_unique<NTreeAccel>(n, max_depth, with_linespace, max_leaf_prims, share_percent);
 }
 
 }  // namespace lsb

@@ -3,21 +3,102 @@
 #include <tbb/parallel_for.h>
 
 #include <algorithm>
+#include <bit>
 #include <limits>
+#include <numeric>
 
 namespace lsb {
+namespace {
 
-LineSpaces build_line_spaces(const NTree& tree, const MaskAtlas& atlas) {
+/// The valid shaft bits of word w of a line space (the last words are padding).
+std::uint64_t valid_bits(std::uint32_t shafts, std::uint32_t w) {
+    const std::uint64_t first = std::uint64_t(w) * 64;
+    if (first >= shafts) return 0;
+    const std::uint64_t count = std::min<std::uint64_t>(64, shafts - first);
+    return count == 64 ? ~std::uint64_t(0) : (std::uint64_t(1) << count) - 1;
+}
+
+/// Surface area of the node's box times the sampled fraction of its empty shafts (see the
+/// header): the OR of the occupied children's masks on every stride-th group of 512 shafts
+/// (one cache line of each mask), at least kSampleGroups groups when there are that many.
+double selection_score(const NTree& tree, const MaskAtlas& atlas, std::uint32_t node) {
+    const std::uint32_t shafts = shaft_count(tree.n), groups = (shafts + 511) / 512;
+    const std::uint32_t stride = std::max(1u, groups / kSampleGroups);
+    std::vector<std::uint64_t> sample((groups + stride - 1) / stride * 8, 0);
+    const OccupancyWord* occ = tree.occupancy_of(node);
+    for (std::uint32_t w = 0; w < tree.occupancy_words; ++w) {
+        for (std::uint64_t bits = occ[w].bits; bits != 0; bits &= bits - 1) {
+            const std::uint64_t* mask = atlas.mask(w * 64 + std::uint32_t(std::countr_zero(bits)));
+            for (std::size_t g = 0; g * 8 < sample.size(); ++g)
+                for (std::uint32_t k = 0; k < 8; ++k) sample[g * 8 + k] |= mask[g * stride * 8 + k];
+        }
+    }
+    std::uint64_t sampled = 0, empty = 0;
+    for (std::size_t g = 0; g * 8 < sample.size(); ++g)
+        for (std::uint32_t k = 0; k < 8; ++k) {
+            const std::uint64_t valid = valid_bits(shafts, std::uint32_t(g * stride * 8 + k));
+            sampled += std::uint64_t(std::popcount(valid));
+            empty += std::uint64_t(std::popcount(~sample[g * 8 + k] & valid));
+        }
+    const NTreeNode& n = tree.nodes[node];
+    const double ex = double(n.hi.x) - n.lo.x, ey = double(n.hi.y) - n.lo.y, ez = double(n.hi.z) - n.lo.z;
+    const double area = 2.0 * (ex * ey + ey * ez + ez * ex);
+    return area * double(empty) / double(sampled);
+}
+
+/// The nodes that get a line space, in node order: all of them for share 0, otherwise the
+/// best scores (ties by node index) while bits and index fit in the budget.
+std::vector<std::uint32_t> select_nodes(const NTree& tree, const MaskAtlas& atlas, int share_percent) {
+    const auto count = std::uint32_t(tree.nodes.size());
+    std::vector<std::uint32_t> order(count);
+    std::iota(order.begin(), order.end(), 0u);
+    if (share_percent == 0) return order;
+
+    const std::uint64_t budget = line_space_budget(tree, share_percent);
+    const std::uint64_t index = std::uint64_t(count) * sizeof(std::uint32_t);
+    const std::uint64_t fit = budget < index ? 0 : (budget - index) / line_space_bytes(tree.n);
+    if (fit == 0) return {};
+
+    std::vector<double> score(count);
+    tbb::parallel_for(std::uint32_t(0), count, [&](std::uint32_t i) { score[i] = selection_score(tree, atlas, i); });
+    std::sort(order.begin(), order.end(), [&](std::uint32_t a, std::uint32_t b) {
+        return score[a] != score[b] ? score[a] > score[b] : a < b;
+    });
+    std::vector<std::uint32_t> chosen;
+    for (std::uint32_t i : order) {
+        if (chosen.size() == fit || score[i] <= 0.0) break;
+        chosen.push_back(i);
+    }
+    std::sort(chosen.begin(), chosen.end());
+    return chosen;
+}
+
+}  // namespace
+
+std::uint64_t line_space_budget(const NTree& tree, int share_percent) {
+    const std::uint64_t inner = tree.nodes.size();
+    const std::uint64_t all = inner * (line_space_bytes(tree.n) + sizeof(std::uint32_t));
+    if (share_percent == 0) return all;
+    const std::uint64_t share = (tree.node_bytes() + tree.prim_id_bytes()) * std::uint64_t(share_percent) / 100;
+    return std::min(all, share);
+}
+
+LineSpaces build_line_spaces(const NTree& tree, const MaskAtlas& atlas, int share_percent) {
     LineSpaces ls;
     ls.words_per_node = atlas.words_per_mask();
-    ls.bits.assign(tree.nodes.size() * std::size_t(ls.words_per_node), 0);
+    const std::vector<std::uint32_t> chosen = select_nodes(tree, atlas, share_percent);
+    if (!chosen.empty()) {
+        ls.slot_of_node.assign(tree.nodes.size(), kNoLineSpace);
+        for (std::size_t s = 0; s < chosen.size(); ++s) ls.slot_of_node[chosen[s]] = std::uint32_t(s);
+    }
+    ls.bits.assign(chosen.size() * std::size_t(ls.words_per_node), 0);
     const std::uint32_t cells = tree.cells_per_node(), words = ls.words_per_node;
 
-    // Algorithm 2, lines 3-6, for every inner node at once (the recursion of lines 7-9 is
-    // the loop over all inner nodes): OR the masks of the non-empty children.
-    tbb::parallel_for(std::size_t(0), tree.nodes.size(), [&](std::size_t node) {
-        std::uint64_t* out = ls.bits.data() + node * words;
-        const OccupancyWord* occ = tree.occupancy_of(std::uint32_t(node));
+    // Algorithm 2, lines 3-6, for every chosen inner node at once (the recursion of lines 7-9
+    // is the loop over the nodes): OR the masks of the non-empty children.
+    tbb::parallel_for(std::size_t(0), chosen.size(), [&](std::size_t s) {
+        std::uint64_t* out = ls.bits.data() + s * words;
+        const OccupancyWord* occ = tree.occupancy_of(chosen[s]);
         for (std::uint32_t c = 0; c < cells; ++c) {
             if (!NTree::is_occupied(occ, c)) continue;
             const std::uint64_t* mask = atlas.mask(c);

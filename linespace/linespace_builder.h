@@ -1,7 +1,22 @@
 #pragma once
 /// Set-up of the line spaces (paper, section 3.3, Algorithm 2): the line space of an inner
-/// node is the OR of the atlas masks of its non-empty children. One packed line space per
-/// inner node (15 N^4 bits), computed in parallel over the nodes (oneTBB).
+/// node is the OR of the atlas masks of its non-empty children (15 N^4 bits, packed),
+/// computed in parallel over the nodes (oneTBB).
+///
+/// Which nodes carry one: with share = 0 every inner node (the paper's structure). With
+/// share = P > 0 only the nodes where a line space pays most, as many as fit, bits and slot
+/// index together, in P % of the N-tree's own bytes (nodes + primitive ids). The score of a
+/// node estimates the work its line space saves per random ray:
+///     score = area(node box) * (fraction of the node's shafts that are empty),
+/// the box's surface area being proportional to the probability that a random line meets
+/// it (Cauchy's formula for convex bodies) and an empty shaft being what lets a ray skip the
+/// node. The empty fraction is estimated before any full line space is built, from a fixed
+/// sample of the OR of the occupied children's masks: every (groups / kSampleGroups)-th
+/// group of 512 shafts, i.e. about kSampleGroups cache lines per mask instead of all of
+/// them. Nodes are ranked by score, ties by node index, so the selection is deterministic
+/// and independent of the thread count; nodes whose sample shows no empty shaft are never
+/// selected. The masks and the lookup are the paper's either way;
+/// a node without a line space is traversed as by the plain N-tree.
 #include <array>
 #include <cstdint>
 #include <vector>
@@ -12,27 +27,45 @@
 
 namespace lsb {
 
+inline constexpr std::uint32_t kNoLineSpace = 0xffffffffu;
+/// Groups of 512 shafts (one cache line of a mask) sampled per node by the selection score.
+inline constexpr std::uint32_t kSampleGroups = 16;
+
 struct LineSpaces {
     std::uint32_t words_per_node = 0;  ///< shaft_words(N)
-    std::vector<std::uint64_t> bits;   ///< node-major
+    std::vector<std::uint64_t> bits;   ///< one line space per selected node, in node order
+    /// Per inner node, the index of its line space in `bits`, or kNoLineSpace; empty when no
+    /// node is selected.
+    std::vector<std::uint32_t> slot_of_node;
     /// Per depth, the largest ray scale (|origin| + |root box coordinates|, max norm) whose
     /// float entry and exit points are provably within the atlas's cell margin; rays of a
     /// larger scale do not look up line spaces at that depth (see ntree_traversal.h).
     std::array<float, kNTreeMaxDepth + 1> max_ray_scale{};
 
-    const std::uint64_t* of(std::uint32_t node) const { return bits.data() + std::size_t(node) * words_per_node; }
-    bool shaft_is_empty(std::uint32_t node, std::uint32_t shaft) const { return !shaft_bit(of(node), shaft); }
+    /// The line space of an inner node, or nullptr when it has none (one load of the index);
+    /// only while stored() > 0 (the traversal is given no LineSpaces otherwise).
+    const std::uint64_t* of(std::uint32_t node) const {
+        const std::uint32_t slot = slot_of_node[node];
+        return slot == kNoLineSpace ? nullptr : bits.data() + std::size_t(slot) * words_per_node;
+    }
+    std::uint32_t stored() const { return words_per_node ? std::uint32_t(bits.size() / words_per_node) : 0; }
     std::uint64_t bytes() const { return bits.capacity() * sizeof(std::uint64_t); }
+    std::uint64_t index_bytes() const { return slot_of_node.capacity() * sizeof(std::uint32_t); }
 };
 
 /// Bytes of one node's line space.
 inline std::uint64_t line_space_bytes(int n) { return std::uint64_t(shaft_words(n)) * sizeof(std::uint64_t); }
+
+/// Bytes the line spaces of `tree` may take under `share_percent` (0: every inner node),
+/// bits and index together: the most build_line_spaces stores.
+std::uint64_t line_space_budget(const NTree& tree, int share_percent);
 
 /// Relative float error bound (in units of the ray scale) that the traversal assumes for its
 /// entry, exit and hit points: 32 units in the last place, about three times what the slab
 /// test, the point evaluation and the shared intersectors can accumulate.
 inline constexpr float kPointErrorBound = 32.0f / 16777216.0f;
 
-LineSpaces build_line_spaces(const NTree& tree, const MaskAtlas& atlas);
+/// Algorithm 2 for every inner node (share_percent = 0) or for the selected ones (see above).
+LineSpaces build_line_spaces(const NTree& tree, const MaskAtlas& atlas, int share_percent = 0);
 
 }  // namespace lsb

@@ -204,17 +204,18 @@ private:
             // save it (a ray leaving a surface starts in such a cell at every level).
             const bool first_cell_empty =
                 !NTree::is_occupied(w.occupancy, w.index);
-            if (first_cell_empty && ray_.scale <= ls_->max_ray_scale[node.depth] &&
-                skip_by_line_space(index, node, line_in, axis_in, line_out, axis_out))
-                return false;
+            if (first_cell_empty && ray_.scale <= ls_->max_ray_scale[node.depth]) {
+                const std::uint64_t* bits = ls_->of(index);  // nullptr: no line space stored here
+                if (bits && skip_by_line_space(bits, node, line_in, axis_in, line_out, axis_out)) return false;
+            }
         }
         ++depth_;
         return true;
     }
 
     /// Section 3.4: the shaft between the patches of the line's entry and exit points.
-    bool skip_by_line_space(std::uint32_t index, const NTreeNode& node, float line_in, int axis_in, float line_out,
-                            int axis_out) {
+    bool skip_by_line_space(const std::uint64_t* bits, const NTreeNode& node, float line_in, int axis_in,
+                            float line_out, int axis_out) {
         const int face_in = face_of(axis_in, ray_.step[axis_in] > 0 ? 0 : 1);
         const int face_out = face_of(axis_out, ray_.step[axis_out] > 0 ? 1 : 0);
         if (face_in == face_out) return false;  // a coplanar pair has no shaft: traverse
@@ -222,7 +223,7 @@ private:
         const std::uint32_t shaft =
             shaft_index(n, ray_.patch_at(node, n, face_in, line_in), ray_.patch_at(node, n, face_out, line_out));
         if constexpr (kCount) ++counters_.ls_lookups;
-        if (!ls_->shaft_is_empty(index, shaft)) return false;
+        if (shaft_bit(bits, shaft)) return false;
         if constexpr (kCount) ++counters_.ls_skips;
         return true;
     }

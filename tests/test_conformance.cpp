@@ -32,6 +32,7 @@ const char* const kSpecs[] = {
     "octree:depth=1",    "octree:depth=6,leaf=1", "octree",
     "ntree:N=2,d=3",     "ntree:N=5,d=2",        "ntree:N=16,d=1", "ntree",
     "linespace:N=3,d=3", "linespace:N=8,d=2",    "linespace:N=2,d=1", "linespace:N=2,d=3", "linespace",
+    "linespace:N=4,d=3,share=10",                 "linespace:share=10",
 };
 
 /// Structures the suite does not cover: the reference itself, and Embree (not bit-exact).

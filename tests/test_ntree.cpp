@@ -13,8 +13,13 @@
 #include "baselines/bruteforce_accel.h"
 #include "harness/core/error.h"
 #include "harness/registry.h"
+#include "harness/trace.h"
 #include "linespace/linespace_accel.h"
+#include "linespace/linespace_builder.h"
+#include "linespace/mask_atlas.h"
 #include "linespace/ntree_builder.h"
+
+#include <tbb/task_arena.h>
 
 namespace lsb {
 namespace {
@@ -380,18 +385,25 @@ TEST(LineSpace, FarFromTheOriginTheSkipIsOnlyUsedWhereItIsProvablySafe) {
 }
 
 TEST(NTree, ReportsSpecCountersAndMemoryByPart) {
+    // spec() is the registry's canonical form, so CSV rows of both name the same structure.
+    for (const char* text : {"linespace:N=9,d=3", "linespace:share=10,N=9", "ntree:N=9,d=3"}) {
+        const AccelSpec parsed = parse_accel_spec(text);
+        EXPECT_EQ(make_accel(parsed)->spec(), parsed.canonical()) << text;
+    }
     auto spec = parse_accel_spec("linespace:N=9,d=3");
     auto accel = make_accel(spec);
-    EXPECT_EQ(accel->spec(), "linespace:N=9,d=3");
+    EXPECT_EQ(accel->spec(), "linespace:N=9,d=3,share=0");
+    EXPECT_EQ(make_ntree_accel(9, 3, true, kDefaultMaxLeafPrims, 10)->spec(), "linespace:N=9,d=3,share=10");
     EXPECT_EQ(make_ntree_accel(9, 3, false)->spec(), "ntree:N=9,d=3");
     const Scene& scene = cases()[0].scene;
     accel->build(scene, {});
+    // The atlas is set-up data: freed once the line spaces are built, not reported.
     const MemoryReport m = accel->memory();
     ASSERT_EQ(m.parts.size(), 4u);
     EXPECT_EQ(m.parts[0].first, "nodes");
     EXPECT_EQ(m.parts[1].first, "primitive ids");
     EXPECT_EQ(m.parts[2].first, "line-space bits");
-    EXPECT_EQ(m.parts[3].first, "mask atlas");
+    EXPECT_EQ(m.parts[3].first, "line-space index");
     for (const auto& p : m.parts) EXPECT_GT(p.second, 0u) << p.first;
     const CounterSupport cs = accel->counter_support();
     EXPECT_TRUE(cs.node_visits && cs.prim_tests && cs.linespace);
@@ -399,6 +411,9 @@ TEST(NTree, ReportsSpecCountersAndMemoryByPart) {
     EXPECT_THROW(make_ntree_accel(1, 2, false), InputError);
     EXPECT_THROW(make_ntree_accel(17, 2, true), InputError);
     EXPECT_THROW(make_ntree_accel(4, 9, true), InputError);
+    EXPECT_THROW(make_ntree_accel(4, 2, true, kDefaultMaxLeafPrims, 1001), InputError);
+    EXPECT_THROW(make_ntree_accel(4, 2, true, kDefaultMaxLeafPrims, -1), InputError);
+    EXPECT_THROW(make_ntree_accel(4, 2, false, kDefaultMaxLeafPrims, 10), InputError);  // no line space to share
 }
 
 TEST(NTree, MemoryBudgetRefusesWithTheEstimate) {
@@ -420,6 +435,184 @@ TEST(NTree, MemoryBudgetRefusesWithTheEstimate) {
     options.memory_budget_bytes = 1ull << 30;
     EXPECT_NO_THROW(make_ntree_accel(4, 3, false)->build(scene, options));
     EXPECT_NO_THROW(make_ntree_accel(4, 3, true)->build(scene, options));
+    EXPECT_NO_THROW(make_ntree_accel(4, 3, true, kDefaultMaxLeafPrims, 10)->build(scene, options));
+}
+
+TEST(NTree, MemoryBudgetChargesTheAtlasAndTheShareAtTheSetUpPeak) {
+    const Scene& scene = cases()[0].scene;
+    BuildOptions options;
+    options.memory_budget_bytes = 100000;  // below the N = 8 atlas, which is held while the share is built
+    EXPECT_THROW(make_ntree_accel(8, 3, true, kDefaultMaxLeafPrims, 10)->build(scene, options), InputError);
+    // Room for the tree and the atlas but not for the line spaces of a 1000 % share.
+    auto plain = make_ntree_accel(4, 3, false, 1);
+    plain->build(scene, {});
+    options.memory_budget_bytes = plain->memory().total() + MaskAtlas::bytes_for(4) + 1000;
+    try {
+        make_ntree_accel(4, 3, true, 1, 1000)->build(scene, options);
+        FAIL() << "built over the budget";
+    } catch (const InputError& e) {
+        EXPECT_NE(std::string(e.what()).find("line spaces"), std::string::npos) << e.what();
+    }
+    options.memory_budget_bytes += 1ull << 24;
+    EXPECT_NO_THROW(make_ntree_accel(4, 3, true, 1, 1000)->build(scene, options));
+}
+
+std::uint64_t part(const MemoryReport& m, const std::string& name) {
+    for (const auto& p : m.parts)
+        if (p.first == name) return p.second;
+    ADD_FAILURE() << "no memory part '" << name << "'";
+    return 0;
+}
+
+constexpr int kShares[] = {1, 10, 100};
+constexpr int kModerateShare = 25;
+
+TEST(LineSpaceShare, AgreesBitForBitWithBruteForce) {
+    for (const Case& c : cases()) {
+        auto brute = make_bruteforce_accel();
+        brute->build(c.scene, {});
+        const Reference ref = trace(*brute, c.rays);
+        for (int n : {3, 4, 7}) {
+            for (int d : {2, 3}) {
+                for (std::uint32_t leaf : {1u, kDefaultMaxLeafPrims}) {
+                    for (int share : kShares) {
+                        auto accel = make_ntree_accel(n, d, true, leaf, share);
+                        accel->build(c.scene, {});
+                        const std::string what = c.name + " " + accel->spec() + " leaf>" + std::to_string(leaf);
+                        TraceCounters counters;
+                        expect_identical(ref, trace(*accel, c.rays), c.rays, what);
+                        expect_identical(ref, trace(*accel, c.rays, &counters), c.rays, what + " (counting)");
+                        EXPECT_LE(counters.ls_skips, counters.ls_lookups) << what;
+                    }
+                }
+            }
+        }
+    }
+}
+
+/// The trees the share tests select from: every non-empty case, shallow and deep.
+template <class F>
+void for_each_tree(F&& f) {
+    for (const Case& c : cases()) {
+        for (int n : {3, 4, 7}) {
+            for (std::uint32_t leaf : {1u, kDefaultMaxLeafPrims}) {
+                NTreeBuildConfig config;
+                config.n = n;
+                config.max_depth = 3;
+                config.max_leaf_prims = leaf;
+                const NTree tree = build_ntree(c.scene, config);
+                if (tree.empty()) continue;
+                f(tree, c.name + " N=" + std::to_string(n) + " leaf>" + std::to_string(leaf));
+            }
+        }
+    }
+}
+
+TEST(LineSpaceShare, StoresAtMostTheShareAndZeroStoresEveryInnerNode) {
+    for_each_tree([](const NTree& tree, const std::string& what) {
+        const MaskAtlas atlas(tree.n);
+        const LineSpaces all = build_line_spaces(tree, atlas, 0);
+        ASSERT_EQ(all.stored(), tree.nodes.size()) << what;
+        for (std::uint32_t i = 0; i < tree.nodes.size(); ++i)
+            ASSERT_EQ(all.of(i), all.bits.data() + std::size_t(i) * all.words_per_node) << what;
+        const std::uint64_t tree_bytes = tree.node_bytes() + tree.prim_id_bytes();
+        std::uint32_t previous = 0;
+        for (int share : {1, 5, 10, 25, 100, 1000}) {
+            const LineSpaces ls = build_line_spaces(tree, atlas, share);
+            const std::string at = what + " share=" + std::to_string(share);
+            EXPECT_LE(ls.bytes() + ls.index_bytes(), tree_bytes * std::uint64_t(share) / 100) << at;
+            EXPECT_GE(ls.stored(), previous) << at << ": a larger share keeps the nodes of a smaller one";
+            previous = ls.stored();
+            if (ls.stored() == 0) {
+                EXPECT_EQ(ls.index_bytes(), 0u) << at;
+                continue;
+            }
+            // A selected node's line space is the paper's, bit for bit.
+            std::uint32_t stored = 0;
+            for (std::uint32_t i = 0; i < tree.nodes.size(); ++i) {
+                const std::uint64_t* bits = ls.of(i);
+                if (!bits) continue;
+                ++stored;
+                ASSERT_TRUE(std::equal(bits, bits + ls.words_per_node, all.of(i))) << at << " node " << i;
+            }
+            EXPECT_EQ(stored, ls.stored()) << at;
+        }
+    });
+}
+
+TEST(LineSpaceShare, SelectionDoesNotDependOnTheThreadCount) {
+    for_each_tree([](const NTree& tree, const std::string& what) {
+        const MaskAtlas atlas(tree.n);
+        LineSpaces one, two;
+        tbb::task_arena(1).execute([&] { one = build_line_spaces(tree, atlas, 10); });
+        tbb::task_arena(2).execute([&] { two = build_line_spaces(tree, atlas, 10); });
+        EXPECT_EQ(one.slot_of_node, two.slot_of_node) << what;
+        EXPECT_EQ(one.bits, two.bits) << what;
+    });
+    // And through the Accel: same memory and the same answers and counters.
+    const Case& c = cases()[3];
+    for (int share : kShares) {
+        auto a = make_ntree_accel(4, 3, true, 1, share), b = make_ntree_accel(4, 3, true, 1, share);
+        build_accel(*a, c.scene, BuildOptions{1, 0});
+        build_accel(*b, c.scene, BuildOptions{2, 0});
+        const MemoryReport ma = a->memory(), mb = b->memory();
+        ASSERT_EQ(ma.parts, mb.parts) << a->spec();
+        TraceCounters ca, cb;
+        const Reference ra = trace(*a, c.rays, &ca), rb = trace(*b, c.rays, &cb);
+        expect_identical(ra, rb, c.rays, a->spec() + " built with 1 and 2 threads");
+        EXPECT_EQ(ca.ls_lookups, cb.ls_lookups) << a->spec();
+        EXPECT_EQ(ca.ls_skips, cb.ls_skips) << a->spec();
+        EXPECT_EQ(ca.node_visits, cb.node_visits) << a->spec();
+    }
+}
+
+TEST(LineSpaceShare, ATinyShareStoresNothingAndTracesAsThePlainNTree) {
+    const Case& c = cases()[0];
+    auto brute = make_bruteforce_accel();
+    brute->build(c.scene, {});
+    const Reference ref = trace(*brute, c.rays);
+    auto accel = make_ntree_accel(7, 2, true, kDefaultMaxLeafPrims, 1);
+    accel->build(c.scene, {});
+    const MemoryReport m = accel->memory();
+    ASSERT_EQ(part(m, "line-space bits"), 0u) << "1 % of this tree should not fit one N = 7 line space";
+    EXPECT_EQ(part(m, "line-space index"), 0u);
+    TraceCounters counters;
+    expect_identical(ref, trace(*accel, c.rays, &counters), c.rays, accel->spec());
+    EXPECT_EQ(counters.ls_lookups, 0u);
+    EXPECT_EQ(counters.ls_skips, 0u);
+    auto plain = make_ntree_accel(7, 2, false);
+    plain->build(c.scene, {});
+    TraceCounters plain_counters;
+    trace(*plain, c.rays, &plain_counters);
+    EXPECT_EQ(counters.node_visits, plain_counters.node_visits);
+    EXPECT_EQ(counters.prim_tests, plain_counters.prim_tests);
+}
+
+TEST(LineSpaceShare, AModerateShareStillSkipsWhereTheSceneLeavesSpace) {
+    const Case& c = cases()[3];
+    ASSERT_EQ(c.name, "clusters");
+    // Trees large enough for a quarter to hold some line spaces (one is 4.5 KB at N = 7).
+    const struct {
+        int n, d;
+        std::uint32_t leaf;
+    } configs[] = {{3, 2, kDefaultMaxLeafPrims}, {3, 3, kDefaultMaxLeafPrims}, {4, 2, kDefaultMaxLeafPrims},
+                   {4, 3, kDefaultMaxLeafPrims}, {5, 3, 1},                    {7, 3, 1}};
+    for (const auto [n, d, leaf] : configs) {
+        auto accel = make_ntree_accel(n, d, true, leaf, kModerateShare);
+        accel->build(c.scene, {});
+        const MemoryReport m = accel->memory();
+        EXPECT_LE(part(m, "line-space bits") + part(m, "line-space index"),
+                  (part(m, "nodes") + part(m, "primitive ids")) * kModerateShare / 100) << accel->spec();
+        TraceCounters counters;
+        trace(*accel, c.rays, &counters);
+        EXPECT_GT(counters.ls_lookups, 0u) << accel->spec();
+        EXPECT_GT(counters.ls_skips, 0u) << accel->spec();
+        auto plain = make_ntree_accel(n, d, false, leaf);
+        plain->build(c.scene, {});
+        TraceCounters plain_counters;
+        trace(*plain, c.rays, &plain_counters);
+        EXPECT_LT(counters.node_visits, plain_counters.node_visits) << accel->spec();
+    }
 }
 
 }  // namespace

@@ -19,8 +19,10 @@ std::string error_of(const std::string& text) {
 
 TEST(Registry, DefaultsAndCanonicalForm) {
     EXPECT_EQ(parse_accel_spec("embree").canonical(), "embree");
-    EXPECT_EQ(parse_accel_spec("linespace").canonical(), "linespace:N=8,d=3");
-    EXPECT_EQ(parse_accel_spec("linespace:d=4,N=7").canonical(), "linespace:N=7,d=4");
+    EXPECT_EQ(parse_accel_spec("linespace").canonical(), "linespace:N=8,d=3,share=0");
+    EXPECT_EQ(parse_accel_spec("linespace:d=4,N=7").canonical(), "linespace:N=7,d=4,share=0");
+    EXPECT_EQ(parse_accel_spec("linespace:share=10,N=9").canonical(), "linespace:N=9,d=3,share=10");
+    EXPECT_EQ(parse_accel_spec("ntree:N=9,d=3").canonical(), "ntree:N=9,d=3");
     EXPECT_EQ(parse_accel_spec("grid:res=128").params.at("res"), 128);
     EXPECT_EQ(parse_accel_spec("octree:depth=9").canonical(), "octree:depth=9,leaf=8");
 }
@@ -44,6 +46,9 @@ TEST(Registry, OutOfRangeAndMalformedValues) {
     EXPECT_NE(error_of("ntree:N=17").find("N=2..16"), std::string::npos);
     EXPECT_NE(error_of("grid:res=513").find("out of range"), std::string::npos);
     EXPECT_NE(error_of("octree:depth=13").find("out of range"), std::string::npos);
+    EXPECT_NE(error_of("linespace:share=1001").find("share=0..1000"), std::string::npos);
+    EXPECT_NE(error_of("linespace:share=-1").find("out of range"), std::string::npos);
+    EXPECT_NE(error_of("ntree:share=10").find("unknown or malformed key"), std::string::npos);  // plain tree: no share
     EXPECT_FALSE(error_of("grid:res=12x").empty());
     EXPECT_FALSE(error_of("grid:res=").empty());
     EXPECT_FALSE(error_of("grid:res").empty());
