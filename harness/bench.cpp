@@ -20,9 +20,11 @@ constexpr const char* kRateCounter = "rays";
 /// every report into Google Benchmark's JSONReporter when there is one.
 class CollectingReporter final : public benchmark::BenchmarkReporter {
 public:
-    CollectingReporter(const std::map<std::string, std::size_t>& index, benchmark::BenchmarkReporter* json,
-                       bool& json_started)
-        : index_(index), rates_(index.size()), json_(json), json_started_(json_started) {}
+    /// `index`: benchmark name -> position among the `traces` (batches without traceable
+    /// rays have no benchmark, so positions may run past index.size()).
+    CollectingReporter(const std::map<std::string, std::size_t>& index, std::size_t traces,
+                       benchmark::BenchmarkReporter* json, bool& json_started)
+        : index_(index), rates_(traces), json_(json), json_started_(json_started) {}
 
     bool ReportContext(const Context& context) override {
         if (json_ && !json_started_) json_started_ = json_->ReportContext(context);
@@ -144,7 +146,7 @@ std::vector<std::optional<Throughput>> TraceTimer::time(const std::vector<TimedT
     }
     std::vector<std::optional<Throughput>> out(traces.size());
     if (index.empty()) return out;
-    CollectingReporter reporter(index, state_->json.get(), state_->json_started);
+    CollectingReporter reporter(index, traces.size(), state_->json.get(), state_->json_started);
     benchmark::RunSpecifiedBenchmarks(&reporter);
     benchmark::ClearRegisteredBenchmarks();
     for (const auto& [name, i] : index) out[i] = throughput_of(reporter.rates(i));

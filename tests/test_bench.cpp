@@ -112,6 +112,31 @@ TEST_F(BenchCommand, StructureAboveTheMemoryBudgetIsRefused) {
     EXPECT_THROW(lsb::run_bench(o), lsb::InputError);
 }
 
+TEST_F(BenchCommand, BatchesWithoutRaysBetweenOthersAreListedAndNotTimed) {
+    // A mirror floor under an empty sky: primary rays hit it, bounce1 leaves into nothing, so
+    // bounce2 and bounce3 are empty while shadow (after them in the batch order) is not.
+    const fs::path scene = dir_ / "floor.obj";
+    std::ofstream(scene) << "v -4 0 -4\nv 4 0 -4\nv 4 0 4\nv -4 0 4\nf 1 3 2\nf 1 4 3\n";
+    lsb::RecordOptions r;
+    r.scene = scene.string();
+    r.out = (dir_ / "floor_rays").string();
+    r.resolution = 16;
+    r.bounces = 3;
+    ASSERT_EQ(lsb::run_record(r), 0);
+    lsb::BenchOptions o = options();
+    o.scene = scene.string();
+    o.rays = r.out;
+    o.accels = {"bruteforce", "embree"};
+    ASSERT_EQ(lsb::run_bench(o), 0);
+    const std::vector<CsvRow> rows = read_rows(o.csv);
+    ASSERT_EQ(rows.size(), 2u * 5u);  // primary, bounce1..3, shadow
+    for (const CsvRow& row : rows) {
+        const bool empty = row.at("rays") == "0";
+        EXPECT_EQ(empty, row.at("batch") == "bounce2" || row.at("batch") == "bounce3") << row.at("batch");
+        EXPECT_EQ(row.at("mrays_per_s").empty(), empty) << row.at("structure") << " " << row.at("batch");
+    }
+}
+
 TEST(BenchCore, CountersAreEmptyWhereTheStructureDoesNotFillThem) {
     lsb::ResultRow row;
     lsb::TraceCounters c;
