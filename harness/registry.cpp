@@ -20,6 +20,9 @@ struct ParamDef {
     std::string key;
     int min, max, def;
     std::string help;
+    /// false: a key that extends the paper's structure, left out of the canonical form at its
+    /// default, so the paper's structure keeps its name (and results their params column).
+    bool named_at_default = true;
 };
 
 struct StructureDef {
@@ -44,7 +47,8 @@ const std::vector<StructureDef>& structures() {
          {{"N", 2, 16, 8, "children per axis"},
           {"d", 1, 8, 3, "maximum depth"},
           {"share", 0, kMaxLineSpaceShare, 0,
-           "line spaces only where they pay most, within this % of the tree's bytes; 0 = every inner node"}},
+           "line spaces only where they pay most, within this % of the tree's bytes; 0 = every inner node",
+           false}},
          "N-tree with line-space skips (paper 3.2-3.4)",
          [](auto& p) { return make_ntree_accel(p.at("N"), p.at("d"), true, kDefaultMaxLeafPrims, p.at("share")); }},
         {"bruteforce", {}, "every primitive per ray (tests, small scenes)", [](auto&) { return make_bruteforce_accel(); }},
@@ -73,6 +77,7 @@ std::string AccelSpec::canonical() const {
     const StructureDef* def = find_structure(name);
     if (!def) return out;
     for (const auto& p : def->params) {  // declaration order, as users write them
+        if (!p.named_at_default && params.at(p.key) == p.def) continue;
         out += fmt::format("{}{}={}", sep, p.key, params.at(p.key));
         sep = ',';
     }

@@ -37,7 +37,9 @@ public:
     /// The registry's canonical form (harness/registry.cpp): every key, in declaration order.
     std::string spec() const override {
         const std::string nd = ":N=" + std::to_string(n_) + ",d=" + std::to_string(max_depth_);
-        return with_linespace_ ? "linespace" + nd + ",share=" + std::to_string(share_) : "ntree" + nd;
+        if (!with_linespace_) return "ntree" + nd;
+        // The registry's canonical form: share only when it is not the paper's structure.
+        return "linespace" + nd + (share_ ? ",share=" + std::to_string(share_) : std::string());
     }
 
     void build(const Scene& scene, const BuildOptions& options) override {

@@ -392,7 +392,7 @@ TEST(NTree, ReportsSpecCountersAndMemoryByPart) {
     }
     auto spec = parse_accel_spec("linespace:N=9,d=3");
     auto accel = make_accel(spec);
-    EXPECT_EQ(accel->spec(), "linespace:N=9,d=3,share=0");
+    EXPECT_EQ(accel->spec(), "linespace:N=9,d=3");
     EXPECT_EQ(make_ntree_accel(9, 3, true, kDefaultMaxLeafPrims, 10)->spec(), "linespace:N=9,d=3,share=10");
     EXPECT_EQ(make_ntree_accel(9, 3, false)->spec(), "ntree:N=9,d=3");
     const Scene& scene = cases()[0].scene;

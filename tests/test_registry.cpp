@@ -19,8 +19,10 @@ std::string error_of(const std::string& text) {
 
 TEST(Registry, DefaultsAndCanonicalForm) {
     EXPECT_EQ(parse_accel_spec("embree").canonical(), "embree");
-    EXPECT_EQ(parse_accel_spec("linespace").canonical(), "linespace:N=8,d=3,share=0");
-    EXPECT_EQ(parse_accel_spec("linespace:d=4,N=7").canonical(), "linespace:N=7,d=4,share=0");
+    // share is left out at its default (0: the paper's structure, every inner node).
+    EXPECT_EQ(parse_accel_spec("linespace").canonical(), "linespace:N=8,d=3");
+    EXPECT_EQ(parse_accel_spec("linespace:share=0").canonical(), "linespace:N=8,d=3");
+    EXPECT_EQ(parse_accel_spec("linespace:d=4,N=7").canonical(), "linespace:N=7,d=4");
     EXPECT_EQ(parse_accel_spec("linespace:share=10,N=9").canonical(), "linespace:N=9,d=3,share=10");
     EXPECT_EQ(parse_accel_spec("ntree:N=9,d=3").canonical(), "ntree:N=9,d=3");
     EXPECT_EQ(parse_accel_spec("grid:res=128").params.at("res"), 128);
