@@ -43,23 +43,41 @@ bool contains_box(const Aabb& outer, const Aabb& inner) {
 }
 
 /// Calls fn(cell) for every cell whose box, enlarged by the margin, the primitive overlaps
-/// (the exact tests of overlap.h). Degenerate triangles are never hit, so never binned.
+/// (the exact tests of overlap.h; a triangle set up once and tested a row of cells along x
+/// at a time). Degenerate triangles are never hit, so never binned.
 template <class Fn>
 void for_each_overlapped_cell(const UniformGrid& g, const Scene& scene, std::uint32_t prim, Fn&& fn) {
     const bool sphere = scene.is_sphere(prim);
     if (!sphere && scene.degenerate[prim]) return;
     const Aabb bounds = scene.prim_bounds(prim);
     const CellRange r = candidate_cells(g, bounds);
+    if (sphere) {
+        for (int z = r.lo[2]; z <= r.hi[2]; ++z)
+            for (int y = r.lo[1]; y <= r.hi[1]; ++y)
+                for (int x = r.lo[0]; x <= r.hi[0]; ++x) {
+                    const Aabb box = enlarged(g.cell_box(x, y, z), g.margin);
+                    // A primitive inside the box overlaps it; the common case for small spheres.
+                    if (contains_box(box, bounds) || sphere_overlaps_box(scene.sphere(prim), box)) fn(g.cell_index(x, y, z));
+                }
+        return;
+    }
+    const TriangleBoxTester tester(scene.triangles[prim]);
+    TriangleBoxTester::Row row;
+    const float x_min = g.plane(0, r.lo[0]) - g.margin, x_max = g.plane(0, r.hi[0] + 1) + g.margin;
     for (int z = r.lo[2]; z <= r.hi[2]; ++z)
-        for (int y = r.lo[1]; y <= r.hi[1]; ++y)
+        for (int y = r.lo[1]; y <= r.hi[1]; ++y) {
+            const Aabb first = enlarged(g.cell_box(r.lo[0], y, z), g.margin);  // the row's y and z bounds
+            if (!tester.begin_row(first.lo.y, first.hi.y, first.lo.z, first.hi.z, x_min, x_max, row)) continue;
+            bool hit = false;  // the overlapping cells of a row are consecutive: stop after them
             for (int x = r.lo[0]; x <= r.hi[0]; ++x) {
-                const Aabb box = enlarged(g.cell_box(x, y, z), g.margin);
-                // A primitive inside the box overlaps it; the common case for small triangles.
-                const bool overlaps = contains_box(box, bounds) ||
-                                      (sphere ? sphere_overlaps_box(scene.sphere(prim), box)
-                                              : triangle_overlaps_box(scene.triangles[prim], box));
-                if (overlaps) fn(g.cell_index(x, y, z));
+                if (tester.overlaps_in_row(row, g.plane(0, x) - g.margin, g.plane(0, x + 1) + g.margin)) {
+                    fn(g.cell_index(x, y, z));
+                    hit = true;
+                } else if (hit) {
+                    break;
+                }
             }
+        }
 }
 
 template <class Fn>

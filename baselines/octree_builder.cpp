@@ -8,6 +8,7 @@
 #include <cstdint>
 #include <limits>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -80,11 +81,15 @@ private:
             if (b.hi[a] >= mid[a] - 2.0f * margin_) upper |= kChildBit[a];
         }
         std::uint8_t mask = 0;
+        std::optional<TriangleBoxTester> tester;  // set up once, at the first box that needs it
         for (int i = 0; i < 8; ++i) {
             if ((i & ~upper) != 0 || (~i & 7 & ~lower) != 0) continue;  // a half the bounds miss
-            const bool overlaps = contains_box(boxes[i], b) ||
-                                  (scene_.is_sphere(p) ? sphere_overlaps_box(scene_.sphere(p), boxes[i])
-                                                       : triangle_overlaps_box(scene_.triangles[p], boxes[i]));
+            bool overlaps = contains_box(boxes[i], b);
+            if (!overlaps && scene_.is_sphere(p)) overlaps = sphere_overlaps_box(scene_.sphere(p), boxes[i]);
+            else if (!overlaps) {
+                if (!tester) tester.emplace(scene_.triangles[p]);
+                overlaps = tester->overlaps(boxes[i]);
+            }
             if (overlaps) mask |= std::uint8_t(1u << i);
         }
         return mask;

@@ -4,7 +4,9 @@
 
 #include <algorithm>
 #include <atomic>
+#include <bit>
 #include <span>
+#include <utility>
 
 #include "harness/core/error.h"
 #include "harness/core/overlap.h"
@@ -21,9 +23,11 @@ struct PendingNode {
     std::vector<std::uint32_t> prims;
 };
 
-/// The primitives of every child of one node, as ranges of one array (cell order).
+/// The primitives of the non-empty children of one node, as ranges of one array: child
+/// cells[k] holds prims[offsets[k], offsets[k + 1]). Sparse nodes cost their children only.
 struct ChildBins {
-    std::vector<std::uint32_t> offsets;  ///< N^3 + 1
+    std::vector<std::uint32_t> cells;    ///< ascending
+    std::vector<std::uint32_t> offsets;  ///< cells.size() + 1
     std::vector<std::uint32_t> prims;
 };
 
@@ -38,10 +42,20 @@ NTreeNode make_node(const Aabb& box, int n, std::uint32_t depth) {
     return node;
 }
 
-bool prim_overlaps_box(const Scene& scene, std::uint32_t prim, const Aabb& box) {
-    if (prim < scene.triangle_count()) return triangle_overlaps_box(scene.triangles[prim], box);
-    return sphere_overlaps_box(scene.sphere(prim), box);
-}
+/// The boxes the exact tests see, enlarged(child_box(node, n, x, y, z), margin), coordinate
+/// by coordinate: child x's bounds along an axis are lo[axis][x] and hi[axis][x].
+struct ChildPlanes {
+    float lo[3][kNTreeMaxN], hi[3][kNTreeMaxN];
+
+    ChildPlanes(const NTreeNode& node, int n, float margin) {
+        for (int a = 0; a < 3; ++a)
+            for (int k = 0; k < n; ++k) {
+                lo[a][k] = split_coordinate(node.lo[a], node.hi[a], k, n) - margin;
+                hi[a][k] = split_coordinate(node.lo[a], node.hi[a], k + 1, n) + margin;
+            }
+    }
+    Aabb box(int x, int y, int z) const { return {{lo[0][x], lo[1][y], lo[2][z]}, {hi[0][x], hi[1][y], hi[2][z]}}; }
+};
 
 /// Child index range along `axis` that can overlap [lo, hi] enlarged by the margin; one more
 /// margin of slack absorbs the rounding of the index computation (the exact test decides).
@@ -54,40 +68,111 @@ void candidate_range(const NTreeNode& node, int n, int axis, float lo, float hi,
     i1 = index(hi + 2.0f * margin);
 }
 
+/// Calls emit(cell) for every child whose enlarged box the primitive overlaps, in cell order:
+/// a triangle set up once and tested a row of candidate cells at a time.
+template <class Emit>
+void for_each_overlapped_child(const Scene& scene, const NTreeNode& node, int n, float margin,
+                               const ChildPlanes& planes, std::uint32_t prim, Emit&& emit) {
+    const Aabb b = scene.prim_bounds(prim);
+    int lo[3], hi[3];
+    for (int a = 0; a < 3; ++a) candidate_range(node, n, a, b.lo[a], b.hi[a], margin, lo[a], hi[a]);
+    if (scene.is_sphere(prim)) {
+        const Sphere& s = scene.sphere(prim);
+        for (int z = lo[2]; z <= hi[2]; ++z)
+            for (int y = lo[1]; y <= hi[1]; ++y)
+                for (int x = lo[0]; x <= hi[0]; ++x)
+                    if (sphere_overlaps_box(s, planes.box(x, y, z))) emit(cell_index(n, x, y, z));
+        return;
+    }
+    if (lo[0] == hi[0] && lo[1] == hi[1] && lo[2] == hi[2]) {
+        // One candidate: a triangle inside its box overlaps it, the common case deep down.
+        const Aabb box = planes.box(lo[0], lo[1], lo[2]);
+        if (box.contains(b.lo) && box.contains(b.hi)) {
+            emit(cell_index(n, lo[0], lo[1], lo[2]));
+            return;
+        }
+    }
+    const TriangleBoxTester tester(scene.triangles[prim]);
+    TriangleBoxTester::Row row;
+    for (int z = lo[2]; z <= hi[2]; ++z)
+        for (int y = lo[1]; y <= hi[1]; ++y) {
+            if (!tester.begin_row(planes.lo[1][y], planes.hi[1][y], planes.lo[2][z], planes.hi[2][z],
+                                  planes.lo[0][lo[0]], planes.hi[0][hi[0]], row))
+                continue;
+            // The cells of a row that overlap are consecutive (every axis's test is monotone in
+            // x, rounding included): stop at the first miss after a hit.
+            bool hit = false;
+            for (int x = lo[0]; x <= hi[0]; ++x) {
+                if (tester.overlaps_in_row(row, planes.lo[0][x], planes.hi[0][x])) {
+                    emit(cell_index(n, x, y, z));
+                    hit = true;
+                } else if (hit) {
+                    break;
+                }
+            }
+        }
+}
+
+/// A primitive binned into a child cell, before the counting sort by cell.
+struct CellPrim {
+    std::uint32_t cell, prim;
+};
+
+/// Bins the primitives in their order, appending (cell, prim) pairs to `out`.
+void bin_range(const Scene& scene, const NTreeNode& node, int n, float margin, const ChildPlanes& planes,
+               std::span<const std::uint32_t> prims, std::vector<CellPrim>& out) {
+    for (const std::uint32_t prim : prims)
+        for_each_overlapped_child(scene, node, n, margin, planes, prim,
+                                  [&](std::uint32_t cell) { out.push_back({cell, prim}); });
+}
+
+/// Counting sort of the pairs by cell, stable. The per-cell counts live in a buffer the
+/// thread reuses (nothing here waits on TBB, so no other task of the thread can take it).
+ChildBins sort_by_cell(std::span<const std::vector<CellPrim>> pairs, std::uint32_t cells) {
+    thread_local std::vector<std::uint32_t> cursor;
+    cursor.assign(cells, 0);
+    std::size_t total = 0;
+    for (const auto& chunk : pairs) {
+        total += chunk.size();
+        for (const CellPrim& cp : chunk) ++cursor[cp.cell];
+    }
+    ChildBins bins;
+    bins.prims.resize(total);
+    std::uint32_t begin = 0;
+    for (std::uint32_t c = 0; c < cells; ++c) {
+        if (cursor[c] == 0) continue;
+        bins.cells.push_back(c);
+        bins.offsets.push_back(begin);
+        begin += std::exchange(cursor[c], begin);
+    }
+    bins.offsets.push_back(begin);
+    for (const auto& chunk : pairs)
+        for (const CellPrim& cp : chunk) bins.prims[cursor[cp.cell]++] = cp.prim;
+    return bins;
+}
+
 /// Bins a node's primitives into its N^3 children with the exact overlap tests; stable
 /// (each child keeps the node's primitive order), parallel over chunks of primitives.
 ChildBins bin_into_children(const Scene& scene, const NTreeNode& node, int n, float margin,
                             std::span<const std::uint32_t> prims) {
-    struct CellPrim {
-        std::uint32_t cell, prim;
-    };
+    const ChildPlanes planes(node, n, margin);
+    const std::uint32_t cells = std::uint32_t(n) * n * n;
+    if (prims.size() <= kBinChunk) {
+        // Most nodes: one chunk, binned into a buffer the thread reuses (no TBB wait while
+        // it is in use, so no other task of this thread can take it meanwhile).
+        thread_local std::vector<CellPrim> scratch;
+        scratch.clear();
+        bin_range(scene, node, n, margin, planes, prims, scratch);
+        return sort_by_cell({&scratch, 1}, cells);
+    }
     const std::size_t chunks = (prims.size() + kBinChunk - 1) / kBinChunk;
     std::vector<std::vector<CellPrim>> pairs(chunks);
     tbb::parallel_for(std::size_t(0), chunks, [&](std::size_t c) {
-        const std::size_t end = std::min(prims.size(), (c + 1) * kBinChunk);
-        for (std::size_t i = c * kBinChunk; i < end; ++i) {
-            const std::uint32_t prim = prims[i];
-            const Aabb b = scene.prim_bounds(prim);
-            int lo[3], hi[3];
-            for (int a = 0; a < 3; ++a) candidate_range(node, n, a, b.lo[a], b.hi[a], margin, lo[a], hi[a]);
-            for (int z = lo[2]; z <= hi[2]; ++z)
-                for (int y = lo[1]; y <= hi[1]; ++y)
-                    for (int x = lo[0]; x <= hi[0]; ++x)
-                        if (prim_overlaps_box(scene, prim, enlarged(child_box(node, n, x, y, z), margin)))
-                            pairs[c].push_back({cell_index(n, x, y, z), prim});
-        }
+        const std::size_t begin = c * kBinChunk, count = std::min(prims.size() - begin, kBinChunk);
+        pairs[c].reserve(2 * count);
+        bin_range(scene, node, n, margin, planes, prims.subspan(begin, count), pairs[c]);
     });
-    ChildBins bins;
-    const std::uint32_t cells = std::uint32_t(n) * n * n;
-    bins.offsets.assign(cells + 1, 0);
-    for (const auto& chunk : pairs)
-        for (const CellPrim& cp : chunk) ++bins.offsets[cp.cell + 1];
-    for (std::uint32_t c = 0; c < cells; ++c) bins.offsets[c + 1] += bins.offsets[c];
-    bins.prims.resize(bins.offsets[cells]);
-    std::vector<std::uint32_t> cursor(bins.offsets.begin(), bins.offsets.end() - 1);
-    for (const auto& chunk : pairs)
-        for (const CellPrim& cp : chunk) bins.prims[cursor[cp.cell]++] = cp.prim;
-    return bins;
+    return sort_by_cell(pairs, cells);
 }
 
 /// What the structure will hold at least, given the tree so far and the pending references;
@@ -159,7 +244,6 @@ NTree build_ntree(const Scene& scene, const NTreeBuildConfig& config) {
     tree.nodes.push_back(make_node(tree.root_box, n, 0));
     std::vector<PendingNode> level;
     level.push_back(std::move(root));
-    const std::uint32_t cells = tree.cells_per_node();
 
     while (!level.empty()) {
         tree.occupancy.resize(tree.nodes.size() * std::size_t(tree.occupancy_words));
@@ -179,6 +263,11 @@ NTree build_ntree(const Scene& scene, const NTreeBuildConfig& config) {
             if (ledger.over(committed + refs * sizeof(std::uint32_t))) over = true;
         });
         if (over) ledger.check(tree.nodes.size(), tree.children.size(), refs_so_far + binned_refs);
+        // Room for the level at once: its slots, and its references should all become leaves.
+        std::size_t slots = 0;
+        for (const ChildBins& b : bins) slots += b.cells.size();
+        tree.children.reserve(tree.children.size() + slots);
+        tree.prim_ids.reserve(tree.prim_ids.size() + binned_refs);
 
         // Flatten: each node's non-empty children get consecutive slots in cell order; leaves
         // append their ids, subdivided children become nodes of the next level.
@@ -189,13 +278,10 @@ NTree build_ntree(const Scene& scene, const NTreeBuildConfig& config) {
             const NTreeNode node = tree.nodes[parent];  // a copy: nodes grows below
             tree.nodes[parent].first_child = std::uint32_t(tree.children.size());
             OccupancyWord* occ = tree.occupancy.data() + std::size_t(parent) * tree.occupancy_words;
-            std::uint32_t rank = 0;
-            for (std::uint32_t c = 0; c < cells; ++c) {
-                if ((c & 63u) == 0) occ[c >> 6].rank = rank;
-                const std::uint32_t begin = bins[i].offsets[c], count = bins[i].offsets[c + 1] - begin;
-                if (count == 0) continue;
+            for (std::size_t k = 0; k < bins[i].cells.size(); ++k) {
+                const std::uint32_t c = bins[i].cells[k];
+                const std::uint32_t begin = bins[i].offsets[k], count = bins[i].offsets[k + 1] - begin;
                 occ[c >> 6].bits |= std::uint64_t(1) << (c & 63u);
-                ++rank;
                 const Aabb box = child_box(node, n, int(c % n), int(c / n % n), int(c / (n * n)));
                 const bool split = int(node.depth) + 1 < config.max_depth && count > config.max_leaf_prims &&
                                    min_component(box.extent()) / float(n) >= 2.0f * margin;
@@ -208,6 +294,11 @@ NTree build_ntree(const Scene& scene, const NTreeBuildConfig& config) {
                     tree.children.push_back({std::uint32_t(tree.prim_ids.size()), count});
                     tree.prim_ids.insert(tree.prim_ids.end(), ids, ids + count);
                 }
+            }
+            std::uint32_t rank = 0;  // occupied cells before each word
+            for (std::uint32_t w = 0; w < tree.occupancy_words; ++w) {
+                occ[w].rank = rank;
+                rank += std::uint32_t(std::popcount(occ[w].bits));
             }
             if (tree.children.size() > 0xffffffffull || tree.prim_ids.size() > 0xffffffffull)
                 throw InputError("structure '" + config.spec + "': more slots than 32-bit indices address");

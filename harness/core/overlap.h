@@ -58,6 +58,126 @@ inline bool triangle_overlaps_box(const Triangle& tri, const Aabb& box) {
     return true;
 }
 
+/// The separating-axis test of triangle_overlaps_box with the triangle set up once for many
+/// boxes (binning tests one triangle against many cells): the 13 axes and the triangle's
+/// interval on each are computed at construction, so a box costs the projections of its
+/// corners only. Boxes are tested a row at a time: boxes [x0, x1] x [y0, y1] x [z0, z1] with
+/// the same y and z bounds share the box axes y, z and the three edge x X axes, whose test
+/// begin_row() does once; overlaps_in_row() does the x axis and the 7 axes with an x part.
+///
+/// Conservative in exact arithmetic: a box is rejected only when, on some axis L (as stored),
+/// the computed gap between the two intervals exceeds a slack that bounds every rounding error
+/// of the computation (a few units of rounding of |L|_1 * B, B the largest coordinate
+/// magnitude involved; see kSlackUlps). Any axis separating the exact projections proves the
+/// sets disjoint, so a closed triangle touching a closed box is never rejected, even on a
+/// rounded axis. The box axes compare float coordinates, without rounding. The slack makes it
+/// accept a few more boxes than the exact answer, only within ~1e-14 * B of touching, far
+/// below binning_margin (1e-5 of the scene size).
+class TriangleBoxTester {
+public:
+    static constexpr int kXAxes = 7;  ///< axes with an x part: the normal, edge x Y, edge x Z
+
+    explicit TriangleBoxTester(const Triangle& tri) {
+        const double v[3][3] = {{tri.a.x, tri.a.y, tri.a.z}, {tri.b.x, tri.b.y, tri.b.z}, {tri.c.x, tri.c.y, tri.c.z}};
+        double vmax = 0;
+        for (int a = 0; a < 3; ++a) {
+            lo_[a] = std::min({tri.a[a], tri.b[a], tri.c[a]});
+            hi_[a] = std::max({tri.a[a], tri.b[a], tri.c[a]});
+            vmax = std::max({vmax, std::fabs(double(lo_[a])), std::fabs(double(hi_[a]))});
+        }
+        vmax_ = vmax;
+        double e[3][3];
+        for (int i = 0; i < 3; ++i)
+            for (int a = 0; a < 3; ++a) e[i][a] = v[(i + 1) % 3][a] - v[i][a];
+        auto set = [&](Axis& ax, double x, double y, double z) {
+            ax.l[0] = x, ax.l[1] = y, ax.l[2] = z;
+            const double p0 = x * v[0][0] + y * v[0][1] + z * v[0][2];
+            const double p1 = x * v[1][0] + y * v[1][1] + z * v[1][2];
+            const double p2 = x * v[2][0] + y * v[2][1] + z * v[2][2];
+            ax.pmin = std::min({p0, p1, p2});
+            ax.pmax = std::max({p0, p1, p2});
+            ax.l1 = std::fabs(x) + std::fabs(y) + std::fabs(z);
+        };
+        // The plane first: it rejects most cells of a large triangle.
+        set(x_axes_[0], e[0][1] * e[1][2] - e[0][2] * e[1][1], e[0][2] * e[1][0] - e[0][0] * e[1][2],
+            e[0][0] * e[1][1] - e[0][1] * e[1][0]);
+        for (int i = 0; i < 3; ++i) {
+            set(yz_axes_[i], 0.0, e[i][2], -e[i][1]);       // edge x X
+            set(x_axes_[1 + i], -e[i][2], 0.0, e[i][0]);    // edge x Y
+            set(x_axes_[4 + i], e[i][1], -e[i][0], 0.0);    // edge x Z
+        }
+    }
+
+    /// What the boxes of one row share: the thresholds of the 7 axes with an x part.
+    struct Row {
+        double below[kXAxes] = {}, above[kXAxes] = {};  // separated when x part < below or > above
+    };
+
+    /// The part of the test that depends on y and z only, for boxes whose x bounds all lie in
+    /// [x_min, x_max]; false when no box of the row overlaps the triangle.
+    bool begin_row(float y0, float y1, float z0, float z1, float x_min, float x_max, Row& row) const {
+        if (lo_[1] > y1 || hi_[1] < y0 || lo_[2] > z1 || hi_[2] < z0) return false;
+        const double b = std::max({vmax_, double(std::fabs(y0)), double(std::fabs(y1)), double(std::fabs(z0)),
+                                   double(std::fabs(z1)), double(std::fabs(x_min)), double(std::fabs(x_max))});
+        const double scale = kSlackUlps * 0x1p-53 * b;
+        for (const Axis& ax : yz_axes_) {
+            const double lo = yz_part(ax, y0, y1, z0, z1, false), hi = yz_part(ax, y0, y1, z0, z1, true);
+            const double slack = ax.l1 * scale;
+            if (lo > ax.pmax + slack || hi < ax.pmin - slack) return false;
+        }
+        for (int k = 0; k < kXAxes; ++k) {
+            const Axis& ax = x_axes_[k];
+            const double slack = ax.l1 * scale;
+            row.above[k] = (ax.pmax + slack) - yz_part(ax, y0, y1, z0, z1, false);
+            row.below[k] = (ax.pmin - slack) - yz_part(ax, y0, y1, z0, z1, true);
+        }
+        return true;
+    }
+
+    /// Whether the box [x0, x1] of a row that begin_row() accepted overlaps the triangle.
+    /// Every comparison is monotone in x0 and x1 (rounding is monotone), so along a row of
+    /// boxes ordered by x the boxes that overlap are consecutive.
+    bool overlaps_in_row(const Row& row, float x0, float x1) const {
+        if (lo_[0] > x1 || hi_[0] < x0) return false;
+        const double dx0 = x0, dx1 = x1;
+        for (int k = 0; k < kXAxes; ++k) {
+            const double a = x_axes_[k].l[0] * dx0, b = x_axes_[k].l[0] * dx1;
+            if (std::min(a, b) > row.above[k] || std::max(a, b) < row.below[k]) return false;
+        }
+        return true;
+    }
+
+    bool overlaps(const Aabb& box) const {
+        Row row;
+        return begin_row(box.lo.y, box.hi.y, box.lo.z, box.hi.z, box.lo.x, box.hi.x, row) &&
+               overlaps_in_row(row, box.lo.x, box.hi.x);
+    }
+
+    /// The slack, in units of rounding of |L|_1 * B. The computed gap on an axis is a sum of
+    /// at most 5 rounded terms (the triangle's 3-term projection, the box's 2-term part of
+    /// y and z, the x product, the 2 threshold sums), each of magnitude <= |L|_1 * B plus the
+    /// slack, so its error is below ~12 units; 32 leaves room.
+    static constexpr double kSlackUlps = 32.0;
+
+private:
+    struct Axis {
+        double l[3];
+        double pmin, pmax, l1;
+    };
+    /// The smallest (upper = false) or largest projection of [y0, y1] x [z0, z1] on the
+    /// axis's y and z components.
+    static double yz_part(const Axis& ax, float y0, float y1, float z0, float z1, bool upper) {
+        const double a = ax.l[1] * double(y0), b = ax.l[1] * double(y1);
+        const double c = ax.l[2] * double(z0), d = ax.l[2] * double(z1);
+        return upper ? std::max(a, b) + std::max(c, d) : std::min(a, b) + std::min(c, d);
+    }
+
+    float lo_[3], hi_[3];  // the triangle's bounds
+    double vmax_;          // its largest coordinate magnitude
+    Axis yz_axes_[3];      // edge x X: no x part
+    Axis x_axes_[kXAxes];  // the normal, edge x Y, edge x Z
+};
+
 /// Arvo's test: squared distance from the centre to the box against the squared radius.
 inline bool sphere_overlaps_box(const Sphere& s, const Aabb& box) {
     double d2 = 0;
