@@ -55,6 +55,18 @@ constexpr std::uint32_t shaft_index(int n, std::uint32_t patch_a, std::uint32_t 
     return (std::uint32_t(face_pair_index(int(fa), int(fb))) * n2 + patch_a % n2) * n2 + patch_b % n2;
 }
 
+/// shaft_index of the patch with in-face index local_a = u * n + v of face_a and the one of
+/// face_b, without divisions (the traversal's form): the same value, kNoShaft for one face.
+constexpr std::uint32_t shaft_of_faces(int n, int face_a, std::uint32_t local_a, int face_b, std::uint32_t local_b) {
+    if (face_a == face_b) return kNoShaft;
+    if (face_a > face_b) {
+        std::swap(face_a, face_b);
+        std::swap(local_a, local_b);
+    }
+    const std::uint32_t n2 = std::uint32_t(n) * std::uint32_t(n);
+    return (std::uint32_t(face_pair_index(face_a, face_b)) * n2 + local_a) * n2 + local_b;
+}
+
 /// Inverse of shaft_index: the two patches, the one on the lower face first.
 constexpr std::pair<std::uint32_t, std::uint32_t> shaft_patches(int n, std::uint32_t shaft) {
     const std::uint32_t n2 = std::uint32_t(n) * std::uint32_t(n);

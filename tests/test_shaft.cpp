@@ -50,6 +50,20 @@ TEST(Shaft, SameFacePairsAreRejected) {
     }
 }
 
+TEST(Shaft, TheTraversalsFormWithoutDivisionsEqualsShaftIndex) {
+    for (int n : {2, 3, 7, 16}) {
+        const std::uint32_t n2 = std::uint32_t(n) * std::uint32_t(n);
+        std::uint64_t checked = 0;
+        for (std::uint32_t a = 0; a < patch_count(n); a += (n > 7 ? 5 : 1))
+            for (std::uint32_t b = 0; b < patch_count(n); b += (n > 7 ? 3 : 1)) {
+                const int fa = int(a / n2), fb = int(b / n2);
+                ASSERT_EQ(shaft_of_faces(n, fa, a % n2, fb, b % n2), shaft_index(n, a, b)) << n << " " << a << " " << b;
+                ++checked;
+            }
+        EXPECT_GE(checked, 576u);  // every pair for n = 2 (24 patches), a sample above 7
+    }
+}
+
 TEST(Shaft, PatchCoordInvertsPatchIndex) {
     const int n = 7;
     for (int f = 0; f < kFaceCount; ++f)
