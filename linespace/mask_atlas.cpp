@@ -2,6 +2,7 @@
 
 #include <tbb/parallel_for.h>
 
+#include <algorithm>
 #include <array>
 
 #include "linespace/ntree_node.h"
@@ -10,31 +11,27 @@
 namespace lsb {
 namespace {
 
-/// num / den with den > 0; numbers stay below 2^10, products fit easily.
-struct Fraction {
-    std::int32_t num, den;
-};
-bool less_equal(Fraction a, Fraction b) { return std::int64_t(a.num) * b.den <= std::int64_t(b.num) * a.den; }
-
-/// A closed interval of lambda, the weight of patch A; empty when lo > hi.
+/// A closed interval of lambda, the weight of patch A; empty when lo > hi. The bounds are
+/// quotients beta / alpha of integers below 2^10 in magnitude (scaled atlas coordinates), held
+/// as doubles: equal quotients round to the same double, and two different ones differ by more
+/// than 2^-20, far above the 2^-53 relative rounding of one division, so every comparison
+/// below is the exact comparison of the fractions.
 struct LambdaRange {
-    Fraction lo{0, 1}, hi{1, 1};
+    double lo = 0.0, hi = 1.0;
 
-    bool empty() const { return !less_equal(lo, hi); }
+    bool empty() const { return lo > hi; }
     /// Adds the constraint alpha * lambda <= beta.
     void require(std::int32_t alpha, std::int32_t beta) {
         if (alpha > 0) {
-            if (less_equal({beta, alpha}, hi)) hi = {beta, alpha};
+            hi = std::min(hi, double(beta) / double(alpha));
         } else if (alpha < 0) {
-            if (less_equal(lo, {-beta, -alpha})) lo = {-beta, -alpha};
+            lo = std::max(lo, double(beta) / double(alpha));
         } else if (beta < 0) {
-            lo = {1, 1};
-            hi = {0, 1};
+            lo = 1.0;
+            hi = 0.0;
         }
     }
-    LambdaRange intersect(const LambdaRange& o) const {
-        return {less_equal(lo, o.lo) ? o.lo : lo, less_equal(hi, o.hi) ? hi : o.hi};
-    }
+    LambdaRange intersect(const LambdaRange& o) const { return {std::max(lo, o.lo), std::min(hi, o.hi)}; }
 };
 
 /// An axis-aligned box in scaled atlas coordinates.
