@@ -211,8 +211,8 @@ private:
         out.mismatches = tally.mismatches;
         out.ties = tally.ties;
         write(out);
-        fmt::print("sweep {} {} {} ({} threads): {} rays, {} mismatches, {} ties, {}\n", scene.name,
-                   built.spec.canonical(), batch_name(kind), out.threads, batch.batch.rays.size(), tally.mismatches, tally.ties,
+        fmt::print("sweep {} {} {} ({} thread{}): {} rays, {} mismatches, {} ties, {}\n", scene.name,
+                   built.spec.canonical(), batch_name(kind), out.threads, out.threads == 1 ? "" : "s", batch.batch.rays.size(), tally.mismatches, tally.ties,
                    out.mrays_per_s ? fmt::format("{:.3f} Mrays/s", *out.mrays_per_s) : std::string("not timed"));
         std::fflush(stdout);
     }
@@ -291,7 +291,7 @@ int run_sweep(const SweepOptions& o) {
         ++run_rows;
         const double remaining = run_seconds / run_rows * double(plan.size() - k - 1);
         fmt::print(stderr, "[{}/{}] {} {}{}: elapsed {:.1f} s, ~{:.0f} s remaining\n", k + 1, plan.size(), scene,
-                   row.accel.canonical(), row.threads ? fmt::format(" ({} threads)", row.threads) : std::string(),
+                   row.accel.canonical(), row.threads ? fmt::format(" ({} thread{})", row.threads, row.threads == 1 ? "" : "s") : std::string(),
                    elapsed, remaining);
     }
     fmt::print(stderr, "sweep: {} rows written to {}, {} failed{}\n", sweep.written(), results, sweep.failed(),
