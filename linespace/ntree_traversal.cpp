@@ -26,6 +26,55 @@ struct Walk {
     float t_end;      ///< end of the ray's interval in the node
 };
 
+/// The changing part of a Walk as scalars, so that the step loop keeps it in registers
+/// instead of storing and reloading the stack entry at every cell (a store-to-load chain).
+/// The same float operations as the Walk's definition: the visited cells and every t are
+/// bit for bit those of a walk kept in memory.
+struct Cursor {
+    std::uint32_t index;
+    int c0, c1, c2;
+    float n0, n1, n2;  ///< t_next per axis
+    float t_in;
+
+    explicit Cursor(const Walk& w)
+        : index(w.index), c0(w.cell[0]), c1(w.cell[1]), c2(w.cell[2]), n0(w.t_next[0]), n1(w.t_next[1]),
+          n2(w.t_next[2]), t_in(w.t_in) {}
+
+    void store(Walk& w) const {
+        w.index = index;
+        w.cell[0] = c0, w.cell[1] = c1, w.cell[2] = c2;
+        w.t_next[0] = n0, w.t_next[1] = n1, w.t_next[2] = n2;
+        w.t_in = t_in;
+    }
+
+    /// Steps to the next cell across the nearest crossing (the first axis on ties) and
+    /// returns the t of that crossing; axis_ is the axis stepped along.
+    template <class Frame>
+    float step(const Walk& w, const Frame& ray) {
+        const bool x_first = n0 <= n1, y_before_z = n1 <= n2;
+        axis_ = 2 - 2 * int(x_first & (n0 <= n2)) - int(!x_first & y_before_z);
+        const float t_out = axis_ == 0 ? n0 : (axis_ == 1 ? n1 : n2);
+        const int next = (axis_ == 0 ? c0 : (axis_ == 1 ? c1 : c2)) + ray.step[axis_];
+        index += std::uint32_t(ray.index_step[axis_]);
+        c0 = axis_ == 0 ? next : c0;
+        c1 = axis_ == 1 ? next : c1;
+        c2 = axis_ == 2 ? next : c2;
+        next_ = next;
+        // Only read when the walk goes on (inside()): the crossing after the next cell's.
+        const float t_after = w.t_base[axis_] + float(ray.far_plane(axis_, next)) * w.t_delta[axis_];
+        t_in = t_out;
+        n0 = axis_ == 0 ? t_after : n0;
+        n1 = axis_ == 1 ? t_after : n1;
+        n2 = axis_ == 2 ? t_after : n2;
+        return t_out;
+    }
+    /// Whether the cell stepped into is still in the node.
+    bool inside(int n) const { return std::uint32_t(next_) < std::uint32_t(n); }
+
+private:
+    int axis_ = 0, next_ = 0;
+};
+
 /// Primitive ids tested last by a ray: a primitive in several leaves along the ray is tested
 /// once per visit otherwise. Skipping a repeat cannot change a result (same primitive, same t).
 class Mailbox {
@@ -88,56 +137,61 @@ public:
 
     /// Closest hit into `hit`; for any hit, returns whether something was hit.
     bool run(Hit& hit) {
-        const int n = tree_.n;
         if (tree_.empty() || !enter(0)) return false;
         while (depth_ > 0) {
+            // The walk on top of the stack, its changing state in locals (registers) while it
+            // steps; written back only when a child is entered above it.
             Walk& w = stack_[depth_ - 1];
-            if (!kAnyHit && hit.t <= w.t_in) return true;  // everything before w.t_in is tested
-            if constexpr (kCount) ++counters_.node_visits;
-            const std::uint32_t cell = w.index;
-            const bool occupied = NTree::is_occupied(w.occupancy, cell);
-            const std::uint32_t slot = occupied ? w.first_child + NTree::rank_of(w.occupancy, cell) : 0;
-            // The axis of the nearest crossing, the first axis on ties (without branches).
-            const bool x_first = w.t_next[0] <= w.t_next[1], y_before_z = w.t_next[1] <= w.t_next[2];
-            const int axis = 2 - 2 * int(x_first & (w.t_next[0] <= w.t_next[2])) - int(!x_first & y_before_z);
-            const float t_out = w.t_next[axis];
-            // Step the walk first, so that an entered child resumes it at the next cell.
-            w.cell[axis] += ray_.step[axis];
-            w.index += std::uint32_t(ray_.index_step[axis]);
-            if (std::uint32_t(w.cell[axis]) >= std::uint32_t(n) || t_out > w.t_end) {
-                --depth_;
-            } else {
-                w.t_in = t_out;
-                w.t_next[axis] = w.t_base[axis] + float(ray_.far_plane(axis, w.cell[axis])) * w.t_delta[axis];
+            Cursor c(w);
+            while (true) {
+                if (!kAnyHit && hit.t <= c.t_in) return true;  // everything before t_in is tested
+                if constexpr (kCount) ++counters_.node_visits;
+                const std::uint32_t cell = c.index;
+                const bool occupied = NTree::is_occupied(w.occupancy, cell);
+                const std::uint32_t slot = occupied ? w.first_child + NTree::rank_of(w.occupancy, cell) : 0;
+                // Step the walk first, so that an entered child resumes it at the next cell.
+                const float t_out = c.step(w, ray_);
+                const bool walking = c.inside(tree_.n) && t_out <= w.t_end;
+                if (!walking) --depth_;
+                if (!occupied) {  // Algorithm 1, line 8: empty children are never entered
+                    if (walking) continue;
+                    break;
+                }
+                const NTreeChild child = tree_.children[slot];
+                if (child.count == kInnerChild) {
+                    if (walking) c.store(w);
+                    enter(child.first);  // on top of w, or in its place once it has ended
+                    break;
+                }
+                if (test_leaf(child, hit)) return true;
+                if (!kAnyHit && hit.t <= t_out) return true;
+                if (!walking) break;
             }
-            if (!occupied) continue;  // Algorithm 1, line 8: empty children are never entered
-            const NTreeChild child = tree_.children[slot];
-            if (child.count == kInnerChild) {
-                enter(child.first);
-                continue;
-            }
-            const std::uint32_t* ids = tree_.prim_ids.data() + child.first;
-            if constexpr (kAnyHit) {
-                const std::uint32_t hit_at = first_possible_hit(filter_, ids, child.count, [&](std::uint32_t prim) {
-                    float t;
-                    return !mailbox_.seen_or_insert(prim) &&
-                           intersect_primitive(scene_, prim, pr_, ray_.tnear, ray_.tfar, t);
-                });
-                count_prim_tests(ids, hit_at < child.count ? hit_at + 1 : child.count);
-                if (hit_at < child.count) return true;
-            } else {
-                first_possible_hit(filter_, ids, child.count, [&](std::uint32_t prim) {
-                    if (!mailbox_.seen_or_insert(prim)) update_closest(scene_, prim, pr_, hit);
-                    return false;
-                });
-                count_prim_tests(ids, child.count);
-            }
-            if (!kAnyHit && hit.t <= t_out) return true;
         }
         return false;
     }
 
 private:
+    /// Tests a leaf's candidates; true when an any-hit query is answered.
+    bool test_leaf(const NTreeChild& child, Hit& hit) {
+        const std::uint32_t* ids = tree_.prim_ids.data() + child.first;
+        if constexpr (kAnyHit) {
+            const std::uint32_t hit_at = first_possible_hit(filter_, ids, child.count, [&](std::uint32_t prim) {
+                float t;
+                return !mailbox_.seen_or_insert(prim) && intersect_primitive(scene_, prim, pr_, ray_.tnear, ray_.tfar, t);
+            });
+            count_prim_tests(ids, hit_at < child.count ? hit_at + 1 : child.count);
+            return hit_at < child.count;
+        } else {
+            first_possible_hit(filter_, ids, child.count, [&](std::uint32_t prim) {
+                if (!mailbox_.seen_or_insert(prim)) update_closest(scene_, prim, pr_, hit);
+                return false;
+            });
+            count_prim_tests(ids, child.count);
+            return false;
+        }
+    }
+
     /// Counts the candidates a scalar loop with the mailbox would have tested (first meetings).
     void count_prim_tests(const std::uint32_t* ids, std::uint32_t count) {
         if constexpr (kCount)
