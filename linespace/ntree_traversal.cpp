@@ -48,31 +48,35 @@ struct Cursor {
     }
 
     /// Steps to the next cell across the nearest crossing (the first axis on ties) and
-    /// returns the t of that crossing; axis_ is the axis stepped along.
+    /// returns the t of that crossing.
     template <class Frame>
     float step(const Walk& w, const Frame& ray) {
+        // The next cell and its far crossing along every axis, computed while the axis is
+        // chosen (they do not depend on it), then selected: a short dependency chain.
+        const int x = c0 + ray.step[0], y = c1 + ray.step[1], z = c2 + ray.step[2];
+        const float after_x = w.t_base[0] + float(ray.far_plane(0, x)) * w.t_delta[0];
+        const float after_y = w.t_base[1] + float(ray.far_plane(1, y)) * w.t_delta[1];
+        const float after_z = w.t_base[2] + float(ray.far_plane(2, z)) * w.t_delta[2];
         const bool x_first = n0 <= n1, y_before_z = n1 <= n2;
-        axis_ = 2 - 2 * int(x_first & (n0 <= n2)) - int(!x_first & y_before_z);
-        const float t_out = axis_ == 0 ? n0 : (axis_ == 1 ? n1 : n2);
-        const int next = (axis_ == 0 ? c0 : (axis_ == 1 ? c1 : c2)) + ray.step[axis_];
-        index += std::uint32_t(ray.index_step[axis_]);
-        c0 = axis_ == 0 ? next : c0;
-        c1 = axis_ == 1 ? next : c1;
-        c2 = axis_ == 2 ? next : c2;
-        next_ = next;
+        const bool ax = x_first & (n0 <= n2), ay = !x_first & y_before_z, az = !ax & !ay;
+        const float t_out = ax ? n0 : (ay ? n1 : n2);
+        index += std::uint32_t(ax ? ray.index_step[0] : (ay ? ray.index_step[1] : ray.index_step[2]));
+        next_ = ax ? x : (ay ? y : z);
+        c0 = ax ? x : c0;
+        c1 = ay ? y : c1;
+        c2 = az ? z : c2;
         // Only read when the walk goes on (inside()): the crossing after the next cell's.
-        const float t_after = w.t_base[axis_] + float(ray.far_plane(axis_, next)) * w.t_delta[axis_];
+        n0 = ax ? after_x : n0;
+        n1 = ay ? after_y : n1;
+        n2 = az ? after_z : n2;
         t_in = t_out;
-        n0 = axis_ == 0 ? t_after : n0;
-        n1 = axis_ == 1 ? t_after : n1;
-        n2 = axis_ == 2 ? t_after : n2;
         return t_out;
     }
     /// Whether the cell stepped into is still in the node.
     bool inside(int n) const { return std::uint32_t(next_) < std::uint32_t(n); }
 
 private:
-    int axis_ = 0, next_ = 0;
+    int next_ = 0;  ///< the stepped coordinate of the new cell
 };
 
 /// Primitive ids tested last by a ray: a primitive in several leaves along the ray is tested
