@@ -44,18 +44,33 @@ std::uint64_t walk_cells(const UniformGrid& g, const Ray& r, Visit& visit) {
         }
     }
 
+    // The walk's state in scalars (registers); each step computes the next cell and its far
+    // crossing along all three axes while the axis is chosen, then selects (a short
+    // dependency chain); the same float expression per axis as a step along that axis alone.
+    int cx = cell[0], cy = cell[1], cz = cell[2];
+    float nx = t_next[0], ny = t_next[1], nz = t_next[2];
+    const int far[3] = {step[0] > 0 ? 1 : 0, step[1] > 0 ? 1 : 0, step[2] > 0 ? 1 : 0};
+    const std::uint32_t* ids = g.prim_ids.data();
     std::uint64_t visits = 0;
     for (;;) {
-        const float t_exit = std::min(std::min(t_next[0], t_next[1]), std::min(t_next[2], t_leave));
+        const float t_exit = std::min(std::min(nx, ny), std::min(nz, t_leave));
         if constexpr (kCount) ++visits;
-        const std::uint32_t c = g.cell_index(cell[0], cell[1], cell[2]);
-        const std::uint32_t* ids = g.prim_ids.data();
+        const std::uint32_t c = g.cell_index(cx, cy, cz);
         if (visit(ids + g.cell_begin[c], ids + g.cell_begin[c + 1], t_exit)) break;
         if (t_exit >= t_leave) break;
-        const int a = t_next[0] < t_next[1] ? (t_next[0] < t_next[2] ? 0 : 2) : (t_next[1] < t_next[2] ? 1 : 2);
-        cell[a] += step[a];
-        if (cell[a] == out[a]) break;
-        t_next[a] = (g.plane(a, cell[a] + (step[a] > 0 ? 1 : 0)) - r.org[a]) * inv[a];
+        const int x = cx + step[0], y = cy + step[1], z = cz + step[2];
+        const float after_x = (g.plane(0, x + far[0]) - r.org[0]) * inv[0];
+        const float after_y = (g.plane(1, y + far[1]) - r.org[1]) * inv[1];
+        const float after_z = (g.plane(2, z + far[2]) - r.org[2]) * inv[2];
+        const bool x_before_y = nx < ny;
+        const bool ax = x_before_y & (nx < nz), ay = !x_before_y & (ny < nz), az = !ax & !ay;
+        if ((ax & (x == out[0])) | (ay & (y == out[1])) | (az & (z == out[2]))) break;
+        cx = ax ? x : cx;
+        cy = ay ? y : cy;
+        cz = az ? z : cz;
+        nx = ax ? after_x : nx;
+        ny = ay ? after_y : ny;
+        nz = az ? after_z : nz;
     }
     return visits;
 }
