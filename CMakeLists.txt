@@ -52,8 +52,8 @@ find_package(Threads REQUIRED)
 # Where the bundled scenes live unless LSB_SCENE_DIR says otherwise at run time.
 set(LSB_DEFAULT_SCENE_DIR "${CMAKE_CURRENT_SOURCE_DIR}/scenes")
 
-add_subdirectory(harness/core)
-add_subdirectory(harness/io)
+add_subdirectory(core)
+add_subdirectory(io)
 add_subdirectory(rays)
 add_subdirectory(baselines)
 add_subdirectory(linespace)

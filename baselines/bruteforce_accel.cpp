@@ -1,6 +1,6 @@
 #include "baselines/bruteforce_accel.h"
 
-#include "harness/core/primitive.h"
+#include "core/primitive.h"
 
 namespace lsb {
 namespace {

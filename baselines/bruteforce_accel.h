@@ -2,7 +2,7 @@
 /// `bruteforce`: every ray against every primitive; the ground truth on small scenes.
 #include <memory>
 
-#include "harness/core/accel.h"
+#include "core/accel.h"
 
 namespace lsb {
 std::unique_ptr<Accel> make_bruteforce_accel();

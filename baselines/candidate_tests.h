@@ -5,9 +5,9 @@
 #include <cstdint>
 #include <span>
 
-#include "harness/core/accel.h"
-#include "harness/core/candidate_filter.h"
-#include "harness/core/primitive.h"
+#include "core/accel.h"
+#include "core/candidate_filter.h"
+#include "core/primitive.h"
 
 namespace lsb {
 

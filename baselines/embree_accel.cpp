@@ -8,7 +8,7 @@
 #include <stdexcept>
 #include <thread>
 
-#include "harness/core/error.h"
+#include "core/error.h"
 
 namespace lsb {
 namespace {

@@ -2,7 +2,7 @@
 /// `embree`: Intel Embree 3's BVH behind the same interface, single-ray queries.
 #include <memory>
 
-#include "harness/core/accel.h"
+#include "core/accel.h"
 
 namespace lsb {
 std::unique_ptr<Accel> make_embree_accel();

@@ -5,7 +5,7 @@
 #include <cstdint>
 #include <vector>
 
-#include "harness/core/aabb.h"
+#include "core/aabb.h"
 
 namespace lsb {
 

@@ -6,7 +6,7 @@
 #include "baselines/grid.h"
 #include "baselines/grid_builder.h"
 #include "baselines/grid_traversal.h"
-#include "harness/core/error.h"
+#include "core/error.h"
 
 namespace lsb {
 namespace {

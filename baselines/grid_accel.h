@@ -2,7 +2,7 @@
 /// `grid[:res=R]`: uniform grid, R x R x R cells over the scene bounds, 3D-DDA traversal.
 #include <memory>
 
-#include "harness/core/accel.h"
+#include "core/accel.h"
 
 namespace lsb {
 /// res = 0 picks a resolution from the primitive count (rule in the README).

@@ -10,8 +10,8 @@
 #include <limits>
 #include <string>
 
-#include "harness/core/error.h"
-#include "harness/core/overlap.h"
+#include "core/error.h"
+#include "core/overlap.h"
 
 namespace lsb {
 namespace {

@@ -3,8 +3,8 @@
 #include <cstdint>
 
 #include "baselines/grid.h"
-#include "harness/core/accel.h"
-#include "harness/core/scene.h"
+#include "core/accel.h"
+#include "core/scene.h"
 
 namespace lsb {
 

@@ -4,7 +4,7 @@
 #include <span>
 
 #include "baselines/grid.h"
-#include "harness/core/accel.h"
+#include "core/accel.h"
 
 namespace lsb {
 

@@ -6,7 +6,7 @@
 #include "baselines/octree.h"
 #include "baselines/octree_builder.h"
 #include "baselines/octree_traversal.h"
-#include "harness/core/error.h"
+#include "core/error.h"
 
 namespace lsb {
 namespace {

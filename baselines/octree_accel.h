@@ -3,7 +3,7 @@
 /// parametric top-down traversal (Revelles, Urena, Lastra 2000).
 #include <memory>
 
-#include "harness/core/accel.h"
+#include "core/accel.h"
 
 namespace lsb {
 std::unique_ptr<Accel> make_octree_accel(int depth, int leaf_size);

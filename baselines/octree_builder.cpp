@@ -12,8 +12,8 @@
 #include <string>
 #include <vector>
 
-#include "harness/core/error.h"
-#include "harness/core/overlap.h"
+#include "core/error.h"
+#include "core/overlap.h"
 
 namespace lsb {
 namespace {

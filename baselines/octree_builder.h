@@ -2,8 +2,8 @@
 /// Builds an Octree over a scene: top-down in parallel (oneTBB), exact conservative binning,
 /// then flattened into the compact node array of octree.h.
 #include "baselines/octree.h"
-#include "harness/core/accel.h"
-#include "harness/core/scene.h"
+#include "core/accel.h"
+#include "core/scene.h"
 
 namespace lsb {
 

@@ -5,7 +5,7 @@
 #include <span>
 
 #include "baselines/octree.h"
-#include "harness/core/accel.h"
+#include "core/accel.h"
 
 namespace lsb {
 

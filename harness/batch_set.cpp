@@ -4,7 +4,7 @@
 
 #include <filesystem>
 
-#include "harness/core/error.h"
+#include "core/error.h"
 
 namespace lsb {
 

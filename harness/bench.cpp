@@ -9,7 +9,7 @@
 #include <iostream>
 #include <map>
 
-#include "harness/core/error.h"
+#include "core/error.h"
 
 namespace lsb {
 namespace {

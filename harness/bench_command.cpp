@@ -7,8 +7,8 @@
 #include "harness/batch_set.h"
 #include "harness/bench.h"
 #include "harness/commands.h"
-#include "harness/core/error.h"
-#include "harness/io/scene_loader.h"
+#include "core/error.h"
+#include "io/scene_loader.h"
 #include "harness/results_csv.h"
 
 namespace lsb {

@@ -2,7 +2,7 @@
 /// A structure made from its argument and built over a scene, with its measured build time.
 #include <memory>
 
-#include "harness/core/accel.h"
+#include "core/accel.h"
 #include "harness/registry.h"
 
 namespace lsb {

@@ -5,7 +5,7 @@
 #include <string>
 #include <vector>
 
-#include "harness/core/accel.h"
+#include "core/accel.h"
 #include "rays/recorder.h"
 
 namespace lsb {

@@ -1,6 +1,6 @@
 #pragma once
 /// The exactness rule of HARNESS.md: a structure's answer against Embree's, per ray.
-#include "harness/core/scene.h"
+#include "core/scene.h"
 
 namespace lsb {
 

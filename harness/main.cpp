@@ -6,7 +6,7 @@
 #include <exception>
 
 #include "harness/commands.h"
-#include "harness/core/error.h"
+#include "core/error.h"
 #include "harness/registry.h"
 
 namespace {

@@ -8,7 +8,7 @@
 #include <cstring>
 #include <stdexcept>
 
-#include "harness/core/error.h"
+#include "core/error.h"
 
 namespace lsb {
 namespace {

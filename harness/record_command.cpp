@@ -5,8 +5,8 @@
 #include <filesystem>
 
 #include "harness/commands.h"
-#include "harness/core/error.h"
-#include "harness/io/scene_loader.h"
+#include "core/error.h"
+#include "io/scene_loader.h"
 #include "harness/registry.h"
 #include "harness/trace.h"
 #include "rays/recorder.h"

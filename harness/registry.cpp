@@ -10,7 +10,7 @@
 #include "baselines/embree_accel.h"
 #include "baselines/grid_accel.h"
 #include "baselines/octree_accel.h"
-#include "harness/core/error.h"
+#include "core/error.h"
 #include "linespace/linespace_accel.h"
 
 namespace lsb {

@@ -4,7 +4,7 @@
 #include <memory>
 #include <string>
 
-#include "harness/core/accel.h"
+#include "core/accel.h"
 
 namespace lsb {
 

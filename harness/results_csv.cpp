@@ -11,7 +11,7 @@
 #include <fstream>
 #include <memory>
 
-#include "harness/core/error.h"
+#include "core/error.h"
 
 #ifndef LSB_SOURCE_DIR
 #define LSB_SOURCE_DIR "."

@@ -12,8 +12,8 @@
 
 #include "harness/bench.h"
 #include "harness/commands.h"
-#include "harness/core/error.h"
-#include "harness/io/scene_loader.h"
+#include "core/error.h"
+#include "io/scene_loader.h"
 #include "harness/results_csv.h"
 #include "harness/sweep_plan.h"
 #include "harness/verify_batch.h"

@@ -7,8 +7,8 @@
 #include <fstream>
 #include <map>
 
-#include "harness/core/error.h"
-#include "harness/core/scene.h"
+#include "core/error.h"
+#include "core/scene.h"
 #include "harness/results_csv.h"
 
 namespace lsb {

@@ -6,7 +6,7 @@
 #include <span>
 #include <vector>
 
-#include "harness/core/accel.h"
+#include "core/accel.h"
 
 namespace lsb {
 

@@ -5,7 +5,7 @@
 /// (linespace_builder.h).
 #include <memory>
 
-#include "harness/core/accel.h"
+#include "core/accel.h"
 #include "linespace/ntree_builder.h"
 
 namespace lsb {

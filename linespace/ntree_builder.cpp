@@ -8,8 +8,8 @@
 #include <span>
 #include <utility>
 
-#include "harness/core/error.h"
-#include "harness/core/overlap.h"
+#include "core/error.h"
+#include "core/overlap.h"
 
 namespace lsb {
 namespace {

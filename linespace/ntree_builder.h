@@ -5,7 +5,7 @@
 #include <cstdint>
 #include <string>
 
-#include "harness/core/scene.h"
+#include "core/scene.h"
 #include "linespace/ntree_node.h"
 
 namespace lsb {

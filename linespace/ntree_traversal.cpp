@@ -3,8 +3,8 @@
 #include <algorithm>
 #include <limits>
 
-#include "harness/core/candidate_filter.h"
-#include "harness/core/primitive.h"
+#include "core/candidate_filter.h"
+#include "core/primitive.h"
 #include "linespace/shaft.h"
 
 namespace lsb {

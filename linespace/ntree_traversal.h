@@ -31,7 +31,7 @@
 #include <cstdint>
 #include <span>
 
-#include "harness/core/accel.h"
+#include "core/accel.h"
 #include "linespace/linespace_builder.h"
 #include "linespace/ntree_node.h"
 

@@ -10,7 +10,7 @@
 #include <filesystem>
 #include <memory>
 
-#include "harness/core/error.h"
+#include "core/error.h"
 
 namespace lsb {
 namespace {

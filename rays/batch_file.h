@@ -6,7 +6,7 @@
 #include <string>
 #include <vector>
 
-#include "harness/core/ray.h"
+#include "core/ray.h"
 
 namespace lsb {
 

@@ -4,7 +4,7 @@
 #include <cmath>
 #include <cstring>
 
-#include "harness/core/primitive.h"
+#include "core/primitive.h"
 
 namespace lsb {
 

@@ -5,7 +5,7 @@
 #include <span>
 #include <vector>
 
-#include "harness/core/scene.h"
+#include "core/scene.h"
 #include "rays/batch_file.h"
 
 namespace lsb {

@@ -12,8 +12,8 @@
 #include <vector>
 
 #include "baselines/bruteforce_accel.h"
-#include "harness/core/accel.h"
-#include "harness/core/scene.h"
+#include "core/accel.h"
+#include "core/scene.h"
 
 namespace lsb::testing {
 

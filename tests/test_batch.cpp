@@ -5,7 +5,7 @@
 #include <filesystem>
 #include <fstream>
 
-#include "harness/core/error.h"
+#include "core/error.h"
 #include "rays/batch_file.h"
 
 #include <unistd.h>

@@ -11,7 +11,7 @@
 
 #include "harness/bench.h"
 #include "harness/commands.h"
-#include "harness/core/error.h"
+#include "core/error.h"
 #include "harness/results_csv.h"
 #include "tests/support/results_rows.h"
 

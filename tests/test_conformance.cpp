@@ -16,7 +16,7 @@
 #include <string>
 #include <vector>
 
-#include "bruteforce_comparison.h"
+#include "tests/bruteforce_comparison.h"
 #include "harness/registry.h"
 #include "harness/trace.h"
 #include "tests/support/test_scenes.h"

@@ -5,7 +5,7 @@
 #include <limits>
 
 #include "baselines/bruteforce_accel.h"
-#include "harness/core/primitive.h"
+#include "core/primitive.h"
 #include "harness/trace.h"
 #include "tests/support/test_scenes.h"
 

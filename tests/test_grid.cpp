@@ -6,8 +6,8 @@
 #include "baselines/grid.h"
 #include "baselines/grid_accel.h"
 #include "baselines/grid_builder.h"
-#include "bruteforce_comparison.h"
-#include "harness/core/error.h"
+#include "tests/bruteforce_comparison.h"
+#include "core/error.h"
 
 namespace lsb {
 namespace {

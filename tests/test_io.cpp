@@ -19,10 +19,10 @@
 #include <unistd.h>
 
 #include "baselines/embree_accel.h"
-#include "harness/core/error.h"
-#include "harness/io/scene_loader.h"
-#include "harness/io/scene_manifest.h"
-#include "harness/io/sphereflake.h"
+#include "core/error.h"
+#include "io/scene_loader.h"
+#include "io/scene_manifest.h"
+#include "io/sphereflake.h"
 
 namespace lsb {
 namespace {

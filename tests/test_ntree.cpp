@@ -11,7 +11,7 @@
 #include <vector>
 
 #include "baselines/bruteforce_accel.h"
-#include "harness/core/error.h"
+#include "core/error.h"
 #include "harness/registry.h"
 #include "harness/trace.h"
 #include "linespace/linespace_accel.h"

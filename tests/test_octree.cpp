@@ -6,8 +6,8 @@
 #include "baselines/octree.h"
 #include "baselines/octree_accel.h"
 #include "baselines/octree_builder.h"
-#include "bruteforce_comparison.h"
-#include "harness/core/error.h"
+#include "tests/bruteforce_comparison.h"
+#include "core/error.h"
 
 namespace lsb {
 namespace {

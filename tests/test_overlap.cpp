@@ -7,7 +7,7 @@
 #include <cmath>
 #include <random>
 
-#include "harness/core/overlap.h"
+#include "core/overlap.h"
 
 using namespace lsb;
 

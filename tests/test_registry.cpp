@@ -1,7 +1,7 @@
 // Structure arguments: defaults, canonical form, and clear errors that list what is accepted.
 #include <gtest/gtest.h>
 
-#include "harness/core/error.h"
+#include "core/error.h"
 #include "harness/registry.h"
 
 using namespace lsb;

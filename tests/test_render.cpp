@@ -10,7 +10,7 @@
 #include <vector>
 
 #include "harness/commands.h"
-#include "harness/core/error.h"
+#include "core/error.h"
 #include "harness/png_writer.h"
 
 namespace {

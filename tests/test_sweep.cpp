@@ -19,7 +19,7 @@
 #include <vector>
 
 #include "harness/commands.h"
-#include "harness/core/error.h"
+#include "core/error.h"
 #include "harness/results_csv.h"
 #include "tests/support/results_rows.h"
 #include "harness/sweep_plan.h"

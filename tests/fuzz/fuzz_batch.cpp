@@ -12,7 +12,7 @@
 #include <cstring>
 #include <string>
 
-#include "harness/core/error.h"
+#include "core/error.h"
 #include "rays/batch_file.h"
 #include "tests/fuzz/fuzz_check.h"
 

@@ -5,8 +5,8 @@
 #include <cstdio>
 #include <cstdlib>
 
-#include "harness/core/scene.h"
-#include "harness/io/indexed_mesh.h"
+#include "core/scene.h"
+#include "io/indexed_mesh.h"
 
 namespace lsb::fuzz {
 

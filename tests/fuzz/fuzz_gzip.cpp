@@ -3,8 +3,8 @@
 #include <cstdint>
 #include <string_view>
 
-#include "harness/core/error.h"
-#include "harness/io/gzip_file.h"
+#include "core/error.h"
+#include "io/gzip_file.h"
 #include "tests/fuzz/fuzz_check.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {

@@ -3,8 +3,8 @@
 #include <cstdint>
 #include <string_view>
 
-#include "harness/core/error.h"
-#include "harness/io/ply_reader.h"
+#include "core/error.h"
+#include "io/ply_reader.h"
 #include "tests/fuzz/fuzz_check.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {

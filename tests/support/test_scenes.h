@@ -4,7 +4,7 @@
 #include <random>
 #include <vector>
 
-#include "harness/core/scene.h"
+#include "core/scene.h"
 
 namespace lsb::test_scenes {
 

@@ -3,7 +3,7 @@
 /// the distance of the centre to the line and the roots from the stable quadratic form.
 #include <cmath>
 
-#include "ray.h"
+#include "core/ray.h"
 
 namespace lsb {
 

@@ -1,4 +1,4 @@
-#include "gzip_file.h"
+#include "io/gzip_file.h"
 
 #include <zlib.h>
 
@@ -10,7 +10,7 @@
 #include <filesystem>
 #include <memory>
 
-#include "harness/core/error.h"
+#include "core/error.h"
 
 namespace lsb {
 

@@ -1,6 +1,6 @@
-#include "scene_manifest.h"
+#include "io/scene_manifest.h"
 
-#include "sphereflake.h"
+#include "io/sphereflake.h"
 
 namespace lsb {
 

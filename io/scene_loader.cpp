@@ -1,16 +1,16 @@
-#include "harness/io/scene_loader.h"
+#include "io/scene_loader.h"
 
 #include <charconv>
 #include <cstdlib>
 #include <filesystem>
 #include <stdexcept>
 
-#include "harness/core/error.h"
-#include "harness/io/gzip_file.h"
-#include "harness/io/obj_reader.h"
-#include "harness/io/ply_reader.h"
-#include "harness/io/scene_manifest.h"
-#include "harness/io/sphereflake.h"
+#include "core/error.h"
+#include "io/gzip_file.h"
+#include "io/obj_reader.h"
+#include "io/ply_reader.h"
+#include "io/scene_manifest.h"
+#include "io/sphereflake.h"
 
 namespace lsb {
 

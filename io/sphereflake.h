@@ -4,8 +4,8 @@
 #include <array>
 #include <cstdint>
 
-#include "harness/core/camera.h"
-#include "harness/core/scene.h"
+#include "core/camera.h"
+#include "core/scene.h"
 
 namespace lsb {
 

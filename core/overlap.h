@@ -5,9 +5,9 @@
 #include <algorithm>
 #include <cmath>
 
-#include "aabb.h"
-#include "sphere.h"
-#include "triangle.h"
+#include "core/aabb.h"
+#include "core/sphere.h"
+#include "core/triangle.h"
 
 namespace lsb {
 

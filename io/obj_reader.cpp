@@ -1,11 +1,11 @@
-#include "obj_reader.h"
+#include "io/obj_reader.h"
 
 #include <tiny_obj_loader.h>
 
 #include <algorithm>
 #include <limits>
 
-#include "harness/core/error.h"
+#include "core/error.h"
 
 namespace lsb {
 

@@ -10,7 +10,7 @@
 #include <string>
 #include <string_view>
 
-#include "ply_header.h"
+#include "io/ply_header.h"
 
 namespace lsb::ply {
 

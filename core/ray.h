@@ -4,8 +4,8 @@
 #include <cstdint>
 #include <limits>
 
-#include "aabb.h"
-#include "vec.h"
+#include "core/aabb.h"
+#include "core/vec.h"
 
 namespace lsb {
 

@@ -1,6 +1,6 @@
 #pragma once
 /// Pinhole camera of a scene view; primary rays go through pixel centres.
-#include "ray.h"
+#include "core/ray.h"
 
 namespace lsb {
 

@@ -15,7 +15,7 @@
 #include <immintrin.h>
 #endif
 
-#include "primitive.h"
+#include "core/primitive.h"
 
 namespace lsb {
 

@@ -4,7 +4,7 @@
 #include <span>
 #include <vector>
 
-#include "harness/core/vec.h"
+#include "core/vec.h"
 
 namespace lsb {
 

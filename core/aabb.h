@@ -2,7 +2,7 @@
 /// Axis-aligned box; an empty box has lo > hi.
 #include <limits>
 
-#include "vec.h"
+#include "core/vec.h"
 
 namespace lsb {
 

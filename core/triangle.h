@@ -5,7 +5,7 @@
 #include <cmath>
 #include <utility>
 
-#include "ray.h"
+#include "core/ray.h"
 
 namespace lsb {
 

@@ -3,7 +3,7 @@
 /// texture coordinates and materials are ignored), polygons fan-triangulated.
 #include <string>
 
-#include "indexed_mesh.h"
+#include "io/indexed_mesh.h"
 
 namespace lsb {
 

@@ -6,7 +6,7 @@
 #include <string>
 #include <string_view>
 
-#include "indexed_mesh.h"
+#include "io/indexed_mesh.h"
 
 namespace lsb {
 

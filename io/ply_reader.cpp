@@ -1,12 +1,12 @@
-#include "ply_reader.h"
+#include "io/ply_reader.h"
 
 #include <algorithm>
 #include <limits>
 #include <type_traits>
 
-#include "harness/core/error.h"
-#include "ply_cursors.h"
-#include "ply_header.h"
+#include "core/error.h"
+#include "io/ply_cursors.h"
+#include "io/ply_header.h"
 
 namespace lsb {
 

@@ -8,8 +8,8 @@
 #include <utility>
 #include <vector>
 
-#include "ray.h"
-#include "scene.h"
+#include "core/ray.h"
+#include "core/scene.h"
 
 namespace lsb {
 

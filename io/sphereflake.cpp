@@ -1,4 +1,4 @@
-#include "sphereflake.h"
+#include "io/sphereflake.h"
 
 #include <cmath>
 #include <stdexcept>

@@ -1,6 +1,6 @@
 #pragma once
 /// The one primitive intersector every in-house structure calls: dispatch on the id.
-#include "scene.h"
+#include "core/scene.h"
 
 namespace lsb {
 

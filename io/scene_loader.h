@@ -2,7 +2,7 @@
 /// Scene arguments (HARNESS.md, "Scenes") to finalized scenes with views and lights.
 #include <string>
 
-#include "harness/core/scene.h"
+#include "core/scene.h"
 
 namespace lsb {
 

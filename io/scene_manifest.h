@@ -6,7 +6,7 @@
 #include <span>
 #include <string_view>
 
-#include "harness/core/camera.h"
+#include "core/camera.h"
 
 namespace lsb {
 

@@ -5,10 +5,10 @@
 #include <string>
 #include <vector>
 
-#include "aabb.h"
-#include "camera.h"
-#include "sphere.h"
-#include "triangle.h"
+#include "core/aabb.h"
+#include "core/camera.h"
+#include "core/sphere.h"
+#include "core/triangle.h"
 
 namespace lsb {
 

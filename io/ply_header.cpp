@@ -1,8 +1,8 @@
-#include "ply_header.h"
+#include "io/ply_header.h"
 
 #include <charconv>
 
-#include "harness/core/error.h"
+#include "core/error.h"
 
 namespace lsb {
 
