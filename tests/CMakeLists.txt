@@ -12,3 +12,11 @@ foreach(src ${LSB_TEST_SOURCES})
   add_dependencies(${name} lsbench)
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES ENVIRONMENT "LSB_SCENE_DIR=${PROJECT_SOURCE_DIR}/scenes")
 endforeach()
+
+# The scripts' own tests (Python standard library unittest), one CTest test per file.
+find_package(Python3 REQUIRED COMPONENTS Interpreter)
+file(GLOB LSB_PYTHON_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/python/test_*.py)
+foreach(src ${LSB_PYTHON_TESTS})
+  get_filename_component(name ${src} NAME_WE)
+  add_test(NAME python.${name} COMMAND ${Python3_EXECUTABLE} ${src} WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+endforeach()

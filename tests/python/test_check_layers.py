@@ -1,0 +1,72 @@
+"""scripts/check-layers: the real tree keeps to its layers, and each kind of breach fails."""
+import os
+import shutil
+import subprocess
+import sys
+import tempfile
+import unittest
+
+ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
+CHECK = os.path.join(ROOT, "scripts", "check-layers")
+
+
+def run(root):
+    p = subprocess.run([sys.executable, CHECK, root], capture_output=True, text=True)
+    return p.returncode, p.stdout
+
+
+class CheckLayers(unittest.TestCase):
+    def setUp(self):
+        self.root = tempfile.mkdtemp(prefix="lsb_layers_")
+        for f in ("core/ray.h", "io/obj_reader.h", "rays/batch_file.h", "baselines/grid.h",
+                  "linespace/shaft.h", "harness/registry.cpp", "harness/bench.cpp"):
+            self.write(f, "#pragma once\n")
+
+    def tearDown(self):
+        shutil.rmtree(self.root)
+
+    def write(self, rel, text):
+        path = os.path.join(self.root, rel)
+        os.makedirs(os.path.dirname(path), exist_ok=True)
+        with open(path, "w") as f:
+            f.write(text)
+
+    def assert_breach(self, rel, include, words):
+        self.write(rel, '#include <vector>\n#include "%s"\n' % include)
+        status, out = run(self.root)
+        self.assertEqual(status, 1, out)
+        self.assertIn("%s:2:" % rel, out)
+        self.assertIn(words, out)
+
+    def test_the_repository_keeps_to_its_layers(self):
+        status, out = run(ROOT)
+        self.assertEqual(status, 0, out)
+
+    def test_a_clean_tree_passes(self):
+        self.write("linespace/ntree.cpp", '#include "core/ray.h"\n#include "io/obj_reader.h"\n')
+        self.write("harness/registry.cpp", '#include "baselines/grid.h"\n#include "linespace/shaft.h"\n')
+        self.assertEqual(run(self.root)[0], 0)
+
+    def test_core_includes_nothing_above_it(self):
+        self.assert_breach("core/scene.h", "io/obj_reader.h", "core/ may include only core/")
+
+    def test_io_does_not_reach_the_harness(self):
+        self.assert_breach("io/loader.cpp", "harness/bench.cpp", "io/ may include only core/, io/")
+
+    def test_structures_do_not_include_each_other(self):
+        self.assert_breach("baselines/grid.cpp", "linespace/shaft.h", "baselines/ may include only")
+        self.write("baselines/grid.cpp", "\n")
+        self.assert_breach("linespace/tree.cpp", "baselines/grid.h", "linespace/ may include only")
+
+    def test_only_the_registry_includes_the_structures(self):
+        self.assert_breach("harness/bench.cpp", "linespace/shaft.h", "only harness/registry.cpp")
+
+    def test_includes_are_written_from_the_root(self):
+        self.assert_breach("core/aabb.h", "ray.h", "from the repository root")
+
+    def test_an_include_names_an_existing_file(self):
+        self.assert_breach("rays/recorder.cpp", "core/no_such.h", "no such file")
+
+
+if __name__ == "__main__":
+    unittest.main()
