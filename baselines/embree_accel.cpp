@@ -8,6 +8,7 @@
 #include <stdexcept>
 #include <thread>
 
+#include "core/budget.h"
 #include "core/error.h"
 
 namespace lsb {
@@ -17,6 +18,17 @@ namespace {
 bool count_device_memory(void* user, ssize_t bytes, bool /*post*/) {
     static_cast<std::atomic<std::int64_t>*>(user)->fetch_add(bytes, std::memory_order_relaxed);
     return true;
+}
+
+/// Embree allocates inside rtcCommitScene, out of our reach, so its build is checked against
+/// the budget beforehand with an estimate of its peak: kBuildBytesPerPrim per primitive plus
+/// kBuildBytesFixed, and our padded copy of the vertices. Its device monitor measured a peak of
+/// 81 (sphereflake) to 134 (sponza) bytes per primitive on the five bundled scenes, 2 threads.
+constexpr std::uint64_t kBuildBytesPerPrim = 160;
+constexpr std::uint64_t kBuildBytesFixed = 64 * 1024;
+
+std::uint64_t estimated_build_bytes(const Scene& scene) {
+    return kBuildBytesFixed + kBuildBytesPerPrim * scene.prim_count() + scene.vertices.size() * 3 * sizeof(float);
 }
 
 class EmbreeAccel final : public Accel {
@@ -30,6 +42,11 @@ public:
 
     void build(const Scene& scene, const BuildOptions& options) override {
         // Pinned ISA and thread count so that runs are reproducible across machines.
+        const std::uint64_t estimate = estimated_build_bytes(scene);
+        if (options.memory_budget_bytes != 0 && estimate > options.memory_budget_bytes)
+            throw over_budget("embree", estimate,
+                              "estimated: " + std::to_string(kBuildBytesPerPrim) + " bytes per primitive for the BVH build",
+                              options.memory_budget_bytes);
         const int threads = options.threads > 0 ? options.threads : int(std::thread::hardware_concurrency());
         const char* isa = __builtin_cpu_supports("avx2") ? "avx2" : "sse4.2";
         const std::string config = fmt::format("threads={},isa={},set_affinity=0,verbose=0", threads, isa);

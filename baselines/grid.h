@@ -9,6 +9,9 @@
 
 namespace lsb {
 
+/// Largest cells per axis (the registry's range of `res`, and of the automatic choice).
+inline constexpr int kMaxGridRes = 512;
+
 struct UniformGrid {
     Aabb domain;                 ///< scene bounds enlarged by the binning margin; empty: no cells
     int res[3] = {0, 0, 0};      ///< cells per axis

@@ -1,6 +1,7 @@
 // `grid[:res=R]`: the Accel wrapper around UniformGrid, its builder and its 3D-DDA.
 #include "baselines/grid_accel.h"
 
+#include <stdexcept>
 #include <string>
 
 #include "baselines/grid.h"
@@ -52,7 +53,7 @@ private:
 }  // namespace
 
 std::unique_ptr<Accel> make_grid_accel(int res) {
-    if (res < 0 || res > 512) throw InputError("grid: res=" + std::to_string(res) + " is out of range (0..512)");
+    if (res < 0 || res > kMaxGridRes) throw std::invalid_argument("make_grid_accel: res outside 0..kMaxGridRes");
     return std::make_unique<GridAccel>(res);
 }
 

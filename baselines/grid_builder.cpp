@@ -1,5 +1,6 @@
 #include "baselines/grid_builder.h"
 
+#include <stdexcept>
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
 #include <tbb/task_arena.h>
@@ -10,15 +11,12 @@
 #include <limits>
 #include <string>
 
+#include "core/budget.h"
 #include "core/error.h"
 #include "core/overlap.h"
 
 namespace lsb {
 namespace {
-
-constexpr int kMaxGridRes = 512;
-
-std::string mib(std::uint64_t bytes) { return std::to_string((bytes + (1u << 20) - 1) >> 20) + " MiB"; }
 
 struct CellRange {
     int lo[3], hi[3];  // inclusive
@@ -124,7 +122,7 @@ void bin_primitives(UniformGrid& g, const Scene& scene, int res, std::uint64_t b
         throw InputError(name + ": " + std::to_string(total) + " primitive references exceed 2^32 - 1");
     const std::uint64_t bytes = (cells + 1 + total) * sizeof(std::uint32_t);
     if (budget != 0 && bytes > budget)
-        throw InputError(name + ": the grid needs " + mib(bytes) + ", above the memory budget of " + mib(budget));
+        throw over_budget(name, bytes, "cell offsets and " + std::to_string(total) + " primitive ids", budget);
     g.cell_begin[cells] = std::uint32_t(total);
 
     g.prim_ids.resize(total);
@@ -172,13 +170,12 @@ std::uint64_t estimate_grid_bytes(const Scene& scene, int res) {
 }
 
 UniformGrid build_uniform_grid(const Scene& scene, int res, const BuildOptions& options) {
-    if (res < 1 || res > kMaxGridRes)
-        throw InputError("grid: res=" + std::to_string(res) + " is out of range (1.." + std::to_string(kMaxGridRes) + ")");
+    if (res < 1 || res > kMaxGridRes) throw std::invalid_argument("build_uniform_grid: res outside 1..kMaxGridRes");
     if (scene.bounds.is_empty()) return {};  // no primitives: no cells, every ray misses
     const std::uint64_t estimate = estimate_grid_bytes(scene, res);
     if (options.memory_budget_bytes != 0 && estimate > options.memory_budget_bytes)
-        throw InputError("grid:res=" + std::to_string(res) + ": the grid needs at least " + mib(estimate) +
-                         ", above the memory budget of " + mib(options.memory_budget_bytes));
+        throw over_budget("grid:res=" + std::to_string(res), estimate, "cell offsets and one id per primitive",
+                          options.memory_budget_bytes);
 
     UniformGrid g = empty_layout(scene, res);
     tbb::task_arena arena(options.threads > 0 ? options.threads : tbb::task_arena::automatic);

@@ -9,6 +9,11 @@
 
 namespace lsb {
 
+/// Depth limit of the builder and of the traversal's stack (the registry's range of `depth`).
+inline constexpr int kMaxOctreeDepth = 12;
+/// Largest `leaf` the registry accepts.
+inline constexpr int kMaxOctreeLeaf = 1024;
+
 /// Child numbering of Revelles et al. (2000): bit 4 = upper half in x, 2 = in y, 1 = in z.
 inline constexpr int kChildBit[3] = {4, 2, 1};
 

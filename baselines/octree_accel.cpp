@@ -1,6 +1,7 @@
 // `octree[:depth=D,leaf=L]`: the Accel wrapper around Octree, its builder and its traversal.
 #include "baselines/octree_accel.h"
 
+#include <stdexcept>
 #include <string>
 
 #include "baselines/octree.h"
@@ -49,9 +50,8 @@ private:
 }  // namespace
 
 std::unique_ptr<Accel> make_octree_accel(int depth, int leaf_size) {
-    if (depth < 1 || depth > kMaxOctreeDepth || leaf_size < 1)
-        throw InputError("octree: depth=" + std::to_string(depth) + ",leaf=" + std::to_string(leaf_size) +
-                         " is out of range (depth 1.." + std::to_string(kMaxOctreeDepth) + ", leaf >= 1)");
+    if (depth < 1 || depth > kMaxOctreeDepth || leaf_size < 1 || leaf_size > kMaxOctreeLeaf)
+        throw std::invalid_argument("make_octree_accel: depth or leaf outside the registry's ranges");
     return std::make_unique<OctreeAccel>(OctreeConfig{depth, leaf_size});
 }
 

@@ -1,5 +1,6 @@
 #include "baselines/octree_builder.h"
 
+#include <stdexcept>
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
 #include <tbb/task_arena.h>
@@ -12,6 +13,7 @@
 #include <string>
 #include <vector>
 
+#include "core/budget.h"
 #include "core/error.h"
 #include "core/overlap.h"
 
@@ -26,8 +28,6 @@ struct BuildNode {
 
 /// Lists this long are split into children in parallel; shorter ones serially.
 constexpr std::size_t kParallelPrims = 4096;
-
-std::string mib(std::uint64_t bytes) { return std::to_string((bytes + (1u << 20) - 1) >> 20) + " MiB"; }
 
 bool contains_box(const Aabb& outer, const Aabb& inner) { return outer.contains(inner.lo) && outer.contains(inner.hi); }
 
@@ -121,7 +121,7 @@ private:
         const std::uint64_t all_refs = refs_.fetch_add(refs, std::memory_order_relaxed) + refs;
         const std::string name = "octree:depth=" + std::to_string(config_.depth) + ",leaf=" + std::to_string(config_.leaf_size);
         if (budget_ != 0 && total > budget_)
-            throw InputError(name + ": the tree grows past the memory budget of " + mib(budget_));
+            throw over_budget(name, total, "nodes and primitive ids built so far", budget_);
         if (all_refs > std::numeric_limits<std::uint32_t>::max())
             throw InputError(name + ": more than 2^32 - 1 primitive references");
     }
@@ -171,8 +171,7 @@ Aabb root_cube(const Aabb& padded) {
 
 Octree build_octree(const Scene& scene, const OctreeConfig& config, const BuildOptions& options) {
     if (config.depth < 1 || config.depth > kMaxOctreeDepth || config.leaf_size < 1)
-        throw InputError("octree: depth=" + std::to_string(config.depth) + ", leaf=" + std::to_string(config.leaf_size) +
-                         " is out of range (depth 1..12, leaf >= 1)");
+        throw std::invalid_argument("build_octree: depth or leaf outside the registry's ranges");
     Octree tree;
     tree.depth_limit = config.depth;
     if (scene.bounds.is_empty()) return tree;  // no primitives: no nodes, every ray misses

@@ -7,14 +7,12 @@
 
 namespace lsb {
 
-inline constexpr int kMaxOctreeDepth = 12;
-
 struct OctreeConfig {
-    int depth = 8;      ///< maximum depth, root = 0 (1..12)
+    int depth = 8;      ///< maximum depth, root = 0 (1..kMaxOctreeDepth)
     int leaf_size = 8;  ///< a node is split only while it holds more primitives than this
 };
 
-/// Throws InputError on a parameter out of range, or when the tree grows past
+/// Throws InputError when the tree grows past
 /// options.memory_budget_bytes (when non-zero) or 2^32 - 1 primitive references.
 Octree build_octree(const Scene& scene, const OctreeConfig& config, const BuildOptions& options);
 

@@ -2,7 +2,6 @@
 
 #include <benchmark/benchmark.h>
 #include <fmt/format.h>
-#include <sys/resource.h>
 
 #include <cmath>
 #include <fstream>
@@ -243,44 +242,20 @@ std::vector<ResultRow> bench_structure(const Scene& scene, const BuiltAccel& bui
     return rows;
 }
 
-BuiltAccel build_within_budget(const AccelSpec& spec, const Scene& scene, const BuildOptions& options) {
-    BuiltAccel built = build_timed(spec, scene, options);
-    const std::uint64_t bytes = built.accel->memory().total();
-    if (options.memory_budget_bytes != 0 && bytes > options.memory_budget_bytes)
-        throw InputError(fmt::format("{} needs {} bytes ({:.1f} MB), above the memory budget of {} bytes",
-                                     spec.canonical(), bytes, double(bytes) / 1e6, options.memory_budget_bytes));
-    return built;
-}
-
-std::uint64_t peak_rss_bytes() {
-    std::ifstream status("/proc/self/status");
-    std::string line;
-    while (std::getline(status, line))
-        if (line.rfind("VmHWM:", 0) == 0) return std::stoull(line.substr(6)) * 1024;  // "VmHWM:  1234 kB"
-    rusage usage{};
-    ::getrusage(RUSAGE_SELF, &usage);
-    return std::uint64_t(usage.ru_maxrss) * 1024;  // kilobytes on Linux
-}
-
-void reset_peak_rss() {
-    std::ofstream clear("/proc/self/clear_refs");
-    clear << "5";  // "reset the peak resident set size to the current RSS" (proc(5))
-}
-
 void print_bench_table(std::FILE* out, const std::vector<ResultRow>& rows) {
     fmt::print(out, "{:<28} {:<9} {:>9} {:>20} {:>8} {:>9} {:>9} {:>9} {:>9} {:>9} {:>9}\n", "structure", "batch",
-               "rays", "Mrays/s", "build s", "MB", "nodes/ray", "prims/ray", "ls look", "ls skip", "peak MB");
+               "rays", "Mrays/s", "build s", "MiB", "nodes/ray", "prims/ray", "ls look", "ls skip", "peak MiB");
     for (const ResultRow& r : rows) {
         const std::string spec = r.params.empty() ? r.structure : r.structure + ":" + r.params;
         std::string rate = cell(r.mrays_per_s, "{:.3f}");
         if (r.mrays_per_s_stddev) rate += fmt::format(" ± {:.3f}", *r.mrays_per_s_stddev);
-        const auto mb = [](const std::optional<double>& b) {
-            return b ? std::optional<double>(*b / 1e6) : std::nullopt;
+        const auto mib = [](const std::optional<double>& b) {
+            return b ? std::optional<double>(*b / double(1u << 20)) : std::nullopt;
         };
         fmt::print(out, "{:<28} {:<9} {:>9} {:>20} {:>8} {:>9} {:>9} {:>9} {:>9} {:>9} {:>9}\n", spec, r.batch, r.rays,
-                   rate, cell(r.build_s, "{:.3f}"), cell(mb(r.memory_bytes), "{:.1f}"), cell(r.node_visits_per_ray),
+                   rate, cell(r.build_s, "{:.3f}"), cell(mib(r.memory_bytes), "{:.1f}"), cell(r.node_visits_per_ray),
                    cell(r.prim_tests_per_ray), cell(r.ls_lookups_per_ray), cell(r.ls_skips_per_ray),
-                   cell(mb(r.peak_rss_bytes), "{:.0f}"));
+                   cell(mib(r.peak_rss_bytes), "{:.0f}"));
     }
     std::fflush(out);
 }

@@ -84,16 +84,6 @@ std::vector<ResultRow> bench_structure(const Scene& scene, const BuiltAccel& bui
                                        const std::vector<const LoadedBatch*>& batches, TraceTimer& timer,
                                        int threads, const RunContext& context);
 
-/// build_timed, then refuses (InputError) a structure above options.memory_budget_bytes,
-/// so that the budget holds for every structure, also for one that does not check it itself.
-BuiltAccel build_within_budget(const AccelSpec& spec, const Scene& scene, const BuildOptions& options);
-
-/// The process's peak resident set size (VmHWM, else ru_maxrss), in bytes.
-std::uint64_t peak_rss_bytes();
-/// Resets the peak to the current RSS (Linux /proc/self/clear_refs), so that a structure's
-/// peak does not include an earlier structure's. Harmless where unsupported.
-void reset_peak_rss();
-
 /// The readable table of 'lsbench bench': one line per row.
 void print_bench_table(std::FILE* out, const std::vector<ResultRow>& rows);
 

@@ -8,6 +8,7 @@
 #include "harness/bench.h"
 #include "harness/commands.h"
 #include "core/error.h"
+#include "core/units.h"
 #include "io/scene_loader.h"
 #include "harness/results_csv.h"
 
@@ -29,17 +30,16 @@ int run_bench(const BenchOptions& o) {
     const std::vector<LoadedBatch> batches = load_batches(o.rays, kinds, scene.hash);
     std::vector<const LoadedBatch*> batch_ptrs;
     for (const LoadedBatch& b : batches) batch_ptrs.push_back(&b);
-    const BuildOptions options{o.threads, o.memory_budget_bytes ? o.memory_budget_bytes : default_memory_budget()};
+    const BuildOptions options{o.threads, o.memory_budget_bytes};
     const RunContext context = RunContext::current();
 
     // One structure at a time: its peak RSS is its own (plus the scene and the rays), and
     // the machine never holds two structures at once.
     std::vector<ResultRow> rows;
     for (const AccelSpec& spec : specs) {
-        reset_peak_rss();
-        const BuiltAccel built = build_within_budget(spec, scene, options);
-        fmt::print(stderr, "built {} in {:.3f} s, {:.1f} MB\n", spec.canonical(), built.build_s,
-                   double(built.accel->memory().total()) / 1e6);
+        const BuiltAccel built = build_structure(spec, scene, options);
+        fmt::print(stderr, "built {} in {:.3f} s, {}\n", spec.canonical(), built.build_s,
+                   format_bytes(built.accel->memory().total()));
         for (ResultRow& row : bench_structure(scene, built, batch_ptrs, timer, o.threads, context)) {
             if (csv) csv->write(row);
             rows.push_back(std::move(row));

@@ -60,7 +60,4 @@ struct RenderOptions {
 };
 int run_render(const RenderOptions& o);
 
-/// The default memory budget: half of the machine's physical memory.
-std::uint64_t default_memory_budget();
-
 }  // namespace lsb

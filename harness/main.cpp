@@ -35,7 +35,7 @@ void add_verify(CLI::App& app, lsb::VerifyOptions& o) {
     c->add_option("--csv", o.csv, "append comparison rows to this CSV file");
     c->add_option("--threads", o.threads, "threads (0: all)")->capture_default_str();
     c->add_option("--tolerance", o.relative_tolerance, "t tolerance relative to the scene diagonal")->capture_default_str();
-    c->add_option("--memory-budget", o.memory_budget_bytes, "refuse structures above this many bytes (0: half the RAM)");
+    c->add_option("--memory-budget", o.memory_budget_bytes, "refuse --accel structures above this many bytes (0: half the RAM; Embree's reference keeps that default)");
 }
 
 void add_bench(CLI::App& app, lsb::BenchOptions& o) {
@@ -49,7 +49,7 @@ void add_bench(CLI::App& app, lsb::BenchOptions& o) {
     c->add_option("--threads", o.threads, "threads (0: all)")->capture_default_str();
     c->add_option("--repetitions", o.repetitions, "timed repetitions per benchmark")->capture_default_str();
     c->add_option("--min-time", o.min_time_s, "minimum seconds per repetition")->capture_default_str();
-    c->add_option("--memory-budget", o.memory_budget_bytes, "refuse structures above this many bytes (0: half the RAM)");
+    c->add_option("--memory-budget", o.memory_budget_bytes, "refuse --accel structures above this many bytes (0: half the RAM; Embree's reference keeps that default)");
 }
 
 void add_sweep(CLI::App& app, lsb::SweepOptions& o) {
@@ -68,7 +68,7 @@ void add_sweep(CLI::App& app, lsb::SweepOptions& o) {
     c->add_option("--min-time", o.min_time_s, "minimum seconds per repetition")->capture_default_str();
     c->add_option("--tolerance", o.relative_tolerance, "t tolerance relative to the scene diagonal")->capture_default_str();
     c->add_option("--memory-budget", o.memory_budget_bytes,
-                  "refuse structures above this many bytes (0: half the RAM; a plan's memory_budget column wins)");
+                  "refuse structures above this many bytes (0: half the RAM; a plan's memory_budget column wins; Embree's reference keeps the default)");
 }
 
 void add_render(CLI::App& app, lsb::RenderOptions& o) {

@@ -4,6 +4,7 @@
 #include <chrono>
 #include <filesystem>
 
+#include "harness/built_accel.h"
 #include "harness/commands.h"
 #include "core/error.h"
 #include "io/scene_loader.h"
@@ -66,11 +67,10 @@ int run_record(const RecordOptions& o) {
     const Scene scene = load_scene(o.scene);
     const RecordConfig config{o.resolution, o.bounces, o.lights, o.view};
     check_against_scene(scene, config);  // before any work
-    auto tracer = make_accel(spec);
-    build_accel(*tracer, scene, {o.threads, 0});
+    const BuiltAccel tracer = build_structure(spec, scene, {o.threads, 0});
     fmt::print("record {}: {} primitives, loaded and built {} in {:.2f} s\n", scene.name, scene.prim_count(),
                spec.canonical(), std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
-    record_into(scene, *tracer, config, o.out, o.threads);
+    record_into(scene, *tracer.accel, config, o.out, o.threads);
     return 0;
 }
 

@@ -140,7 +140,7 @@ int run_render(const RenderOptions& o) {
     if (o.view < 0 || std::size_t(o.view) >= scene.views.size())
         throw InputError(fmt::format("--view {} is out of range: scene '{}' has views 0..{}", o.view, scene.name,
                                      scene.views.size() - 1));
-    const BuiltAccel built = build_within_budget(spec, scene, {o.threads, default_memory_budget()});
+    const BuiltAccel built = build_structure(spec, scene, {o.threads, 0});
     const bool nodes = o.heatmap == "nodes";
     if (!o.heatmap.empty()) {
         const CounterSupport support = built.accel->counter_support();

@@ -100,13 +100,10 @@ public:
         } catch (const std::exception& e) {
             return fail(row, pending, e.what()), true;
         }
-        const std::uint64_t budget = row.memory_budget_bytes   ? row.memory_budget_bytes
-                                     : o_.memory_budget_bytes ? o_.memory_budget_bytes
-                                                              : default_memory_budget();
+        const std::uint64_t budget = row.memory_budget_bytes ? row.memory_budget_bytes : o_.memory_budget_bytes;
         std::unique_ptr<BuiltAccel> built;
         try {
-            reset_peak_rss();
-            built = std::make_unique<BuiltAccel>(build_within_budget(row.accel, *state_.scene, {threads(row), budget}));
+            built = std::make_unique<BuiltAccel>(build_structure(row.accel, *state_.scene, {threads(row), budget}));
         } catch (const std::exception& e) {  // refused (budget), not built yet, out of memory: a failed row
             return fail(row, pending, e.what()), true;
         }
@@ -149,7 +146,7 @@ private:
     const BuiltAccel& reference() {
         if (!state_.reference)
             state_.reference =
-                std::make_unique<BuiltAccel>(build_timed(parse_accel_spec("embree"), *state_.scene, {o_.threads, 0}));
+                std::make_unique<BuiltAccel>(build_structure(parse_accel_spec("embree"), *state_.scene, {o_.threads, 0}));
         return *state_.reference;
     }
 

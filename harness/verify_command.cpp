@@ -2,13 +2,13 @@
 #include <fmt/format.h>
 
 #include <memory>
-#include <unistd.h>
 
 #include "harness/batch_set.h"
 #include "harness/bench.h"
 #include "harness/built_accel.h"
 #include "harness/commands.h"
 #include "core/error.h"
+#include "core/units.h"
 #include "harness/exactness.h"
 #include "io/scene_loader.h"
 #include "harness/results_csv.h"
@@ -28,14 +28,15 @@ int run_verify(const VerifyOptions& o) {
     const Scene scene = load_scene(o.scene);
     check_batch_headers(o.rays, kinds, scene.hash);
     const ExactnessRule rule = ExactnessRule::for_scene(scene, o.relative_tolerance);
-    const BuildOptions options{o.threads, o.memory_budget_bytes ? o.memory_budget_bytes : default_memory_budget()};
+    const BuildOptions options{o.threads, o.memory_budget_bytes};
     const RunContext context = RunContext::current();
-    const BuiltAccel reference = build_timed(parse_accel_spec("embree"), scene, options);
+    // The reference keeps the default budget: --memory-budget is for the structures under test.
+    const BuiltAccel reference = build_structure(parse_accel_spec("embree"), scene, {o.threads, 0});
     std::vector<BuiltAccel> built;
     for (const auto& s : specs) {
-        built.push_back(build_timed(s, scene, options));
-        fmt::print(stderr, "built {} in {:.2f} s, {:.1f} MB\n", s.canonical(), built.back().build_s,
-                   double(built.back().accel->memory().total()) / 1e6);
+        built.push_back(build_structure(s, scene, options));
+        fmt::print(stderr, "built {} in {:.2f} s, {}\n", s.canonical(), built.back().build_s,
+                   format_bytes(built.back().accel->memory().total()));
     }
 
     bool any_mismatch = false;
@@ -62,12 +63,6 @@ int run_verify(const VerifyOptions& o) {
         }
     }
     return any_mismatch ? 1 : 0;
-}
-
-std::uint64_t default_memory_budget() {
-    const long pages = ::sysconf(_SC_PHYS_PAGES), page = ::sysconf(_SC_PAGE_SIZE);
-    if (pages <= 0 || page <= 0) return 8ull << 30;
-    return std::uint64_t(pages) * std::uint64_t(page) / 2;
 }
 
 }  // namespace lsb

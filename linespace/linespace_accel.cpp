@@ -2,6 +2,7 @@
 // line-space set-up and the traversal kernel.
 #include "linespace/linespace_accel.h"
 
+#include <stdexcept>
 #include <cstdlib>
 #include <string_view>
 
@@ -50,19 +51,12 @@ public:
         config.n = n_;
         config.max_depth = max_depth_;
         config.max_leaf_prims = max_leaf_prims_;
-        config.memory_budget_bytes = options.memory_budget_bytes;
-        config.spec = spec();
-        if (with_linespace_) {
-            // Charged before anything is allocated: the atlas (freed after the set-up, but held
-            // with everything else at its peak) and, for share 0, one line space and its index
-            // entry per inner node. A share is charged once the tree's size is known.
-            config.reserved_bytes = MaskAtlas::bytes_for(n_);
-            config.reserved_what = "mask atlas";
-            if (share_ == 0) config.extra_bytes_per_inner = line_space_bytes(n_) + sizeof(std::uint32_t);
-        }
+        const std::uint64_t budget = options.memory_budget_bytes;
+        config.check_budget = with_linespace_ ? line_space_budget_check(spec(), n_, share_, budget)
+                                              : ntree_budget(spec(), budget);
         tree_ = build_ntree(scene, config);
         if (with_linespace_ && !tree_.empty()) {
-            if (share_ != 0) check_share_budget(config);
+            if (share_ != 0) check_share_budget(tree_, share_, spec(), budget);
             const MaskAtlas atlas(n_);  // set-up data only (section 3.3): the lookups never read it
             line_spaces_ = build_line_spaces(tree_, atlas, share_);
             inject_fault(line_spaces_);
@@ -91,20 +85,6 @@ public:
     CounterSupport counter_support() const override { return {true, true, with_linespace_}; }
 
 private:
-    /// The set-up's peak (tree, atlas and the share's line spaces) against the budget.
-    void check_share_budget(const NTreeBuildConfig& config) const {
-        if (config.memory_budget_bytes == 0) return;
-        const std::uint64_t tree = tree_.node_bytes() + tree_.prim_id_bytes();
-        const std::uint64_t ls = line_space_budget(tree_, share_), atlas = MaskAtlas::bytes_for(n_);
-        const std::uint64_t needed = tree + atlas + ls;
-        if (needed <= config.memory_budget_bytes) return;
-        auto mb = [](std::uint64_t b) { return std::to_string((b + (1u << 20) - 1) >> 20) + " MB"; };
-        throw InputError("structure '" + config.spec + "' needs at least " + std::to_string(needed) + " bytes (" +
-                         mb(needed) + ": mask atlas " + mb(atlas) + ", tree " + mb(tree) + ", line spaces " + mb(ls) +
-                         ") but the memory budget is " + std::to_string(config.memory_budget_bytes) + " bytes (" +
-                         mb(config.memory_budget_bytes) + ")");
-    }
-
     NTreeView view() const {
         const bool looked_up = with_linespace_ && line_spaces_.stored() > 0;  // none stored: the plain walk
         return {&tree_, scene_, looked_up ? &line_spaces_ : nullptr};
@@ -122,15 +102,9 @@ private:
 
 std::unique_ptr<Accel> make_ntree_accel(int n, int max_depth, bool with_linespace, std::uint32_t max_leaf_prims,
                                         int share_percent) {
-    const char* name = with_linespace ? "linespace" : "ntree";
-    if (n < kNTreeMinN || n > kNTreeMaxN)
-        throw InputError(std::string("structure '") + name + "': N=" + std::to_string(n) + " is out of range (2..16)");
-    if (max_depth < kNTreeMinDepth || max_depth > kNTreeMaxDepth)
-        throw InputError(std::string("structure '") + name + "': d=" + std::to_string(max_depth) +
-                         " is out of range (1..8)");
-    if (share_percent < 0 || share_percent > kMaxLineSpaceShare || (!with_linespace && share_percent != 0))
-        throw InputError(std::string("structure '") + name + "': share=" + std::to_string(share_percent) +
-                         (with_linespace ? " is out of range (0..1000)" : " needs the line space"));
+    if (n < kNTreeMinN || n > kNTreeMaxN || max_depth < kNTreeMinDepth || max_depth > kNTreeMaxDepth ||
+        share_percent < 0 || share_percent > kMaxLineSpaceShare || (!with_linespace && share_percent != 0))
+        throw std::invalid_argument("make_ntree_accel: a parameter outside the registry's ranges");
     return std::make_unique<NTreeAccel>(n, max_depth, with_linespace, max_leaf_prims, share_percent);
 }
 

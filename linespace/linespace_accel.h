@@ -12,8 +12,8 @@ namespace lsb {
 
 inline constexpr int kMaxLineSpaceShare = 1000;
 
-/// N in 2..16, d in 1..8, share in 0..1000 and 0 without the line space (InputError
-/// otherwise). `max_leaf_prims` is the subdivision threshold (tests lower it to build deep
+/// N in kNTreeMinN..kNTreeMaxN, d in kNTreeMinDepth..kNTreeMaxDepth, share in
+/// 0..kMaxLineSpaceShare and 0 without the line space (the registry checks). `max_leaf_prims` is the subdivision threshold (tests lower it to build deep
 /// trees on small scenes).
 std::unique_ptr<Accel> make_ntree_accel(int n, int max_depth, bool with_linespace,
                                         std::uint32_t max_leaf_prims = kDefaultMaxLeafPrims, int share_percent = 0);

@@ -7,6 +7,8 @@
 #include <limits>
 #include <numeric>
 
+#include "core/budget.h"
+
 namespace lsb {
 namespace {
 
@@ -81,6 +83,31 @@ std::uint64_t line_space_budget(const NTree& tree, int share_percent) {
     if (share_percent == 0) return all;
     const std::uint64_t share = (tree.node_bytes() + tree.prim_id_bytes()) * std::uint64_t(share_percent) / 100;
     return std::min(all, share);
+}
+
+NTreeBudgetCheck line_space_budget_check(const std::string& structure, int n, int share_percent, std::uint64_t budget) {
+    if (budget == 0) return {};
+    return [=](const NTreeSize& size) {
+        const std::uint64_t atlas = MaskAtlas::bytes_for(n);
+        const std::uint64_t spaces = share_percent == 0 ? size.inner_nodes * (line_space_bytes(n) + sizeof(std::uint32_t)) : 0;
+        const std::uint64_t needed = atlas + size.bytes() + spaces;
+        if (needed <= budget) return;
+        std::string parts = "mask atlas " + format_bytes(atlas) + ", " + size.parts();
+        if (spaces) parts += ", their line spaces " + format_bytes(spaces);
+        throw over_budget(structure, needed, parts, budget);
+    };
+}
+
+void check_share_budget(const NTree& tree, int share_percent, const std::string& structure, std::uint64_t budget) {
+    if (budget == 0) return;
+    const std::uint64_t bytes = tree.node_bytes() + tree.prim_id_bytes();
+    const std::uint64_t ls = line_space_budget(tree, share_percent), atlas = MaskAtlas::bytes_for(tree.n);
+    const std::uint64_t needed = bytes + atlas + ls;
+    if (needed > budget)
+        throw over_budget(structure, needed,
+                          "mask atlas " + format_bytes(atlas) + ", tree " + format_bytes(bytes) + ", line spaces " +
+                              format_bytes(ls),
+                          budget);
 }
 
 LineSpaces build_line_spaces(const NTree& tree, const MaskAtlas& atlas, int share_percent) {

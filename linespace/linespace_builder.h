@@ -19,9 +19,11 @@
 /// a node without a line space is traversed as by the plain N-tree.
 #include <array>
 #include <cstdint>
+#include <string>
 #include <vector>
 
 #include "linespace/mask_atlas.h"
+#include "linespace/ntree_builder.h"
 #include "linespace/ntree_node.h"
 #include "linespace/shaft.h"
 
@@ -64,6 +66,15 @@ std::uint64_t line_space_budget(const NTree& tree, int share_percent);
 /// entry, exit and hit points: 32 units in the last place, about three times what the slab
 /// test, the point evaluation and the shared intersectors can accumulate.
 inline constexpr float kPointErrorBound = 32.0f / 16777216.0f;
+
+/// The budget check of a line-space structure while its tree grows (ntree_builder.h): the
+/// tree, the mask atlas (freed after the set-up, but held with everything else at its peak)
+/// and, for share 0, one line space and its index entry per inner node. A share is charged
+/// once the tree's size is known: check_share_budget.
+NTreeBudgetCheck line_space_budget_check(const std::string& structure, int n, int share_percent, std::uint64_t budget);
+/// The set-up's peak for share > 0 (tree, atlas and the share's line spaces) against the
+/// budget (0: none); throws InputError.
+void check_share_budget(const NTree& tree, int share_percent, const std::string& structure, std::uint64_t budget);
 
 /// Algorithm 2 for every inner node (share_percent = 0) or for the selected ones (see above).
 LineSpaces build_line_spaces(const NTree& tree, const MaskAtlas& atlas, int share_percent = 0);

@@ -8,6 +8,7 @@
 #include <span>
 #include <utility>
 
+#include "core/budget.h"
 #include "core/error.h"
 #include "core/overlap.h"
 
@@ -175,34 +176,45 @@ ChildBins bin_into_children(const Scene& scene, const NTreeNode& node, int n, fl
     return sort_by_cell(pairs, cells);
 }
 
-/// What the structure will hold at least, given the tree so far and the pending references;
-/// refuses the build, with that estimate by part, once it is over the budget.
+/// Charges the tree's growth to the budget check: refs_only(...) is the cheap test of the
+/// parallel binning loop (does the check refuse already?), check(...) the real one.
 struct BudgetLedger {
     const NTreeBuildConfig& config;
-    std::uint64_t per_inner;
 
-    std::uint64_t at_least(std::uint64_t inner_nodes, std::uint64_t slots, std::uint64_t prim_refs) const {
-        return config.reserved_bytes + inner_nodes * per_inner + slots * sizeof(NTreeChild) +
-               prim_refs * sizeof(std::uint32_t);
+    NTreeSize size(std::uint64_t inner_nodes, std::uint64_t slots, std::uint64_t prim_refs) const {
+        return {config.n, inner_nodes, slots, prim_refs};
     }
-    bool over(std::uint64_t bytes) const { return config.memory_budget_bytes != 0 && bytes > config.memory_budget_bytes; }
-
     void check(std::uint64_t inner_nodes, std::uint64_t slots, std::uint64_t prim_refs) const {
-        const std::uint64_t needed = at_least(inner_nodes, slots, prim_refs);
-        if (!over(needed)) return;
-        auto mb = [](std::uint64_t b) { return std::to_string((b + (1u << 20) - 1) >> 20) + " MB"; };
-        const char* nodes = config.extra_bytes_per_inner ? " inner nodes with line spaces " : " inner nodes ";
-        std::string parts = std::to_string(inner_nodes) + nodes + mb(inner_nodes * per_inner) + ", " +
-                            std::to_string(slots) + " child slots " + mb(slots * sizeof(NTreeChild)) + ", " +
-                            std::to_string(prim_refs) + " primitive ids " + mb(prim_refs * sizeof(std::uint32_t));
-        if (config.reserved_bytes) parts = config.reserved_what + " " + mb(config.reserved_bytes) + ", " + parts;
-        throw InputError("structure '" + config.spec + "' needs at least " + std::to_string(needed) + " bytes (" +
-                         mb(needed) + ": " + parts + ") but the memory budget is " +
-                         std::to_string(config.memory_budget_bytes) + " bytes (" + mb(config.memory_budget_bytes) + ")");
+        if (config.check_budget) config.check_budget(size(inner_nodes, slots, prim_refs));
+    }
+    bool refuses(std::uint64_t inner_nodes, std::uint64_t slots, std::uint64_t prim_refs) const {
+        try {
+            check(inner_nodes, slots, prim_refs);
+            return false;
+        } catch (const InputError&) {
+            return true;
+        }
     }
 };
 
 }  // namespace
+
+std::uint64_t NTreeSize::bytes() const {
+    return inner_nodes * ntree_inner_node_bytes(n) + child_slots * sizeof(NTreeChild) + prim_ids * sizeof(std::uint32_t);
+}
+
+std::string NTreeSize::parts() const {
+    return std::to_string(inner_nodes) + " inner nodes " + format_bytes(inner_nodes * ntree_inner_node_bytes(n)) +
+           ", " + std::to_string(child_slots) + " child slots " + format_bytes(child_slots * sizeof(NTreeChild)) + ", " +
+           std::to_string(prim_ids) + " primitive ids " + format_bytes(prim_ids * sizeof(std::uint32_t));
+}
+
+NTreeBudgetCheck ntree_budget(const std::string& structure, std::uint64_t budget) {
+    if (budget == 0) return {};
+    return [structure, budget](const NTreeSize& size) {
+        if (size.bytes() > budget) throw over_budget(structure, size.bytes(), size.parts(), budget);
+    };
+}
 
 std::uint64_t ntree_inner_node_bytes(int n) {
     const std::uint64_t cells = std::uint64_t(n) * n * n;
@@ -229,7 +241,7 @@ NTree build_ntree(const Scene& scene, const NTreeBuildConfig& config) {
     tree.n = n;
     tree.max_depth = config.max_depth;
     tree.occupancy_words = (tree.cells_per_node() + 63) / 64;
-    const BudgetLedger ledger{config, ntree_inner_node_bytes(n) + config.extra_bytes_per_inner};
+    const BudgetLedger ledger{config};
 
     PendingNode root;
     for (std::uint32_t p = 0; p < scene.prim_count(); ++p)
@@ -250,7 +262,6 @@ NTree build_ntree(const Scene& scene, const NTreeBuildConfig& config) {
         std::uint64_t pending_refs = 0;
         for (const PendingNode& p : level) pending_refs += p.prims.size();
         const std::uint64_t refs_so_far = tree.prim_ids.size() + pending_refs;
-        const std::uint64_t committed = ledger.at_least(tree.nodes.size(), tree.children.size(), refs_so_far);
 
         // Bin every node of the level; stop early once the references alone exceed the budget.
         std::vector<ChildBins> bins(level.size());
@@ -260,7 +271,7 @@ NTree build_ntree(const Scene& scene, const NTreeBuildConfig& config) {
             if (over.load(std::memory_order_relaxed)) return;
             bins[i] = bin_into_children(scene, tree.nodes[level[i].node], n, margin, level[i].prims);
             const std::uint64_t refs = binned_refs += bins[i].prims.size();
-            if (ledger.over(committed + refs * sizeof(std::uint32_t))) over = true;
+            if (ledger.refuses(tree.nodes.size(), tree.children.size(), refs_so_far + refs)) over = true;
         });
         if (over) ledger.check(tree.nodes.size(), tree.children.size(), refs_so_far + binned_refs);
         // Room for the level at once: its slots, and its references should all become leaves.
@@ -301,7 +312,7 @@ NTree build_ntree(const Scene& scene, const NTreeBuildConfig& config) {
                 rank += std::uint32_t(std::popcount(occ[w].bits));
             }
             if (tree.children.size() > 0xffffffffull || tree.prim_ids.size() > 0xffffffffull)
-                throw InputError("structure '" + config.spec + "': more slots than 32-bit indices address");
+                throw InputError("N-tree: more child slots or primitive ids than 32-bit indices address");
             bins[i] = {};
         }
         level = std::move(next);

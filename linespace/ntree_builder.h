@@ -3,6 +3,7 @@
 /// candidates (paper, section 3.1). Primitives are binned into a child with the exact
 /// overlap tests of overlap.h on the child's box enlarged by binning_margin(scene.bounds).
 #include <cstdint>
+#include <functional>
 #include <string>
 
 #include "core/scene.h"
@@ -20,19 +21,30 @@ namespace lsb {
 /// (below that, every primitive lands in the neighbours as well).
 inline constexpr std::uint32_t kDefaultMaxLeafPrims = 16;
 
+/// A lower bound of a tree's size while it grows: what its nodes, slots and ids will take.
+struct NTreeSize {
+    int n = 0;
+    std::uint64_t inner_nodes = 0, child_slots = 0, prim_ids = 0;
+    std::uint64_t bytes() const;
+    /// "636 inner nodes 92.5 KiB, 4,000 child slots ..., 80,000 primitive ids ...".
+    std::string parts() const;
+};
+
+/// The structure's memory budget as the tree sees it: `check` is called with a lower bound
+/// of the tree's size before each level is allocated and throws (InputError) to refuse the
+/// build. A structure built on the tree (the line space) charges its own parts there too.
+using NTreeBudgetCheck = std::function<void(const NTreeSize&)>;
+
 struct NTreeBuildConfig {
     int n = 8;
     int max_depth = 3;
     std::uint32_t max_leaf_prims = kDefaultMaxLeafPrims;
-    /// Budget check (0: none). The structure's other parts (the mask atlas, one line space
-    /// per inner node) are charged through the fields below so that the build is
-    /// refused before they are allocated.
-    std::uint64_t memory_budget_bytes = 0;
-    std::uint64_t reserved_bytes = 0;          ///< bytes the structure holds besides the tree
-    std::string reserved_what;                 ///< what they are, for the message
-    std::uint64_t extra_bytes_per_inner = 0;   ///< bytes per inner node besides its slots
-    std::string spec;                          ///< structure name for error messages
+    NTreeBudgetCheck check_budget;  ///< empty: no budget
 };
+
+/// The check for a structure that is the tree alone: refuses with over_budget(structure, ...)
+/// once the tree's bytes exceed `budget` (0: never).
+NTreeBudgetCheck ntree_budget(const std::string& structure, std::uint64_t budget);
 
 /// Bytes an inner node costs in the tree besides its children's slots: its record and its
 /// occupancy words.
@@ -43,8 +55,8 @@ std::uint64_t ntree_inner_node_bytes(int n);
 /// hit can be computed at lies strictly inside.
 Aabb ntree_root_box(const Aabb& scene_bounds);
 
-/// Throws InputError (message with the estimate) when the budget is exceeded, before the
-/// memory is allocated, checked again level by level as the tree grows.
+/// Calls config.check_budget before the tree is allocated and level by level as it grows
+/// (binning stops early once the references alone exceed it).
 NTree build_ntree(const Scene& scene, const NTreeBuildConfig& config);
 
 }  // namespace lsb

@@ -304,11 +304,15 @@ TEST_F(BadInput, StructuresOverTheMemoryBudgetAreRefusedWithTheEstimate) {
     // 16^3 children per node, 8 levels: far more than 100 MB on any scene.
     CliResult r = lsbench(v + " --accel linespace:N=16,d=8 --memory-budget 100000000");
     expect_input_error(r, "needs at least");
-    expect_input_error(r, "memory budget is 100000000 bytes");
+    expect_input_error(r, "memory budget is 95.4 MiB (100000000 bytes)");
     expect_input_error(lsbench(v + " --accel ntree:N=16,d=8 --memory-budget 10"), "memory budget is 10 bytes");
     r = lsbench(v + " --accel grid:res=512 --memory-budget 10000000");
-    expect_input_error(r, "the grid needs at least");
+    expect_input_error(r, "structure 'grid:res=512' needs at least");
     expect_input_error(lsbench(v + " --accel octree:depth=12,leaf=1 --memory-budget 1000"), "memory budget");
+    // Embree is refused before its build from an estimate; the reference keeps the default budget.
+    r = lsbench(v + " --accel embree --memory-budget 1000");
+    expect_input_error(r, "structure 'embree' needs at least");
+    expect_input_error(r, "bytes per primitive");
     expect_input_error(lsbench("bench --scene sphereflake:1 --rays " + rays().string() +
                                " --accel linespace:N=16,d=8 --memory-budget 100000000 --repetitions 1"),
                        "memory budget");

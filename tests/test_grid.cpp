@@ -135,8 +135,8 @@ TEST(Grid, RefusesAGridAboveTheMemoryBudget) {
 TEST(Grid, ReportsSpecCountersAndExactMemory) {
     EXPECT_EQ(make_grid_accel(128)->spec(), "grid:res=128");
     EXPECT_EQ(make_grid_accel(0)->spec(), "grid:res=0");
-    EXPECT_THROW(make_grid_accel(513), InputError);
-    EXPECT_THROW(make_grid_accel(-1), InputError);
+    EXPECT_THROW(make_grid_accel(513), std::invalid_argument);
+    EXPECT_THROW(make_grid_accel(-1), std::invalid_argument);
     const auto support = make_grid_accel(4)->counter_support();
     EXPECT_TRUE(support.node_visits && support.prim_tests && !support.linespace);
 

@@ -408,12 +408,12 @@ TEST(NTree, ReportsSpecCountersAndMemoryByPart) {
     const CounterSupport cs = accel->counter_support();
     EXPECT_TRUE(cs.node_visits && cs.prim_tests && cs.linespace);
     EXPECT_FALSE(make_ntree_accel(4, 2, false)->counter_support().linespace);
-    EXPECT_THROW(make_ntree_accel(1, 2, false), InputError);
-    EXPECT_THROW(make_ntree_accel(17, 2, true), InputError);
-    EXPECT_THROW(make_ntree_accel(4, 9, true), InputError);
-    EXPECT_THROW(make_ntree_accel(4, 2, true, kDefaultMaxLeafPrims, 1001), InputError);
-    EXPECT_THROW(make_ntree_accel(4, 2, true, kDefaultMaxLeafPrims, -1), InputError);
-    EXPECT_THROW(make_ntree_accel(4, 2, false, kDefaultMaxLeafPrims, 10), InputError);  // no line space to share
+    EXPECT_THROW(make_ntree_accel(1, 2, false), std::invalid_argument);
+    EXPECT_THROW(make_ntree_accel(17, 2, true), std::invalid_argument);
+    EXPECT_THROW(make_ntree_accel(4, 9, true), std::invalid_argument);
+    EXPECT_THROW(make_ntree_accel(4, 2, true, kDefaultMaxLeafPrims, 1001), std::invalid_argument);
+    EXPECT_THROW(make_ntree_accel(4, 2, true, kDefaultMaxLeafPrims, -1), std::invalid_argument);
+    EXPECT_THROW(make_ntree_accel(4, 2, false, kDefaultMaxLeafPrims, 10), std::invalid_argument);  // no line space to share
 }
 
 TEST(NTree, MemoryBudgetRefusesWithTheEstimate) {

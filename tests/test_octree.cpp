@@ -171,9 +171,9 @@ TEST(Octree, RefusesATreeAboveTheMemoryBudget) {
 
 TEST(Octree, ReportsSpecCountersAndExactMemory) {
     EXPECT_EQ(make_octree_accel(9, 8)->spec(), "octree:depth=9,leaf=8");
-    EXPECT_THROW(make_octree_accel(0, 8), InputError);
-    EXPECT_THROW(make_octree_accel(13, 8), InputError);
-    EXPECT_THROW(make_octree_accel(5, 0), InputError);
+    EXPECT_THROW(make_octree_accel(0, 8), std::invalid_argument);
+    EXPECT_THROW(make_octree_accel(13, 8), std::invalid_argument);
+    EXPECT_THROW(make_octree_accel(5, 0), std::invalid_argument);
     const auto support = make_octree_accel(4, 4)->counter_support();
     EXPECT_TRUE(support.node_visits && support.prim_tests && !support.linespace);
 
