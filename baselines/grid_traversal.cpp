@@ -4,7 +4,7 @@
 #include <cmath>
 #include <limits>
 
-#include "baselines/candidate_tests.h"
+#include "core/leaf_loop.h"
 
 namespace lsb {
 namespace {
@@ -75,27 +75,26 @@ std::uint64_t walk_cells(const UniformGrid& g, const Ray& r, Visit& visit) {
     return visits;
 }
 
-template <bool kCount>
-std::uint64_t walk(const UniformGrid& grid, const Ray& r, auto& candidates) {
-    return grid.is_empty() ? 0 : walk_cells<kCount>(grid, r, candidates);
+/// The walk of the shared per-ray loop (core/leaf_loop.h).
+template <class Leaves>
+void walk(const UniformGrid& grid, const Ray& r, Leaves& leaves, TraceCounters& sum) {
+    if (grid.is_empty()) return;
+    const std::uint64_t visits = walk_cells<Leaves::kCounting>(grid, r, leaves);
+    if constexpr (Leaves::kCounting) sum.node_visits += visits;
 }
 
 }  // namespace
 
 void grid_intersect(const UniformGrid& grid, const Scene& scene, std::span<const Ray> rays, std::span<Hit> hits,
                     TraceCounters* counters) {
-    if (counters)
-        closest_hits<true>(scene, rays, hits, counters, [&](const Ray& r, auto& c) { return walk<true>(grid, r, c); });
-    else
-        closest_hits<false>(scene, rays, hits, nullptr, [&](const Ray& r, auto& c) { return walk<false>(grid, r, c); });
+    trace_closest_hits(scene, rays, hits, counters,
+                       [&](const PreparedRay& pr, auto& leaves, TraceCounters& sum) { walk(grid, pr.ray, leaves, sum); });
 }
 
 void grid_occluded(const UniformGrid& grid, const Scene& scene, std::span<const Ray> rays,
                    std::span<std::uint8_t> occluded, TraceCounters* counters) {
-    if (counters)
-        any_hits<true>(scene, rays, occluded, counters, [&](const Ray& r, auto& c) { return walk<true>(grid, r, c); });
-    else
-        any_hits<false>(scene, rays, occluded, nullptr, [&](const Ray& r, auto& c) { return walk<false>(grid, r, c); });
+    trace_any_hits(scene, rays, occluded, counters,
+                   [&](const PreparedRay& pr, auto& leaves, TraceCounters& sum) { walk(grid, pr.ray, leaves, sum); });
 }
 
 }  // namespace lsb

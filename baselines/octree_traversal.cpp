@@ -4,7 +4,7 @@
 #include <cmath>
 #include <limits>
 
-#include "baselines/candidate_tests.h"
+#include "core/leaf_loop.h"
 #include "baselines/octree_builder.h"
 
 namespace lsb {
@@ -166,27 +166,26 @@ std::uint64_t walk_octree(const Octree& tree, const Ray& ray, Visit& visit) {
     return visits;
 }
 
-template <bool kCount>
-std::uint64_t walk(const Octree& tree, const Ray& r, auto& candidates) {
-    return tree.is_empty() ? 0 : walk_octree<kCount>(tree, r, candidates);
+/// The walk of the shared per-ray loop (core/leaf_loop.h).
+template <class Leaves>
+void walk(const Octree& tree, const Ray& r, Leaves& leaves, TraceCounters& sum) {
+    if (tree.is_empty()) return;
+    const std::uint64_t visits = walk_octree<Leaves::kCounting>(tree, r, leaves);
+    if constexpr (Leaves::kCounting) sum.node_visits += visits;
 }
 
 }  // namespace
 
 void octree_intersect(const Octree& tree, const Scene& scene, std::span<const Ray> rays, std::span<Hit> hits,
                       TraceCounters* counters) {
-    if (counters)
-        closest_hits<true>(scene, rays, hits, counters, [&](const Ray& r, auto& c) { return walk<true>(tree, r, c); });
-    else
-        closest_hits<false>(scene, rays, hits, nullptr, [&](const Ray& r, auto& c) { return walk<false>(tree, r, c); });
+    trace_closest_hits(scene, rays, hits, counters,
+                       [&](const PreparedRay& pr, auto& leaves, TraceCounters& sum) { walk(tree, pr.ray, leaves, sum); });
 }
 
 void octree_occluded(const Octree& tree, const Scene& scene, std::span<const Ray> rays,
                      std::span<std::uint8_t> occluded, TraceCounters* counters) {
-    if (counters)
-        any_hits<true>(scene, rays, occluded, counters, [&](const Ray& r, auto& c) { return walk<true>(tree, r, c); });
-    else
-        any_hits<false>(scene, rays, occluded, nullptr, [&](const Ray& r, auto& c) { return walk<false>(tree, r, c); });
+    trace_any_hits(scene, rays, occluded, counters,
+                   [&](const PreparedRay& pr, auto& leaves, TraceCounters& sum) { walk(tree, pr.ray, leaves, sum); });
 }
 
 }  // namespace lsb

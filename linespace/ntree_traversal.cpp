@@ -2,9 +2,9 @@
 
 #include <algorithm>
 #include <limits>
+#include <type_traits>
 
-#include "core/candidate_filter.h"
-#include "core/primitive.h"
+#include "core/leaf_loop.h"
 #include "linespace/shaft.h"
 
 namespace lsb {
@@ -79,22 +79,6 @@ private:
     int next_ = 0;  ///< the stepped coordinate of the new cell
 };
 
-/// Primitive ids tested last by a ray: a primitive in several leaves along the ray is tested
-/// once per visit otherwise. Skipping a repeat cannot change a result (same primitive, same t).
-class Mailbox {
-public:
-    bool seen_or_insert(std::uint32_t prim) {
-        for (std::uint32_t id : ids_)
-            if (id == prim) return true;
-        ids_[next_++ & 7u] = prim;
-        return false;
-    }
-
-private:
-    std::uint32_t ids_[8] = {kNoHit, kNoHit, kNoHit, kNoHit, kNoHit, kNoHit, kNoHit, kNoHit};
-    std::uint32_t next_ = 0;
-};
-
 /// Per-ray constants of the walk.
 struct RayFrame {
     Vec3 org, dir, inv_dir;
@@ -132,23 +116,27 @@ struct RayFrame {
     }
 };
 
-template <bool kLineSpace, bool kCount, bool kAnyHit>
+/// One ray's walk down the tree; `leaves` (core/leaf_loop.h) tests the leaves it reaches.
+template <bool kLineSpace, class Leaves>
 class Traversal {
 public:
-    Traversal(const NTreeView& view, const PreparedRay& pr, TraceCounters& counters)
-        : tree_(*view.tree), scene_(*view.scene), ls_(view.line_spaces), pr_(pr), ray_(pr.ray, tree_),
-          filter_(*view.scene, pr), counters_(counters) {}
+    static constexpr bool kCount = Leaves::kCounting;
 
-    /// Closest hit into `hit`; for any hit, returns whether something was hit.
-    bool run(Hit& hit) {
-        if (tree_.empty() || !enter(0)) return false;
+    Traversal(const NTreeView& view, const Ray& ray, Leaves& leaves, TraceCounters& counters)
+        : tree_(*view.tree), ls_(view.line_spaces), ray_(ray, tree_), leaves_(leaves), counters_(counters) {}
+
+    /// Walks until `leaves` says stop or the ray leaves the tree.
+    void run() {
+        if (tree_.empty() || !enter(0)) return;
         while (depth_ > 0) {
             // The walk on top of the stack, its changing state in locals (registers) while it
             // steps; written back only when a child is entered above it.
             Walk& w = stack_[depth_ - 1];
             Cursor c(w);
             while (true) {
-                if (!kAnyHit && hit.t <= c.t_in) return true;  // everything before t_in is tested
+                // Closest hit: everything before t_in is tested.
+                if constexpr (!Leaves::kAnyHit)
+                    if (leaves_.best_t() <= c.t_in) return;
                 if constexpr (kCount) ++counters_.node_visits;
                 const std::uint32_t cell = c.index;
                 const bool occupied = NTree::is_occupied(w.occupancy, cell);
@@ -167,41 +155,14 @@ public:
                     enter(child.first);  // on top of w, or in its place once it has ended
                     break;
                 }
-                if (test_leaf(child, hit)) return true;
-                if (!kAnyHit && hit.t <= t_out) return true;
+                const std::uint32_t* ids = tree_.prim_ids.data() + child.first;
+                if (leaves_(ids, ids + child.count, t_out)) return;
                 if (!walking) break;
             }
         }
-        return false;
     }
 
 private:
-    /// Tests a leaf's candidates; true when an any-hit query is answered.
-    bool test_leaf(const NTreeChild& child, Hit& hit) {
-        const std::uint32_t* ids = tree_.prim_ids.data() + child.first;
-        if constexpr (kAnyHit) {
-            const std::uint32_t hit_at = first_possible_hit(filter_, ids, child.count, [&](std::uint32_t prim) {
-                float t;
-                return !mailbox_.seen_or_insert(prim) && intersect_primitive(scene_, prim, pr_, ray_.tnear, ray_.tfar, t);
-            });
-            count_prim_tests(ids, hit_at < child.count ? hit_at + 1 : child.count);
-            return hit_at < child.count;
-        } else {
-            first_possible_hit(filter_, ids, child.count, [&](std::uint32_t prim) {
-                if (!mailbox_.seen_or_insert(prim)) update_closest(scene_, prim, pr_, hit);
-                return false;
-            });
-            count_prim_tests(ids, child.count);
-            return false;
-        }
-    }
-
-    /// Counts the candidates a scalar loop with the mailbox would have tested (first meetings).
-    void count_prim_tests(const std::uint32_t* ids, std::uint32_t count) {
-        if constexpr (kCount)
-            for (std::uint32_t i = 0; i < count; ++i) counters_.prim_tests += !counted_.seen_or_insert(ids[i]);
-    }
-
     /// Clips the ray to an inner node, applies the line-space skip and pushes its walk.
     /// Returns false when the node is not walked (missed or skipped).
     bool enter(std::uint32_t index) {
@@ -288,63 +249,32 @@ private:
     }
 
     const NTree& tree_;
-    const Scene& scene_;
     const LineSpaces* ls_;
-    const PreparedRay& pr_;
     const RayFrame ray_;
-    const CandidateFilter filter_;
+    Leaves& leaves_;
     TraceCounters& counters_;
     Walk stack_[kNTreeMaxDepth + 1];
     int depth_ = 0;
-    Mailbox mailbox_;
-    Mailbox counted_;  ///< the counting pass's own mailbox: prim_tests counts first meetings
 };
 
-template <bool kLineSpace, bool kCount>
-void intersect_all(const NTreeView& view, std::span<const Ray> rays, std::span<Hit> hits, TraceCounters& counters) {
-    for (std::size_t i = 0; i < rays.size(); ++i) {
-        const PreparedRay pr(rays[i]);
-        Hit hit;
-        Traversal<kLineSpace, kCount, false>(view, pr, counters).run(hit);
-        hits[i] = hit;
-    }
-}
-
-template <bool kLineSpace, bool kCount>
-void occluded_all(const NTreeView& view, std::span<const Ray> rays, std::span<std::uint8_t> occluded,
-                  TraceCounters& counters) {
-    for (std::size_t i = 0; i < rays.size(); ++i) {
-        const PreparedRay pr(rays[i]);
-        Hit unused;
-        occluded[i] = Traversal<kLineSpace, kCount, true>(view, pr, counters).run(unused) ? 1 : 0;
-    }
+template <bool kLineSpace>
+auto walk(const NTreeView& view) {
+    return [&view](const PreparedRay& pr, auto& leaves, TraceCounters& counters) {
+        Traversal<kLineSpace, std::remove_reference_t<decltype(leaves)>>(view, pr.ray, leaves, counters).run();
+    };
 }
 
 }  // namespace
 
 void ntree_intersect(const NTreeView& view, std::span<const Ray> rays, std::span<Hit> hits, TraceCounters* counters) {
-    TraceCounters local;
-    const bool ls = view.line_spaces != nullptr;
-    if (counters) {
-        ls ? intersect_all<true, true>(view, rays, hits, local) : intersect_all<false, true>(view, rays, hits, local);
-        *counters += local;
-    } else {
-        ls ? intersect_all<true, false>(view, rays, hits, local) : intersect_all<false, false>(view, rays, hits, local);
-    }
+    if (view.line_spaces) trace_closest_hits(*view.scene, rays, hits, counters, walk<true>(view));
+    else trace_closest_hits(*view.scene, rays, hits, counters, walk<false>(view));
 }
 
 void ntree_occluded(const NTreeView& view, std::span<const Ray> rays, std::span<std::uint8_t> occluded,
                     TraceCounters* counters) {
-    TraceCounters local;
-    const bool ls = view.line_spaces != nullptr;
-    if (counters) {
-        ls ? occluded_all<true, true>(view, rays, occluded, local)
-           : occluded_all<false, true>(view, rays, occluded, local);
-        *counters += local;
-    } else {
-        ls ? occluded_all<true, false>(view, rays, occluded, local)
-           : occluded_all<false, false>(view, rays, occluded, local);
-    }
+    if (view.line_spaces) trace_any_hits(*view.scene, rays, occluded, counters, walk<true>(view));
+    else trace_any_hits(*view.scene, rays, occluded, counters, walk<false>(view));
 }
 
 }  // namespace lsb
