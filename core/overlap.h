@@ -59,20 +59,10 @@ inline bool triangle_overlaps_box(const Triangle& tri, const Aabb& box) {
 }
 
 /// The separating-axis test of triangle_overlaps_box with the triangle set up once for many
-/// boxes (binning tests one triangle against many cells): the 13 axes and the triangle's
-/// interval on each are computed at construction, so a box costs the projections of its
-/// corners only. Boxes are tested a row at a time: boxes [x0, x1] x [y0, y1] x [z0, z1] with
-/// the same y and z bounds share the box axes y, z and the three edge x X axes, whose test
-/// begin_row() does once; overlaps_in_row() does the x axis and the 7 axes with an x part.
-///
-/// Conservative in exact arithmetic: a box is rejected only when, on some axis L (as stored),
-/// the computed gap between the two intervals exceeds a slack that bounds every rounding error
-/// of the computation (a few units of rounding of |L|_1 * B, B the largest coordinate
-/// magnitude involved; see kSlackUlps). Any axis separating the exact projections proves the
-/// sets disjoint, so a closed triangle touching a closed box is never rejected, even on a
-/// rounded axis. The box axes compare float coordinates, without rounding. The slack makes it
-/// accept a few more boxes than the exact answer, only within ~1e-14 * B of touching, far
-/// below binning_margin (1e-5 of the scene size).
+/// boxes: the 13 axes and the triangle's interval on each are computed at construction, and
+/// boxes are tested a row at a time (begin_row() does what boxes with the same y and z bounds
+/// share, overlaps_in_row() the rest). Conservative: a box is rejected only when an axis's gap
+/// exceeds a slack that bounds every rounding error (DESIGN.md, "Binning margin").
 class TriangleBoxTester {
 public:
     static constexpr int kXAxes = 7;  ///< axes with an x part: the normal, edge x Y, edge x Z
@@ -153,10 +143,8 @@ public:
                overlaps_in_row(row, box.lo.x, box.hi.x);
     }
 
-    /// The slack, in units of rounding of |L|_1 * B. The computed gap on an axis is a sum of
-    /// at most 5 rounded terms (the triangle's 3-term projection, the box's 2-term part of
-    /// y and z, the x product, the 2 threshold sums), each of magnitude <= |L|_1 * B plus the
-    /// slack, so its error is below ~12 units; 32 leaves room.
+    /// The slack, in units of rounding of |L|_1 * B (B the largest coordinate magnitude): the
+    /// computed gap's error is below ~12 units (DESIGN.md, "Binning margin"); 32 leaves room.
     static constexpr double kSlackUlps = 32.0;
 
 private:

@@ -30,11 +30,9 @@ struct Triangle {
     Vec3 a, b, c;
 };
 
-/// t of a hit the watertight edge test has accepted. The float form of the paper loses
-/// accuracy at grazing incidence (its error grows as 1 / cos of the angle to the normal;
-/// 0.06 units in the conference room at 89.6 degrees), so t comes from the plane equation in
-/// double: the differences of float coordinates are exact there. The float form remains for
-/// a ray lying in the triangle's plane.
+/// t of a hit the watertight edge test has accepted, from the plane equation in double (the
+/// float form loses accuracy at grazing incidence: DESIGN.md, "Exactness"); the float form
+/// remains for a ray lying in the triangle's plane.
 inline float hit_distance(const WatertightRay& w, const Triangle& tri, float u, float v, float e, float det) {
     const double ox = w.org.x, oy = w.org.y, oz = w.org.z;
     const double e1x = double(tri.b.x) - tri.a.x, e1y = double(tri.b.y) - tri.a.y, e1z = double(tri.b.z) - tri.a.z;

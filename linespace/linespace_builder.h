@@ -3,20 +3,10 @@
 /// node is the OR of the atlas masks of its non-empty children (15 N^4 bits, packed),
 /// computed in parallel over the nodes (oneTBB).
 ///
-/// Which nodes carry one: with share = 0 every inner node (the paper's structure). With
-/// share = P > 0 only the nodes where a line space pays most, as many as fit, bits and slot
-/// index together, in P % of the N-tree's own bytes (nodes + primitive ids). The score of a
-/// node estimates the work its line space saves per random ray:
-///     score = area(node box) * (fraction of the node's shafts that are empty),
-/// the box's surface area being proportional to the probability that a random line meets
-/// it (Cauchy's formula for convex bodies) and an empty shaft being what lets a ray skip the
-/// node. The empty fraction is estimated before any full line space is built, from a fixed
-/// sample of the OR of the occupied children's masks: every (groups / kSampleGroups)-th
-/// group of 512 shafts, i.e. about kSampleGroups cache lines per mask instead of all of
-/// them. Nodes are ranked by score, ties by node index, so the selection is deterministic
-/// and independent of the thread count; nodes whose sample shows no empty shaft are never
-/// selected. The masks and the lookup are the paper's either way;
-/// a node without a line space is traversed as by the plain N-tree.
+/// Which nodes carry one: with share = 0 every inner node (the paper's structure); with
+/// share = P > 0 only the best-scoring nodes (box area x sampled fraction of empty shafts)
+/// whose bits and index fit in P % of the N-tree's own bytes (DESIGN.md, "Line spaces for
+/// some nodes only"). A node without a line space is walked as by the plain N-tree.
 #include <array>
 #include <cstdint>
 #include <string>

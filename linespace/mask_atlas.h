@@ -3,14 +3,10 @@
 /// set of shafts whose hull touches that child cell. It depends on N only, is computed once
 /// per structure in parallel (oneTBB) and reused by the set-up of every node (Algorithm 2).
 ///
-/// Exactness: a shaft is the convex hull of its two closed patches A and B, which is the union
-/// over lambda in [0, 1] of the boxes lambda*A + (1 - lambda)*B (both patches are axis-aligned
-/// boxes, flat along their face's axis). Such a box meets a closed cell iff it does on each
-/// axis, and on each axis that is two inequalities linear in lambda, so "hull touches cell" is
-/// a one-variable linear program, solved exactly in integers: the node is [0, N]^3 in child
-/// cells, scaled by kAtlasScale so that every corner is an integer. Cells are enlarged by
-/// kAtlasCellMargin / kAtlasScale of a cell, which makes the masks conservative for lookups
-/// whose entry and exit points are off by float rounding (see ntree_traversal.h).
+/// Exact: "the hull of two patches touches a cell" is a one-variable linear program, solved
+/// in scaled integer coordinates (DESIGN.md, "The mask atlas"). Cells are enlarged by
+/// kAtlasCellMargin / kAtlasScale of a cell so that lookups with float-rounded entry and exit
+/// points stay conservative.
 #include <cstdint>
 #include <vector>
 

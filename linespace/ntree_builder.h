@@ -12,13 +12,9 @@
 namespace lsb {
 
 /// A node is subdivided while its depth is below d and it holds more than this many
-/// primitives ("d is the maximal depth, not always needed", paper section 4). Each split
-/// costs N^3 child cells, so splitting a handful of primitives (or primitives larger than the
-/// children) multiplies references and steps for little gain. Measured on the bunny, primary
-/// rays: at N=9,d=3 a threshold of 4 makes 21,590 inner nodes and 3.4M references and traces
-/// about 1.3x slower than 16 (636 inner nodes, 0.3M references); 12..32 is flat for N=5..10.
-/// A node whose children would be narrower than twice the binning margin is not split either
-/// (below that, every primitive lands in the neighbours as well).
+/// primitives ("d is the maximal depth, not always needed", paper section 4); the measured
+/// choice is in DESIGN.md, "The N-tree". A node whose children would be narrower than twice
+/// the binning margin is not split either.
 inline constexpr std::uint32_t kDefaultMaxLeafPrims = 16;
 
 /// A lower bound of a tree's size while it grows: what its nodes, slots and ids will take.

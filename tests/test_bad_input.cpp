@@ -1,4 +1,4 @@
-// Every bad input of issue 6, seen from the command line: lsbench exits with status 2 and
+// Every bad input, seen from the command line: lsbench exits with status 2 and
 // one error line that says what is wrong and where. The readers' own tests (test_io.cpp,
 // test_batch.cpp) cover these cases through the library; test_cli.cpp covers missing files,
 // unknown structures and keys, bad options, foreign, corrupt and truncated batches. This file
