@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "core/aabb.h"
+#include "core/leaf_blocks.h"
 
 namespace lsb {
 
@@ -18,9 +19,13 @@ struct UniformGrid {
     Vec3 cell_size{0.0f};
     Vec3 inv_cell_size{0.0f};
     float margin = 0.0f;         ///< binning_margin(scene bounds): cells are binned this much enlarged
-    /// Cell c holds prim_ids[cell_begin[c] .. cell_begin[c + 1]), sorted ascending.
+    /// Cell c holds the slots prim_ids[cell_begin[c] .. cell_begin[c + 1]): its ids ascending,
+    /// then kNoHit padding up to the next cell (core/leaf_blocks.h).
     std::vector<std::uint32_t> cell_begin;
     std::vector<std::uint32_t> prim_ids;
+    LeafBlocks leaf_blocks;  ///< the rows of the blocks of prim_ids
+
+    LeafData leaf_data() const { return {leaf_blocks.data()}; }
 
     bool is_empty() const { return cell_begin.empty(); }
     std::uint64_t cell_count() const { return std::uint64_t(res[0]) * res[1] * res[2]; }

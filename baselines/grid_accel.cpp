@@ -39,6 +39,7 @@ public:
                                   std::to_string(grid_.res[2]);
         return {{{"cell offsets (" + cells + " cells)", grid_.cell_begin.capacity() * sizeof(std::uint32_t)},
                  {"primitive ids", grid_.prim_ids.capacity() * sizeof(std::uint32_t)},
+                 {"leaf blocks", grid_.leaf_blocks.bytes()},
                  {"header", sizeof(UniformGrid)}}};
     }
 

@@ -1,10 +1,10 @@
 #include "baselines/grid_builder.h"
 
-#include <stdexcept>
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
 #include <tbb/task_arena.h>
 
+#include <stdexcept>
 #include <algorithm>
 #include <atomic>
 #include <cmath>
@@ -17,6 +17,9 @@
 
 namespace lsb {
 namespace {
+
+/// A slot of a cell: its id and its share of the leaf block (core/leaf_blocks.h).
+constexpr std::uint64_t kBytesPerSlot = sizeof(std::uint32_t) + sizeof(PrimBlock) / kBlockLanes;
 
 struct CellRange {
     int lo[3], hi[3];  // inclusive
@@ -99,8 +102,10 @@ UniformGrid empty_layout(const Scene& scene, int res) {
     return g;
 }
 
-/// Count pass, prefix sum, fill pass (CSR). The fill uses cell_begin[c] as the cursor of
-/// cell c, which leaves it at the start of c + 1; one shift restores the offsets.
+/// Count pass, offsets, fill pass (CSR). Cells are placed like leaves (core/leaf_blocks.h):
+/// a cell of at most 8 ids inside one block of slots, padding (kNoHit) between cells, which a
+/// cell's range [cell_begin[c], cell_begin[c + 1]) includes. The fill counts each cell's cursor
+/// down from the end of its ids, which leaves it at the cell's first slot.
 void bin_primitives(UniformGrid& g, const Scene& scene, int res, std::uint64_t budget) {
     const std::uint64_t cells = g.cell_count();
     g.cell_begin.assign(cells + 1, 0);
@@ -111,33 +116,33 @@ void bin_primitives(UniformGrid& g, const Scene& scene, int res, std::uint64_t b
         });
     });
 
-    std::uint64_t total = 0;
+    std::uint64_t total = 0;  // slots so far, padding included
     for (std::uint64_t c = 0; c < cells; ++c) {
         const std::uint32_t count = g.cell_begin[c];
+        total = leaf_start(total, count) + count;
         g.cell_begin[c] = std::uint32_t(std::min<std::uint64_t>(total, std::numeric_limits<std::uint32_t>::max()));
-        total += count;
     }
+    total = (total + kBlockLanes - 1) / kBlockLanes * kBlockLanes;
     const std::string name = "grid:res=" + std::to_string(res);
     if (total > std::numeric_limits<std::uint32_t>::max())
-        throw InputError(name + ": " + std::to_string(total) + " primitive references exceed 2^32 - 1");
-    const std::uint64_t bytes = (cells + 1 + total) * sizeof(std::uint32_t);
+        throw InputError(name + ": " + std::to_string(total) + " primitive slots exceed 2^32 - 1");
+    const std::uint64_t bytes = (cells + 1) * sizeof(std::uint32_t) + total * kBytesPerSlot;
     if (budget != 0 && bytes > budget)
-        throw over_budget(name, bytes, "cell offsets and " + std::to_string(total) + " primitive ids", budget);
+        throw over_budget(name, bytes, "cell offsets and " + std::to_string(total) + " primitive slots with their leaf blocks",
+                          budget);
     g.cell_begin[cells] = std::uint32_t(total);
 
-    g.prim_ids.resize(total);
+    g.prim_ids.assign(total, kNoHit);
     for_each_prim_parallel(n, [&](std::uint32_t p) {
         for_each_overlapped_cell(g, scene, p, [&](std::uint32_t c) {
             const std::uint32_t slot =
-                std::atomic_ref<std::uint32_t>(g.cell_begin[c]).fetch_add(1, std::memory_order_relaxed);
+                std::atomic_ref<std::uint32_t>(g.cell_begin[c]).fetch_sub(1, std::memory_order_relaxed) - 1;
             g.prim_ids[slot] = p;
         });
     });
-    std::copy_backward(g.cell_begin.begin(), g.cell_begin.begin() + std::ptrdiff_t(cells) - 1,
-                       g.cell_begin.begin() + std::ptrdiff_t(cells));
-    g.cell_begin[0] = 0;
 
-    // Ascending ids per cell: a build independent of thread timing, and cache-friendlier.
+    // Ascending ids per cell (the padding, kNoHit, sorts last): a build independent of thread
+    // timing, and cache-friendlier.
     tbb::parallel_for(tbb::blocked_range<std::uint64_t>(0, cells, 4096),
                       [&](const tbb::blocked_range<std::uint64_t>& range) {
                           for (std::uint64_t c = range.begin(); c != range.end(); ++c)
@@ -166,7 +171,7 @@ std::uint64_t estimate_grid_bytes(const Scene& scene, int res) {
     int r[3];
     grid_axis_resolution(scene.bounds, res, r);
     const std::uint64_t cells = std::uint64_t(r[0]) * r[1] * r[2];
-    return (cells + 1 + scene.prim_count()) * sizeof(std::uint32_t);
+    return (cells + 1) * sizeof(std::uint32_t) + scene.prim_count() * kBytesPerSlot;
 }
 
 UniformGrid build_uniform_grid(const Scene& scene, int res, const BuildOptions& options) {
@@ -179,7 +184,10 @@ UniformGrid build_uniform_grid(const Scene& scene, int res, const BuildOptions& 
 
     UniformGrid g = empty_layout(scene, res);
     tbb::task_arena arena(options.threads > 0 ? options.threads : tbb::task_arena::automatic);
-    arena.execute([&] { bin_primitives(g, scene, res, options.memory_budget_bytes); });
+    arena.execute([&] {
+        bin_primitives(g, scene, res, options.memory_budget_bytes);
+        g.leaf_blocks = LeafBlocks(scene, g.prim_ids);
+    });
     return g;
 }
 

@@ -50,13 +50,12 @@ std::uint64_t walk_cells(const UniformGrid& g, const Ray& r, Visit& visit) {
     int cx = cell[0], cy = cell[1], cz = cell[2];
     float nx = t_next[0], ny = t_next[1], nz = t_next[2];
     const int far[3] = {step[0] > 0 ? 1 : 0, step[1] > 0 ? 1 : 0, step[2] > 0 ? 1 : 0};
-    const std::uint32_t* ids = g.prim_ids.data();
     std::uint64_t visits = 0;
     for (;;) {
         const float t_exit = std::min(std::min(nx, ny), std::min(nz, t_leave));
         if constexpr (kCount) ++visits;
         const std::uint32_t c = g.cell_index(cx, cy, cz);
-        if (visit(ids + g.cell_begin[c], ids + g.cell_begin[c + 1], t_exit)) break;
+        if (visit(g.cell_begin[c], g.cell_begin[c + 1] - g.cell_begin[c], t_exit)) break;
         if (t_exit >= t_leave) break;
         const int x = cx + step[0], y = cy + step[1], z = cz + step[2];
         const float after_x = (g.plane(0, x + far[0]) - r.org[0]) * inv[0];
@@ -87,13 +86,13 @@ void walk(const UniformGrid& grid, const Ray& r, Leaves& leaves, TraceCounters& 
 
 void grid_intersect(const UniformGrid& grid, const Scene& scene, std::span<const Ray> rays, std::span<Hit> hits,
                     TraceCounters* counters) {
-    trace_closest_hits(scene, rays, hits, counters,
+    trace_closest_hits(scene, grid.leaf_data(), rays, hits, counters,
                        [&](const PreparedRay& pr, auto& leaves, TraceCounters& sum) { walk(grid, pr.ray, leaves, sum); });
 }
 
 void grid_occluded(const UniformGrid& grid, const Scene& scene, std::span<const Ray> rays,
                    std::span<std::uint8_t> occluded, TraceCounters* counters) {
-    trace_any_hits(scene, rays, occluded, counters,
+    trace_any_hits(scene, grid.leaf_data(), rays, occluded, counters,
                    [&](const PreparedRay& pr, auto& leaves, TraceCounters& sum) { walk(grid, pr.ray, leaves, sum); });
 }
 

@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "core/aabb.h"
+#include "core/leaf_blocks.h"
 
 namespace lsb {
 
@@ -35,9 +36,11 @@ struct Octree {
     float margin = 0.0f;             ///< binning_margin(scene bounds): boxes binned this much enlarged
     int depth_limit = 0;             ///< the maximum depth it was built with (root = depth 0)
     std::vector<OctreeNode> nodes;   ///< nodes[0] is the root; empty when the scene has no primitives
-    std::vector<std::uint32_t> prim_ids;
+    std::vector<std::uint32_t> prim_ids;  ///< the leaves' slots, in blocks of 8 (core/leaf_blocks.h)
+    LeafBlocks leaf_blocks;               ///< the rows of those blocks
 
     bool is_empty() const { return nodes.empty(); }
+    LeafData leaf_data() const { return {leaf_blocks.data()}; }
 };
 
 /// The box of child `i` of a node box: split at the midpoint, the same float computation in

@@ -36,6 +36,7 @@ public:
     MemoryReport memory() const override {
         return {{{"nodes", tree_.nodes.capacity() * sizeof(OctreeNode)},
                  {"primitive ids", tree_.prim_ids.capacity() * sizeof(std::uint32_t)},
+                 {"leaf blocks", tree_.leaf_blocks.bytes()},
                  {"header", sizeof(Octree)}}};
     }
 

@@ -1,10 +1,10 @@
 #include "baselines/octree_builder.h"
 
-#include <stdexcept>
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
 #include <tbb/task_arena.h>
 
+#include <stdexcept>
 #include <atomic>
 #include <cstdint>
 #include <limits>
@@ -116,7 +116,8 @@ private:
 
     /// Running size of the flattened tree, checked against the budget while it grows.
     void charge(std::uint64_t nodes, std::uint64_t refs) {
-        const std::uint64_t bytes = nodes * sizeof(OctreeNode) + refs * sizeof(std::uint32_t);
+        // A reference costs its id and its share of the leaf block (core/leaf_blocks.h).
+        const std::uint64_t bytes = nodes * sizeof(OctreeNode) + refs * (sizeof(std::uint32_t) + sizeof(PrimBlock) / kBlockLanes);
         const std::uint64_t total = bytes_.fetch_add(bytes, std::memory_order_relaxed) + bytes;
         const std::uint64_t all_refs = refs_.fetch_add(refs, std::memory_order_relaxed) + refs;
         const std::string name = "octree:depth=" + std::to_string(config_.depth) + ",leaf=" + std::to_string(config_.leaf_size);
@@ -147,8 +148,8 @@ void count_nodes(const BuildNode& node, std::size_t& nodes, std::size_t& refs) {
 /// Depth first, each node's 8 children consecutive.
 void flatten(const BuildNode& node, std::uint32_t index, Octree& tree) {
     if (!node.children) {
-        tree.nodes[index] = {std::uint32_t(tree.prim_ids.size()), std::uint32_t(node.prims.size())};
-        tree.prim_ids.insert(tree.prim_ids.end(), node.prims.begin(), node.prims.end());
+        const std::uint64_t first = append_leaf(tree.prim_ids, node.prims.data(), node.prims.data() + node.prims.size());
+        tree.nodes[index] = {std::uint32_t(first), std::uint32_t(node.prims.size())};
         return;
     }
     const auto first = std::uint32_t(tree.nodes.size());
@@ -191,6 +192,9 @@ Octree build_octree(const Scene& scene, const OctreeConfig& config, const BuildO
     tree.prim_ids.reserve(refs);
     tree.nodes.resize(1);
     flatten(root, 0, tree);
+    pad_to_blocks(tree.prim_ids);
+    tree.prim_ids.shrink_to_fit();
+    arena.execute([&] { tree.leaf_blocks = LeafBlocks(scene, tree.prim_ids); });
     return tree;
 }
 

@@ -124,11 +124,10 @@ std::uint64_t walk_octree(const Octree& tree, const Ray& ray, Visit& visit) {
     OctreeRay r;
     NodeSpan root;
     if (!root_span(tree, ray, r, root)) return 0;
-    const std::uint32_t* ids = tree.prim_ids.data();
     const OctreeNode& root_node = tree.nodes[0];
     if (!root_node.is_inner()) {
         if (root_node.is_empty_leaf()) return 0;
-        visit(ids + root_node.first, ids + root_node.first + root_node.count, min3(root.t1));
+        visit(root_node.first, root_node.count, min3(root.t1));
         return 1;
     }
 
@@ -154,7 +153,7 @@ std::uint64_t walk_octree(const Octree& tree, const Ray& ray, Visit& visit) {
         if (node.is_empty_leaf()) continue;  // never entered
         if constexpr (kCount) ++visits;
         if (!node.is_inner()) {
-            if (visit(ids + node.first, ids + node.first + node.count, t_exit)) break;
+            if (visit(node.first, node.count, t_exit)) break;
             continue;
         }
         Frame& child = stack[++top];
@@ -178,13 +177,13 @@ void walk(const Octree& tree, const Ray& r, Leaves& leaves, TraceCounters& sum) 
 
 void octree_intersect(const Octree& tree, const Scene& scene, std::span<const Ray> rays, std::span<Hit> hits,
                       TraceCounters* counters) {
-    trace_closest_hits(scene, rays, hits, counters,
+    trace_closest_hits(scene, tree.leaf_data(), rays, hits, counters,
                        [&](const PreparedRay& pr, auto& leaves, TraceCounters& sum) { walk(tree, pr.ray, leaves, sum); });
 }
 
 void octree_occluded(const Octree& tree, const Scene& scene, std::span<const Ray> rays,
                      std::span<std::uint8_t> occluded, TraceCounters* counters) {
-    trace_any_hits(scene, rays, occluded, counters,
+    trace_any_hits(scene, tree.leaf_data(), rays, occluded, counters,
                    [&](const PreparedRay& pr, auto& leaves, TraceCounters& sum) { walk(tree, pr.ray, leaves, sum); });
 }
 

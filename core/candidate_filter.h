@@ -1,6 +1,7 @@
 #pragma once
-/// The shared intersectors' first test, eight candidates at a time (AVX2), shared by every
-/// in-house structure's leaf loop. A lane is rejected only where the scalar intersector
+/// The shared intersectors' first test, one block of eight slots at a time (AVX2), shared by
+/// every in-house structure's leaf loop; the block's rows (core/leaf_blocks.h) are loaded whole,
+/// not gathered by id. A lane is rejected only where the scalar intersector
 /// rejects the same primitive at the same point, computed with the same float operations in
 /// the same order (no FMA: the build uses -ffp-contract=off), so dropping it cannot change a
 /// result; every other lane is decided by the scalar intersector itself (primitive.h), which
@@ -8,6 +9,7 @@
 ///   triangle (triangle.h): the edge functions u, v, e are all non-zero and of mixed signs;
 ///   sphere (sphere.h): the discriminant is negative or NaN.
 /// Without AVX2 every lane goes to the scalar test.
+#include <algorithm>
 #include <bit>
 #include <cstdint>
 
@@ -15,11 +17,10 @@
 #include <immintrin.h>
 #endif
 
+#include "core/leaf_blocks.h"
 #include "core/primitive.h"
 
 namespace lsb {
-
-inline constexpr std::uint32_t kFilterLanes = 8;
 
 /// Per-ray constants of the pre-test.
 class CandidateFilter {
@@ -27,8 +28,6 @@ public:
     CandidateFilter(const Scene& scene, const PreparedRay& pr) {
 #if defined(__AVX2__)
         const WatertightRay& w = pr.watertight;
-        triangles_ = reinterpret_cast<const float*>(scene.triangles.data());
-        spheres_ = reinterpret_cast<const float*>(scene.spheres.data());
         triangle_count_ = scene.triangle_count();
         kx_ = w.kx;
         ky_ = w.ky;
@@ -51,38 +50,35 @@ public:
 #endif
     }
 
-    /// Bit i set when ids[i] (i < count <= 8) may be hit: the scalar test must decide it.
-    std::uint32_t maybe_hit(const std::uint32_t* ids, std::uint32_t count) const {
-        const std::uint32_t valid = count >= kFilterLanes ? 0xffu : (1u << count) - 1u;
+    /// Of the lanes in `lanes` (bit i: slot i of the block), those whose primitive may be hit:
+    /// the scalar test must decide them. kNoHit lanes are dropped.
+    std::uint32_t maybe_hit(const PrimBlock& block, std::uint32_t lanes) const {
 #if defined(__AVX2__)
-        // Lanes past `count` read id 0 (masked load: no access past the list), a valid
-        // primitive whose lane is dropped below.
-        const __m256i lane = _mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7);
-        const __m256i load_mask = _mm256_cmpgt_epi32(_mm256_set1_epi32(std::int32_t(count)), lane);
-        const __m256i id = _mm256_maskload_epi32(reinterpret_cast<const int*>(ids), load_mask);
+        const __m256i id = _mm256_load_si256(reinterpret_cast<const __m256i*>(block.id));
+        const __m256i none = _mm256_cmpeq_epi32(id, _mm256_set1_epi32(-1));
+        lanes &= ~std::uint32_t(_mm256_movemask_ps(_mm256_castsi256_ps(none)));
         // Triangles come first in the id space; ids stay far below 2^31 (32-bit slots).
         const __m256i is_tri = _mm256_cmpgt_epi32(_mm256_set1_epi32(std::int32_t(triangle_count_)), id);
-        const std::uint32_t tri_lanes = std::uint32_t(_mm256_movemask_ps(_mm256_castsi256_ps(is_tri))) & valid;
+        const std::uint32_t tri_lanes = std::uint32_t(_mm256_movemask_ps(_mm256_castsi256_ps(is_tri))) & lanes;
         std::uint32_t keep = 0;
-        if (tri_lanes) keep |= triangle_lanes(id, is_tri) & tri_lanes;
-        if (tri_lanes != valid) keep |= sphere_lanes(id, is_tri) & valid & ~tri_lanes;
+        if (tri_lanes) keep |= triangle_lanes(block) & tri_lanes;
+        if (tri_lanes != lanes) keep |= sphere_lanes(block) & lanes & ~tri_lanes;
         return keep;
 #else
-        (void)ids;
-        return valid;
+        std::uint32_t keep = 0;
+        for (std::uint32_t i = 0; i < kBlockLanes; ++i)
+            if (((lanes >> i) & 1u) && block.id[i] != kNoHit) keep |= 1u << i;
+        return keep;
 #endif
     }
 
 private:
 #if defined(__AVX2__)
     /// Lanes the watertight test does not reject at its edge-sign test (triangle.h).
-    std::uint32_t triangle_lanes(__m256i id, __m256i is_tri) const {
-        const __m256i tri = _mm256_and_si256(id, is_tri);  // sphere lanes read triangle 0
-        const __m256i base = _mm256_add_epi32(_mm256_slli_epi32(tri, 3), tri);  // 9 floats per triangle
+    std::uint32_t triangle_lanes(const PrimBlock& block) const {
         // p[v] = vertex v - origin, in the ray's permuted axes: a[kx], a[ky], a[kz] of triangle.h.
         auto coord = [&](int vertex, int axis, __m256 org) {
-            const __m256 x = _mm256_i32gather_ps(triangles_ + 3 * vertex + axis, base, 4);
-            return _mm256_sub_ps(x, org);
+            return _mm256_sub_ps(_mm256_load_ps(block.row[3 * vertex + axis]), org);
         };
         __m256 px[3], py[3];
         for (int v = 0; v < 3; ++v) {
@@ -107,12 +103,10 @@ private:
     }
 
     /// Lanes whose discriminant is >= 0 (sphere.h).
-    std::uint32_t sphere_lanes(__m256i id, __m256i is_tri) const {
-        const __m256i index = _mm256_andnot_si256(is_tri, _mm256_sub_epi32(id, _mm256_set1_epi32(std::int32_t(triangle_count_))));
-        const __m256i base = _mm256_slli_epi32(index, 2);  // 4 floats per sphere
+    std::uint32_t sphere_lanes(const PrimBlock& block) const {
         __m256 f[3];
-        for (int k = 0; k < 3; ++k) f[k] = _mm256_sub_ps(org_[k], _mm256_i32gather_ps(spheres_ + k, base, 4));
-        const __m256 radius = _mm256_i32gather_ps(spheres_ + 3, base, 4);
+        for (int k = 0; k < 3; ++k) f[k] = _mm256_sub_ps(org_[k], _mm256_load_ps(block.row[k]));
+        const __m256 radius = _mm256_load_ps(block.row[3]);
         auto dot3 = [](const __m256* p, const __m256* q) {
             return _mm256_add_ps(_mm256_add_ps(_mm256_mul_ps(p[0], q[0]), _mm256_mul_ps(p[1], q[1])), _mm256_mul_ps(p[2], q[2]));
         };
@@ -125,8 +119,6 @@ private:
         return std::uint32_t(_mm256_movemask_ps(_mm256_cmp_ps(disc, _mm256_setzero_ps(), _CMP_GE_OQ)));
     }
 
-    const float* triangles_ = nullptr;
-    const float* spheres_ = nullptr;
     std::uint32_t triangle_count_ = 0;
     int kx_ = 0, ky_ = 1, kz_ = 2;
     __m256 org_k_[3], sx_, sy_;
@@ -134,19 +126,25 @@ private:
 #endif
 };
 
-/// Calls test(prim) for the candidates of ids[0, count) that the pre-test cannot reject, in
-/// order, until it returns true; returns the index of that candidate, or count.
+/// Calls test(block, lane) for the slots [first, first + count) of a leaf that the pre-test
+/// cannot reject, in slot order, until it returns true; returns the slot where it did, or
+/// first + count. Slots holding kNoHit are skipped.
 template <class Test>
-std::uint32_t first_possible_hit(const CandidateFilter& filter, const std::uint32_t* ids, std::uint32_t count,
-                                 Test&& test) {
-    for (std::uint32_t i = 0; i < count; i += kFilterLanes) {
-        const std::uint32_t lanes = count - i < kFilterLanes ? count - i : kFilterLanes;
-        for (std::uint32_t keep = filter.maybe_hit(ids + i, lanes); keep != 0; keep &= keep - 1) {
-            const std::uint32_t k = i + std::uint32_t(std::countr_zero(keep));
-            if (test(ids[k])) return k;
+std::uint64_t first_possible_hit(const CandidateFilter& filter, const LeafData& leaf, std::uint64_t first,
+                                 std::uint64_t count, Test&& test) {
+    const std::uint64_t end = first + count;
+    for (std::uint64_t slot = first; slot < end;) {
+        const std::uint64_t block = slot / kBlockLanes, lane0 = slot % kBlockLanes;
+        const std::uint64_t lanes = std::min<std::uint64_t>(kBlockLanes - lane0, end - slot);
+        const std::uint32_t mask = ((1u << lanes) - 1u) << lane0;
+        const PrimBlock& b = leaf.blocks[block];
+        for (std::uint32_t keep = filter.maybe_hit(b, mask); keep != 0; keep &= keep - 1) {
+            const std::uint32_t k = std::uint32_t(std::countr_zero(keep));
+            if (test(b, k)) return block * kBlockLanes + k;
         }
+        slot += lanes;
     }
-    return count;
+    return end;
 }
 
 }  // namespace lsb

@@ -1,7 +1,7 @@
 #pragma once
 /// The one leaf loop of every in-house structure (grid, octree, N-tree, line space): what a
-/// walk does with the primitive ids of a cell or leaf it reaches, and the per-ray loop around
-/// the walk. The structures know cells and nodes only; this is where a candidate becomes a
+/// walk does with the slots of a cell or leaf it reaches (core/leaf_blocks.h), and the per-ray
+/// loop around the walk. The structures know cells and nodes only; this is where a candidate becomes a
 /// primitive test, so a primitive test (and its counter) means the same for all of them.
 #include <cstdint>
 #include <limits>
@@ -35,6 +35,18 @@ private:
     std::uint32_t slots_[kSlots];
 };
 
+/// The tests a scalar loop with a mailbox makes on `count` slots (first meetings; kNoHit slots
+/// are padding): what prim_tests counts, the same for every structure.
+inline std::uint64_t count_first_meetings(Mailbox& counted, const LeafData& leaf, std::uint64_t first,
+                                          std::uint64_t count) {
+    std::uint64_t tests = 0;
+    for (std::uint64_t slot = first; slot < first + count; ++slot) {
+        const std::uint32_t id = leaf.id(slot);
+        tests += id != kNoHit && !counted.seen(id);
+    }
+    return tests;
+}
+
 /// Closest hit through the shared update_closest (tie rule of ray.h). A leaf answers "stop
 /// the walk?": yes once the best t is <= the t at which the ray leaves the cell, since every
 /// primitive hit before that point was binned, with the margin, into a cell already visited.
@@ -44,14 +56,14 @@ public:
     static constexpr bool kAnyHit = false;
     static constexpr bool kCounting = kCount;
 
-    ClosestHitLeaves(const Scene& scene, const PreparedRay& ray) : scene_(scene), ray_(ray), filter_(scene, ray) {}
+    ClosestHitLeaves(const Scene& scene, const LeafData& leaf, const PreparedRay& ray)
+        : scene_(scene), leaf_(leaf), ray_(ray), filter_(scene, ray) {}
 
-    bool operator()(const std::uint32_t* begin, const std::uint32_t* end, float t_exit) {
-        const auto count = std::uint32_t(end - begin);
-        if constexpr (kCount)
-            for (const std::uint32_t* p = begin; p != end; ++p) prim_tests_ += !counted_.seen(*p);
-        first_possible_hit(filter_, begin, count, [&](std::uint32_t prim) {
-            if (!mailbox_.seen(prim)) update_closest(scene_, prim, ray_, hit_);
+    /// Tests the primitives of slots [first, first + count); true: stop the walk.
+    bool operator()(std::uint64_t first, std::uint64_t count, float t_exit) {
+        if constexpr (kCount) prim_tests_ += count_first_meetings(counted_, leaf_, first, count);
+        first_possible_hit(filter_, leaf_, first, count, [&](const PrimBlock& block, std::uint32_t lane) {
+            if (!mailbox_.seen(block.id[lane])) update_closest(scene_, block, lane, ray_, hit_);
             return false;
         });
         return hit_.t <= t_exit;
@@ -64,6 +76,7 @@ public:
 
 private:
     const Scene& scene_;
+    const LeafData& leaf_;
     const PreparedRay& ray_;
     const CandidateFilter filter_;
     Hit hit_;
@@ -79,17 +92,19 @@ public:
     static constexpr bool kAnyHit = true;
     static constexpr bool kCounting = kCount;
 
-    AnyHitLeaves(const Scene& scene, const PreparedRay& ray) : scene_(scene), ray_(ray), filter_(scene, ray) {}
+    AnyHitLeaves(const Scene& scene, const LeafData& leaf, const PreparedRay& ray)
+        : scene_(scene), leaf_(leaf), ray_(ray), filter_(scene, ray) {}
 
-    bool operator()(const std::uint32_t* begin, const std::uint32_t* end, float /*t_exit*/) {
-        const auto count = std::uint32_t(end - begin);
-        const std::uint32_t hit_at = first_possible_hit(filter_, begin, count, [&](std::uint32_t prim) {
+    /// Tests the primitives of slots [first, first + count); true: hit, stop the walk.
+    bool operator()(std::uint64_t first, std::uint64_t count, float /*t_exit*/) {
+        const std::uint64_t hit_at = first_possible_hit(filter_, leaf_, first, count, [&](const PrimBlock& block, std::uint32_t lane) {
             float t;
-            return !mailbox_.seen(prim) && intersect_primitive(scene_, prim, ray_, ray_.ray.tnear, ray_.ray.tfar, t);
+            return !mailbox_.seen(block.id[lane]) &&
+                   intersect_block_lane(scene_, block, lane, ray_, ray_.ray.tnear, ray_.ray.tfar, t);
         });
+        occluded_ = hit_at < first + count;
         if constexpr (kCount)  // the candidates up to the hit
-            for (std::uint32_t i = 0; i < count && i <= hit_at; ++i) prim_tests_ += !counted_.seen(begin[i]);
-        occluded_ = hit_at < count;
+            prim_tests_ += count_first_meetings(counted_, leaf_, first, occluded_ ? hit_at - first + 1 : count);
         return occluded_;
     }
 
@@ -99,6 +114,7 @@ public:
 
 private:
     const Scene& scene_;
+    const LeafData& leaf_;
     const PreparedRay& ray_;
     const CandidateFilter filter_;
     bool occluded_ = false;
@@ -111,12 +127,12 @@ private:
 /// hands each non-empty one to `leaves` until it says stop, and adds its own counters (node
 /// visits, line-space lookups) when kCount; the loop adds the primitive tests.
 template <bool kCount, class Walk>
-void closest_hits(const Scene& scene, std::span<const Ray> rays, std::span<Hit> hits, TraceCounters* counters,
-                  Walk&& walk) {
+void closest_hits(const Scene& scene, const LeafData& leaf, std::span<const Ray> rays, std::span<Hit> hits,
+                  TraceCounters* counters, Walk&& walk) {
     TraceCounters sum;
     for (std::size_t i = 0; i < rays.size(); ++i) {
         const PreparedRay pr(rays[i]);
-        ClosestHitLeaves<kCount> leaves(scene, pr);
+        ClosestHitLeaves<kCount> leaves(scene, leaf, pr);
         walk(pr, leaves, sum);
         hits[i] = leaves.hit();
         if constexpr (kCount) sum.prim_tests += leaves.prim_tests();
@@ -125,12 +141,12 @@ void closest_hits(const Scene& scene, std::span<const Ray> rays, std::span<Hit> 
 }
 
 template <bool kCount, class Walk>
-void any_hits(const Scene& scene, std::span<const Ray> rays, std::span<std::uint8_t> occluded,
+void any_hits(const Scene& scene, const LeafData& leaf, std::span<const Ray> rays, std::span<std::uint8_t> occluded,
               TraceCounters* counters, Walk&& walk) {
     TraceCounters sum;
     for (std::size_t i = 0; i < rays.size(); ++i) {
         const PreparedRay pr(rays[i]);
-        AnyHitLeaves<kCount> leaves(scene, pr);
+        AnyHitLeaves<kCount> leaves(scene, leaf, pr);
         walk(pr, leaves, sum);
         occluded[i] = leaves.occluded() ? 1 : 0;
         if constexpr (kCount) sum.prim_tests += leaves.prim_tests();
@@ -140,17 +156,17 @@ void any_hits(const Scene& scene, std::span<const Ray> rays, std::span<std::uint
 
 /// closest_hits / any_hits with the counting pass chosen at run time (counters != nullptr).
 template <class Walk>
-void trace_closest_hits(const Scene& scene, std::span<const Ray> rays, std::span<Hit> hits, TraceCounters* counters,
-                        Walk&& walk) {
-    if (counters) closest_hits<true>(scene, rays, hits, counters, walk);
-    else closest_hits<false>(scene, rays, hits, counters, walk);
+void trace_closest_hits(const Scene& scene, const LeafData& leaf, std::span<const Ray> rays, std::span<Hit> hits,
+                        TraceCounters* counters, Walk&& walk) {
+    if (counters) closest_hits<true>(scene, leaf, rays, hits, counters, walk);
+    else closest_hits<false>(scene, leaf, rays, hits, counters, walk);
 }
 
 template <class Walk>
-void trace_any_hits(const Scene& scene, std::span<const Ray> rays, std::span<std::uint8_t> occluded,
-                    TraceCounters* counters, Walk&& walk) {
-    if (counters) any_hits<true>(scene, rays, occluded, counters, walk);
-    else any_hits<false>(scene, rays, occluded, counters, walk);
+void trace_any_hits(const Scene& scene, const LeafData& leaf, std::span<const Ray> rays,
+                    std::span<std::uint8_t> occluded, TraceCounters* counters, Walk&& walk) {
+    if (counters) any_hits<true>(scene, leaf, rays, occluded, counters, walk);
+    else any_hits<false>(scene, leaf, rays, occluded, counters, walk);
 }
 
 }  // namespace lsb

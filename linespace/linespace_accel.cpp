@@ -75,6 +75,7 @@ public:
         MemoryReport report;
         report.parts.emplace_back("nodes", tree_.node_bytes());
         report.parts.emplace_back("primitive ids", tree_.prim_id_bytes());
+        report.parts.emplace_back("leaf blocks", tree_.leaf_blocks.bytes());
         if (with_linespace_) {
             report.parts.emplace_back("line-space bits", line_spaces_.bytes());
             report.parts.emplace_back("line-space index", line_spaces_.index_bytes());

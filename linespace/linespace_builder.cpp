@@ -81,7 +81,7 @@ std::uint64_t line_space_budget(const NTree& tree, int share_percent) {
     const std::uint64_t inner = tree.nodes.size();
     const std::uint64_t all = inner * (line_space_bytes(tree.n) + sizeof(std::uint32_t));
     if (share_percent == 0) return all;
-    const std::uint64_t share = (tree.node_bytes() + tree.prim_id_bytes()) * std::uint64_t(share_percent) / 100;
+    const std::uint64_t share = tree.bytes() * std::uint64_t(share_percent) / 100;
     return std::min(all, share);
 }
 
@@ -100,7 +100,7 @@ NTreeBudgetCheck line_space_budget_check(const std::string& structure, int n, in
 
 void check_share_budget(const NTree& tree, int share_percent, const std::string& structure, std::uint64_t budget) {
     if (budget == 0) return;
-    const std::uint64_t bytes = tree.node_bytes() + tree.prim_id_bytes();
+    const std::uint64_t bytes = tree.bytes();
     const std::uint64_t ls = line_space_budget(tree, share_percent), atlas = MaskAtlas::bytes_for(tree.n);
     const std::uint64_t needed = bytes + atlas + ls;
     if (needed > budget)

@@ -15,6 +15,9 @@
 namespace lsb {
 namespace {
 
+/// A primitive slot of a leaf: its id and its share of the leaf block (core/leaf_blocks.h).
+constexpr std::uint64_t kBytesPerSlot = sizeof(std::uint32_t) + sizeof(PrimBlock) / kBlockLanes;
+
 /// Primitives per parallel binning task of one node.
 constexpr std::size_t kBinChunk = 4096;
 
@@ -200,13 +203,13 @@ struct BudgetLedger {
 }  // namespace
 
 std::uint64_t NTreeSize::bytes() const {
-    return inner_nodes * ntree_inner_node_bytes(n) + child_slots * sizeof(NTreeChild) + prim_ids * sizeof(std::uint32_t);
+    return inner_nodes * ntree_inner_node_bytes(n) + child_slots * sizeof(NTreeChild) + prim_ids * kBytesPerSlot;
 }
 
 std::string NTreeSize::parts() const {
     return std::to_string(inner_nodes) + " inner nodes " + format_bytes(inner_nodes * ntree_inner_node_bytes(n)) +
            ", " + std::to_string(child_slots) + " child slots " + format_bytes(child_slots * sizeof(NTreeChild)) + ", " +
-           std::to_string(prim_ids) + " primitive ids " + format_bytes(prim_ids * sizeof(std::uint32_t));
+           std::to_string(prim_ids) + " primitive slots with their leaf blocks " + format_bytes(prim_ids * kBytesPerSlot);
 }
 
 NTreeBudgetCheck ntree_budget(const std::string& structure, std::uint64_t budget) {
@@ -264,16 +267,20 @@ NTree build_ntree(const Scene& scene, const NTreeBuildConfig& config) {
         const std::uint64_t refs_so_far = tree.prim_ids.size() + pending_refs;
 
         // Bin every node of the level; stop early once the references alone exceed the budget.
+        // Every pending reference ends in at least one slot, and a node's binned references
+        // replace its pending ones: the level's growth is what binning adds beyond them.
         std::vector<ChildBins> bins(level.size());
-        std::atomic<std::uint64_t> binned_refs{0};
+        std::atomic<std::uint64_t> binned_refs{0}, growth{0};
         std::atomic<bool> over{false};
         tbb::parallel_for(std::size_t(0), level.size(), [&](std::size_t i) {
             if (over.load(std::memory_order_relaxed)) return;
             bins[i] = bin_into_children(scene, tree.nodes[level[i].node], n, margin, level[i].prims);
-            const std::uint64_t refs = binned_refs += bins[i].prims.size();
-            if (ledger.refuses(tree.nodes.size(), tree.children.size(), refs_so_far + refs)) over = true;
+            const std::uint64_t binned = bins[i].prims.size(), pending = level[i].prims.size();
+            binned_refs += binned;
+            const std::uint64_t grown = growth += binned > pending ? binned - pending : 0;
+            if (ledger.refuses(tree.nodes.size(), tree.children.size(), refs_so_far + grown)) over = true;
         });
-        if (over) ledger.check(tree.nodes.size(), tree.children.size(), refs_so_far + binned_refs);
+        if (over) ledger.check(tree.nodes.size(), tree.children.size(), refs_so_far + growth);
         // Room for the level at once: its slots, and its references should all become leaves.
         std::size_t slots = 0;
         for (const ChildBins& b : bins) slots += b.cells.size();
@@ -302,8 +309,8 @@ NTree build_ntree(const Scene& scene, const NTreeBuildConfig& config) {
                     tree.nodes.push_back(make_node(box, n, node.depth + 1));
                     next.push_back({tree.children.back().first, {ids, ids + count}});
                 } else {
-                    tree.children.push_back({std::uint32_t(tree.prim_ids.size()), count});
-                    tree.prim_ids.insert(tree.prim_ids.end(), ids, ids + count);
+                    const std::uint64_t first = append_leaf(tree.prim_ids, &*ids, &*ids + count);
+                    tree.children.push_back({std::uint32_t(first), count});
                 }
             }
             std::uint32_t rank = 0;  // occupied cells before each word
@@ -320,6 +327,8 @@ NTree build_ntree(const Scene& scene, const NTreeBuildConfig& config) {
         for (const PendingNode& p : level) refs += p.prims.size();
         ledger.check(tree.nodes.size(), tree.children.size(), refs);
     }
+    pad_to_blocks(tree.prim_ids);
+    tree.leaf_blocks = LeafBlocks(scene, tree.prim_ids);
     tree.nodes.shrink_to_fit();
     tree.children.shrink_to_fit();
     tree.occupancy.shrink_to_fit();

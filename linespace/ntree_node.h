@@ -10,13 +10,15 @@
 #include <vector>
 
 #include "core/aabb.h"
+#include "core/leaf_blocks.h"
 
 namespace lsb {
 
 inline constexpr int kNTreeMinN = 2, kNTreeMaxN = 16;
 inline constexpr int kNTreeMinDepth = 1, kNTreeMaxDepth = 8;
 
-/// A non-empty child of an inner node: a leaf (count > 0 primitive ids from prim_ids[first])
+/// A non-empty child of an inner node: a leaf (count > 0 slots from prim_ids[first], laid out
+/// in blocks: core/leaf_blocks.h)
 /// or an inner node (count == kInnerChild, first = its node index). Empty children have no
 /// slot: a node's slots are stored densely in cell order, found through its occupancy bits.
 struct NTreeChild {
@@ -74,7 +76,8 @@ struct NTree {
     std::vector<OccupancyWord> occupancy;     ///< occupancy_words per inner node
     std::uint32_t occupancy_words = 0;        ///< ceil(N^3 / 64)
     std::vector<NTreeChild> children;         ///< the non-empty children of every inner node
-    std::vector<std::uint32_t> prim_ids;      ///< the leaves' primitive ids
+    std::vector<std::uint32_t> prim_ids;      ///< the leaves' primitive ids, in blocks of 8 slots
+    LeafBlocks leaf_blocks;                   ///< the rows of those blocks
 
     bool empty() const { return nodes.empty(); }
     std::uint32_t cells_per_node() const { return std::uint32_t(n) * std::uint32_t(n) * std::uint32_t(n); }
@@ -100,6 +103,9 @@ struct NTree {
                children.capacity() * sizeof(NTreeChild);
     }
     std::uint64_t prim_id_bytes() const { return prim_ids.capacity() * sizeof(std::uint32_t); }
+    LeafData leaf_data() const { return {leaf_blocks.data()}; }
+    /// Everything the tree holds: nodes, ids and leaf blocks.
+    std::uint64_t bytes() const { return node_bytes() + prim_id_bytes() + leaf_blocks.bytes(); }
 };
 
 }  // namespace lsb

@@ -155,8 +155,7 @@ public:
                     enter(child.first);  // on top of w, or in its place once it has ended
                     break;
                 }
-                const std::uint32_t* ids = tree_.prim_ids.data() + child.first;
-                if (leaves_(ids, ids + child.count, t_out)) return;
+                if (leaves_(child.first, child.count, t_out)) return;
                 if (!walking) break;
             }
         }
@@ -267,14 +266,14 @@ auto walk(const NTreeView& view) {
 }  // namespace
 
 void ntree_intersect(const NTreeView& view, std::span<const Ray> rays, std::span<Hit> hits, TraceCounters* counters) {
-    if (view.line_spaces) trace_closest_hits(*view.scene, rays, hits, counters, walk<true>(view));
-    else trace_closest_hits(*view.scene, rays, hits, counters, walk<false>(view));
+    if (view.line_spaces) trace_closest_hits(*view.scene, view.tree->leaf_data(), rays, hits, counters, walk<true>(view));
+    else trace_closest_hits(*view.scene, view.tree->leaf_data(), rays, hits, counters, walk<false>(view));
 }
 
 void ntree_occluded(const NTreeView& view, std::span<const Ray> rays, std::span<std::uint8_t> occluded,
                     TraceCounters* counters) {
-    if (view.line_spaces) trace_any_hits(*view.scene, rays, occluded, counters, walk<true>(view));
-    else trace_any_hits(*view.scene, rays, occluded, counters, walk<false>(view));
+    if (view.line_spaces) trace_any_hits(*view.scene, view.tree->leaf_data(), rays, occluded, counters, walk<true>(view));
+    else trace_any_hits(*view.scene, view.tree->leaf_data(), rays, occluded, counters, walk<false>(view));
 }
 
 }  // namespace lsb

@@ -144,10 +144,11 @@ TEST(Grid, ReportsSpecCountersAndExactMemory) {
     const UniformGrid g = build_uniform_grid(s, 16, BuildOptions{});
     auto grid = make_grid_accel(16);
     grid->build(s, BuildOptions{});
-    EXPECT_EQ(grid->memory().total(),
-              (g.cell_begin.size() + g.prim_ids.size()) * sizeof(std::uint32_t) + sizeof(UniformGrid));
+    EXPECT_EQ(grid->memory().total(), (g.cell_begin.size() + g.prim_ids.size()) * sizeof(std::uint32_t) +
+                                          g.prim_ids.size() / kBlockLanes * sizeof(PrimBlock) + sizeof(UniformGrid));
     EXPECT_EQ(g.cell_begin.size(), 16u * 16u * 16u + 1u);
     EXPECT_EQ(g.cell_begin.back(), g.prim_ids.size());
+    EXPECT_EQ(g.prim_ids.size() % kBlockLanes, 0u);  // whole blocks
 }
 
 TEST(Grid, AutomaticResolutionFollowsThePrimitiveCount) {

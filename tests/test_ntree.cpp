@@ -399,11 +399,12 @@ TEST(NTree, ReportsSpecCountersAndMemoryByPart) {
     accel->build(scene, {});
     // The atlas is set-up data: freed once the line spaces are built, not reported.
     const MemoryReport m = accel->memory();
-    ASSERT_EQ(m.parts.size(), 4u);
+    ASSERT_EQ(m.parts.size(), 5u);
     EXPECT_EQ(m.parts[0].first, "nodes");
     EXPECT_EQ(m.parts[1].first, "primitive ids");
-    EXPECT_EQ(m.parts[2].first, "line-space bits");
-    EXPECT_EQ(m.parts[3].first, "line-space index");
+    EXPECT_EQ(m.parts[2].first, "leaf blocks");
+    EXPECT_EQ(m.parts[3].first, "line-space bits");
+    EXPECT_EQ(m.parts[4].first, "line-space index");
     for (const auto& p : m.parts) EXPECT_GT(p.second, 0u) << p.first;
     const CounterSupport cs = accel->counter_support();
     EXPECT_TRUE(cs.node_visits && cs.prim_tests && cs.linespace);
@@ -515,7 +516,7 @@ TEST(LineSpaceShare, StoresAtMostTheShareAndZeroStoresEveryInnerNode) {
         ASSERT_EQ(all.stored(), tree.nodes.size()) << what;
         for (std::uint32_t i = 0; i < tree.nodes.size(); ++i)
             ASSERT_EQ(all.of(i), all.bits.data() + std::size_t(i) * all.words_per_node) << what;
-        const std::uint64_t tree_bytes = tree.node_bytes() + tree.prim_id_bytes();
+        const std::uint64_t tree_bytes = tree.bytes();
         std::uint32_t previous = 0;
         for (int share : {1, 5, 10, 25, 100, 1000}) {
             const LineSpaces ls = build_line_spaces(tree, atlas, share);
@@ -602,7 +603,7 @@ TEST(LineSpaceShare, AModerateShareStillSkipsWhereTheSceneLeavesSpace) {
         accel->build(c.scene, {});
         const MemoryReport m = accel->memory();
         EXPECT_LE(part(m, "line-space bits") + part(m, "line-space index"),
-                  (part(m, "nodes") + part(m, "primitive ids")) * kModerateShare / 100) << accel->spec();
+                  (part(m, "nodes") + part(m, "primitive ids") + part(m, "leaf blocks")) * kModerateShare / 100) << accel->spec();
         TraceCounters counters;
         trace(*accel, c.rays, &counters);
         EXPECT_GT(counters.ls_lookups, 0u) << accel->spec();

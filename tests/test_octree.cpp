@@ -1,6 +1,7 @@
 // octree[:depth=D,leaf=L]: per ray, bit for bit against brute force on small synthetic scenes.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <random>
 
 #include "baselines/octree.h"
@@ -149,7 +150,10 @@ TEST(Octree, SplitsOnlyAboveTheLeafSizeAndBelowTheDepth) {
     const Scene s = triangle_soup(1, 300, 0.3f);
     const Octree root_only = build_octree(s, {6, 1000}, BuildOptions{});
     ASSERT_EQ(root_only.nodes.size(), 1u);
-    EXPECT_EQ(root_only.nodes[0].count, root_only.prim_ids.size());
+    const std::uint32_t count = root_only.nodes[0].count;  // the soup's non-degenerate triangles
+    EXPECT_EQ(count, std::count_if(root_only.prim_ids.begin(), root_only.prim_ids.end(),
+                                   [](std::uint32_t id) { return id != kNoHit; }));
+    EXPECT_EQ(root_only.prim_ids.size(), (count + kBlockLanes - 1) / kBlockLanes * kBlockLanes);
     const Octree shallow = build_octree(s, {1, 1}, BuildOptions{});
     EXPECT_EQ(shallow.nodes.size(), 9u);
     const Octree deep = build_octree(s, {6, 8}, BuildOptions{});
@@ -181,8 +185,8 @@ TEST(Octree, ReportsSpecCountersAndExactMemory) {
     const Octree t = build_octree(s, {5, 4}, BuildOptions{});
     auto tree = make_octree_accel(5, 4);
     tree->build(s, BuildOptions{});
-    EXPECT_EQ(tree->memory().total(),
-              t.nodes.size() * sizeof(OctreeNode) + t.prim_ids.size() * sizeof(std::uint32_t) + sizeof(Octree));
+    EXPECT_EQ(tree->memory().total(), t.nodes.size() * sizeof(OctreeNode) + t.prim_ids.size() * sizeof(std::uint32_t) +
+                                          t.prim_ids.size() / kBlockLanes * sizeof(PrimBlock) + sizeof(Octree));
 }
 
 TEST(Octree, BuildIsDeterministicAcrossThreadCounts) {

@@ -1,0 +1,116 @@
+// The leaves' SoA blocks (core/leaf_blocks.h) and the block pre-test (core/candidate_filter.h):
+// the placement rule, the rows copied from the scene, and a pre-test that never drops a
+// primitive the scalar shared test hits, whatever the leaf's range within its blocks.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <random>
+#include <vector>
+
+#include "core/candidate_filter.h"
+#include "core/leaf_blocks.h"
+#include "core/primitive.h"
+#include "tests/support/test_scenes.h"
+
+using namespace lsb;
+
+namespace {
+
+/// Triangles and spheres in one id space, and leaves of every size from 0 to 20 appended with
+/// the placement rule.
+struct BlockFixture {
+    Scene scene;
+    std::vector<std::uint32_t> ids;
+    std::vector<std::pair<std::uint64_t, std::uint64_t>> leaves;  // (first, count)
+    LeafBlocks blocks;
+
+    BlockFixture() {
+        scene = test_scenes::triangle_soup(300, 0.3f, 5);
+        test_scenes::add_random_spheres(scene, 100, 0.1f, 6);
+        scene.finalize();
+        std::vector<std::uint32_t> usable;  // degenerate triangles are never binned
+        for (std::uint32_t p = 0; p < scene.prim_count(); ++p)
+            if (scene.is_sphere(p) || !scene.degenerate[p]) usable.push_back(p);
+        std::mt19937 rng(7);
+        std::uniform_int_distribution<std::size_t> pick(0, usable.size() - 1);
+        for (int round = 0; round < 6; ++round)
+            for (std::uint64_t count = 0; count <= 20; ++count) {
+                std::vector<std::uint32_t> leaf(count);
+                for (auto& id : leaf) id = usable[pick(rng)];
+                leaves.emplace_back(append_leaf(ids, leaf.data(), leaf.data() + count), count);
+            }
+        pad_to_blocks(ids);
+        blocks = LeafBlocks(scene, ids);
+    }
+};
+
+}  // namespace
+
+TEST(LeafBlocks, SmallLeavesStayInOneBlockAndLongOnesStartAtOne) {
+    EXPECT_EQ(leaf_start(0, 8), 0u);
+    EXPECT_EQ(leaf_start(3, 5), 3u);   // 3..7: fits
+    EXPECT_EQ(leaf_start(3, 6), 8u);   // would cross
+    EXPECT_EQ(leaf_start(5, 9), 8u);   // long: at a block
+    EXPECT_EQ(leaf_start(16, 9), 16u);
+    EXPECT_EQ(leaf_start(7, 0), 7u);   // an empty leaf takes no room
+    const BlockFixture f;
+    EXPECT_EQ(f.ids.size() % kBlockLanes, 0u);
+    for (const auto& [first, count] : f.leaves) {
+        if (count == 0) continue;
+        if (count <= kBlockLanes) EXPECT_EQ(first / kBlockLanes, (first + count - 1) / kBlockLanes) << first;
+        else EXPECT_EQ(first % kBlockLanes, 0u) << first;
+    }
+}
+
+TEST(LeafBlocks, RowsHoldTheSceneDataOfEverySlot) {
+    const BlockFixture f;
+    for (std::size_t slot = 0; slot < f.ids.size(); ++slot) {
+        const PrimBlock& b = f.blocks.data()[slot / kBlockLanes];
+        const std::size_t lane = slot % kBlockLanes;
+        const std::uint32_t id = f.ids[slot];
+        EXPECT_EQ(b.id[lane], id);
+        if (id == kNoHit) {
+            for (int r = 0; r < 9; ++r) EXPECT_EQ(b.row[r][lane], 0.0f);
+        } else if (id < f.scene.triangle_count()) {
+            const Triangle& t = f.scene.triangles[id];
+            EXPECT_EQ(b.row[0][lane], t.a.x);
+            EXPECT_EQ(b.row[4][lane], t.b.y);
+            EXPECT_EQ(b.row[8][lane], t.c.z);
+        } else {
+            const Sphere& s = f.scene.sphere(id);
+            EXPECT_EQ(b.row[2][lane], s.center.z);
+            EXPECT_EQ(b.row[3][lane], s.radius);
+        }
+    }
+}
+
+TEST(LeafBlocks, PreTestKeepsEveryHitOfTheLeafRangeAndNothingOutsideIt) {
+    const BlockFixture f;
+    const LeafData leaf{f.blocks.data()};
+    int hits = 0;
+    for (const Ray& r : test_scenes::random_rays(400, 8)) {
+        const PreparedRay pr(r);
+        const CandidateFilter filter(f.scene, pr);
+        for (const auto& [first, count] : f.leaves) {
+            std::vector<std::uint32_t> tested;
+            first_possible_hit(filter, leaf, first, count, [&](const PrimBlock& b, std::uint32_t lane) {
+                tested.push_back(b.id[lane]);
+                float t0, t1;  // the block's copy gives the scene's answer
+                EXPECT_EQ(intersect_block_lane(f.scene, b, lane, pr, r.tnear, r.tfar, t0),
+                          intersect_primitive(f.scene, b.id[lane], pr, r.tnear, r.tfar, t1));
+                return false;
+            });
+            std::vector<std::uint32_t> in_range(f.ids.begin() + std::ptrdiff_t(first),
+                                                f.ids.begin() + std::ptrdiff_t(first + count));
+            for (std::uint32_t prim : tested) EXPECT_NE(std::find(in_range.begin(), in_range.end(), prim), in_range.end());
+            for (std::uint32_t prim : in_range) {
+                float t;
+                if (!intersect_primitive(f.scene, prim, pr, r.tnear, r.tfar, t)) continue;
+                ++hits;
+                EXPECT_NE(std::find(tested.begin(), tested.end(), prim), tested.end())
+                    << "the pre-test dropped primitive " << prim << ", which the ray hits";
+            }
+        }
+    }
+    EXPECT_GT(hits, 100);  // the rays do hit the leaves
+}
