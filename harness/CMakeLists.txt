@@ -5,6 +5,7 @@ add_library(lsb_harness STATIC ${LSB_HARNESS_SOURCES})
 target_compile_definitions(lsb_harness PRIVATE LSB_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 target_link_libraries(lsb_harness PUBLIC lsb_core lsb_io lsb_rays lsb_baselines lsb_linespace
                       TBB::tbb fmt::fmt benchmark::benchmark Threads::Threads)
+target_link_libraries(lsb_harness PRIVATE CLI11::CLI11)
 find_program(GIT_EXECUTABLE git)
 add_executable(lsbench main.cpp)
-target_link_libraries(lsbench PRIVATE lsb_harness CLI11::CLI11)
+target_link_libraries(lsbench PRIVATE lsb_harness)

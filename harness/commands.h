@@ -1,6 +1,7 @@
 #pragma once
 /// lsbench's subcommands (HARNESS.md, "Commands"). Each returns the process exit status;
-/// bad input throws InputError, which main() turns into a one-line error and status 2.
+/// bad input throws InputError, which lsbench_main() (cli.h) turns into a one-line error and
+/// status 2.
 #include <cstdint>
 #include <string>
 #include <vector>

@@ -3,7 +3,7 @@
 #include <fmt/format.h>
 
 #include <charconv>
-#include <functional>
+#include <stdexcept>
 #include <vector>
 
 #include "baselines/bruteforce_accel.h"
@@ -29,11 +29,12 @@ struct StructureDef {
     std::string name;
     std::vector<ParamDef> params;
     std::string help;
-    std::function<std::unique_ptr<Accel>(const std::map<std::string, int>&)> make;
+    AccelFactory make;
 };
 
-const std::vector<StructureDef>& structures() {
-    static const std::vector<StructureDef> defs = {
+/// Not const only so that a test build can replace a factory (replace_structure_factory).
+std::vector<StructureDef>& structures() {
+    static std::vector<StructureDef> defs = {
         {"embree", {}, "Embree 3 BVH, single-ray queries", [](auto&) { return make_embree_accel(); }},
         {"grid", {{"res", 0, kMaxGridRes, 0, "cells per axis, 0 = from the primitive count"}}, "uniform grid, 3D-DDA",
          [](auto& p) { return make_grid_accel(p.at("res")); }},
@@ -136,6 +137,15 @@ std::string accel_help() {
     std::string out;
     for (const auto& s : structures()) out += fmt::format("  {:<11} {} ({})\n", s.name, s.help, keys_of(s));
     return out;
+}
+
+void replace_structure_factory(const std::string& name, AccelFactory factory) {
+    for (auto& s : structures())
+        if (s.name == name) {
+            s.make = std::move(factory);
+            return;
+        }
+    throw std::invalid_argument("replace_structure_factory: no structure '" + name + "'");
 }
 
 }  // namespace lsb

@@ -1,5 +1,6 @@
 #pragma once
 /// Structure arguments `NAME[:key=value,...]` to structures (HARNESS.md, "Structures").
+#include <functional>
 #include <map>
 #include <memory>
 #include <string>
@@ -19,5 +20,12 @@ AccelSpec parse_accel_spec(const std::string& text);
 std::unique_ptr<Accel> make_accel(const AccelSpec& spec);
 /// One line per structure with its keys and ranges, for --help and error messages.
 std::string accel_help();
+
+/// What makes a structure from its parameters (every key, defaults filled in).
+using AccelFactory = std::function<std::unique_ptr<Accel>(const std::map<std::string, int>&)>;
+/// For test builds only (tests/support/faulty_lsbench.cpp): from now on, make_accel builds
+/// structure `name` with `factory`; its keys, ranges and help stay. lsbench never calls it.
+/// Throws std::invalid_argument for a name the registry does not have.
+void replace_structure_factory(const std::string& name, AccelFactory factory);
 
 }  // namespace lsb

@@ -1,0 +1,143 @@
+// lsbench's command line: one program, one subcommand per job (HARNESS.md, "Commands").
+#include "harness/cli.h"
+
+#include <CLI/CLI.hpp>
+#include <fmt/format.h>
+
+#include <cstdio>
+#include <exception>
+
+#include "harness/commands.h"
+#include "core/error.h"
+#include "harness/registry.h"
+
+namespace {
+
+constexpr const char* kSceneHelp =
+    "scene: bunny, dragon, sphereflake, sponza, conference, sphereflake:L, or a .obj/.ply[.gz] path";
+
+void add_record(CLI::App& app, lsb::RecordOptions& o) {
+    auto* c = app.add_subcommand("record", "Record the ray batches of a scene view into a folder");
+    c->add_option("--scene", o.scene, kSceneHelp)->required();
+    c->add_option("--out", o.out, "output folder (created); one <batch>.rays file per batch")->required();
+    c->add_option("--res", o.resolution, "image resolution of the primary rays (R x R)")->capture_default_str();
+    c->add_option("--bounces", o.bounces, "mirror bounces to record, 0..10")->capture_default_str();
+    c->add_option("--lights", o.lights, "lights that get shadow rays")->capture_default_str();
+    c->add_option("--view", o.view, "camera view of the scene (0..2 for the manifest scenes)")->capture_default_str();
+    c->add_option("--threads", o.threads, "threads (0: all)")->capture_default_str();
+    c->add_option("--tracer", o.tracer, "structure that traces while recording")->capture_default_str();
+}
+
+void add_verify(CLI::App& app, lsb::VerifyOptions& o) {
+    auto* c = app.add_subcommand("verify", "Compare every ray of every batch against Embree; exit 1 on any mismatch");
+    c->add_option("--scene", o.scene, kSceneHelp)->required();
+    c->add_option("--rays", o.rays, "folder written by 'lsbench record'")->required();
+    c->add_option("--accel", o.accels, "structure NAME[:key=value,...], repeatable")->required();
+    c->add_option("--batch", o.batches, "batch name (primary, bounce1..bounce10, shadow); default all present");
+    c->add_option("--csv", o.csv, "append comparison rows to this CSV file");
+    c->add_option("--threads", o.threads, "threads (0: all)")->capture_default_str();
+    c->add_option("--tolerance", o.relative_tolerance, "t tolerance relative to the scene diagonal")->capture_default_str();
+    c->add_option("--memory-budget", o.memory_budget_bytes, "refuse --accel structures above this many bytes (0: half the RAM; Embree's reference keeps that default)");
+}
+
+void add_bench(CLI::App& app, lsb::BenchOptions& o) {
+    auto* c = app.add_subcommand("bench", "Measure throughput, memory, build time and cost counters");
+    c->add_option("--scene", o.scene, kSceneHelp)->required();
+    c->add_option("--rays", o.rays, "folder written by 'lsbench record'")->required();
+    c->add_option("--accel", o.accels, "structure NAME[:key=value,...], repeatable")->required();
+    c->add_option("--batch", o.batches, "batch name; default all present");
+    c->add_option("--csv", o.csv, "append comparison rows to this CSV file");
+    c->add_option("--json", o.json, "also write Google Benchmark's JSON here");
+    c->add_option("--threads", o.threads, "threads (0: all)")->capture_default_str();
+    c->add_option("--repetitions", o.repetitions, "timed repetitions per benchmark")->capture_default_str();
+    c->add_option("--min-time", o.min_time_s, "minimum seconds per repetition")->capture_default_str();
+    c->add_option("--memory-budget", o.memory_budget_bytes, "refuse --accel structures above this many bytes (0: half the RAM; Embree's reference keeps that default)");
+}
+
+void add_sweep(CLI::App& app, lsb::SweepOptions& o) {
+    auto* c = app.add_subcommand("sweep",
+                                 "Run a plan of scene x structure x batch rows into DIR/results.csv: record once, "
+                                 "verify against Embree, time. Exit 1 when a row mismatches; a structure that "
+                                 "refuses (memory budget) is a 'failed' row and the sweep goes on");
+    c->add_option("--plan", o.plan, "plan CSV (see harness/plans/)")->required();
+    c->add_option("--out", o.out, "output folder: rays/<scene>-r<res>-b<bounces>-v<view>/ and results.csv")->required();
+    c->add_flag("--resume", o.resume, "skip rows already in the output CSV");
+    c->add_option("--threads", o.threads,
+                  "threads (0: all); a plan's threads column wins for its rows (not for recording and Embree's "
+                  "reference answers)")
+        ->capture_default_str();
+    c->add_option("--repetitions", o.repetitions, "timed repetitions per benchmark")->capture_default_str();
+    c->add_option("--min-time", o.min_time_s, "minimum seconds per repetition")->capture_default_str();
+    c->add_option("--tolerance", o.relative_tolerance, "t tolerance relative to the scene diagonal")->capture_default_str();
+    c->add_option("--memory-budget", o.memory_budget_bytes,
+                  "refuse structures above this many bytes (0: half the RAM; a plan's memory_budget column wins; Embree's reference keeps the default)");
+}
+
+void add_render(CLI::App& app, lsb::RenderOptions& o) {
+    auto* c = app.add_subcommand("render", "Render a shaded image (or a cost heat map) of a scene view");
+    c->add_option("--scene", o.scene, kSceneHelp)->required();
+    c->add_option("--accel", o.accel, "structure NAME[:key=value,...]")->capture_default_str();
+    c->add_option("--out", o.out, "output PNG file")->required();
+    c->add_option("--heatmap", o.heatmap, "per-pixel cost instead of shading: nodes or prims");
+    c->add_option("--res", o.resolution, "image resolution")->capture_default_str();
+    c->add_option("--view", o.view, "camera view")->capture_default_str();
+    c->add_option("--threads", o.threads, "threads (0: all)")->capture_default_str();
+}
+
+}  // namespace
+
+namespace lsb {
+
+int lsbench_main(int argc, char** argv) {
+    CLI::App app{"lsbench: the line-space N-tree benchmark (WSCG 2016) against Embree, a grid and an octree"};
+    app.footer("Structures (--accel / --tracer):\n" + accel_help() +
+               "Exit status: 0 success, 1 a mismatch against Embree, 2 bad input.");
+    app.require_subcommand(1);
+    RecordOptions record;
+    VerifyOptions verify;
+    BenchOptions bench;
+    SweepOptions sweep;
+    RenderOptions render;
+    add_record(app, record);
+    add_verify(app, verify);
+    add_bench(app, bench);
+    add_sweep(app, sweep);
+    add_render(app, render);
+    bool known = argc < 2 || argv[1][0] == '-';
+    for (const CLI::App* sub : app.get_subcommands([](const CLI::App*) { return true; }))
+        known |= argc > 1 && sub->get_name() == argv[1];
+    if (!known) {
+        fmt::print(stderr, "lsbench: error: unknown command '{}' (accepted: record, verify, bench, sweep, render)\n",
+                   argv[1]);
+        return 2;
+    }
+    try {
+        app.parse(argc, argv);
+    } catch (const CLI::CallForHelp& e) {
+        return app.exit(e);
+    } catch (const CLI::CallForAllHelp& e) {
+        return app.exit(e);
+    } catch (const CLI::ParseError& e) {
+        fmt::print(stderr, "lsbench: error: {} (see 'lsbench --help')\n", e.what());
+        return 2;
+    }
+    try {
+        if (app.got_subcommand("record")) return run_record(record);
+        if (app.got_subcommand("verify")) return run_verify(verify);
+        if (app.got_subcommand("bench")) return run_bench(bench);
+        if (app.got_subcommand("sweep")) return run_sweep(sweep);
+        if (app.got_subcommand("render")) return run_render(render);
+    } catch (const InputError& e) {
+        fmt::print(stderr, "lsbench: error: {}\n", e.what());
+        return 2;
+    } catch (const std::bad_alloc&) {
+        fmt::print(stderr, "lsbench: error: out of memory\n");
+        return 2;
+    } catch (const std::exception& e) {
+        fmt::print(stderr, "lsbench: internal error: {}\n", e.what());
+        return 3;
+    }
+    return 2;
+}
+
+}  // namespace lsb
