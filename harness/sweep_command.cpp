@@ -104,7 +104,7 @@ public:
         std::unique_ptr<BuiltAccel> built;
         try {
             built = std::make_unique<BuiltAccel>(build_structure(row.accel, *state_.scene, {threads(row), budget}));
-        } catch (const std::exception& e) {  // refused (budget), not built yet, out of memory: a failed row
+        } catch (const std::exception& e) {  // refused (budget), out of memory: a failed row
             return fail(row, pending, e.what()), true;
         }
         for (BatchKind kind : pending) {

@@ -1,14 +1,18 @@
-# One GoogleTest binary per area (tests/test_<area>.cpp), all run through CTest.
+# One GoogleTest binary per area (tests/test_<area>.cpp), all run through CTest, sharing the
+# helpers of tests/support/.
 include(GoogleTest)
-add_library(lsb_test_support STATIC support/test_scenes.cpp)
-target_link_libraries(lsb_test_support PUBLIC lsb_core)
+
+add_library(lsb_test_support STATIC support/test_scenes.cpp support/bit_exact.cpp support/temp_files.cpp
+            support/lsbench_process.cpp)
+target_link_libraries(lsb_test_support PUBLIC lsb_core lsb_baselines GTest::gtest ZLIB::ZLIB)
+target_compile_definitions(lsb_test_support PUBLIC LSB_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+                           LSB_LSBENCH="$<TARGET_FILE:lsbench>")
+
 file(GLOB LSB_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.cpp)
 foreach(src ${LSB_TEST_SOURCES})
   get_filename_component(name ${src} NAME_WE)
   add_executable(${name} ${src})
   target_link_libraries(${name} PRIVATE lsb_harness lsb_test_support GTest::gtest_main ZLIB::ZLIB)
-  target_compile_definitions(${name} PRIVATE LSB_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
-                             LSB_LSBENCH="$<TARGET_FILE:lsbench>")
   add_dependencies(${name} lsbench)
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES ENVIRONMENT "LSB_SCENE_DIR=${PROJECT_SOURCE_DIR}/scenes")
 endforeach()

@@ -12,54 +12,19 @@
 #include <cstddef>
 #include <cstring>
 #include <filesystem>
-#include <fstream>
 #include <limits>
-#include <random>
+#include <memory>
 #include <string>
 
 #include "rays/batch_file.h"
 #include "tests/support/lsbench_process.h"
+#include "tests/support/temp_files.h"
 
 namespace lsb {
 namespace {
 
 namespace fs = std::filesystem;
-using testing::CliResult;
-using testing::expect_input_error;
-using testing::lsbench;
-
-std::string write_file(const fs::path& path, const std::string& bytes) {
-    std::ofstream out(path, std::ios::binary);
-    out.write(bytes.data(), std::streamsize(bytes.size()));
-    return path.string();
-}
-
-std::string read_file(const fs::path& path) {
-    std::ifstream in(path, std::ios::binary);
-    return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
-}
-
-std::string gzipped(const std::string& bytes) {
-    uLongf size = compressBound(uLong(bytes.size())) + 32;
-    std::string out(size, '\0');
-    z_stream zs{};
-    deflateInit2(&zs, 9, Z_DEFLATED, 16 + MAX_WBITS, 8, Z_DEFAULT_STRATEGY);  // 16: gzip wrapper
-    zs.next_in = reinterpret_cast<Bytef*>(const_cast<char*>(bytes.data()));
-    zs.avail_in = uInt(bytes.size());
-    zs.next_out = reinterpret_cast<Bytef*>(out.data());
-    zs.avail_out = uInt(out.size());
-    deflate(&zs, Z_FINISH);
-    out.resize(zs.total_out);
-    deflateEnd(&zs);
-    return out;
-}
-
-std::string garbage(std::size_t n, std::uint32_t seed) {
-    std::mt19937 rng(seed);
-    std::string s(n, '\0');
-    for (char& c : s) c = char(rng());
-    return s;
-}
+using namespace lsb::testing;
 
 /// A valid ASCII PLY: a quad and a triangle over five vertices.
 const std::string kPly =
@@ -91,10 +56,11 @@ std::string replaced(std::string s, const std::string& from, const std::string& 
 const std::string kObj = "v 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nf 1 2 3 4\n";
 
 struct BadInput : ::testing::Test {
+    static inline std::unique_ptr<TempDir> temp;
     static inline fs::path dir;
     static void SetUpTestSuite() {
-        dir = fs::temp_directory_path() / ("lsb_bad_input_" + std::to_string(::getpid()));
-        fs::create_directories(dir);
+        temp = std::make_unique<TempDir>("lsb_bad_input");
+        dir = temp->path();
         const CliResult r = lsbench("record --scene sphereflake:1 --out " + rays().string() + " --res 16 --bounces 1");
         ASSERT_EQ(r.status, 0) << r.err;
         // The valid files really load: each bad variant below fails for its own defect.
@@ -105,10 +71,7 @@ struct BadInput : ::testing::Test {
             ASSERT_EQ(ok.status, 0) << good << ": " << ok.err;
         }
     }
-    static void TearDownTestSuite() {
-        std::error_code ec;
-        fs::remove_all(dir, ec);
-    }
+    static void TearDownTestSuite() { temp.reset(); }
     static fs::path rays() { return dir / "sf1"; }
 
     /// Status 2 from `record --scene <file>`, the message naming the file and `needle`.
@@ -182,12 +145,12 @@ TEST_F(BadInput, TruncatedSceneFiles) {
 }
 
 TEST_F(BadInput, GarbageSceneFiles) {
-    expect_scene_refused(write_file(dir / "garbage.ply", garbage(4096, 1)), "not a PLY file");
+    expect_scene_refused(write_file(dir / "garbage.ply", random_bytes(4096, 1)), "not a PLY file");
     expect_scene_refused(write_file(dir / "garbage_body.ply", replaced(kPly, "0 0 0\n1 0 0", "0 0 0\n\x01\xfe\x7f 0 0")),
                          "is not a valid float");
-    expect_scene_refused(write_file(dir / "garbage.obj", garbage(4096, 2)), "garbage.obj");
+    expect_scene_refused(write_file(dir / "garbage.obj", random_bytes(4096, 2)), "garbage.obj");
     expect_scene_refused(write_file(dir / "text.obj", "this is not an OBJ file\nat all\n"), "no faces");
-    expect_scene_refused(write_file(dir / "garbage.obj.gz", garbage(512, 3)), "not a gzip file");
+    expect_scene_refused(write_file(dir / "garbage.obj.gz", random_bytes(512, 3)), "not a gzip file");
 }
 
 TEST_F(BadInput, PlyHeadersLyingAboutCountsAndTypes) {
@@ -234,7 +197,7 @@ TEST_F(BadInput, NanAndInfCoordinates) {
 TEST_F(BadInput, BatchWithWrongMagic) {
     expect_batch_refused(batch_folder("magic", edited_batch([](BatchHeader& h) { std::memcpy(h.magic, "LSBRAYZ", 8); })),
                          "wrong magic");
-    expect_batch_refused(batch_folder("not_a_batch", garbage(4800, 4)), "wrong magic");
+    expect_batch_refused(batch_folder("not_a_batch", random_bytes(4800, 4)), "wrong magic");
 }
 
 TEST_F(BadInput, BatchWithWrongVersion) {

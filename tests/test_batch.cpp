@@ -1,17 +1,15 @@
 // Ray batch files: round trip, and every way a file can be wrong is a clear InputError.
 #include <gtest/gtest.h>
-
-#include <cstdio>
-#include <filesystem>
-#include <fstream>
-
-#include "core/error.h"
-#include "rays/batch_file.h"
-
-#include <unistd.h>
 #include <zlib.h>
 
 #include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <optional>
+
+#include "core/error.h"
+#include "rays/batch_file.h"
+#include "tests/support/temp_files.h"
 #include "tests/support/test_scenes.h"
 
 using namespace lsb;
@@ -20,14 +18,8 @@ namespace fs = std::filesystem;
 namespace {
 
 struct BatchFileTest : ::testing::Test {
-    fs::path dir;
-    void SetUp() override {
-        dir = fs::temp_directory_path() / ("lsb_batch_" + std::to_string(::getpid()) + "_" +
-                                           ::testing::UnitTest::GetInstance()->current_test_info()->name());
-        fs::create_directories(dir);
-    }
-    void TearDown() override { fs::remove_all(dir); }
-    std::string path(const char* name) const { return (dir / name).string(); }
+    lsb::testing::TempDir dir{"lsb_batch"};
+    std::string path(const char* name) const { return dir.file(name); }
 
     RayBatch sample() const {
         RayBatch b;
@@ -35,7 +27,7 @@ struct BatchFileTest : ::testing::Test {
         b.scene_hash = 0x1234abcd5678ef90ull;
         b.view = 2;
         b.resolution = 64;
-        b.rays = test_scenes::random_rays(1000, 9);
+        b.rays = lsb::testing::random_rays(9, 1000);
         b.rays[5].tfar = 2.5f;
         return b;
     }
@@ -68,7 +60,7 @@ TEST_F(BatchFileTest, RoundTripKeepsEveryBit) {
     EXPECT_EQ(fs::file_size(path("a.rays")), sizeof(BatchHeader) + 1000 * sizeof(Ray));
     // No temporary file is left behind.
     int files = 0;
-    for (auto& e : fs::directory_iterator(dir)) files += e.is_regular_file() ? 1 : 0;
+    for (auto& e : fs::directory_iterator(dir.path())) files += e.is_regular_file() ? 1 : 0;
     EXPECT_EQ(files, 1);
 }
 

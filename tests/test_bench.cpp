@@ -1,7 +1,6 @@
 // lsbench bench: one row per structure and batch, with the contract's columns; counters
 // only where the structure fills them (empty, not zero, elsewhere); no verification columns.
 #include <gtest/gtest.h>
-#include <unistd.h>
 
 #include <filesystem>
 #include <fstream>
@@ -14,6 +13,7 @@
 #include "core/error.h"
 #include "harness/results_csv.h"
 #include "tests/support/results_rows.h"
+#include "tests/support/temp_files.h"
 
 namespace {
 
@@ -25,8 +25,6 @@ using lsb::testing::read_rows;
 class BenchCommand : public ::testing::Test {
 protected:
     void SetUp() override {
-        dir_ = fs::temp_directory_path() / ("lsb_test_bench_" + std::to_string(::getpid()));
-        fs::create_directories(dir_);
         lsb::RecordOptions r;
         r.scene = kScene;
         r.out = (dir_ / "rays").string();
@@ -34,8 +32,6 @@ protected:
         r.bounces = 1;
         ASSERT_EQ(lsb::run_record(r), 0);
     }
-    void TearDown() override { fs::remove_all(dir_); }
-
     lsb::BenchOptions options() const {
         lsb::BenchOptions o;
         o.scene = kScene;
@@ -47,7 +43,7 @@ protected:
     }
 
     static constexpr const char* kScene = "sphereflake:1";
-    fs::path dir_;
+    lsb::testing::TempDir dir_{"lsb_test_bench"};
 };
 
 TEST_F(BenchCommand, WritesOneRowPerStructureAndBatchWithTheContractsColumns) {
@@ -88,8 +84,7 @@ TEST_F(BenchCommand, WritesOneRowPerStructureAndBatchWithTheContractsColumns) {
     }
 
     // Google Benchmark's JSON lists every benchmark by our name.
-    std::ifstream json(o.json);
-    const std::string text((std::istreambuf_iterator<char>(json)), std::istreambuf_iterator<char>());
+    const std::string text = lsb::testing::read_file(o.json);
     EXPECT_NE(text.find("\"benchmarks\""), std::string::npos);
     EXPECT_NE(text.find("sphereflake:1/bruteforce/bounce1"), std::string::npos);
     EXPECT_EQ(text.find_last_not_of(" \n"), text.rfind('}'));  // closed once, after the last run

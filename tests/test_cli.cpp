@@ -4,28 +4,29 @@
 
 #include <filesystem>
 #include <fstream>
+#include <memory>
 #include <regex>
 #include <sstream>
 #include <string>
 
 #include "tests/support/lsbench_process.h"
+#include "tests/support/temp_files.h"
 
 namespace fs = std::filesystem;
-using lsb::testing::CliResult;
-using lsb::testing::expect_input_error;
-using lsb::testing::lsbench;
+using namespace lsb::testing;
 
 namespace {
 
 struct Cli : ::testing::Test {
+    static inline std::unique_ptr<TempDir> temp;
     static inline fs::path dir;
     static void SetUpTestSuite() {
-        dir = fs::temp_directory_path() / ("lsb_cli_" + std::to_string(::getpid()));
-        fs::create_directories(dir);
+        temp = std::make_unique<TempDir>("lsb_cli");
+        dir = temp->path();
         const CliResult r = lsbench("record --scene sphereflake:2 --out " + (dir / "sf2").string() + " --res 32 --bounces 3");
         ASSERT_EQ(r.status, 0) << r.err;
     }
-    static void TearDownTestSuite() { fs::remove_all(dir); }
+    static void TearDownTestSuite() { temp.reset(); }
     static std::string rays() { return (dir / "sf2").string(); }
 };
 
@@ -94,3 +95,4 @@ TEST_F(Cli, BadArgumentsAreInputErrors) {
     expect_input_error(lsbench("verify --scene sphereflake:2"), "required");
     expect_input_error(lsbench("frobnicate"), "frobnicate");
 }
+

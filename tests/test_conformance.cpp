@@ -2,23 +2,21 @@
 // from its structure argument, traced through the harness's own loop (harness/trace.h), it
 // must agree with `bruteforce` bit for bit (same primitive, same float t, same occluded flag)
 // on adversarial scenes and rays, give the same answers and cost counters with 1 and 2
-// threads, and leave untraceable rays as counted misses. A structure whose factory or build
-// says "not built yet" is skipped with that message, so the suite runs while structures land.
+// threads, and leave untraceable rays as counted misses.
 #include <gtest/gtest.h>
 
-#include <bit>
 #include <cctype>
 #include <cmath>
-#include <iomanip>
 #include <limits>
 #include <set>
 #include <sstream>
 #include <string>
 #include <vector>
 
-#include "tests/bruteforce_comparison.h"
+#include "baselines/bruteforce_accel.h"
 #include "harness/registry.h"
 #include "harness/trace.h"
+#include "tests/support/bit_exact.h"
 #include "tests/support/test_scenes.h"
 
 namespace lsb {
@@ -40,15 +38,6 @@ const std::set<std::string> kNotInHouse = {"bruteforce", "embree"};
 
 constexpr float kInf = std::numeric_limits<float>::infinity();
 constexpr float kNaN = std::numeric_limits<float>::quiet_NaN();
-
-bool same_bits(float a, float b) { return std::bit_cast<std::uint32_t>(a) == std::bit_cast<std::uint32_t>(b); }
-
-std::string describe(const Ray& r) {
-    std::ostringstream s;
-    s << std::setprecision(9) << "org (" << r.org.x << ", " << r.org.y << ", " << r.org.z << ") dir (" << r.dir.x
-      << ", " << r.dir.y << ", " << r.dir.z << ") [" << r.tnear << ", " << r.tfar << "]";
-    return s.str();
-}
 
 std::string test_name(const std::string& spec) {
     std::string out;
@@ -92,14 +81,14 @@ std::vector<Ray> bounds_rays(const Scene& scene) {
     return rays;
 }
 
-/// The rays of tests/support/test_scenes.h, the adversarial ones of bruteforce_comparison.h,
-/// and bounds_rays(): every ray the suite traces on a scene.
+/// The adversarial, random and aimed rays of tests/support/test_scenes.h and bounds_rays():
+/// every ray the suite traces on a scene.
 std::vector<Ray> conformance_rays(const Scene& scene, std::uint32_t seed) {
     std::vector<Ray> rays = adversarial_rays(scene, seed, {}, 400);
-    const auto more = test_scenes::random_rays(300, seed + 1);
+    const auto more = random_rays(seed + 1, 300);
     rays.insert(rays.end(), more.begin(), more.end());
     if (!scene.bounds.is_empty()) {
-        const auto aimed = test_scenes::aimed_rays(scene, 300, seed + 2);
+        const auto aimed = aimed_rays(scene, seed + 2, 300);
         rays.insert(rays.end(), aimed.begin(), aimed.end());
     }
     const auto edges = bounds_rays(scene);
@@ -107,9 +96,8 @@ std::vector<Ray> conformance_rays(const Scene& scene, std::uint32_t seed) {
     return rays;
 }
 
-struct Traced {
-    std::vector<Hit> hits;
-    std::vector<std::uint8_t> occluded;
+/// Answers through the harness's trace loop, with the counters of each pass.
+struct Traced : Answers {
     TraceCounters closest_counters, occluded_counters;
 };
 
@@ -129,18 +117,6 @@ void expect_same_counters(const TraceCounters& a, const TraceCounters& b, const 
 
 class Conformance : public ::testing::TestWithParam<const char*> {
 protected:
-    void SetUp() override {
-        // A probe build on one triangle: a structure still landing says "not built yet".
-        try {
-            const Scene probe = single_triangle();
-            make()->build(probe, BuildOptions{});
-        } catch (const std::exception& e) {
-            if (std::string(e.what()).find("not built yet") != std::string::npos)
-                GTEST_SKIP() << GetParam() << ": " << e.what();
-            throw;
-        }
-    }
-
     std::unique_ptr<Accel> make() const { return make_accel(parse_accel_spec(GetParam())); }
 
     /// Builds the structure (2 threads) and brute force over `scene`, traces `batch` with
@@ -154,27 +130,10 @@ protected:
         const TraceableRays rays = select_traceable(batch);
         const Traced want = trace(*reference, rays, 1);
         const Traced got = trace(*accel, rays, 2);
-        const std::string label = std::string(GetParam()) + " on " + scene.name;
-        int mismatches = 0;
-        for (std::size_t i = 0; i < batch.size(); ++i) {
-            const bool same = got.hits[i].prim == want.hits[i].prim && same_bits(got.hits[i].t, want.hits[i].t) &&
-                              got.occluded[i] == want.occluded[i];
-            if (!same && ++mismatches <= 10)
-                ADD_FAILURE() << std::setprecision(9) << label << ", ray " << i << " " << describe(batch[i]) << ": prim "
-                              << got.hits[i].prim << " t " << got.hits[i].t << " occluded " << int(got.occluded[i])
-                              << ", brute force prim " << want.hits[i].prim << " t " << want.hits[i].t << " occluded "
-                              << int(want.occluded[i]);
-        }
-        EXPECT_EQ(mismatches, 0) << label << ": " << mismatches << " of " << batch.size() << " rays differ";
+        expect_bit_exact(want, got, batch, std::string(GetParam()) + " on " + scene.name);
         return want;
     }
 };
-
-int hit_count(const Traced& t) {
-    int n = 0;
-    for (const Hit& h : t.hits) n += h.found();
-    return n;
-}
 
 TEST_P(Conformance, EmptySceneMissesEverything) {
     Scene empty;
@@ -191,7 +150,7 @@ TEST_P(Conformance, OneTriangle) {
 
 TEST_P(Conformance, ClosedIcosphereHitsEveryRayFromInside) {
     const Scene scene = icosphere(2, Vec3(0.1f, -0.2f, 0.3f), 1.0f);
-    std::vector<Ray> rays = rays_from_inside(3, Vec3(-0.4f, -0.7f, -0.2f), Vec3(0.6f, 0.3f, 0.8f), 1500);
+    std::vector<Ray> rays = rays_from_inside(3, 1500, Vec3(-0.4f, -0.7f, -0.2f), Vec3(0.6f, 0.3f, 0.8f));
     for (Vec3 axis : {Vec3(1, 0, 0), Vec3(-1, 0, 0), Vec3(0, 1, 0), Vec3(0, -1, 0), Vec3(0, 0, 1), Vec3(0, 0, -1)})
         rays.push_back({Vec3(0.1f, -0.2f, 0.3f), 0.0f, axis, kInf});  // from the centre, through vertices
     const Traced want = check(scene, rays);
@@ -199,15 +158,16 @@ TEST_P(Conformance, ClosedIcosphereHitsEveryRayFromInside) {
 }
 
 TEST_P(Conformance, TriangleSoup) {
-    const Scene scene = lsb::testing::triangle_soup(4, 300, 0.3f);
+    const Scene scene = triangle_soup(4, 300, 0.3f);
     EXPECT_GT(hit_count(check(scene, conformance_rays(scene, 4))), 200);
 }
 
 TEST_P(Conformance, MixedTrianglesAndSpheres) {
     const Scene scene = mixed_scene(5);
     EXPECT_GT(hit_count(check(scene, conformance_rays(scene, 5))), 200);
-    Scene soup = test_scenes::triangle_soup(200, 0.1f, 6);
-    test_scenes::add_random_spheres(soup, 50, 0.08f, 7);
+    Scene soup = triangle_soup(6, 200, 0.1f, kUnitCube);
+    append(soup, random_spheres(7, 50, 0.08f, kUnitCube));
+    soup = finalized(std::move(soup), "soup and spheres");
     EXPECT_GT(hit_count(check(soup, conformance_rays(soup, 6))), 100);
 }
 
@@ -266,11 +226,7 @@ TEST_P(Conformance, OneAndTwoThreadsGiveTheSameAnswersAndCounters) {
     const Traced again = trace(*rebuilt, rays, 2);  // built with 2 threads: the same structure
     for (const Traced* other : {&two, &again}) {
         const std::string what = other == &two ? "traced with 2 threads" : "built and traced with 2 threads";
-        for (std::size_t i = 0; i < batch.size(); ++i) {
-            ASSERT_EQ(one.hits[i].prim, other->hits[i].prim) << what << ", ray " << i;
-            ASSERT_TRUE(same_bits(one.hits[i].t, other->hits[i].t)) << what << ", ray " << i;
-            ASSERT_EQ(one.occluded[i], other->occluded[i]) << what << ", ray " << i;
-        }
+        expect_bit_exact(one, *other, batch, what);
         expect_same_counters(one.closest_counters, other->closest_counters, what + ", closest hit");
         expect_same_counters(one.occluded_counters, other->occluded_counters, what + ", any hit");
     }

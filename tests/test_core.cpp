@@ -10,6 +10,7 @@
 #include "tests/support/test_scenes.h"
 
 using namespace lsb;
+using namespace lsb::testing;
 
 namespace {
 constexpr float kInf = std::numeric_limits<float>::infinity();
@@ -142,7 +143,7 @@ TEST(TieRule, EqualTGoesToSmallerId) {
 }
 
 TEST(Watertight, RaysFromInsideAClosedMeshAlwaysHit) {
-    const Scene sphere = test_scenes::icosphere(3, Vec3(0.1f, -0.2f, 0.3f), 1.0f);
+    const Scene sphere = icosphere(3, Vec3(0.1f, -0.2f, 0.3f), 1.0f);
     auto bf = make_bruteforce_accel();
     bf->build(sphere, {});
     std::mt19937 rng(5);
@@ -172,8 +173,9 @@ TEST(Scene, RejectsBadIndicesAndNaN) {
 }
 
 TEST(Scene, PrimitiveIdsPutTrianglesFirst) {
-    Scene s = test_scenes::triangle_soup(10, 0.1f, 1);
-    test_scenes::add_random_spheres(s, 5, 0.1f, 2);
+    Scene s = triangle_soup(1, 10, 0.1f, kUnitCube);
+    append(s, random_spheres(2, 5, 0.1f, kUnitCube));
+    s.finalize();
     EXPECT_EQ(s.prim_count(), 15u);
     EXPECT_FALSE(s.is_sphere(9));
     EXPECT_TRUE(s.is_sphere(10));
@@ -181,11 +183,12 @@ TEST(Scene, PrimitiveIdsPutTrianglesFirst) {
 }
 
 TEST(TraceLoop, SameAnswersForOneAndTwoThreads) {
-    Scene s = test_scenes::triangle_soup(300, 0.08f, 3);
-    test_scenes::add_random_spheres(s, 50, 0.05f, 4);
+    Scene s = triangle_soup(3, 300, 0.08f, kUnitCube);
+    append(s, random_spheres(4, 50, 0.05f, kUnitCube));
+    s.finalize();
     auto bf = make_bruteforce_accel();
     bf->build(s, {});
-    const auto rays = select_traceable(test_scenes::random_rays(3000, 6));
+    const auto rays = select_traceable(random_rays(6, 3000));
     std::vector<Hit> one, two;
     TraceCounters c1, c2;
     trace_closest(*bf, rays, 1, one, &c1);

@@ -6,8 +6,9 @@
 #include "baselines/grid.h"
 #include "baselines/grid_accel.h"
 #include "baselines/grid_builder.h"
-#include "tests/bruteforce_comparison.h"
 #include "core/error.h"
+#include "tests/support/bit_exact.h"
+#include "tests/support/test_scenes.h"
 
 namespace lsb {
 namespace {
@@ -62,7 +63,7 @@ TEST(Grid, RaysFromInsideAClosedMeshAllHit) {
     const Scene ball = icosphere(3, Vec3(0.0f), 1.0f);
     for (int res : {1, 7, 32}) {
         for (const Scene* s : {&cube, &ball}) {
-            const auto rays = rays_from_inside(5, s->bounds.lo * 0.6f, s->bounds.hi * 0.6f, 800);
+            const auto rays = rays_from_inside(5, 800, s->bounds.lo * 0.6f, s->bounds.hi * 0.6f);
             auto grid = make_grid_accel(res);
             EXPECT_EQ(build_and_compare(*grid, *s, rays), int(rays.size())) << grid->spec() << " on " << s->name;
         }
@@ -77,7 +78,7 @@ TEST(Grid, MatchesBruteForceWithGeometryOnCellPlanes) {
         for (int a = 0; a < 3; ++a)
             for (int i = 1; i < g.res[a]; ++i) planes[a].push_back(g.plane(a, i));
         std::vector<Vec3> targets;
-        const Scene s = with_geometry_on_planes(frame, planes, std::uint32_t(res), targets);
+        const Scene s = with_geometry_on_planes(frame, std::uint32_t(res), planes, targets);
         ASSERT_TRUE(s.bounds.lo == frame.bounds.lo && s.bounds.hi == frame.bounds.hi) << "the cells must not move";
         ASSERT_GT(s.prim_count(), frame.prim_count() + 10);
         std::vector<Vec3> corners = grid_corners(s, res, 3);

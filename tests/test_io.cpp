@@ -2,7 +2,6 @@
 // the PLY and OBJ readers on small files written here (valid and malformed), and the
 // manifest's camera views traced with Embree.
 #include <gtest/gtest.h>
-#include <zlib.h>
 
 #include <chrono>
 #include <cmath>
@@ -16,58 +15,21 @@
 #include <string>
 #include <vector>
 
-#include <unistd.h>
-
 #include "baselines/embree_accel.h"
 #include "core/error.h"
 #include "io/scene_loader.h"
 #include "io/scene_manifest.h"
 #include "io/sphereflake.h"
+#include "tests/support/temp_files.h"
 
 namespace lsb {
 namespace {
 
 namespace fs = std::filesystem;
+using namespace lsb::testing;
 
 // ---------------------------------------------------------------------------------------------
 // Helpers
-
-/// A fresh folder for the files a test writes, removed afterwards.
-class TempDir {
-public:
-    TempDir() : path_(fs::temp_directory_path() / ("lsb_test_io_" + std::to_string(::getpid()) + "_" +
-                                                    std::to_string(counter_++))) {
-        fs::create_directories(path_);
-    }
-    ~TempDir() {
-        std::error_code ec;
-        fs::remove_all(path_, ec);
-    }
-    std::string file(const std::string& name) const { return (path_ / name).string(); }
-
-private:
-    static inline int counter_ = 0;
-    fs::path path_;
-};
-
-std::string write_file(const std::string& path, const std::string& bytes) {
-    std::ofstream out(path, std::ios::binary);
-    out.write(bytes.data(), std::streamsize(bytes.size()));
-    return path;
-}
-
-std::string write_gzip(const std::string& path, const std::string& bytes) {
-    gzFile f = gzopen(path.c_str(), "wb9");
-    EXPECT_NE(f, nullptr);
-    EXPECT_EQ(gzwrite(f, bytes.data(), unsigned(bytes.size())), int(bytes.size()));
-    gzclose(f);
-    return path;
-}
-
-std::string read_bytes(const std::string& path) {
-    std::ifstream in(path, std::ios::binary);
-    return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
-}
 
 template <class T>
 void append_binary(std::string& out, T value, bool big_endian = false) {
@@ -237,7 +199,7 @@ TEST(SceneDir, FollowsLsbSceneDir) {
 TEST(SceneDir, MissingManifestFileIsAClearError) {
     const char* old = std::getenv("LSB_SCENE_DIR");
     const std::string saved = old ? old : "";
-    TempDir dir;
+    TempDir dir("lsb_test_io");
     ::setenv("LSB_SCENE_DIR", dir.file("").c_str(), 1);
     expect_input_error("bunny", "LSB_SCENE_DIR");
     if (old) ::setenv("LSB_SCENE_DIR", saved.c_str(), 1);
@@ -384,7 +346,7 @@ void expect_quad_and_triangle(const Scene& scene) {
 }
 
 TEST(PlyReader, AsciiWithExtraPropertiesAndAQuad) {
-    TempDir dir;
+    TempDir dir("lsb_test_io");
     const Scene scene = load_scene(write_file(dir.file("tiny.ply"), kAsciiPly));
     expect_quad_and_triangle(scene);
     EXPECT_EQ(scene.name, "tiny");
@@ -393,7 +355,7 @@ TEST(PlyReader, AsciiWithExtraPropertiesAndAQuad) {
 }
 
 TEST(PlyReader, AsciiWithCrLfLineEnds) {
-    TempDir dir;
+    TempDir dir("lsb_test_io");
     std::string crlf;
     for (const char* p = kAsciiPly; *p; ++p) {
         if (*p == '\n') crlf += '\r';
@@ -437,25 +399,25 @@ std::string binary_ply(bool big_endian) {
 }
 
 TEST(PlyReader, BinaryLittleEndianWithDoublesListsAndVertexIndex) {
-    TempDir dir;
+    TempDir dir("lsb_test_io");
     expect_quad_and_triangle(load_scene(write_file(dir.file("le.ply"), binary_ply(false))));
 }
 
 TEST(PlyReader, BinaryBigEndian) {
-    TempDir dir;
+    TempDir dir("lsb_test_io");
     expect_quad_and_triangle(load_scene(write_file(dir.file("be.ply"), binary_ply(true))));
 }
 
 TEST(PlyReader, GzipCompressedThroughZlib) {
-    TempDir dir;
-    const Scene ascii = load_scene(write_gzip(dir.file("tiny.ply.gz"), kAsciiPly));
+    TempDir dir("lsb_test_io");
+    const Scene ascii = load_scene(write_file(dir.file("tiny.ply.gz"), gzipped(kAsciiPly)));
     expect_quad_and_triangle(ascii);
     EXPECT_EQ(ascii.name, "tiny");
-    expect_quad_and_triangle(load_scene(write_gzip(dir.file("bin.PLY.GZ"), binary_ply(false))));
+    expect_quad_and_triangle(load_scene(write_file(dir.file("bin.PLY.GZ"), gzipped(binary_ply(false)))));
 }
 
 TEST(PlyReader, MalformedFilesAreInputErrorsNeverCrashes) {
-    TempDir dir;
+    TempDir dir("lsb_test_io");
     const std::string good_binary = binary_ply(false);
     const std::string header_end = "end_header\n";
     const std::size_t body = good_binary.find(header_end) + header_end.size();
@@ -465,9 +427,7 @@ TEST(PlyReader, MalformedFilesAreInputErrorsNeverCrashes) {
         s.replace(s.find(from), from.size(), to);
         return s;
     };
-    std::mt19937 rng(7);
-    std::string garbage(4096, '\0');
-    for (char& c : garbage) c = char(rng());
+    const std::string garbage = random_bytes(4096, 7);
 
     const std::pair<std::string, std::string> cases[] = {
         {"empty.ply", ""},
@@ -526,7 +486,7 @@ void expect_loads_or_input_error(const std::string& path) {
 }
 
 TEST(PlyReader, RandomCorruptionsAreInputErrorsNeverCrashes) {
-    TempDir dir;
+    TempDir dir("lsb_test_io");
     std::mt19937 rng(17);
     const std::string originals[] = {kAsciiPly, binary_ply(false)};
     for (int trial = 0; trial < 400; ++trial) {
@@ -541,13 +501,11 @@ TEST(PlyReader, RandomCorruptionsAreInputErrorsNeverCrashes) {
 }
 
 TEST(GzipFile, CorruptOrTruncatedGzipIsAnInputError) {
-    TempDir dir;
-    std::mt19937 rng(11);
-    std::string garbage(2048, '\0');
-    for (char& c : garbage) c = char(rng());
+    TempDir dir("lsb_test_io");
+    const std::string garbage = random_bytes(2048, 11);
     expect_input_error(write_file(dir.file("garbage.ply.gz"), garbage), "gzip");
     expect_input_error(write_file(dir.file("magic_then_garbage.ply.gz"), "\x1f\x8b" + garbage));
-    const std::string good = read_bytes(write_gzip(dir.file("good.ply.gz"), kAsciiPly));
+    const std::string good = gzipped(kAsciiPly);
     expect_input_error(write_file(dir.file("truncated.ply.gz"), good.substr(0, good.size() / 2)), "truncated");
     std::string flipped = good;
     flipped[flipped.size() - 6] ^= 0x55;  // the CRC-32 trailer
@@ -555,13 +513,13 @@ TEST(GzipFile, CorruptOrTruncatedGzipIsAnInputError) {
     expect_input_error(write_file(dir.file("trailing.ply.gz"), good + "junk"), "trailing");
     expect_input_error(write_file(dir.file("empty.obj.gz"), ""));
     // Concatenated gzip members are one valid stream.
-    const std::string half1 = read_bytes(write_gzip(dir.file("a.gz"), std::string(kAsciiPly).substr(0, 100)));
-    const std::string half2 = read_bytes(write_gzip(dir.file("b.gz"), std::string(kAsciiPly).substr(100)));
+    const std::string half1 = gzipped(std::string(kAsciiPly).substr(0, 100));
+    const std::string half2 = gzipped(std::string(kAsciiPly).substr(100));
     expect_quad_and_triangle(load_scene(write_file(dir.file("members.ply.gz"), half1 + half2)));
 }
 
 TEST(SceneArgument, MissingFilesAndUnknownFormsAreInputErrors) {
-    TempDir dir;
+    TempDir dir("lsb_test_io");
     expect_input_error(dir.file("missing.ply"), "no such file");
     expect_input_error(dir.file("missing.obj.gz"), "no such file");
     fs::create_directories(dir.file("folder.obj"));
@@ -575,7 +533,7 @@ TEST(SceneArgument, MissingFilesAndUnknownFormsAreInputErrors) {
 // OBJ
 
 TEST(ObjReader, PositionsAndFanTriangulatedFaces) {
-    TempDir dir;
+    TempDir dir("lsb_test_io");
     const std::string obj =
         "# a quad and a triangle\n"
         "v 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nv 0.5 0.5 1.25\n"
@@ -587,11 +545,11 @@ TEST(ObjReader, PositionsAndFanTriangulatedFaces) {
     const Scene scene = load_scene(write_file(dir.file("tiny.obj"), obj));
     expect_quad_and_triangle(scene);
     EXPECT_EQ(scene.name, "tiny");
-    expect_quad_and_triangle(load_scene(write_gzip(dir.file("tiny.obj.gz"), obj)));
+    expect_quad_and_triangle(load_scene(write_file(dir.file("tiny.obj.gz"), gzipped(obj))));
 }
 
 TEST(ObjReader, LongExponentsWithinNineDigitsStillLoad) {
-    TempDir dir;
+    TempDir dir("lsb_test_io");
     const Scene scene = load_scene(write_file(dir.file("exponents.obj"), "v 0 0 0\nv 1e0 0 0\nv 0 1E-000000000000001 0\n"
                                                                         "v 1e-999999999 0 1\ng e12345678901\nf 1 2 3 4\n"));
     EXPECT_EQ(scene.vertices[2], Vec3(0, 0.1f, 0));
@@ -599,10 +557,8 @@ TEST(ObjReader, LongExponentsWithinNineDigitsStillLoad) {
 }
 
 TEST(ObjReader, MalformedFilesAreInputErrors) {
-    TempDir dir;
-    std::mt19937 rng(13);
-    std::string garbage(4096, '\0');
-    for (char& c : garbage) c = char(rng());
+    TempDir dir("lsb_test_io");
+    const std::string garbage = random_bytes(4096, 13);
     const std::pair<std::string, std::string> cases[] = {
         {"empty.obj", ""},
         {"no_faces.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\n"},

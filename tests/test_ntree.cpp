@@ -5,8 +5,8 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
-#include <cstring>
 #include <random>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -18,61 +18,26 @@
 #include "linespace/linespace_builder.h"
 #include "linespace/mask_atlas.h"
 #include "linespace/ntree_builder.h"
+#include "tests/support/bit_exact.h"
+#include "tests/support/test_scenes.h"
 
 #include <tbb/task_arena.h>
 
 namespace lsb {
 namespace {
 
+using namespace lsb::testing;
 using Rng = std::mt19937;
 
 float uniform(Rng& rng, float lo, float hi) { return std::uniform_real_distribution<float>(lo, hi)(rng); }
 Vec3 uniform_in(Rng& rng, const Aabb& b) {
     return {uniform(rng, b.lo.x, b.hi.x), uniform(rng, b.lo.y, b.hi.y), uniform(rng, b.lo.z, b.hi.z)};
 }
-Vec3 random_direction(Rng& rng) {
+/// A random vector in the unit ball, not too short: directions of every length.
+Vec3 random_vector(Rng& rng) {
     for (;;) {
         const Vec3 d(uniform(rng, -1, 1), uniform(rng, -1, 1), uniform(rng, -1, 1));
         if (dot(d, d) > 1e-4f && dot(d, d) <= 1.0f) return d;
-    }
-}
-
-void add_triangle(Scene& s, Vec3 a, Vec3 b, Vec3 c) {
-    const auto base = std::uint32_t(s.vertices.size());
-    s.vertices.insert(s.vertices.end(), {a, b, c});
-    s.indices.insert(s.indices.end(), {base, base + 1, base + 2});
-}
-
-void add_soup(Scene& s, Rng& rng, const Aabb& region, int count, float size) {
-    for (int i = 0; i < count; ++i) {
-        const Vec3 c = uniform_in(rng, region);
-        add_triangle(s, c + random_direction(rng) * size, c + random_direction(rng) * size,
-                     c + random_direction(rng) * size);
-    }
-}
-
-/// A closed UV sphere with shared vertices: watertight under the shared intersector.
-void add_closed_sphere_mesh(Scene& s, Vec3 center, float radius, int stacks, int slices) {
-    const auto base = std::uint32_t(s.vertices.size());
-    s.vertices.push_back(center + Vec3(0, radius, 0));
-    for (int i = 1; i < stacks; ++i) {
-        const float phi = 3.14159265f * float(i) / float(stacks);
-        for (int j = 0; j < slices; ++j) {
-            const float theta = 2.0f * 3.14159265f * float(j) / float(slices);
-            s.vertices.push_back(center + Vec3(std::sin(phi) * std::cos(theta), std::cos(phi),
-                                               std::sin(phi) * std::sin(theta)) * radius);
-        }
-    }
-    s.vertices.push_back(center - Vec3(0, radius, 0));
-    auto ring = [&](int i, int j) { return base + 1 + std::uint32_t((i - 1) * slices + (j % slices)); };
-    const std::uint32_t bottom = std::uint32_t(s.vertices.size() - 1);
-    for (int j = 0; j < slices; ++j) {
-        s.indices.insert(s.indices.end(), {base, ring(1, j + 1), ring(1, j)});
-        s.indices.insert(s.indices.end(), {bottom, ring(stacks - 1, j), ring(stacks - 1, j + 1)});
-        for (int i = 1; i + 1 < stacks; ++i) {
-            s.indices.insert(s.indices.end(), {ring(i, j), ring(i, j + 1), ring(i + 1, j)});
-            s.indices.insert(s.indices.end(), {ring(i, j + 1), ring(i + 1, j + 1), ring(i + 1, j)});
-        }
     }
 }
 
@@ -99,7 +64,7 @@ std::vector<float> cell_planes(const Aabb& root, int axis, int n) {
 std::vector<Ray> make_rays(const Scene& scene, Rng& rng, int count) {
     std::vector<Ray> rays;
     if (scene.bounds.is_empty()) {
-        for (int i = 0; i < count; ++i) rays.push_back({Vec3(uniform(rng, -1, 1)), 0.0f, random_direction(rng)});
+        for (int i = 0; i < count; ++i) rays.push_back({Vec3(uniform(rng, -1, 1)), 0.0f, random_vector(rng)});
         return rays;
     }
     const Aabb root = ntree_root_box(scene.bounds);
@@ -117,11 +82,11 @@ std::vector<Ray> make_rays(const Scene& scene, Rng& rng, int count) {
         Ray r;
         const int kind = i % 6;
         if (kind == 0) {  // from outside towards the scene
-            r.org = center + normalize(random_direction(rng)) * diag * uniform(rng, 0.6f, 2.0f);
+            r.org = center + normalize(random_vector(rng)) * diag * uniform(rng, 0.6f, 2.0f);
             r.dir = uniform_in(rng, scene.bounds) - r.org;
         } else if (kind == 1) {  // from inside the root
             r.org = uniform_in(rng, root);
-            r.dir = random_direction(rng);
+            r.dir = random_vector(rng);
         } else if (kind == 2) {  // on the root boundary: a face, an edge or a corner
             r.org = uniform_in(rng, root);
             const int fixed = 1 + i % 3;
@@ -129,18 +94,18 @@ std::vector<Ray> make_rays(const Scene& scene, Rng& rng, int count) {
                 const int a = (i / 3 + k) % 3;
                 r.org[a] = (rng() & 1) ? root.lo[a] : root.hi[a];
             }
-            r.dir = random_direction(rng);
+            r.dir = random_vector(rng);
         } else if (kind == 3) {  // on child-cell planes of the first two levels
             r.org = uniform_in(rng, root);
             for (int a = 0; a < 3; ++a)
                 if (rng() % 3 != 0) r.org[a] = pick(planes[a]);
-            r.dir = random_direction(rng);
+            r.dir = random_vector(rng);
         } else {  // axis-parallel, often inside a cell plane
-            r.org = (kind == 4) ? uniform_in(rng, root) : center + normalize(random_direction(rng)) * diag;
+            r.org = (kind == 4) ? uniform_in(rng, root) : center + normalize(random_vector(rng)) * diag;
             for (int a = 0; a < 3; ++a)
                 if (rng() % 2 == 0) r.org[a] = pick(planes[a]);
             const int zeros = 1 + int(rng() % 2);
-            r.dir = (kind == 4) ? random_direction(rng) : center - r.org + random_direction(rng) * (0.2f * diag);
+            r.dir = (kind == 4) ? random_vector(rng) : center - r.org + random_vector(rng) * (0.2f * diag);
             for (int k = 0; k < zeros; ++k) r.dir[(i + k) % 3] = 0.0f;
             if (r.dir.x == 0 && r.dir.y == 0 && r.dir.z == 0) r.dir.x = 1.0f;
         }
@@ -154,34 +119,33 @@ std::vector<Ray> make_rays(const Scene& scene, Rng& rng, int count) {
 std::vector<Case> make_cases() {
     std::vector<Case> cases;
     Rng rng(2016);
-    const Aabb unit{Vec3(-1), Vec3(1)};
     {
         Case c;
         c.name = "soup";
-        add_soup(c.scene, rng, unit, 400, 0.15f);
+        c.scene = triangle_soup(1, 400, 0.15f);
         cases.push_back(std::move(c));
     }
     {
         Case c;
         c.name = "closed mesh";
-        add_closed_sphere_mesh(c.scene, Vec3(0.1f, -0.2f, 0.05f), 0.9f, 12, 16);
-        add_soup(c.scene, rng, {Vec3(-0.3f), Vec3(0.3f)}, 40, 0.1f);
+        c.scene = uv_sphere(Vec3(0.1f, -0.2f, 0.05f), 0.9f, 12, 16);
+        append(c.scene, triangle_soup(2, 40, 0.1f, {Vec3(-0.3f), Vec3(0.3f)}));
         c.rays_from_inside_must_hit = true;
         cases.push_back(std::move(c));
     }
     {
         Case c;
         c.name = "triangles and spheres";
-        add_soup(c.scene, rng, unit, 150, 0.2f);
-        for (int i = 0; i < 120; ++i) c.scene.spheres.push_back({uniform_in(rng, unit), uniform(rng, 0.01f, 0.15f)});
+        c.scene = triangle_soup(3, 150, 0.2f);
+        append(c.scene, random_spheres(9, 120, 0.15f));
         cases.push_back(std::move(c));
     }
     {
         Case c;
         c.name = "clusters";  // dense corners, empty middle: where the line space skips
-        add_soup(c.scene, rng, {Vec3(-1), Vec3(-0.8f)}, 150, 0.03f);
-        add_soup(c.scene, rng, {Vec3(0.8f), Vec3(1)}, 150, 0.03f);
-        add_soup(c.scene, rng, {Vec3(0.8f, -1, -1), Vec3(1, -0.8f, -0.8f)}, 30, 0.03f);
+        c.scene = triangle_soup(4, 150, 0.03f, {Vec3(-1), Vec3(-0.8f)});
+        append(c.scene, triangle_soup(5, 150, 0.03f, {Vec3(0.8f), Vec3(1)}));
+        append(c.scene, triangle_soup(6, 30, 0.03f, {Vec3(0.8f, -1, -1), Vec3(1, -0.8f, -0.8f)}));
         for (int i = 0; i < 20; ++i) c.scene.spheres.push_back({uniform_in(rng, {Vec3(-1, 0.8f, 0.8f), Vec3(-0.8f, 1, 1)}), 0.02f});
         cases.push_back(std::move(c));
     }
@@ -198,8 +162,8 @@ std::vector<Case> make_cases() {
     {
         Case c;
         c.name = "far from the origin";  // two clusters in opposite corners of [1000, 1001]^3
-        add_soup(c.scene, rng, {Vec3(1000.0f), Vec3(1000.3f)}, 100, 0.05f);
-        add_soup(c.scene, rng, {Vec3(1000.7f), Vec3(1001.0f)}, 100, 0.05f);
+        c.scene = triangle_soup(7, 100, 0.05f, {Vec3(1000.0f), Vec3(1000.3f)});
+        append(c.scene, triangle_soup(8, 100, 0.05f, {Vec3(1000.7f), Vec3(1001.0f)}));
         cases.push_back(std::move(c));
     }
     {
@@ -221,7 +185,7 @@ std::vector<Case> make_cases() {
         c.scene.finalize();
         if (c.rays_from_inside_must_hit) {
             for (int i = 0; i < 300; ++i)
-                c.rays.push_back({Vec3(0.1f, -0.2f, 0.05f) + random_direction(rng) * 0.3f, 0.0f, random_direction(rng)});
+                c.rays.push_back({Vec3(0.1f, -0.2f, 0.05f) + random_vector(rng) * 0.3f, 0.0f, random_vector(rng)});
             c.inside_rays = c.rays.size();
         }
         const auto more = make_rays(c.scene, rng, 1200);
@@ -235,43 +199,18 @@ const std::vector<Case>& cases() {
     return all;
 }
 
-struct Reference {
-    std::vector<Hit> hits;
-    std::vector<std::uint8_t> occluded;
-};
-
-Reference trace(const Accel& accel, const std::vector<Ray>& rays, TraceCounters* counters = nullptr) {
-    Reference out;
-    out.hits.resize(rays.size());
-    out.occluded.resize(rays.size());
-    accel.intersect(rays, out.hits, counters);
-    accel.occluded(rays, out.occluded, counters);
-    return out;
-}
-
-bool same_bits(float a, float b) { return std::memcmp(&a, &b, sizeof a) == 0; }
-
-void expect_identical(const Reference& ref, const Reference& got, const std::vector<Ray>& rays, const std::string& what) {
-    int reported = 0;
-    for (std::size_t i = 0; i < rays.size() && reported < 5; ++i) {
-        const bool same = ref.hits[i].prim == got.hits[i].prim && same_bits(ref.hits[i].t, got.hits[i].t) &&
-                          ref.occluded[i] == got.occluded[i];
-        if (same) continue;
-        const Ray& r = rays[i];
-        ADD_FAILURE() << what << " ray " << i << " org (" << r.org.x << "," << r.org.y << "," << r.org.z << ") dir ("
-                      << r.dir.x << "," << r.dir.y << "," << r.dir.z << ") [" << r.tnear << "," << r.tfar
-                      << "]: reference prim " << ref.hits[i].prim << " t " << ref.hits[i].t << " occluded "
-                      << int(ref.occluded[i]) << ", got prim " << got.hits[i].prim << " t " << got.hits[i].t
-                      << " occluded " << int(got.occluded[i]);
-        ++reported;
-    }
+/// The case of that name, for the tests that need its particular layout.
+const Case& ntree_case(const std::string& name) {
+    for (const Case& c : cases())
+        if (c.name == name) return c;
+    throw std::invalid_argument("test_ntree: no case '" + name + "'");
 }
 
 TEST(NTree, AgreesBitForBitWithBruteForce) {
     for (const Case& c : cases()) {
         auto brute = make_bruteforce_accel();
         brute->build(c.scene, {});
-        const Reference ref = trace(*brute, c.rays);
+        const Answers ref = trace_answers(*brute, c.rays);
         for (std::size_t i = 0; i < c.inside_rays; ++i) ASSERT_TRUE(ref.hits[i].found()) << c.name << " leaks";
         for (int n : {2, 3, 4, 7}) {
             for (int d : {1, 2, 3}) {
@@ -281,8 +220,8 @@ TEST(NTree, AgreesBitForBitWithBruteForce) {
                         accel->build(c.scene, {});
                         const std::string what = c.name + " " + accel->spec() + " leaf>" + std::to_string(leaf);
                         TraceCounters counters;
-                        expect_identical(ref, trace(*accel, c.rays), c.rays, what);
-                        expect_identical(ref, trace(*accel, c.rays, &counters), c.rays, what + " (counting)");
+                        expect_bit_exact(ref, trace_answers(*accel, c.rays), c.rays, what);
+                        expect_bit_exact(ref, trace_answers(*accel, c.rays, &counters), c.rays, what + " (counting)");
                         if (c.scene.prim_count() > 0 && c.name != "degenerate only") {
                             EXPECT_GT(counters.node_visits, 0u) << what;
                         }
@@ -344,21 +283,20 @@ TEST(NTreeBuilder, FlattenedTreeIsConsistent) {
 }
 
 TEST(LineSpace, SkipsEmptyShaftsWhereTheSceneLeavesSpace) {
-    const Case& c = cases()[3];
-    ASSERT_EQ(c.name, "clusters");
+    const Case& c = ntree_case("clusters");
     for (int n : {3, 4, 7}) {
         for (int d : {1, 2, 3}) {
             auto accel = make_ntree_accel(n, d, true);
             accel->build(c.scene, {});
             TraceCounters counters;
-            trace(*accel, c.rays, &counters);
+            trace_answers(*accel, c.rays, &counters);
             EXPECT_GT(counters.ls_lookups, 0u) << accel->spec();
             EXPECT_GT(counters.ls_skips, 0u) << accel->spec();
             // Skips save work: fewer nodes and primitive tests than without the line space.
             auto plain = make_ntree_accel(n, d, false);
             plain->build(c.scene, {});
             TraceCounters plain_counters;
-            trace(*plain, c.rays, &plain_counters);
+            trace_answers(*plain, c.rays, &plain_counters);
             EXPECT_LE(counters.prim_tests, plain_counters.prim_tests) << accel->spec();
             EXPECT_LT(counters.node_visits, plain_counters.node_visits) << accel->spec();
         }
@@ -369,13 +307,12 @@ TEST(LineSpace, FarFromTheOriginTheSkipIsOnlyUsedWhereItIsProvablySafe) {
     // |origin| + |root box| is about 2000 here, so the error bound of a float point is about
     // 2000 * 32 ulp = 0.004: the 1/16-cell atlas margin covers three of them in the root's
     // children for N = 2 (cells of 0.5) but not for N = 7 (cells of 0.14).
-    const Case& c = cases()[5];
-    ASSERT_EQ(c.name, "far from the origin");
+    const Case& c = ntree_case("far from the origin");
     for (int n : {2, 7}) {
         auto accel = make_ntree_accel(n, 3, true);
         accel->build(c.scene, {});
         TraceCounters counters;
-        trace(*accel, c.rays, &counters);
+        trace_answers(*accel, c.rays, &counters);
         if (n == 2) {
             EXPECT_GT(counters.ls_lookups, 0u);
         } else {
@@ -395,7 +332,7 @@ TEST(NTree, ReportsSpecCountersAndMemoryByPart) {
     EXPECT_EQ(accel->spec(), "linespace:N=9,d=3");
     EXPECT_EQ(make_ntree_accel(9, 3, true, kDefaultMaxLeafPrims, 10)->spec(), "linespace:N=9,d=3,share=10");
     EXPECT_EQ(make_ntree_accel(9, 3, false)->spec(), "ntree:N=9,d=3");
-    const Scene& scene = cases()[0].scene;
+    const Scene& scene = ntree_case("soup").scene;
     accel->build(scene, {});
     // The atlas is set-up data: freed once the line spaces are built, not reported.
     const MemoryReport m = accel->memory();
@@ -417,7 +354,7 @@ TEST(NTree, ReportsSpecCountersAndMemoryByPart) {
 }
 
 TEST(NTree, MemoryBudgetRefusesWithTheEstimate) {
-    const Scene& scene = cases()[0].scene;
+    const Scene& scene = ntree_case("soup").scene;
     BuildOptions options;
     options.memory_budget_bytes = 100000;  // below the N = 8 mask atlas alone (3.9 MB)
     auto ls = make_ntree_accel(8, 3, true);
@@ -439,7 +376,7 @@ TEST(NTree, MemoryBudgetRefusesWithTheEstimate) {
 }
 
 TEST(NTree, MemoryBudgetChargesTheAtlasAndTheShareAtTheSetUpPeak) {
-    const Scene& scene = cases()[0].scene;
+    const Scene& scene = ntree_case("soup").scene;
     BuildOptions options;
     options.memory_budget_bytes = 100000;  // below the N = 8 atlas, which is held while the share is built
     EXPECT_THROW(make_ntree_accel(8, 3, true, kDefaultMaxLeafPrims, 10)->build(scene, options), InputError);
@@ -471,7 +408,7 @@ TEST(LineSpaceShare, AgreesBitForBitWithBruteForce) {
     for (const Case& c : cases()) {
         auto brute = make_bruteforce_accel();
         brute->build(c.scene, {});
-        const Reference ref = trace(*brute, c.rays);
+        const Answers ref = trace_answers(*brute, c.rays);
         for (int n : {3, 4, 7}) {
             for (int d : {2, 3}) {
                 for (std::uint32_t leaf : {1u, kDefaultMaxLeafPrims}) {
@@ -480,8 +417,8 @@ TEST(LineSpaceShare, AgreesBitForBitWithBruteForce) {
                         accel->build(c.scene, {});
                         const std::string what = c.name + " " + accel->spec() + " leaf>" + std::to_string(leaf);
                         TraceCounters counters;
-                        expect_identical(ref, trace(*accel, c.rays), c.rays, what);
-                        expect_identical(ref, trace(*accel, c.rays, &counters), c.rays, what + " (counting)");
+                        expect_bit_exact(ref, trace_answers(*accel, c.rays), c.rays, what);
+                        expect_bit_exact(ref, trace_answers(*accel, c.rays, &counters), c.rays, what + " (counting)");
                         EXPECT_LE(counters.ls_skips, counters.ls_lookups) << what;
                     }
                 }
@@ -550,7 +487,7 @@ TEST(LineSpaceShare, SelectionDoesNotDependOnTheThreadCount) {
         EXPECT_EQ(one.bits, two.bits) << what;
     });
     // And through the Accel: same memory and the same answers and counters.
-    const Case& c = cases()[3];
+    const Case& c = ntree_case("clusters");
     for (int share : kShares) {
         auto a = make_ntree_accel(4, 3, true, 1, share), b = make_ntree_accel(4, 3, true, 1, share);
         build_accel(*a, c.scene, BuildOptions{1, 0});
@@ -558,8 +495,8 @@ TEST(LineSpaceShare, SelectionDoesNotDependOnTheThreadCount) {
         const MemoryReport ma = a->memory(), mb = b->memory();
         ASSERT_EQ(ma.parts, mb.parts) << a->spec();
         TraceCounters ca, cb;
-        const Reference ra = trace(*a, c.rays, &ca), rb = trace(*b, c.rays, &cb);
-        expect_identical(ra, rb, c.rays, a->spec() + " built with 1 and 2 threads");
+        const Answers ra = trace_answers(*a, c.rays, &ca), rb = trace_answers(*b, c.rays, &cb);
+        expect_bit_exact(ra, rb, c.rays, a->spec() + " built with 1 and 2 threads");
         EXPECT_EQ(ca.ls_lookups, cb.ls_lookups) << a->spec();
         EXPECT_EQ(ca.ls_skips, cb.ls_skips) << a->spec();
         EXPECT_EQ(ca.node_visits, cb.node_visits) << a->spec();
@@ -567,30 +504,29 @@ TEST(LineSpaceShare, SelectionDoesNotDependOnTheThreadCount) {
 }
 
 TEST(LineSpaceShare, ATinyShareStoresNothingAndTracesAsThePlainNTree) {
-    const Case& c = cases()[0];
+    const Case& c = ntree_case("soup");
     auto brute = make_bruteforce_accel();
     brute->build(c.scene, {});
-    const Reference ref = trace(*brute, c.rays);
+    const Answers ref = trace_answers(*brute, c.rays);
     auto accel = make_ntree_accel(7, 2, true, kDefaultMaxLeafPrims, 1);
     accel->build(c.scene, {});
     const MemoryReport m = accel->memory();
     ASSERT_EQ(part(m, "line-space bits"), 0u) << "1 % of this tree should not fit one N = 7 line space";
     EXPECT_EQ(part(m, "line-space index"), 0u);
     TraceCounters counters;
-    expect_identical(ref, trace(*accel, c.rays, &counters), c.rays, accel->spec());
+    expect_bit_exact(ref, trace_answers(*accel, c.rays, &counters), c.rays, accel->spec());
     EXPECT_EQ(counters.ls_lookups, 0u);
     EXPECT_EQ(counters.ls_skips, 0u);
     auto plain = make_ntree_accel(7, 2, false);
     plain->build(c.scene, {});
     TraceCounters plain_counters;
-    trace(*plain, c.rays, &plain_counters);
+    trace_answers(*plain, c.rays, &plain_counters);
     EXPECT_EQ(counters.node_visits, plain_counters.node_visits);
     EXPECT_EQ(counters.prim_tests, plain_counters.prim_tests);
 }
 
 TEST(LineSpaceShare, AModerateShareStillSkipsWhereTheSceneLeavesSpace) {
-    const Case& c = cases()[3];
-    ASSERT_EQ(c.name, "clusters");
+    const Case& c = ntree_case("clusters");
     // Trees large enough for a quarter to hold some line spaces (one is 4.5 KB at N = 7).
     const struct {
         int n, d;
@@ -604,13 +540,13 @@ TEST(LineSpaceShare, AModerateShareStillSkipsWhereTheSceneLeavesSpace) {
         EXPECT_LE(part(m, "line-space bits") + part(m, "line-space index"),
                   (part(m, "nodes") + part(m, "primitive ids")) * kModerateShare / 100) << accel->spec();
         TraceCounters counters;
-        trace(*accel, c.rays, &counters);
+        trace_answers(*accel, c.rays, &counters);
         EXPECT_GT(counters.ls_lookups, 0u) << accel->spec();
         EXPECT_GT(counters.ls_skips, 0u) << accel->spec();
         auto plain = make_ntree_accel(n, d, false, leaf);
         plain->build(c.scene, {});
         TraceCounters plain_counters;
-        trace(*plain, c.rays, &plain_counters);
+        trace_answers(*plain, c.rays, &plain_counters);
         EXPECT_LT(counters.node_visits, plain_counters.node_visits) << accel->spec();
     }
 }

@@ -6,8 +6,9 @@
 #include "baselines/octree.h"
 #include "baselines/octree_accel.h"
 #include "baselines/octree_builder.h"
-#include "tests/bruteforce_comparison.h"
 #include "core/error.h"
+#include "tests/support/bit_exact.h"
+#include "tests/support/test_scenes.h"
 
 namespace lsb {
 namespace {
@@ -87,7 +88,7 @@ TEST(Octree, RaysFromInsideAClosedMeshAllHit) {
     const Scene ball = icosphere(3, Vec3(0.0f), 1.0f);
     for (int depth : {1, 3, 6}) {
         for (const Scene* s : {&cube, &ball}) {
-            const auto rays = rays_from_inside(5, s->bounds.lo * 0.6f, s->bounds.hi * 0.6f, 800);
+            const auto rays = rays_from_inside(5, 800, s->bounds.lo * 0.6f, s->bounds.hi * 0.6f);
             auto tree = make_octree_accel(depth, 2);
             EXPECT_EQ(build_and_compare(*tree, *s, rays), int(rays.size())) << tree->spec() << " on " << s->name;
         }
@@ -99,7 +100,7 @@ TEST(Octree, MatchesBruteForceWithGeometryOnSplitPlanes) {
     for (int depth : {2, 3, 6}) {
         const Planes planes = planes_of(frame, depth);
         std::vector<Vec3> targets;
-        const Scene s = with_geometry_on_planes(frame, planes.axis, std::uint32_t(depth), targets);
+        const Scene s = with_geometry_on_planes(frame, std::uint32_t(depth), planes.axis, targets);
         ASSERT_TRUE(s.bounds.lo == frame.bounds.lo && s.bounds.hi == frame.bounds.hi) << "the nodes must not move";
         ASSERT_GT(s.prim_count(), frame.prim_count() + 10);
         std::vector<Vec3> corners = octree_corners(s, depth, 3);

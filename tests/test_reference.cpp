@@ -11,16 +11,17 @@
 #include <cstring>
 
 using namespace lsb;
+using namespace lsb::testing;
 
 namespace {
 
-Scene mixed_scene() {
-    Scene s = test_scenes::icosphere(2, Vec3(0.5f, 0.5f, 0.5f), 0.3f);
-    const Scene soup = test_scenes::triangle_soup(200, 0.06f, 21);
-    const auto base = std::uint32_t(s.vertices.size());
-    s.vertices.insert(s.vertices.end(), soup.vertices.begin(), soup.vertices.end());
-    for (std::uint32_t i : soup.indices) s.indices.push_back(base + i);
-    test_scenes::add_random_spheres(s, 60, 0.04f, 22);
+/// What both references trace: an icosphere among triangles and spheres in the unit cube, with
+/// the default views and lights.
+Scene reference_scene() {
+    Scene s = icosphere(2, Vec3(0.5f, 0.5f, 0.5f), 0.3f);
+    append(s, triangle_soup(21, 200, 0.06f, kUnitCube));
+    append(s, random_spheres(22, 60, 0.04f, kUnitCube));
+    s = finalized(std::move(s), "icosphere, soup and spheres");
     s.add_default_views_and_lights();
     return s;
 }
@@ -64,7 +65,7 @@ Mismatches compare_all(const Scene& scene, const Accel& a, const Accel& ref, con
 }  // namespace
 
 TEST(Reference, BruteforceAgreesWithEmbreeOnRecordedBatches) {
-    const Scene scene = mixed_scene();
+    const Scene scene = reference_scene();
     auto bf = make_bruteforce_accel();
     auto em = make_embree_accel();
     build_accel(*bf, scene, {2, 0});
@@ -80,7 +81,7 @@ TEST(Reference, BruteforceAgreesWithEmbreeOnRecordedBatches) {
 }
 
 TEST(Reference, RecordingIsDeterministicAndThreadCountIndependent) {
-    const Scene scene = mixed_scene();
+    const Scene scene = reference_scene();
     auto bf = make_bruteforce_accel();
     build_accel(*bf, scene, {2, 0});
     auto record = [&](int threads) {
@@ -98,7 +99,7 @@ TEST(Reference, RecordingIsDeterministicAndThreadCountIndependent) {
 }
 
 TEST(Reference, SecondaryRaysDoNotRehitTheirOwnSurface) {
-    const Scene scene = test_scenes::icosphere(3, Vec3(0), 1.0f);
+    const Scene scene = icosphere(3, Vec3(0), 1.0f);
     auto bf = make_bruteforce_accel();
     build_accel(*bf, scene, {2, 0});
     const auto trace = [&](std::span<const Ray> r, std::span<Hit> h) { trace_closest_compact(*bf, r, 2, h, nullptr); };

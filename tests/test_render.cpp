@@ -1,17 +1,15 @@
 // lsbench render and its PNG writer: the file is a PNG any reader opens, with our pixels.
 #include <gtest/gtest.h>
-#include <unistd.h>
 #include <zlib.h>
 
 #include <filesystem>
-#include <fstream>
-#include <iterator>
 #include <string>
 #include <vector>
 
 #include "harness/commands.h"
 #include "core/error.h"
 #include "harness/png_writer.h"
+#include "tests/support/temp_files.h"
 
 namespace {
 
@@ -54,11 +52,6 @@ std::vector<std::uint8_t> inflate_all(const std::vector<std::uint8_t>& packed, s
     return raw;
 }
 
-std::vector<std::uint8_t> read_file(const fs::path& p) {
-    std::ifstream in(p, std::ios::binary);
-    return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
-}
-
 TEST(PngWriter, RoundTripsSignatureHeaderAndPixels) {
     const int w = 5, h = 3;
     std::vector<std::uint8_t> rgb(w * h * 3);
@@ -97,17 +90,13 @@ TEST(PngWriter, RefusesPixelsThatDoNotMatchTheSize) {
 
 class RenderCommand : public ::testing::Test {
 protected:
-    void SetUp() override {
-        dir_ = fs::temp_directory_path() / ("lsb_test_render_" + std::to_string(::getpid()));
-        fs::create_directories(dir_);
-    }
-    void TearDown() override { fs::remove_all(dir_); }
-    fs::path dir_;
+    lsb::testing::TempDir dir_{"lsb_test_render"};
 };
 
 /// The image part of a written PNG: IHDR size, and the pixels (filter bytes dropped).
 std::vector<std::uint8_t> pixels_of(const fs::path& p, int res) {
-    const std::vector<Chunk> chunks = read_chunks(read_file(p));
+    const std::string file = lsb::testing::read_file(p);
+    const std::vector<Chunk> chunks = read_chunks({file.begin(), file.end()});
     EXPECT_GE(chunks.size(), 3u);
     EXPECT_EQ(be32(chunks.at(0).data, 0), std::uint32_t(res));
     EXPECT_EQ(be32(chunks.at(0).data, 4), std::uint32_t(res));

@@ -2,11 +2,7 @@
 // appends row by row; an interrupted sweep resumed with --resume ends with the same rows as
 // an uninterrupted one; a structure that refuses is a "failed" row, not the end of the sweep.
 #include <gtest/gtest.h>
-#include <fcntl.h>
 #include <signal.h>
-#include <spawn.h>
-#include <sys/wait.h>
-#include <unistd.h>
 
 #include <chrono>
 #include <filesystem>
@@ -18,13 +14,13 @@
 #include <thread>
 #include <vector>
 
-#include "harness/commands.h"
 #include "core/error.h"
+#include "harness/commands.h"
 #include "harness/results_csv.h"
-#include "tests/support/results_rows.h"
 #include "harness/sweep_plan.h"
-
-extern char** environ;
+#include "tests/support/lsbench_process.h"
+#include "tests/support/results_rows.h"
+#include "tests/support/temp_files.h"
 
 namespace {
 
@@ -147,6 +143,8 @@ TEST(SweepPlan, ShippedPlansParse) {
 
 using lsb::testing::CsvRow;
 using lsb::testing::read_rows;
+using lsb::testing::spawn_lsbench;
+using lsb::testing::wait_exit;
 
 /// The columns a rerun must reproduce exactly (times, memory and dates may differ).
 std::vector<std::string> deterministic(const CsvRow& r) {
@@ -177,14 +175,9 @@ constexpr const char* kObj =
 class SweepRun : public ::testing::Test {
 protected:
     void SetUp() override {
-        dir_ = fs::temp_directory_path() / ("lsb_test_sweep_" + std::to_string(::getpid()) + "_" +
-                                            ::testing::UnitTest::GetInstance()->current_test_info()->name());
-        fs::remove_all(dir_);
-        fs::create_directories(dir_);
         scene_ = (dir_ / "box on ground.obj").string();  // a path with a space, on purpose
         std::ofstream(scene_) << kObj;
     }
-    void TearDown() override { fs::remove_all(dir_); }
 
     std::string write_plan(const std::string& body) const {
         const std::string path = (dir_ / "plan.csv").string();
@@ -195,7 +188,7 @@ protected:
         return "\"" + scene_ + "\"," + accel + "," + batches + ",24,2," + std::to_string(view) + "," + budget + "\n";
     }
 
-    fs::path dir_;
+    lsb::testing::TempDir dir_{"lsb_test_sweep"};
     std::string scene_;
 };
 
@@ -274,30 +267,6 @@ TEST_F(SweepRun, BadPlanIsRefusedBeforeAnyWork) {
         EXPECT_NE(std::string(e.what()).find("line 3"), std::string::npos) << e.what();
     }
     EXPECT_FALSE(fs::exists(dir_ / "out")) << "nothing written before the plan is checked";
-}
-
-/// Starts `lsbench` with `args`, its output to `log`; returns the child's pid.
-pid_t spawn_lsbench(const std::vector<std::string>& args, const std::string& log) {
-    std::vector<std::string> argv_s = {LSB_LSBENCH};
-    argv_s.insert(argv_s.end(), args.begin(), args.end());
-    std::vector<char*> argv;
-    for (auto& a : argv_s) argv.push_back(a.data());
-    argv.push_back(nullptr);
-    posix_spawn_file_actions_t actions;
-    posix_spawn_file_actions_init(&actions);
-    posix_spawn_file_actions_addopen(&actions, 1, log.c_str(), O_WRONLY | O_CREAT | O_APPEND, 0644);
-    posix_spawn_file_actions_adddup2(&actions, 1, 2);
-    pid_t pid = -1;
-    const int rc = posix_spawn(&pid, argv[0], &actions, nullptr, argv.data(), environ);
-    posix_spawn_file_actions_destroy(&actions);
-    EXPECT_EQ(rc, 0) << "cannot start " << LSB_LSBENCH;
-    return pid;
-}
-
-int wait_exit(pid_t pid) {
-    int status = 0;
-    ::waitpid(pid, &status, 0);
-    return WIFEXITED(status) ? WEXITSTATUS(status) : -WTERMSIG(status);
 }
 
 TEST_F(SweepRun, KilledSweepResumedGivesTheRowsOfAnUninterruptedOne) {

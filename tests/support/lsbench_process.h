@@ -1,16 +1,11 @@
 #pragma once
-// Runs the lsbench binary (path in the LSB_LSBENCH compile definition) as a user would, for
-// the CLI-level tests: exit status, stdout and stderr of one command line.
+// Runs programs as a user would, for the CLI-level tests: exit status, stdout and stderr of
+// one command line. lsbench is the binary in the LSB_LSBENCH compile definition.
 #include <gtest/gtest.h>
-#include <sys/wait.h>
-#include <unistd.h>
+#include <sys/types.h>
 
-#include <array>
-#include <cstdio>
-#include <filesystem>
-#include <fstream>
-#include <sstream>
 #include <string>
+#include <vector>
 
 namespace lsb::testing {
 
@@ -19,35 +14,25 @@ struct CliResult {
     std::string out, err;
 };
 
-/// `args` go through the shell as written (quote what needs quoting).
-inline CliResult lsbench(const std::string& args) {
-    namespace fs = std::filesystem;
-    const fs::path err_file = fs::temp_directory_path() / ("lsb_cli_err_" + std::to_string(::getpid()));
-    const std::string cmd = std::string(LSB_LSBENCH) + " " + args + " 2>" + err_file.string();
-    CliResult r;
-    FILE* p = popen(cmd.c_str(), "r");
-    std::array<char, 4096> buf{};
-    while (std::fgets(buf.data(), int(buf.size()), p)) r.out += buf.data();
-    const int st = pclose(p);
-    r.status = WIFEXITED(st) ? WEXITSTATUS(st) : 128 + WTERMSIG(st);
-    std::ifstream in(err_file);
-    std::stringstream ss;
-    ss << in.rdbuf();
-    r.err = ss.str();
-    fs::remove(err_file);
-    return r;
+/// Runs `command` through the shell (quote what needs quoting).
+CliResult run_command(const std::string& command);
+
+/// lsbench with `args`, through the shell as written.
+inline CliResult lsbench(const std::string& args) { return run_command(std::string(LSB_LSBENCH) + " " + args); }
+
+/// Starts `argv` (argv[0] a path) without waiting, stdout and stderr appended to `log`;
+/// returns the child's pid.
+pid_t spawn_program(const std::vector<std::string>& argv, const std::string& log);
+/// Waits for `pid`: its exit status, or minus the signal that ended it.
+int wait_exit(pid_t pid);
+/// spawn_program of lsbench with `args`.
+inline pid_t spawn_lsbench(std::vector<std::string> args, const std::string& log) {
+    args.insert(args.begin(), LSB_LSBENCH);
+    return spawn_program(args, log);
 }
 
 /// Status 2, and stderr ends with one error line "lsbench: error: ..." naming `needle`
 /// (progress lines may come before it).
-inline void expect_input_error(const CliResult& r, const std::string& needle) {
-    EXPECT_EQ(r.status, 2) << r.err;
-    ASSERT_FALSE(r.err.empty());
-    ASSERT_EQ(r.err.back(), '\n') << r.err;
-    const auto start = r.err.rfind('\n', r.err.size() - 2);
-    const std::string last = r.err.substr(start == std::string::npos ? 0 : start + 1);
-    EXPECT_EQ(last.rfind("lsbench: error: ", 0), 0u) << r.err;
-    EXPECT_NE(last.find(needle), std::string::npos) << "expected '" << needle << "' in: " << r.err;
-}
+void expect_input_error(const CliResult& r, const std::string& needle);
 
 }  // namespace lsb::testing
