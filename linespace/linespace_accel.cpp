@@ -3,8 +3,6 @@
 #include "linespace/linespace_accel.h"
 
 #include <stdexcept>
-#include <cstdlib>
-#include <string_view>
 
 #include "core/error.h"
 #include "linespace/linespace_builder.h"
@@ -14,20 +12,6 @@
 
 namespace lsb {
 namespace {
-
-/// Deliberate breakage for the CI gate's own tests (tests/test_ci_gate.cpp), chosen by the
-/// environment at build time so the traversal is untouched: `linespace-full` marks every
-/// stored shaft non-empty (exact, but no skips: the counters regress), `linespace-inverted`
-/// flips every stored bit (wrong skips: mismatches against Embree).
-void inject_fault(LineSpaces& ls) {
-    const char* fault = std::getenv("LSB_FAULT_INJECTION");
-    if (!fault) return;
-    const std::string_view f(fault);
-    if (f == "linespace-full")
-        for (auto& w : ls.bits) w = ~std::uint64_t(0);
-    else if (f == "linespace-inverted")
-        for (auto& w : ls.bits) w = ~w;
-}
 
 class NTreeAccel final : public Accel {
 public:
@@ -59,7 +43,6 @@ public:
             if (share_ != 0) check_share_budget(tree_, share_, spec(), budget);
             const MaskAtlas atlas(n_);  // set-up data only (section 3.3): the lookups never read it
             line_spaces_ = build_line_spaces(tree_, atlas, share_);
-            inject_fault(line_spaces_);
         }
     }
 

@@ -2,18 +2,23 @@
 # helpers of tests/support/.
 include(GoogleTest)
 
+# lsbench whose `linespace` corrupts its line spaces on demand (support/faulty_lsbench.cpp):
+# the broken traversal that the CI gate's and the exit status's tests must catch.
+add_executable(lsbench_faulty support/faulty_lsbench.cpp)
+target_link_libraries(lsbench_faulty PRIVATE lsb_harness)
+
 add_library(lsb_test_support STATIC support/test_scenes.cpp support/bit_exact.cpp support/temp_files.cpp
             support/lsbench_process.cpp)
 target_link_libraries(lsb_test_support PUBLIC lsb_core lsb_baselines GTest::gtest ZLIB::ZLIB)
 target_compile_definitions(lsb_test_support PUBLIC LSB_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
-                           LSB_LSBENCH="$<TARGET_FILE:lsbench>")
+                           LSB_LSBENCH="$<TARGET_FILE:lsbench>" LSB_LSBENCH_FAULTY="$<TARGET_FILE:lsbench_faulty>")
 
 file(GLOB LSB_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.cpp)
 foreach(src ${LSB_TEST_SOURCES})
   get_filename_component(name ${src} NAME_WE)
   add_executable(${name} ${src})
   target_link_libraries(${name} PRIVATE lsb_harness lsb_test_support GTest::gtest_main ZLIB::ZLIB)
-  add_dependencies(${name} lsbench)
+  add_dependencies(${name} lsbench lsbench_faulty)
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES ENVIRONMENT "LSB_SCENE_DIR=${PROJECT_SOURCE_DIR}/scenes")
 endforeach()
 

@@ -1,47 +1,67 @@
-// The CI gate (scripts/ci-gate) fails on a broken traversal: wrong line-space skips give
-// mismatches against Embree, lost skips make the cost counters regress past the baseline.
+// The CI gate (scripts/ci-gate) fails on a broken traversal, and says why: wrong line-space
+// skips give mismatches against Embree, lost skips make the cost counters regress past the
+// baseline. The broken traversal is lsbench_faulty's (tests/support/faulty_lsbench.cpp); the
+// baseline and the healthy run are the shipped lsbench's.
 #include <gtest/gtest.h>
-#include <sys/wait.h>
-#include <unistd.h>
 
-#include <cstdlib>
-#include <filesystem>
-#include <fstream>
+#include <memory>
+#include <regex>
 #include <string>
 
-namespace fs = std::filesystem;
+#include "tests/support/lsbench_process.h"
+#include "tests/support/temp_files.h"
 
 namespace {
 
-struct CiGate : ::testing::Test {
-    static inline fs::path dir;
-    static void SetUpTestSuite() {
-        dir = fs::temp_directory_path() / ("lsb_gate_" + std::to_string(::getpid()));
-        fs::create_directories(dir);
-        std::ofstream plan(dir / "plan.csv");
-        plan << "scene,accel,batches,res,bounces,view\n"
-             << "sphereflake:3,\"linespace:N=4,d=3\",all,48,2,0\n";
-        plan.close();
-        ASSERT_EQ(gate("", "--refresh-baseline"), 0);  // the healthy structure is the baseline
-    }
-    static void TearDownTestSuite() { fs::remove_all(dir); }
+using namespace lsb::testing;
 
-    /// Exit status of scripts/ci-gate on the one-row plan, with an optional fault injected.
-    static int gate(const std::string& fault, const std::string& extra = "") {
-        const std::string env = fault.empty() ? "" : "LSB_FAULT_INJECTION=" + fault + " ";
-        const std::string cmd = env + "python3 " LSB_SOURCE_DIR "/scripts/ci-gate --lsbench " LSB_LSBENCH +
-                                std::string(" --plan ") + (dir / "plan.csv").string() + " --baseline " +
-                                (dir / "baseline.csv").string() + " --repetitions 1 --min-time 0.01 " + extra +
-                                " >" + (dir / "gate.log").string() + " 2>&1";
-        const int st = std::system(cmd.c_str());
-        return WIFEXITED(st) ? WEXITSTATUS(st) : -1;
+struct CiGate : ::testing::Test {
+    static inline std::unique_ptr<TempDir> dir;
+    static void SetUpTestSuite() {
+        dir = std::make_unique<TempDir>("lsb_gate");
+        write_file(*dir / "plan.csv", "scene,accel,batches,res,bounces,view\n"
+                                      "sphereflake:3,\"linespace:N=4,d=3\",all,48,2,0\n");
+        const CliResult refresh = gate(LSB_LSBENCH, "--refresh-baseline");  // the healthy structure is the baseline
+        ASSERT_EQ(refresh.status, 0) << refresh.out << refresh.err;
+    }
+    static void TearDownTestSuite() { dir.reset(); }
+
+    /// scripts/ci-gate on the one-row plan with `lsbench` (the binary's path), in `environment`;
+    /// the sweep goes to a folder of its own in `dir` (a failing gate keeps it).
+    static CliResult gate(const std::string& lsbench, const std::string& extra = "", const std::string& environment = "") {
+        static int runs = 0;
+        const std::string out = (*dir / ("sweep" + std::to_string(runs++))).string();
+        return run_command(environment + "python3 " LSB_SOURCE_DIR "/scripts/ci-gate --lsbench " + lsbench +
+                           " --plan " + (*dir / "plan.csv").string() + " --baseline " +
+                           (*dir / "baseline.csv").string() + " --out " + out + " --repetitions 1 --min-time 0.01 " +
+                           extra);
+    }
+    /// The gate with lsbench_faulty breaking its line spaces by `fault`.
+    static CliResult faulty_gate(const std::string& fault) {
+        return gate(LSB_LSBENCH_FAULTY, "", fault_environment(fault));
     }
 };
 
+/// Whether the gate printed a line matching `pattern` (a regular expression).
+bool says(const CliResult& r, const std::string& pattern) { return std::regex_search(r.out, std::regex(pattern)); }
+
 }  // namespace
 
-TEST_F(CiGate, PassesOnTheHealthyTraversal) { EXPECT_EQ(gate(""), 0); }
+TEST_F(CiGate, PassesOnTheHealthyTraversal) {
+    const CliResult r = gate(LSB_LSBENCH);
+    EXPECT_EQ(r.status, 0) << r.out << r.err;
+    EXPECT_TRUE(says(r, "\nci-gate: PASS\n")) << r.out;
+}
 
-TEST_F(CiGate, FailsWhenSkipsAreWrong) { EXPECT_EQ(gate("linespace-inverted"), 1); }
+TEST_F(CiGate, FailsWithMismatchesWhenSkipsAreWrong) {
+    const CliResult r = faulty_gate("inverted");
+    EXPECT_EQ(r.status, 1) << r.out << r.err;
+    EXPECT_TRUE(says(r, "FAIL: .*: [1-9][0-9]* mismatches against Embree")) << r.out;
+}
 
-TEST_F(CiGate, FailsWhenSkipsAreLost) { EXPECT_EQ(gate("linespace-full"), 1); }
+TEST_F(CiGate, FailsWithACounterRegressionWhenSkipsAreLost) {
+    const CliResult r = faulty_gate("full");
+    EXPECT_EQ(r.status, 1) << r.out << r.err;
+    EXPECT_TRUE(says(r, "FAIL: .*: (node_visits|prim_tests)_per_ray .*: worse by")) << r.out;
+    EXPECT_FALSE(says(r, "mismatches against Embree")) << "lost skips are still exact: " << r.out;
+}

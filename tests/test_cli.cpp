@@ -1,5 +1,6 @@
 // lsbench's outer contract (HARNESS.md): bad input is a one-line error and exit status 2,
-// never a crash; verify prints one line per structure and batch.
+// never a crash; a mismatch against Embree is exit status 1 (shown with lsbench_faulty's
+// broken line space); verify prints one line per structure and batch.
 #include <gtest/gtest.h>
 
 #include <filesystem>
@@ -10,6 +11,7 @@
 #include <string>
 
 #include "tests/support/lsbench_process.h"
+#include "tests/support/results_rows.h"
 #include "tests/support/temp_files.h"
 
 namespace fs = std::filesystem;
@@ -25,9 +27,13 @@ struct Cli : ::testing::Test {
         dir = temp->path();
         const CliResult r = lsbench("record --scene sphereflake:2 --out " + (dir / "sf2").string() + " --res 32 --bounces 3");
         ASSERT_EQ(r.status, 0) << r.err;
+        // Level 3 has the inner nodes where a broken line space shows (level 2 is too small).
+        const CliResult r3 = lsbench("record --scene sphereflake:3 --out " + sf3_rays() + " --res 24 --bounces 1");
+        ASSERT_EQ(r3.status, 0) << r3.err;
     }
     static void TearDownTestSuite() { temp.reset(); }
     static std::string rays() { return (dir / "sf2").string(); }
+    static std::string sf3_rays() { return (dir / "sf3").string(); }
 };
 
 }  // namespace
@@ -96,3 +102,62 @@ TEST_F(Cli, BadArgumentsAreInputErrors) {
     expect_input_error(lsbench("frobnicate"), "frobnicate");
 }
 
+/// The mismatch counts of verify's lines "verify <structure> <batch>: R rays, M mismatches, T ties".
+std::vector<int> mismatches_of(const std::string& verify_output) {
+    const std::regex line(R"(verify \S+ \S+: \d+ rays, (\d+) mismatches, \d+ ties)");
+    std::vector<int> out;
+    for (std::sregex_iterator it(verify_output.begin(), verify_output.end(), line), end; it != end; ++it)
+        out.push_back(std::stoi((*it)[1]));
+    return out;
+}
+
+TEST_F(Cli, VerifyExitsOneOnAMismatch) {
+    const std::string args = "verify --scene sphereflake:3 --rays " + sf3_rays() + " --accel linespace:N=4,d=3";
+    const CliResult r = faulty_lsbench("inverted", args);
+    EXPECT_EQ(r.status, 1) << r.out << r.err;
+    const std::vector<int> counts = mismatches_of(r.out);
+    EXPECT_EQ(counts.size(), 3u) << r.out;  // primary, bounce1, shadow
+    int total = 0;
+    for (int m : counts) total += m;
+    EXPECT_GT(total, 0) << r.out;
+}
+
+TEST_F(Cli, SweepExitsOneWhenARowMismatches) {
+    const std::string plan = write_file(dir / "mismatch_plan.csv", "scene,accel,batches,res,bounces,view\n"
+                                                                   "sphereflake:3,\"linespace:N=4,d=3\",all,24,1,0\n");
+    const fs::path out = dir / "mismatch_sweep";
+    const CliResult r = faulty_lsbench("inverted", "sweep --plan " + plan + " --out " + out.string() +
+                                                       " --repetitions 1 --min-time 0.01");
+    EXPECT_EQ(r.status, 1) << r.out << r.err;
+    bool mismatch_row = false;
+    for (const CsvRow& row : read_rows(out / "results.csv"))
+        mismatch_row |= row.at("status") == "mismatch" && std::stoi(row.at("mismatches")) > 0;
+    EXPECT_TRUE(mismatch_row) << "results.csv has no row with status 'mismatch'";
+}
+
+TEST_F(Cli, FaultyLsbenchWithoutAFaultIsLsbench) {
+    // What the fault tests blame on the fault must come from it alone: unbroken, the test
+    // program's linespace gives lsbench's answers, counters, memory and row keys.
+    const std::string args = "verify --scene sphereflake:3 --rays " + sf3_rays() +
+                             " --accel linespace:N=4,d=3 --accel linespace:N=4,d=2,share=10 --csv ";
+    const CliResult real = lsbench(args + (dir / "real.csv").string());
+    const CliResult test = faulty_lsbench("", args + (dir / "test.csv").string());
+    ASSERT_EQ(real.status, 0) << real.err;
+    ASSERT_EQ(test.status, 0) << test.err;
+    EXPECT_EQ(test.out, real.out);
+    const std::vector<CsvRow> want = read_rows(dir / "real.csv"), got = read_rows(dir / "test.csv");
+    ASSERT_EQ(got.size(), want.size());
+    ASSERT_EQ(got.size(), 6u);  // 2 structures x 3 batches
+    for (std::size_t i = 0; i < got.size(); ++i)
+        for (const char* column : {"structure", "params", "batch", "rays", "memory_bytes", "node_visits_per_ray",
+                                   "prim_tests_per_ray", "ls_lookups_per_ray", "ls_skips_per_ray", "mismatches",
+                                   "ties", "status"})
+            EXPECT_EQ(got[i].at(column), want[i].at(column)) << "row " << i << " " << column;
+}
+
+TEST_F(Cli, FaultyLsbenchRefusesAnUnknownFault) {
+    const CliResult r = faulty_lsbench("sometimes", "--help");
+    EXPECT_EQ(r.status, 2);
+    EXPECT_NE(r.err.find("LSB_FAULTY_LINESPACE='sometimes' (accepted: full, inverted, or unset)"), std::string::npos)
+        << r.err;
+}
