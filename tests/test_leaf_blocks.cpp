@@ -25,9 +25,9 @@ struct BlockFixture {
     LeafBlocks blocks;
 
     BlockFixture() {
-        scene = test_scenes::triangle_soup(300, 0.3f, 5);
-        test_scenes::add_random_spheres(scene, 100, 0.1f, 6);
-        scene.finalize();
+        scene = lsb::testing::triangle_soup(5, 300, 0.3f);
+        lsb::testing::append(scene, lsb::testing::random_spheres(6, 100, 0.1f));
+        scene = lsb::testing::finalized(scene, "soup and spheres");
         std::vector<std::uint32_t> usable;  // degenerate triangles are never binned
         for (std::uint32_t p = 0; p < scene.prim_count(); ++p)
             if (scene.is_sphere(p) || !scene.degenerate[p]) usable.push_back(p);
@@ -88,7 +88,7 @@ TEST(LeafBlocks, PreTestKeepsEveryHitOfTheLeafRangeAndNothingOutsideIt) {
     const BlockFixture f;
     const LeafData leaf{f.blocks.data()};
     int hits = 0;
-    for (const Ray& r : test_scenes::random_rays(400, 8)) {
+    for (const Ray& r : lsb::testing::random_rays(8, 400)) {
         const PreparedRay pr(r);
         const CandidateFilter filter(f.scene, pr);
         for (const auto& [first, count] : f.leaves) {
