@@ -3,6 +3,7 @@
 #include <benchmark/benchmark.h>
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <cmath>
 #include <fstream>
 #include <iostream>
@@ -70,6 +71,12 @@ std::optional<Throughput> throughput_of(const std::vector<double>& rates) {
         for (double r : rates) sq += (r - mean) * (r - mean);
         t.stddev = std::sqrt(sq / double(rates.size() - 1)) / 1e6;  // sample stddev, as Google Benchmark's
     }
+    std::vector<double> sorted = rates;
+    std::sort(sorted.begin(), sorted.end());
+    const std::size_t k = sorted.size();
+    t.median = (k % 2 ? sorted[k / 2] : 0.5 * (sorted[k / 2 - 1] + sorted[k / 2])) / 1e6;
+    t.min = sorted.front() / 1e6;
+    t.max = sorted.back() / 1e6;
     return t;
 }
 
@@ -219,6 +226,9 @@ void set_throughput(ResultRow& row, const std::optional<Throughput>& t) {
     row.mrays_per_s = t->mrays_per_s;
     row.mrays_per_s_stddev = t->stddev;
     row.repetitions = t->repetitions;
+    row.mrays_per_s_median = t->median;
+    row.mrays_per_s_min = t->min;
+    row.mrays_per_s_max = t->max;
 }
 
 std::vector<ResultRow> bench_structure(const Scene& scene, const BuiltAccel& built,

@@ -36,6 +36,7 @@ void check_timing_settings(const TimingSettings& settings);
 struct Throughput {
     double mrays_per_s = 0;
     std::optional<double> stddev;  ///< empty with a single repetition
+    double median = 0, min = 0, max = 0;
     int repetitions = 0;
 };
 

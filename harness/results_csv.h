@@ -31,6 +31,7 @@ struct ResultRow {
     std::optional<int> repetitions;
     std::uint64_t untraceable = 0;
     std::string status = "ok";  ///< ok, mismatch, failed
+    std::optional<double> mrays_per_s_median, mrays_per_s_min, mrays_per_s_max;  ///< over the repetitions
 };
 
 /// Column names, in order.
