@@ -23,7 +23,23 @@ struct ParamDef {
     /// false: a key that extends the paper's structure, left out of the canonical form at its
     /// default, so the paper's structure keeps its name (and results their params column).
     bool named_at_default = true;
+    /// Non-empty: the value is one of these names, held as its index (min 0, max size - 1).
+    std::vector<std::string> choices = {};
+
+    std::string value_name(int v) const { return choices.empty() ? std::to_string(v) : choices[std::size_t(v)]; }
+    std::string accepted() const {
+        if (choices.empty()) return fmt::format("{}={}..{}", key, min, max);
+        std::string names;
+        for (const auto& c : choices) names += (names.empty() ? "" : "|") + c;
+        return key + "=" + names;
+    }
 };
+
+/// A key whose value is one of `names` (the first is the default unless `def` says otherwise).
+ParamDef choice(std::string key, std::vector<std::string> names, int def, std::string help, bool named_at_default) {
+    const int max = int(names.size()) - 1;
+    return {std::move(key), 0, max, def, std::move(help), named_at_default, std::move(names)};
+}
 
 struct StructureDef {
     std::string name;
@@ -31,6 +47,20 @@ struct StructureDef {
     std::string help;
     AccelFactory make;
 };
+
+NTreeAccelConfig ntree_config(const std::map<std::string, int>& p, bool with_linespace) {
+    NTreeAccelConfig c;
+    c.n = p.at("N");
+    c.max_depth = p.at("d");
+    c.max_leaf_prims = std::uint32_t(p.at("leaf"));
+    c.with_linespace = with_linespace;
+    if (with_linespace) {
+        c.share_percent = p.at("share");
+        c.mode = LineSpaceMode(p.at("mode"));
+        c.table_resolution = p.at("M");
+    }
+    return c;
+}
 
 /// Not const only so that a test build can replace a factory (replace_structure_factory).
 std::vector<StructureDef>& structures() {
@@ -44,17 +74,26 @@ std::vector<StructureDef>& structures() {
          "octree, parametric top-down traversal",
          [](auto& p) { return make_octree_accel(p.at("depth"), p.at("leaf")); }},
         {"ntree",
-         {{"N", kNTreeMinN, kNTreeMaxN, 8, "children per axis"}, {"d", kNTreeMinDepth, kNTreeMaxDepth, 3, "maximum depth"}},
+         {{"N", kNTreeMinN, kNTreeMaxN, 8, "children per axis"},
+          {"d", kNTreeMinDepth, kNTreeMaxDepth, 3, "maximum depth"},
+          {"leaf", 1, kMaxNTreeLeaf, int(kDefaultMaxLeafPrims), "split nodes holding more primitives", false}},
          "N-tree (paper 3.1)",
-         [](auto& p) { return make_ntree_accel(p.at("N"), p.at("d"), false); }},
+         [](auto& p) { return make_ntree_accel(ntree_config(p, false)); }},
         {"linespace",
          {{"N", kNTreeMinN, kNTreeMaxN, 8, "children per axis"},
           {"d", kNTreeMinDepth, kNTreeMaxDepth, 3, "maximum depth"},
+          {"leaf", 1, kMaxNTreeLeaf, int(kDefaultMaxLeafPrims), "split nodes holding more primitives", false},
           {"share", 0, kMaxLineSpaceShare, 0,
-           "line spaces only where they pay most, within this % of the tree's bytes; 0 = every inner node",
+           "mode=paper: line spaces only where they pay most, within this % of the tree's bytes; 0 = every inner node",
+           false},
+          choice("mode", {kLineSpaceModeNames[0], kLineSpaceModeNames[1]}, 0,
+                 "paper: a line space per inner node, looked up at entry; table: one shared shaft table, looked up "
+                 "at entry and for the rest of a walk",
+                 false),
+          {"M", 0, kNTreeMaxN, 0, "mode=table: patches per face side, 2..N; 0 = the largest within 10 % of the tree",
            false}},
          "N-tree with line-space skips (paper 3.2-3.4)",
-         [](auto& p) { return make_ntree_accel(p.at("N"), p.at("d"), true, kDefaultMaxLeafPrims, p.at("share")); }},
+         [](auto& p) { return make_ntree_accel(ntree_config(p, true)); }},
         {"bruteforce", {}, "every primitive per ray (tests, small scenes)", [](auto&) { return make_bruteforce_accel(); }},
     };
     return defs;
@@ -69,7 +108,7 @@ const StructureDef* find_structure(const std::string& name) {
 std::string keys_of(const StructureDef& s) {
     if (s.params.empty()) return "no keys";
     std::string out;
-    for (const auto& p : s.params) out += fmt::format("{}{}={}..{}", out.empty() ? "" : ", ", p.key, p.min, p.max);
+    for (const auto& p : s.params) out += (out.empty() ? "" : ", ") + p.accepted();
     return out;
 }
 
@@ -82,7 +121,7 @@ std::string AccelSpec::canonical() const {
     if (!def) return out;
     for (const auto& p : def->params) {  // declaration order, as users write them
         if (!p.named_at_default && params.at(p.key) == p.def) continue;
-        out += fmt::format("{}{}={}", sep, p.key, params.at(p.key));
+        out += fmt::format("{}{}={}", sep, p.key, p.value_name(params.at(p.key)));
         sep = ',';
     }
     return out;
@@ -115,11 +154,19 @@ AccelSpec parse_accel_spec(const std::string& text) {
             throw InputError(fmt::format("structure '{}': unknown or malformed key '{}' (accepted: {})", spec.name,
                                          item, keys_of(*def)));
         const std::string value = item.substr(eq + 1);
-        int v = 0;
-        const auto [end, ec] = std::from_chars(value.data(), value.data() + value.size(), v);
-        if (ec != std::errc() || end != value.data() + value.size() || v < pd->min || v > pd->max)
-            throw InputError(fmt::format("structure '{}': {}={} is out of range (accepted: {}={}..{}, {})", spec.name,
-                                         key, value, key, pd->min, pd->max, pd->help));
+        int v = -1;
+        if (!pd->choices.empty()) {
+            for (std::size_t c = 0; c < pd->choices.size(); ++c)
+                if (pd->choices[c] == value) v = int(c);
+            if (v < 0)
+                throw InputError(fmt::format("structure '{}': {}={} is not accepted (accepted: {}, {})", spec.name, key,
+                                             value, pd->accepted(), pd->help));
+        } else {
+            const auto [end, ec] = std::from_chars(value.data(), value.data() + value.size(), v);
+            if (ec != std::errc() || end != value.data() + value.size() || v < pd->min || v > pd->max)
+                throw InputError(fmt::format("structure '{}': {}={} is out of range (accepted: {}, {})", spec.name, key,
+                                             value, pd->accepted(), pd->help));
+        }
         spec.params[key] = v;
         if (comma == std::string::npos) break;
         pos = comma + 1;

@@ -1,48 +1,68 @@
-// `ntree` and `linespace`: the Accel wrapper around the N-tree builder, the mask atlas, the
-// line-space set-up and the traversal kernel.
+// `ntree` and `linespace`: the Accel wrapper around the N-tree builder, the line-space set-up
+// (per-node line spaces or the shared shaft table) and the traversal kernel.
 #include "linespace/linespace_accel.h"
 
 #include <stdexcept>
 
+#include "core/budget.h"
 #include "core/error.h"
 #include "linespace/linespace_builder.h"
 #include "linespace/mask_atlas.h"
 #include "linespace/ntree_builder.h"
 #include "linespace/ntree_traversal.h"
+#include "linespace/shaft_table.h"
 
 namespace lsb {
 namespace {
 
 class NTreeAccel final : public Accel {
 public:
-    NTreeAccel(int n, int max_depth, bool with_linespace, std::uint32_t max_leaf_prims, int share_percent)
-        : n_(n), max_depth_(max_depth), share_(share_percent), with_linespace_(with_linespace),
-          max_leaf_prims_(max_leaf_prims) {}
+    explicit NTreeAccel(const NTreeAccelConfig& config) : config_(config) {}
 
-    /// The registry's canonical form (harness/registry.cpp): every key, in declaration order.
+    /// The registry's canonical form (harness/registry.cpp): keys in declaration order, the
+    /// ones that extend the paper's structure only away from their defaults.
     std::string spec() const override {
-        const std::string nd = ":N=" + std::to_string(n_) + ",d=" + std::to_string(max_depth_);
-        if (!with_linespace_) return "ntree" + nd;
-        // The registry's canonical form: share only when it is not the paper's structure.
-        return "linespace" + nd + (share_ ? ",share=" + std::to_string(share_) : std::string());
+        const NTreeAccelConfig& c = config_;
+        std::string s = std::string(c.with_linespace ? "linespace" : "ntree") + ":N=" + std::to_string(c.n) +
+                        ",d=" + std::to_string(c.max_depth);
+        if (c.max_leaf_prims != kDefaultMaxLeafPrims) s += ",leaf=" + std::to_string(c.max_leaf_prims);
+        if (!c.with_linespace) return s;
+        if (c.share_percent != 0) s += ",share=" + std::to_string(c.share_percent);
+        if (c.mode != LineSpaceMode::kPaper) s += std::string(",mode=") + kLineSpaceModeNames[int(c.mode)];
+        if (c.table_resolution != 0) s += ",M=" + std::to_string(c.table_resolution);
+        return s;
     }
 
     void build(const Scene& scene, const BuildOptions& options) override {
         scene_ = &scene;
         tree_ = {};
         line_spaces_ = {};
+        table_ = {};
+        const NTreeAccelConfig& c = config_;
+        const bool paper = c.with_linespace && c.mode == LineSpaceMode::kPaper;
+        const bool table = c.with_linespace && c.mode == LineSpaceMode::kTable;
         NTreeBuildConfig config;
-        config.n = n_;
-        config.max_depth = max_depth_;
-        config.max_leaf_prims = max_leaf_prims_;
+        config.n = c.n;
+        config.max_depth = c.max_depth;
+        config.max_leaf_prims = c.max_leaf_prims;
         const std::uint64_t budget = options.memory_budget_bytes;
-        config.check_budget = with_linespace_ ? line_space_budget_check(spec(), n_, share_, budget)
-                                              : ntree_budget(spec(), budget);
+        config.check_budget = paper ? line_space_budget_check(spec(), c.n, c.share_percent, budget)
+                                    : ntree_budget(spec(), budget);
         tree_ = build_ntree(scene, config);
-        if (with_linespace_ && !tree_.empty()) {
-            if (share_ != 0) check_share_budget(tree_, share_, spec(), budget);
-            const MaskAtlas atlas(n_);  // set-up data only (section 3.3): the lookups never read it
-            line_spaces_ = build_line_spaces(tree_, atlas, share_);
+        if (tree_.empty()) return;
+        if (paper) {
+            if (c.share_percent != 0) check_share_budget(tree_, c.share_percent, spec(), budget);
+            const MaskAtlas atlas(c.n);  // set-up data only (section 3.3): the lookups never read it
+            line_spaces_ = build_line_spaces(tree_, atlas, c.share_percent);
+        } else if (table) {
+            const int m = c.table_resolution ? c.table_resolution : shaft_table_resolution(c.n, tree_.bytes());
+            const std::uint64_t needed = tree_.bytes() + shaft_table_bytes(c.n, m);
+            if (budget != 0 && needed > budget)
+                throw over_budget(spec(), needed,
+                                  "tree " + format_bytes(tree_.bytes()) + ", shaft table at M=" + std::to_string(m) + " " +
+                                      format_bytes(shaft_table_bytes(c.n, m)),
+                                  budget);
+            table_ = build_shaft_table(tree_, m);
         }
     }
 
@@ -59,37 +79,62 @@ public:
         report.parts.emplace_back("nodes", tree_.node_bytes());
         report.parts.emplace_back("primitive ids", tree_.prim_id_bytes());
         report.parts.emplace_back("leaf blocks", tree_.leaf_blocks.bytes());
-        if (with_linespace_) {
+        if (config_.with_linespace && config_.mode == LineSpaceMode::kPaper) {
             report.parts.emplace_back("line-space bits", line_spaces_.bytes());
             report.parts.emplace_back("line-space index", line_spaces_.index_bytes());
+        } else if (config_.with_linespace) {
+            report.parts.emplace_back("shaft table (M=" + std::to_string(table_.m) + ")", table_.bytes());
         }
         return report;
     }
 
-    CounterSupport counter_support() const override { return {true, true, with_linespace_}; }
+    CounterSupport counter_support() const override { return {true, true, config_.with_linespace}; }
 
 private:
     NTreeView view() const {
-        const bool looked_up = with_linespace_ && line_spaces_.stored() > 0;  // none stored: the plain walk
-        return {&tree_, scene_, looked_up ? &line_spaces_ : nullptr};
+        NTreeView v{&tree_, scene_, nullptr, nullptr};
+        if (line_spaces_.stored() > 0) v.line_spaces = &line_spaces_;  // none stored: the plain walk
+        if (table_.m > 0) v.table = &table_;
+        return v;
     }
 
-    int n_, max_depth_, share_;
-    bool with_linespace_;
-    std::uint32_t max_leaf_prims_;
+    NTreeAccelConfig config_;
     const Scene* scene_ = nullptr;
     NTree tree_;
     LineSpaces line_spaces_;
+    ShaftTable table_;
 };
 
 }  // namespace
 
+std::unique_ptr<Accel> make_ntree_accel(const NTreeAccelConfig& c) {
+    if (c.n < kNTreeMinN || c.n > kNTreeMaxN || c.max_depth < kNTreeMinDepth || c.max_depth > kNTreeMaxDepth ||
+        c.max_leaf_prims < 1 || c.max_leaf_prims > std::uint32_t(kMaxNTreeLeaf) || c.share_percent < 0 ||
+        c.share_percent > kMaxLineSpaceShare || c.table_resolution < 0 || c.table_resolution > kNTreeMaxN)
+        throw std::invalid_argument("make_ntree_accel: a parameter outside the registry's ranges");
+    const std::string name = c.with_linespace ? "linespace" : "ntree";
+    if (c.share_percent != 0 && !(c.with_linespace && c.mode == LineSpaceMode::kPaper))
+        throw InputError("structure '" + name + "': share=" + std::to_string(c.share_percent) + " goes with mode=paper");
+    if (c.table_resolution != 0 && !(c.with_linespace && c.mode == LineSpaceMode::kTable))
+        throw InputError("structure '" + name + "': M=" + std::to_string(c.table_resolution) + " goes with mode=table");
+    if (c.table_resolution > c.n)
+        throw InputError("structure '" + name + "': M=" + std::to_string(c.table_resolution) +
+                         " is above N=" + std::to_string(c.n) + " (patches per face side: 2..N)");
+    if (c.table_resolution == 1)
+        throw InputError("structure '" + name + "': M=1 gives one patch per face: use M=2..N or 0 (automatic)");
+    return std::make_unique<NTreeAccel>(c);
+}
+
 std::unique_ptr<Accel> make_ntree_accel(int n, int max_depth, bool with_linespace, std::uint32_t max_leaf_prims,
                                         int share_percent) {
-    if (n < kNTreeMinN || n > kNTreeMaxN || max_depth < kNTreeMinDepth || max_depth > kNTreeMaxDepth ||
-        share_percent < 0 || share_percent > kMaxLineSpaceShare || (!with_linespace && share_percent != 0))
-        throw std::invalid_argument("make_ntree_accel: a parameter outside the registry's ranges");
-    return std::make_unique<NTreeAccel>(n, max_depth, with_linespace, max_leaf_prims, share_percent);
+    NTreeAccelConfig c;
+    c.n = n;
+    c.max_depth = max_depth;
+    c.max_leaf_prims = max_leaf_prims;
+    c.with_linespace = with_linespace;
+    c.share_percent = share_percent;
+    if (!with_linespace && share_percent != 0) throw std::invalid_argument("make_ntree_accel: share without a line space");
+    return make_ntree_accel(c);
 }
 
 }  // namespace lsb

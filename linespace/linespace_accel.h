@@ -1,8 +1,11 @@
 #pragma once
-/// `ntree[:N=n,d=d]` and `linespace[:N=n,d=d,share=p]`: the N-tree of the paper (section
-/// 3.1), with or without the line-space skip condition (sections 3.2 to 3.4); `share` > 0
-/// keeps line spaces only for the nodes where they pay most, within p % of the tree's bytes
-/// (linespace_builder.h).
+/// `ntree[:N=n,d=d,leaf=L]` and `linespace[:N=n,d=d,leaf=L,share=P,mode=paper|table,M=m]`: the
+/// N-tree of the paper (section 3.1), with or without a line-space skip (sections 3.2 to 3.4).
+///   mode=paper: the paper's per-node line spaces (Algorithm 2), looked up at node entry;
+///     `share` > 0 keeps them only for the nodes where they pay most (linespace_builder.h).
+///   mode=table: one shaft table shared by every node, at M patches per face side
+///     (shaft_table.h), looked up at node entry and again after the ray leaves a non-empty
+///     cell, for the rest of its walk through the node.
 #include <memory>
 
 #include "core/accel.h"
@@ -11,10 +14,28 @@
 namespace lsb {
 
 inline constexpr int kMaxLineSpaceShare = 1000;
+/// Largest `leaf` the registry accepts.
+inline constexpr int kMaxNTreeLeaf = 4096;
 
-/// N in kNTreeMinN..kNTreeMaxN, d in kNTreeMinDepth..kNTreeMaxDepth, share in
-/// 0..kMaxLineSpaceShare and 0 without the line space (the registry checks). `max_leaf_prims` is the subdivision threshold (tests lower it to build deep
-/// trees on small scenes).
+enum class LineSpaceMode { kPaper = 0, kTable = 1 };
+/// The registry's names of the modes, in enum order.
+inline const char* const kLineSpaceModeNames[] = {"paper", "table"};
+
+struct NTreeAccelConfig {
+    int n = 8;
+    int max_depth = 3;
+    std::uint32_t max_leaf_prims = kDefaultMaxLeafPrims;
+    bool with_linespace = false;
+    LineSpaceMode mode = LineSpaceMode::kPaper;
+    int share_percent = 0;     ///< mode=paper only
+    int table_resolution = 0;  ///< mode=table only: M, 0 = chosen from the tree's size
+};
+
+/// Ranges as the registry checks them (std::invalid_argument otherwise); a key that does not
+/// go with the others (share without the paper's mode, M without the table) is an InputError.
+std::unique_ptr<Accel> make_ntree_accel(const NTreeAccelConfig& config);
+
+/// The plain N-tree or the paper's line space with the given threshold and share (tests).
 std::unique_ptr<Accel> make_ntree_accel(int n, int max_depth, bool with_linespace,
                                         std::uint32_t max_leaf_prims = kDefaultMaxLeafPrims, int share_percent = 0);
-}
+}  // namespace lsb

@@ -133,19 +133,24 @@ LineSpaces build_line_spaces(const NTree& tree, const MaskAtlas& atlas, int shar
         }
     });
 
-    // The entry and exit points of a lookup are trusted at a depth when three times the
-    // point error bound stays within the atlas's cell margin of the smallest child cell there
-    // (an off point, an off hit and the segment between them; see ntree_traversal.h).
-    ls.max_ray_scale.fill(0.0f);
-    std::array<float, kNTreeMaxDepth + 1> min_cell;
+    ls.max_ray_scale = trusted_ray_scales(tree);
+    return ls;
+}
+
+std::array<float, kNTreeMaxDepth + 1> trusted_ray_scales(const NTree& tree) {
+    // Trusted at a depth when three times the point error bound stays within the atlas's cell
+    // margin of the smallest child cell there (an off point, an off hit and the segment
+    // between them: DESIGN.md, "Why a line-space skip never loses a hit").
+    std::array<float, kNTreeMaxDepth + 1> scale, min_cell;
+    scale.fill(0.0f);
     min_cell.fill(std::numeric_limits<float>::infinity());
     for (const NTreeNode& node : tree.nodes)
         min_cell[node.depth] = std::min(min_cell[node.depth], min_component(node.cell));
     const float margin = float(kAtlasCellMargin) / float(kAtlasScale);
     for (std::size_t d = 0; d < min_cell.size(); ++d)
         if (min_cell[d] != std::numeric_limits<float>::infinity())
-            ls.max_ray_scale[d] = margin * min_cell[d] / (3.0f * kPointErrorBound);
-    return ls;
+            scale[d] = margin * min_cell[d] / (3.0f * kPointErrorBound);
+    return scale;
 }
 
 }  // namespace lsb

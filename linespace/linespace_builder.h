@@ -66,6 +66,10 @@ NTreeBudgetCheck line_space_budget_check(const std::string& structure, int n, in
 /// budget (0: none); throws InputError.
 void check_share_budget(const NTree& tree, int share_percent, const std::string& structure, std::uint64_t budget);
 
+/// Per depth, the largest ray scale (|origin| + |root box|, max norm) whose line-space lookups
+/// are trusted: the float entry and exit points stay within the atlas's cell margin.
+std::array<float, kNTreeMaxDepth + 1> trusted_ray_scales(const NTree& tree);
+
 /// Algorithm 2 for every inner node (share_percent = 0) or for the selected ones (see above).
 LineSpaces build_line_spaces(const NTree& tree, const MaskAtlas& atlas, int share_percent = 0);
 

@@ -1,9 +1,11 @@
 #include "linespace/mask_atlas.h"
 
+#include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
 
 #include <algorithm>
 #include <array>
+#include <stdexcept>
 
 #include "linespace/ntree_node.h"
 #include "linespace/shaft.h"
@@ -39,15 +41,21 @@ struct IntBox {
     std::array<std::int32_t, 3> lo, hi;
 };
 
-IntBox patch_box(int n, std::uint32_t patch) {
-    const PatchCoord p = patch_coord(n, patch);
+/// First fine patch (of N per face side) of coarse patch k of M: the smallest u with
+/// floor(u M / N) = k.
+std::int32_t coarse_begin(int n, int m, int k) { return (k * n + m - 1) / m; }
+
+/// Patch `patch` of the M x M patch grid in scaled atlas coordinates: the union of its fine
+/// patches (M = N: one fine patch).
+IntBox patch_box(int n, int m, std::uint32_t patch) {
+    const PatchCoord p = patch_coord(m, patch);
     const int a = face_axis(p.face), b = (a + 1) % 3, c = (a + 2) % 3;
     IntBox box;
     box.lo[a] = box.hi[a] = face_side(p.face) * n * kAtlasScale;
-    box.lo[b] = p.u * kAtlasScale;
-    box.hi[b] = (p.u + 1) * kAtlasScale;
-    box.lo[c] = p.v * kAtlasScale;
-    box.hi[c] = (p.v + 1) * kAtlasScale;
+    box.lo[b] = coarse_begin(n, m, p.u) * kAtlasScale;
+    box.hi[b] = coarse_begin(n, m, p.u + 1) * kAtlasScale;
+    box.lo[c] = coarse_begin(n, m, p.v) * kAtlasScale;
+    box.hi[c] = coarse_begin(n, m, p.v + 1) * kAtlasScale;
     return box;
 }
 
@@ -63,8 +71,8 @@ LambdaRange axis_range(const IntBox& a, const IntBox& b, int axis, std::int32_t 
 struct ShaftRanges {
     std::array<std::array<LambdaRange, kNTreeMaxN>, 3> axis;
 
-    ShaftRanges(int n, std::uint32_t patch_a, std::uint32_t patch_b, int margin) {
-        const IntBox a = patch_box(n, patch_a), b = patch_box(n, patch_b);
+    ShaftRanges(int n, int m, std::uint32_t patch_a, std::uint32_t patch_b, int margin) {
+        const IntBox a = patch_box(n, m, patch_a), b = patch_box(n, m, patch_b);
         for (int ax = 0; ax < 3; ++ax)
             for (int i = 0; i < n; ++i)
                 axis[ax][i] = axis_range(a, b, ax, i * kAtlasScale - margin, (i + 1) * kAtlasScale + margin);
@@ -103,7 +111,11 @@ void for_each_touched_cell(int n, const ShaftRanges& r, Touched touched) {
 }  // namespace
 
 bool shaft_touches_cell(int n, std::uint32_t patch_a, std::uint32_t patch_b, int x, int y, int z, int margin) {
-    const IntBox a = patch_box(n, patch_a), b = patch_box(n, patch_b);
+    return shaft_touches_cell(n, n, patch_a, patch_b, x, y, z, margin);
+}
+
+bool shaft_touches_cell(int n, int m, std::uint32_t patch_a, std::uint32_t patch_b, int x, int y, int z, int margin) {
+    const IntBox a = patch_box(n, m, patch_a), b = patch_box(n, m, patch_b);
     const int c[3] = {x, y, z};
     LambdaRange r;
     for (int ax = 0; ax < 3; ++ax)
@@ -124,7 +136,7 @@ MaskAtlas::MaskAtlas(int n, int margin) : n_(n), words_(shaft_words(n)) {
         const std::uint32_t end = std::min(shafts, (g + 1) * 512);
         for (std::uint32_t s = g * 512; s < end; ++s) {
             const auto [pa, pb] = shaft_patches(n, s);
-            const ShaftRanges ranges(n, pa, pb, margin);
+            const ShaftRanges ranges(n, n, pa, pb, margin);
             for_each_touched_cell(n, ranges, [&](std::uint32_t cell) {
                 bits_[std::size_t(cell) * words_ + (s >> 6)] |= std::uint64_t(1) << (s & 63u);
             });
@@ -133,5 +145,23 @@ MaskAtlas::MaskAtlas(int n, int margin) : n_(n), words_(shaft_words(n)) {
 }
 
 bool MaskAtlas::touches(std::uint32_t shaft, std::uint32_t cell) const { return shaft_bit(mask(cell), shaft); }
+
+std::uint64_t ShaftRows::bytes_for(int n, int m) {
+    return std::uint64_t(shaft_count(m)) * cell_words(n) * sizeof(std::uint64_t);
+}
+
+ShaftRows::ShaftRows(int n, int m, int margin) : n_(n), m_(m), words_(cell_words(n)) {
+    if (m < 1 || m > n) throw std::invalid_argument("ShaftRows: patch resolution outside 1..N");
+    const std::uint32_t shafts = shaft_count(m);
+    bits_.assign(std::size_t(shafts) * words_, 0);
+    tbb::parallel_for(tbb::blocked_range<std::uint32_t>(0, shafts, 256), [&](const tbb::blocked_range<std::uint32_t>& r) {
+        for (std::uint32_t s = r.begin(); s != r.end(); ++s) {
+            const auto [pa, pb] = shaft_patches(m, s);
+            const ShaftRanges ranges(n, m, pa, pb, margin);
+            std::uint64_t* out = bits_.data() + std::size_t(s) * words_;
+            for_each_touched_cell(n, ranges, [&](std::uint32_t cell) { out[cell >> 6] |= std::uint64_t(1) << (cell & 63u); });
+        }
+    });
+}
 
 }  // namespace lsb

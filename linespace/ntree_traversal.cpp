@@ -24,7 +24,18 @@ struct Walk {
     float t_base[3], t_delta[3];
     float t_in;       ///< t where it entered the current cell
     float t_end;      ///< end of the ray's interval in the node
+    // The shaft table's lookups (Mode::kTable only).
+    bool lookups;                      ///< allowed in this walk (trusted scale, faces differ)
+    bool passed_occupied;              ///< an occupied cell was passed since the last lookup
+    std::uint8_t axis_in, axis_out;    ///< slab axes of the line's entry and exit
+    float line_in, line_out;           ///< t of the line's entry and exit
+    std::uint32_t node;
+    const std::uint64_t* shaft_cells;  ///< the table row of the walk's shaft; nullptr until needed
 };
+
+/// Which line space a traversal asks: none (the plain N-tree), the paper's per-node bits, or
+/// the shared shaft table.
+enum class Mode { kPlain, kPaper, kTable };
 
 /// The changing part of a Walk as scalars, so that the step loop keeps it in registers
 /// instead of storing and reloading the stack entry at every cell (a store-to-load chain).
@@ -46,6 +57,8 @@ struct Cursor {
         w.t_next[0] = n0, w.t_next[1] = n1, w.t_next[2] = n2;
         w.t_in = t_in;
     }
+
+    int coord(int axis) const { return axis == 0 ? c0 : (axis == 1 ? c1 : c2); }
 
     /// Steps to the next cell across the nearest crossing (the first axis on ties) and
     /// returns the t of that crossing.
@@ -114,16 +127,26 @@ struct RayFrame {
         };
         return index(b) * std::uint32_t(n) + index(c);
     }
+
+    /// The same point's patch on the table's coarser M x M grid of the face: U * m + V.
+    std::uint32_t coarse_patch_at(const NTreeNode& node, int n, int face, float t, const std::uint8_t* coarse, int m) const {
+        const std::uint32_t fine = patch_at(node, n, face, t);
+        return std::uint32_t(coarse[fine / std::uint32_t(n)]) * std::uint32_t(m) + coarse[fine % std::uint32_t(n)];
+    }
 };
 
 /// One ray's walk down the tree; `leaves` (core/leaf_loop.h) tests the leaves it reaches.
-template <bool kLineSpace, class Leaves>
+template <Mode kMode, class Leaves>
 class Traversal {
 public:
     static constexpr bool kCount = Leaves::kCounting;
 
     Traversal(const NTreeView& view, const Ray& ray, Leaves& leaves, TraceCounters& counters)
-        : tree_(*view.tree), ls_(view.line_spaces), ray_(ray, tree_), leaves_(leaves), counters_(counters) {}
+        : tree_(*view.tree), ls_(view.line_spaces), table_(view.table), ray_(ray, tree_), leaves_(leaves),
+          counters_(counters) {
+        if constexpr (kMode == Mode::kTable)
+            for (int a = 0; a < 3; ++a) ahead_[a] = table_->ahead_of(a, ray_.step[a] < 0 ? 1 : 0, 0);
+    }
 
     /// Walks until `leaves` says stop or the ray leaves the tree.
     void run() {
@@ -140,6 +163,17 @@ public:
                 if constexpr (kCount) ++counters_.node_visits;
                 const std::uint32_t cell = c.index;
                 const bool occupied = NTree::is_occupied(w.occupancy, cell);
+                if constexpr (kMode == Mode::kTable) {
+                    // Leaving a non-empty cell: ask the table about the rest of this walk.
+                    if (w.passed_occupied && !occupied) {
+                        w.passed_occupied = false;
+                        if (rest_is_empty(w, c.c0, c.c1, c.c2)) {
+                            --depth_;
+                            break;
+                        }
+                    }
+                    if (occupied) w.passed_occupied = w.lookups;
+                }
                 const std::uint32_t slot = occupied ? w.first_child + NTree::rank_of(w.occupancy, cell) : 0;
                 // Step the walk first, so that an entered child resumes it at the next cell.
                 const float t_out = c.step(w, ray_);
@@ -218,15 +252,26 @@ private:
             w.t_next[a] = w.t_base[a] + float(ray_.far_plane(a, w.cell[a])) * w.t_delta[a];
         }
         w.index = cell_index(tree_.n, w.cell[0], w.cell[1], w.cell[2]);
-        if constexpr (kLineSpace) {
-            // When the first cell is non-empty the shaft touches it, so the lookup cannot skip:
-            // save it (a ray leaving a surface starts in such a cell at every level).
-            const bool first_cell_empty =
-                !NTree::is_occupied(w.occupancy, w.index);
+        // When the first cell is non-empty the shaft touches it, so the lookup cannot skip:
+        // save it (a ray leaving a surface starts in such a cell at every level).
+        const bool first_cell_empty = !NTree::is_occupied(w.occupancy, w.index);
+        if constexpr (kMode == Mode::kPaper) {
             if (first_cell_empty && ray_.scale <= ls_->max_ray_scale[node.depth]) {
                 const std::uint64_t* bits = ls_->of(index);  // nullptr: no line space stored here
                 if (bits && skip_by_line_space(bits, node, line_in, axis_in, line_out, axis_out)) return false;
             }
+        }
+        if constexpr (kMode == Mode::kTable) {
+            w.lookups = ray_.scale <= table_->max_ray_scale[node.depth] &&
+                        face_of(axis_in, ray_.step[axis_in] > 0 ? 0 : 1) != face_of(axis_out, ray_.step[axis_out] > 0 ? 1 : 0);
+            w.passed_occupied = false;
+            w.axis_in = std::uint8_t(axis_in);
+            w.axis_out = std::uint8_t(axis_out);
+            w.line_in = line_in;
+            w.line_out = line_out;
+            w.node = index;
+            w.shaft_cells = nullptr;
+            if (first_cell_empty && w.lookups && rest_is_empty(w, w.cell[0], w.cell[1], w.cell[2])) return false;
         }
         ++depth_;
         return true;
@@ -247,8 +292,37 @@ private:
         return true;
     }
 
+    /// The table's lookup for the rest of a walk from cell (x, y, z): does the hull of the
+    /// line's shaft through the node touch a non-empty child among the cells ahead (the
+    /// coordinates the rest of the walk can still reach: >= the current one along an axis the
+    /// ray goes up or parallel, <= where it goes down)? At the walk's first cell this is the
+    /// paper's lookup of the node's shaft, restricted to the part of the node ahead of the ray.
+    bool rest_is_empty(Walk& w, int x, int y, int z) {
+        if (!w.shaft_cells) {
+            const NTreeNode& node = tree_.nodes[w.node];
+            const int face_in = face_of(w.axis_in, ray_.step[w.axis_in] > 0 ? 0 : 1);
+            const int face_out = face_of(w.axis_out, ray_.step[w.axis_out] > 0 ? 1 : 0);
+            const int m = table_->m;
+            const std::uint32_t in = ray_.coarse_patch_at(node, tree_.n, face_in, w.line_in, table_->coarse.data(), m);
+            const std::uint32_t out = ray_.coarse_patch_at(node, tree_.n, face_out, w.line_out, table_->coarse.data(), m);
+            w.shaft_cells = table_->rows.row(shaft_of_faces(m, face_in, in, face_out, out));
+        }
+        if constexpr (kCount) ++counters_.ls_lookups;
+        const std::uint32_t words = table_->rows.words_per_row();
+        const std::uint64_t* ax = ahead_[0] + std::size_t(x) * words;
+        const std::uint64_t* ay = ahead_[1] + std::size_t(y) * words;
+        const std::uint64_t* az = ahead_[2] + std::size_t(z) * words;
+        std::uint64_t any = 0;
+        for (std::uint32_t k = 0; k < words; ++k) any |= w.occupancy[k].bits & w.shaft_cells[k] & ax[k] & ay[k] & az[k];
+        if (any) return false;
+        if constexpr (kCount) ++counters_.ls_skips;
+        return true;
+    }
+
     const NTree& tree_;
     const LineSpaces* ls_;
+    const ShaftTable* table_;
+    const std::uint64_t* ahead_[3] = {};
     const RayFrame ray_;
     Leaves& leaves_;
     TraceCounters& counters_;
@@ -256,24 +330,28 @@ private:
     int depth_ = 0;
 };
 
-template <bool kLineSpace>
+template <Mode kMode>
 auto walk(const NTreeView& view) {
     return [&view](const PreparedRay& pr, auto& leaves, TraceCounters& counters) {
-        Traversal<kLineSpace, std::remove_reference_t<decltype(leaves)>>(view, pr.ray, leaves, counters).run();
+        Traversal<kMode, std::remove_reference_t<decltype(leaves)>>(view, pr.ray, leaves, counters).run();
     };
 }
 
 }  // namespace
 
 void ntree_intersect(const NTreeView& view, std::span<const Ray> rays, std::span<Hit> hits, TraceCounters* counters) {
-    if (view.line_spaces) trace_closest_hits(*view.scene, view.tree->leaf_data(), rays, hits, counters, walk<true>(view));
-    else trace_closest_hits(*view.scene, view.tree->leaf_data(), rays, hits, counters, walk<false>(view));
+    const LeafData leaf = view.tree->leaf_data();
+    if (view.table) trace_closest_hits(*view.scene, leaf, rays, hits, counters, walk<Mode::kTable>(view));
+    else if (view.line_spaces) trace_closest_hits(*view.scene, leaf, rays, hits, counters, walk<Mode::kPaper>(view));
+    else trace_closest_hits(*view.scene, leaf, rays, hits, counters, walk<Mode::kPlain>(view));
 }
 
 void ntree_occluded(const NTreeView& view, std::span<const Ray> rays, std::span<std::uint8_t> occluded,
                     TraceCounters* counters) {
-    if (view.line_spaces) trace_any_hits(*view.scene, view.tree->leaf_data(), rays, occluded, counters, walk<true>(view));
-    else trace_any_hits(*view.scene, view.tree->leaf_data(), rays, occluded, counters, walk<false>(view));
+    const LeafData leaf = view.tree->leaf_data();
+    if (view.table) trace_any_hits(*view.scene, leaf, rays, occluded, counters, walk<Mode::kTable>(view));
+    else if (view.line_spaces) trace_any_hits(*view.scene, leaf, rays, occluded, counters, walk<Mode::kPaper>(view));
+    else trace_any_hits(*view.scene, leaf, rays, occluded, counters, walk<Mode::kPlain>(view));
 }
 
 }  // namespace lsb

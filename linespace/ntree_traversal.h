@@ -12,7 +12,9 @@
 ///
 /// Line-space skip (section 3.4): when an inner node is entered, the shaft between the
 /// patches where the ray's line enters and leaves the node is looked up, and an empty shaft
-/// skips every child. Why that never loses a hit, and where the lookup is not trusted (far
+/// skips every child. With the shaft table the same shaft's cells, restricted to the cells
+/// ahead of the ray's current cell, are asked again at the first empty cell after a non-empty
+/// one, and an empty answer skips the rest of the node (DESIGN.md, "The shaft table"). Why that never loses a hit, and where the lookup is not trusted (far
 /// origins, tiny cells): DESIGN.md, "Why a line-space skip never loses a hit".
 #include <cstdint>
 #include <span>
@@ -20,14 +22,16 @@
 #include "core/accel.h"
 #include "linespace/linespace_builder.h"
 #include "linespace/ntree_node.h"
+#include "linespace/shaft_table.h"
 
 namespace lsb {
 
-/// What the traversal reads. line_spaces == nullptr: the plain N-tree.
+/// What the traversal reads. No line spaces and no table: the plain N-tree.
 struct NTreeView {
     const NTree* tree = nullptr;
     const Scene* scene = nullptr;
-    const LineSpaces* line_spaces = nullptr;
+    const LineSpaces* line_spaces = nullptr;  ///< the paper's per-node line spaces
+    const ShaftTable* table = nullptr;        ///< or the shared shaft table
 };
 
 /// Closest hit per ray (tie rule of ray.h); counters may be null (the timed pass).

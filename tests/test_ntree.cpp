@@ -303,6 +303,30 @@ TEST(LineSpace, SkipsEmptyShaftsWhereTheSceneLeavesSpace) {
     }
 }
 
+TEST(ShaftTable, SkipsTheRestOfWalksAndSavesMoreThanThePaperSkip) {
+    const Case& c = ntree_case("clusters");
+    for (int n : {3, 4, 7}) {
+        NTreeAccelConfig config;
+        config.n = n;
+        config.max_depth = 3;
+        config.with_linespace = true;
+        config.mode = LineSpaceMode::kTable;
+        config.table_resolution = n;
+        auto table = make_ntree_accel(config);
+        table->build(c.scene, {});
+        auto paper = make_ntree_accel(n, 3, true);
+        paper->build(c.scene, {});
+        TraceCounters t, p;
+        trace_answers(*table, c.rays, &t);
+        trace_answers(*paper, c.rays, &p);
+        EXPECT_GT(t.ls_skips, 0u) << table->spec();
+        // Asked again after a ray leaves a non-empty cell: more lookups, fewer cells stepped.
+        EXPECT_GT(t.ls_lookups, p.ls_lookups) << table->spec();
+        EXPECT_LT(t.node_visits, p.node_visits) << table->spec();
+        EXPECT_LE(t.prim_tests, p.prim_tests) << table->spec();
+    }
+}
+
 TEST(LineSpace, FarFromTheOriginTheSkipIsOnlyUsedWhereItIsProvablySafe) {
     // |origin| + |root box| is about 2000 here, so the error bound of a float point is about
     // 2000 * 32 ulp = 0.004: the 1/16-cell atlas margin covers three of them in the root's
@@ -323,7 +347,8 @@ TEST(LineSpace, FarFromTheOriginTheSkipIsOnlyUsedWhereItIsProvablySafe) {
 
 TEST(NTree, ReportsSpecCountersAndMemoryByPart) {
     // spec() is the registry's canonical form, so CSV rows of both name the same structure.
-    for (const char* text : {"linespace:N=9,d=3", "linespace:share=10,N=9", "ntree:N=9,d=3"}) {
+    for (const char* text : {"linespace:N=9,d=3", "linespace:share=10,N=9", "ntree:N=9,d=3", "ntree:leaf=4",
+                             "linespace:mode=table", "linespace:M=3,mode=table,leaf=8", "linespace:leaf=16"}) {
         const AccelSpec parsed = parse_accel_spec(text);
         EXPECT_EQ(make_accel(parsed)->spec(), parsed.canonical()) << text;
     }

@@ -290,5 +290,37 @@ TEST(MaskAtlas, BytesMatchTheBrief) {
     EXPECT_EQ(atlas.bytes(), MaskAtlas::bytes_for(4));
 }
 
+
+TEST(ShaftRows, AtFullResolutionAreTheAtlasTransposed) {
+    for (int n : {2, 3, 5}) {
+        const MaskAtlas atlas(n);
+        const ShaftRows rows(n, n);
+        EXPECT_EQ(rows.words_per_row(), cell_words(n));
+        for (std::uint32_t s = 0; s < shaft_count(n); ++s)
+            for (std::uint32_t cell = 0; cell < std::uint32_t(n * n * n); ++cell)
+                ASSERT_EQ(rows.touches(s, cell), atlas.touches(s, cell)) << "N=" << n << " shaft " << s;
+    }
+}
+
+TEST(ShaftRows, ACoarseShaftTouchesExactlyTheCellsOfItsFineShafts) {
+    // Coarse patch U of M is the union of the fine patches u with floor(u M / N) = U; the hull
+    // of two unions is the union of the fine pairs' hulls, so the rows must be the ORs.
+    for (auto [n, m] : {std::pair{4, 2}, {5, 3}, {6, 4}}) {
+        const ShaftRows fine(n, n), coarse(n, m);
+        std::vector<std::vector<std::uint64_t>> expected(shaft_count(m), std::vector<std::uint64_t>(cell_words(n), 0));
+        for (std::uint32_t s = 0; s < shaft_count(n); ++s) {
+            const auto [pa, pb] = shaft_patches(n, s);
+            const PatchCoord a = patch_coord(n, pa), b = patch_coord(n, pb);
+            const std::uint32_t ca = patch_index(m, a.face, a.u * m / n, a.v * m / n);
+            const std::uint32_t cb = patch_index(m, b.face, b.u * m / n, b.v * m / n);
+            auto& row = expected[shaft_index(m, ca, cb)];
+            for (std::uint32_t k = 0; k < cell_words(n); ++k) row[k] |= fine.row(s)[k];
+        }
+        for (std::uint32_t s = 0; s < shaft_count(m); ++s)
+            for (std::uint32_t k = 0; k < cell_words(n); ++k)
+                ASSERT_EQ(coarse.row(s)[k], expected[s][k]) << "N=" << n << " M=" << m << " shaft " << s;
+    }
+}
+
 }  // namespace
 }  // namespace lsb
