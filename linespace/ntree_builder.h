@@ -15,7 +15,7 @@ namespace lsb {
 /// primitives ("d is the maximal depth, not always needed", paper section 4); the measured
 /// choice is in DESIGN.md, "The N-tree". A node whose children would be narrower than twice
 /// the binning margin is not split either.
-inline constexpr std::uint32_t kDefaultMaxLeafPrims = 16;
+inline constexpr std::uint32_t kDefaultMaxLeafPrims = 128;
 
 /// A lower bound of a tree's size while it grows: what its nodes, slots and ids will take.
 struct NTreeSize {

@@ -20,7 +20,7 @@ struct CiGate : ::testing::Test {
     static void SetUpTestSuite() {
         dir = std::make_unique<TempDir>("lsb_gate");
         write_file(*dir / "plan.csv", "scene,accel,batches,res,bounces,view\n"
-                                      "sphereflake:3,\"linespace:N=4,d=3\",all,48,2,0\n");
+                                      "sphereflake:3,\"linespace:N=4,d=3,leaf=16\",all,48,2,0\n");
         const CliResult refresh = gate(LSB_LSBENCH, "--refresh-baseline");  // the healthy structure is the baseline
         ASSERT_EQ(refresh.status, 0) << refresh.out << refresh.err;
     }

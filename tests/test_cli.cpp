@@ -112,7 +112,7 @@ std::vector<int> mismatches_of(const std::string& verify_output) {
 }
 
 TEST_F(Cli, VerifyExitsOneOnAMismatch) {
-    const std::string args = "verify --scene sphereflake:3 --rays " + sf3_rays() + " --accel linespace:N=4,d=3";
+    const std::string args = "verify --scene sphereflake:3 --rays " + sf3_rays() + " --accel linespace:N=4,d=3,leaf=16";
     const CliResult r = faulty_lsbench("inverted", args);
     EXPECT_EQ(r.status, 1) << r.out << r.err;
     const std::vector<int> counts = mismatches_of(r.out);
@@ -124,7 +124,7 @@ TEST_F(Cli, VerifyExitsOneOnAMismatch) {
 
 TEST_F(Cli, SweepExitsOneWhenARowMismatches) {
     const std::string plan = write_file(dir / "mismatch_plan.csv", "scene,accel,batches,res,bounces,view\n"
-                                                                   "sphereflake:3,\"linespace:N=4,d=3\",all,24,1,0\n");
+                                                                   "sphereflake:3,\"linespace:N=4,d=3,leaf=16\",all,24,1,0\n");
     const fs::path out = dir / "mismatch_sweep";
     const CliResult r = faulty_lsbench("inverted", "sweep --plan " + plan + " --out " + out.string() +
                                                        " --repetitions 1 --min-time 0.01");
@@ -139,7 +139,7 @@ TEST_F(Cli, FaultyLsbenchWithoutAFaultIsLsbench) {
     // What the fault tests blame on the fault must come from it alone: unbroken, the test
     // program's linespace gives lsbench's answers, counters, memory and row keys.
     const std::string args = "verify --scene sphereflake:3 --rays " + sf3_rays() +
-                             " --accel linespace:N=4,d=3 --accel linespace:N=4,d=2,share=10 --csv ";
+                             " --accel linespace:N=4,d=3,leaf=16 --accel linespace:N=4,d=2,leaf=16,share=10 --csv ";
     const CliResult real = lsbench(args + (dir / "real.csv").string());
     const CliResult test = faulty_lsbench("", args + (dir / "test.csv").string());
     ASSERT_EQ(real.status, 0) << real.err;

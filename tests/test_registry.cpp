@@ -25,7 +25,7 @@ TEST(Registry, DefaultsAndCanonicalForm) {
     EXPECT_EQ(parse_accel_spec("linespace:d=4,N=7").canonical(), "linespace:N=7,d=4");
     EXPECT_EQ(parse_accel_spec("linespace:share=10,N=9").canonical(), "linespace:N=9,d=3,share=10");
     // The extensions of the paper's structure are named only away from their defaults.
-    EXPECT_EQ(parse_accel_spec("linespace:mode=paper,leaf=16,M=0").canonical(), "linespace:N=8,d=3");
+    EXPECT_EQ(parse_accel_spec("linespace:mode=paper,leaf=128,M=0").canonical(), "linespace:N=8,d=3");
     EXPECT_EQ(parse_accel_spec("linespace:M=5,mode=table").canonical(), "linespace:N=8,d=3,mode=table,M=5");
     EXPECT_EQ(parse_accel_spec("ntree:leaf=4,N=9").canonical(), "ntree:N=9,d=3,leaf=4");
     EXPECT_EQ(parse_accel_spec("ntree:N=9,d=3").canonical(), "ntree:N=9,d=3");

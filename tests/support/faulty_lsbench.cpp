@@ -19,8 +19,10 @@
 #include <string>
 
 #include "core/accel.h"
+#include "core/error.h"
 #include "harness/cli.h"
 #include "harness/registry.h"
+#include "linespace/linespace_accel.h"
 #include "linespace/linespace_builder.h"
 #include "linespace/mask_atlas.h"
 #include "linespace/ntree_builder.h"
@@ -46,12 +48,14 @@ void corrupt(LineSpaces& ls, Fault fault) {
         for (auto& w : ls.bits) w = ~w;
 }
 
-/// `linespace:N=n,d=d,share=p` with the chosen fault in its bits.
+/// `linespace:N=n,d=d,leaf=L,share=p` (the paper's mode) with the chosen fault in its bits.
 class FaultyLineSpace final : public Accel {
 public:
     FaultyLineSpace(const std::map<std::string, int>& params, Fault fault)
         : spec_(AccelSpec{"linespace", params}.canonical()), n_(params.at("N")), max_depth_(params.at("d")),
-          share_(params.at("share")), fault_(fault) {}
+          leaf_(std::uint32_t(params.at("leaf"))), share_(params.at("share")), fault_(fault) {
+        if (params.at("mode") != int(LineSpaceMode::kPaper)) throw InputError("lsbench_faulty breaks mode=paper only");
+    }
 
     std::string spec() const override { return spec_; }
 
@@ -62,6 +66,7 @@ public:
         NTreeBuildConfig config;
         config.n = n_;
         config.max_depth = max_depth_;
+        config.max_leaf_prims = leaf_;
         config.check_budget = line_space_budget_check(spec_, n_, share_, options.memory_budget_bytes);
         tree_ = build_ntree(scene, config);
         if (tree_.empty()) return;
@@ -95,7 +100,9 @@ private:
     NTreeView view() const { return {&tree_, scene_, line_spaces_.stored() > 0 ? &line_spaces_ : nullptr}; }
 
     std::string spec_;
-    int n_, max_depth_, share_;
+    int n_, max_depth_;
+    std::uint32_t leaf_;
+    int share_;
     Fault fault_;
     const Scene* scene_ = nullptr;
     NTree tree_;
