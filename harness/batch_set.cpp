@@ -25,7 +25,7 @@ std::vector<BatchKind> select_batches(const std::string& dir, const std::vector<
     }
     for (const std::string& n : names) {
         const auto k = parse_batch_name(n);
-        if (!k) throw InputError(fmt::format("unknown batch '{}' (accepted: primary, bounce1..bounce10, shadow)", n));
+        if (!k) throw InputError(fmt::format("unknown batch '{}' (accepted: primary, bounce1..bounce10, shadow, diffuse1..diffuse10, ao, random)", n));
         if (!std::filesystem::exists(batch_path(dir, *k)))
             throw InputError(fmt::format("batch '{}' is not in ray folder '{}'", n, dir));
         kinds.push_back(*k);

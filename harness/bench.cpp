@@ -127,7 +127,7 @@ std::vector<std::optional<Throughput>> TraceTimer::time(const std::vector<TimedT
         const int threads = t.threads.value_or(s.threads);
         benchmark::RegisterBenchmark(t.name.c_str(), [t, threads, warmed](benchmark::State& state) {
             const std::vector<Ray>& rays = t.batch->traceable.rays;
-            const bool shadow = is_shadow(t.batch->batch.kind);
+            const bool shadow = is_any_hit(t.batch->batch.kind);
             std::vector<Hit> hits(shadow ? 0 : rays.size());
             std::vector<std::uint8_t> occluded(shadow ? rays.size() : 0);
             const auto trace = [&] {
@@ -163,12 +163,17 @@ std::vector<LoadedBatch> load_batches(const std::string& dir, const std::vector<
                                       std::uint64_t scene_hash) {
     std::vector<LoadedBatch> out;
     for (BatchKind kind : kinds) {
-        LoadedBatch b;
-        b.batch = read_batch(batch_path(dir, kind), scene_hash);
-        b.traceable = select_traceable(b.batch.rays);
-        out.push_back(std::move(b));
+        out.push_back(loaded_batch(read_batch(batch_path(dir, kind), scene_hash)));
     }
     return out;
+}
+
+LoadedBatch loaded_batch(RayBatch batch) {
+    LoadedBatch b;
+    b.traceable = select_traceable(batch.rays);
+    b.coherence = batch_coherence(batch.rays);
+    b.batch = std::move(batch);
+    return b;
 }
 
 void check_timing_settings(const TimingSettings& s) {
@@ -186,7 +191,7 @@ std::string benchmark_name(const std::string& scene, const AccelSpec& spec, Batc
 TraceCounters count_trace(const Accel& accel, const LoadedBatch& batch, int threads) {
     TraceCounters counters;
     const std::vector<Ray>& rays = batch.traceable.rays;
-    if (is_shadow(batch.batch.kind)) {
+    if (is_any_hit(batch.batch.kind)) {
         std::vector<std::uint8_t> occluded(rays.size());
         trace_occluded_compact(accel, rays, threads, occluded, &counters);
     } else {
@@ -211,6 +216,7 @@ ResultRow batch_row(const Scene& scene, const BuiltAccel& built, const LoadedBat
     row.context = context;
     row.view = int(batch.batch.view);
     row.untraceable = batch.traceable.untraceable();
+    row.coherence = batch.coherence;
     return row;
 }
 

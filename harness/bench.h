@@ -19,7 +19,10 @@ namespace lsb {
 struct LoadedBatch {
     RayBatch batch;
     TraceableRays traceable;
+    double coherence = 0;  ///< batch_coherence of its rays
 };
+/// A batch as it is traced: its traceable rays selected, its coherence measured.
+LoadedBatch loaded_batch(RayBatch batch);
 /// Reads the batches `kinds` of a ray folder, checked against the scene hash.
 std::vector<LoadedBatch> load_batches(const std::string& dir, const std::vector<BatchKind>& kinds,
                                       std::uint64_t scene_hash);

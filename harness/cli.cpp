@@ -26,6 +26,15 @@ void add_record(CLI::App& app, lsb::RecordOptions& o) {
     c->add_option("--view", o.view, "camera view of the scene (0..2 for the manifest scenes)")->capture_default_str();
     c->add_option("--threads", o.threads, "threads (0: all)")->capture_default_str();
     c->add_option("--tracer", o.tracer, "structure that traces while recording")->capture_default_str();
+    c->add_option("--workload", o.workload,
+                  "paper: primary, bounce1..B (mirror), shadow; diffuse: primary, diffuse1..D, ao, random; all: both")
+        ->capture_default_str();
+    c->add_option("--diffuse-bounces", o.diffuse_bounces, "diffuse bounces D to record, 1..10")->capture_default_str();
+    c->add_option("--ao-rays", o.ao_rays, "ambient-occlusion rays per primary hit, 1..64")->capture_default_str();
+    c->add_option("--ao-distance", o.ao_distance, "tfar of an ao ray as a fraction of the scene diagonal, (0, 10]")
+        ->capture_default_str();
+    c->add_option("--seed", o.seed, "seed of the counter-based generator of the diffuse, ao and random rays")
+        ->capture_default_str();
 }
 
 void add_verify(CLI::App& app, lsb::VerifyOptions& o) {
@@ -33,7 +42,8 @@ void add_verify(CLI::App& app, lsb::VerifyOptions& o) {
     c->add_option("--scene", o.scene, kSceneHelp)->required();
     c->add_option("--rays", o.rays, "folder written by 'lsbench record'")->required();
     c->add_option("--accel", o.accels, "structure NAME[:key=value,...], repeatable")->required();
-    c->add_option("--batch", o.batches, "batch name (primary, bounce1..bounce10, shadow); default all present");
+    c->add_option("--batch", o.batches,
+                  "batch name (primary, bounce1..bounce10, shadow, diffuse1..diffuse10, ao, random); default all present");
     c->add_option("--csv", o.csv, "append comparison rows to this CSV file");
     c->add_option("--threads", o.threads, "threads (0: all)")->capture_default_str();
     c->add_option("--tolerance", o.relative_tolerance, "t tolerance relative to the scene diagonal")->capture_default_str();

@@ -15,7 +15,13 @@ struct RecordOptions {
     std::string scene, out;
     int resolution = 512, bounces = 10, lights = 3, view = 0, threads = 0;
     std::string tracer = "embree";  ///< the structure that traces while recording
+    std::string workload = "paper";
+    int diffuse_bounces = 3, ao_rays = 4;
+    float ao_distance = 0.1f;
+    std::uint32_t seed = 1;
 };
+/// The recording of the options, checked (InputError naming the flag and its range).
+RecordConfig record_config(const RecordOptions& o);
 int run_record(const RecordOptions& o);
 /// The core of 'lsbench record' on a loaded scene, shared with 'lsbench sweep': checks the
 /// view and lights against the scene, records with `tracer` (built over the scene), replaces

@@ -45,7 +45,8 @@ std::vector<RayBatch> record_into(const Scene& scene, const Accel& tracer, const
         std::filesystem::remove(batch_path(out, kind), ec);
     for (const RayBatch& b : batches) {
         write_batch(batch_path(out, b.kind), b);
-        fmt::print("record {} {}: {} rays\n", scene.name, batch_name(b.kind), b.rays.size());
+        fmt::print("record {} {}: {} rays, coherence {:.3f}\n", scene.name, batch_name(b.kind), b.rays.size(),
+                   batch_coherence(b.rays));
         total += b.rays.size();
     }
     const auto t3 = std::chrono::steady_clock::now();
@@ -56,16 +57,38 @@ std::vector<RayBatch> record_into(const Scene& scene, const Accel& tracer, const
     return batches;
 }
 
-int run_record(const RecordOptions& o) {
+RecordConfig record_config(const RecordOptions& o) {
     if (o.resolution < 1 || o.resolution > 8192) throw InputError(fmt::format("--res {} is out of range (1..8192)", o.resolution));
     if (o.bounces < 0 || o.bounces > kMaxBounces)
         throw InputError(fmt::format("--bounces {} is out of range (0..{})", o.bounces, kMaxBounces));
     if (o.lights < 0) throw InputError("--lights must be >= 0");
+    const auto workload = parse_workload(o.workload);
+    if (!workload) throw InputError(fmt::format("--workload '{}' is not accepted (accepted: paper, diffuse, all)", o.workload));
+    if (o.diffuse_bounces < 1 || o.diffuse_bounces > kMaxBounces)
+        throw InputError(fmt::format("--diffuse-bounces {} is out of range (1..{})", o.diffuse_bounces, kMaxBounces));
+    if (o.ao_rays < 1 || o.ao_rays > 64) throw InputError(fmt::format("--ao-rays {} is out of range (1..64)", o.ao_rays));
+    if (!(o.ao_distance > 0.0f && o.ao_distance <= 10.0f))
+        throw InputError(fmt::format("--ao-distance {} is out of range: a fraction of the scene diagonal in (0, 10]",
+                                     o.ao_distance));
+    RecordConfig c;
+    c.resolution = o.resolution;
+    c.bounces = o.bounces;
+    c.lights = o.lights;
+    c.view = o.view;
+    c.workload = *workload;
+    c.diffuse_bounces = o.diffuse_bounces;
+    c.ao_rays = o.ao_rays;
+    c.ao_distance = o.ao_distance;
+    c.seed = o.seed;
+    return c;
+}
+
+int run_record(const RecordOptions& o) {
+    const RecordConfig config = record_config(o);
     const AccelSpec spec = parse_accel_spec(o.tracer);
 
     const auto t0 = std::chrono::steady_clock::now();
     const Scene scene = load_scene(o.scene);
-    const RecordConfig config{o.resolution, o.bounces, o.lights, o.view};
     check_against_scene(scene, config);  // before any work
     const BuiltAccel tracer = build_structure(spec, scene, {o.threads, 0});
     fmt::print("record {}: {} primitives, loaded and built {} in {:.2f} s\n", scene.name, scene.prim_count(),

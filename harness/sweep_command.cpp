@@ -158,9 +158,8 @@ private:
         state_.rays_dir.clear();
         state_.batches.clear();
         state_.answers.clear();
-        std::vector<BatchKind> kinds{BatchKind::primary};
-        for (int k = 1; k <= row.bounces; ++k) kinds.push_back(bounce_kind(k));
-        kinds.push_back(BatchKind::shadow);
+        const RecordConfig config = plan_record_config(row);
+        const std::vector<BatchKind> kinds = recorded_kinds(config);
         std::vector<LoadedBatch> loaded;
         try {
             loaded = load_batches(dir, kinds, state_.scene->hash);
@@ -169,12 +168,8 @@ private:
                     throw InputError("recorded with another view or resolution");
         } catch (const InputError&) {
             loaded.clear();
-            const RecordConfig config{row.resolution, row.bounces, row.lights, row.view};
             for (RayBatch& b : record_into(*state_.scene, *reference().accel, config, dir, o_.threads)) {
-                LoadedBatch lb;
-                lb.traceable = select_traceable(b.rays);
-                lb.batch = std::move(b);
-                loaded.push_back(std::move(lb));
+                loaded.push_back(loaded_batch(std::move(b)));
             }
         }
         for (LoadedBatch& b : loaded) state_.batches[b.batch.kind] = std::move(b);

@@ -92,8 +92,8 @@ std::vector<BatchKind> parse_batches(const PlanReader& r, const std::string& tex
         const std::string name = trim(rest.substr(0, semi));
         const auto kind = parse_batch_name(name);
         if (!kind) r.fail(fmt::format("unknown batch '{}' (accepted: all, or a ';' list of primary, bounce1..bounce10, "
-                                      "shadow)", name));
-        if (!is_shadow(*kind) && int(*kind) > bounces)
+                                      "shadow, diffuse1..diffuse10, ao, random)", name));
+        if (bounce_of(*kind) > bounces)
             r.fail(fmt::format("batch {} is not recorded with bounces={}", name, bounces));
         if (std::find(kinds.begin(), kinds.end(), *kind) != kinds.end()) r.fail(fmt::format("batch {} twice", name));
         kinds.push_back(*kind);
@@ -188,7 +188,40 @@ std::string ray_folder_name(const PlanRow& row) {
         if (!std::isalnum(static_cast<unsigned char>(c)) && c != '-' && c != '_') c = '_';
     std::string name = fmt::format("{}-r{}-b{}-v{}", tag, row.resolution, row.bounces, row.view);
     if (row.lights != 3) name += fmt::format("-l{}", row.lights);
+    const RecordConfig c = plan_record_config(row);
+    if (c.workload != Workload::paper) name += fmt::format("-d{}", c.diffuse_bounces);
     return name;
+}
+
+RecordConfig plan_record_config(const PlanRow& row) {
+    RecordConfig c;
+    c.resolution = row.resolution;
+    c.bounces = row.bounces;
+    c.lights = row.lights;
+    c.view = row.view;
+    int diffuse = 0;
+    bool incoherent = false;
+    for (BatchKind k : row.batches) {
+        diffuse = std::max(diffuse, diffuse_of(k));
+        incoherent |= !is_paper_kind(k);
+    }
+    c.workload = incoherent ? Workload::all : Workload::paper;
+    c.diffuse_bounces = std::max(1, diffuse);
+    return c;
+}
+
+std::vector<BatchKind> recorded_kinds(const RecordConfig& c) {
+    std::vector<BatchKind> kinds{BatchKind::primary};
+    if (c.workload != Workload::diffuse) {
+        for (int k = 1; k <= c.bounces; ++k) kinds.push_back(bounce_kind(k));
+        kinds.push_back(BatchKind::shadow);
+    }
+    if (c.workload != Workload::paper) {
+        for (int k = 1; k <= c.diffuse_bounces; ++k) kinds.push_back(diffuse_kind(k));
+        kinds.push_back(BatchKind::ao);
+        kinds.push_back(BatchKind::random);
+    }
+    return kinds;
 }
 
 }  // namespace lsb

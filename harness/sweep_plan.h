@@ -9,6 +9,7 @@
 
 #include "harness/registry.h"
 #include "rays/batch_file.h"
+#include "rays/recorder.h"
 
 namespace lsb {
 
@@ -28,7 +29,14 @@ std::vector<PlanRow> parse_plan(std::istream& in, const std::string& name);
 std::vector<PlanRow> read_plan(const std::string& path);
 
 /// Folder (below DIR/rays) of the batches a row replays: <scene>-r<res>-b<bounces>-v<view>,
-/// plus -l<lights> when not 3. A path scene is named by its file stem and a hash of the path.
+/// plus -l<lights> when not 3 and -d<diffuse bounces> when it needs the incoherent batches.
+/// A path scene is named by its file stem and a hash of the path.
 std::string ray_folder_name(const PlanRow& row);
+
+/// What to record for a row: the paper's workload, or all of it with as many diffuse bounces
+/// as its batches need (at least 1) when it asks for diffuse, ao or random batches.
+RecordConfig plan_record_config(const PlanRow& row);
+/// The batches a recording of `config` writes, in workload order.
+std::vector<BatchKind> recorded_kinds(const RecordConfig& config);
 
 }  // namespace lsb

@@ -46,7 +46,7 @@ Tally compare_occluded_batch(const Scene& scene, const ExactnessRule& rule, cons
 ReferenceAnswers trace_reference(const Accel& reference, const RayBatch& batch, const TraceableRays& rays,
                                  int threads) {
     ReferenceAnswers answers;
-    if (is_shadow(batch.kind)) trace_occluded(reference, rays, threads, answers.occluded, nullptr);
+    if (is_any_hit(batch.kind)) trace_occluded(reference, rays, threads, answers.occluded, nullptr);
     else trace_closest(reference, rays, threads, answers.hits, nullptr);
     return answers;
 }
@@ -54,7 +54,7 @@ ReferenceAnswers trace_reference(const Accel& reference, const RayBatch& batch, 
 Tally verify_batch(const Scene& scene, const ExactnessRule& rule, const RayBatch& batch, const TraceableRays& rays,
                    const Accel& accel, const Accel& reference, const ReferenceAnswers& answers, int threads,
                    TraceCounters& counters, const std::string& who) {
-    if (is_shadow(batch.kind)) {
+    if (is_any_hit(batch.kind)) {
         std::vector<std::uint8_t> occluded;
         trace_occluded(accel, rays, threads, occluded, &counters);
         return compare_occluded_batch(scene, rule, batch, occluded, answers.occluded, accel, reference, who);

@@ -4,7 +4,9 @@
 #include <unistd.h>
 #include <zlib.h>
 
+#include <algorithm>
 #include <cerrno>
+#include <cmath>
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
@@ -16,6 +18,15 @@ namespace lsb {
 namespace {
 
 constexpr char kMagic[8] = {'L', 'S', 'B', 'R', 'A', 'Y', 'S', '\0'};
+
+/// The 48-byte header of version 1 files, which still read (as params zeros).
+struct BatchHeaderV1 {
+    char magic[8];
+    std::uint32_t version, kind;
+    std::uint64_t count, scene_hash;
+    std::uint32_t view, resolution, payload_crc, header_crc;
+};
+static_assert(sizeof(BatchHeaderV1) == 48);
 
 std::uint32_t crc_of(const void* data, std::size_t bytes) {
     uLong crc = crc32(0L, Z_NULL, 0);
@@ -36,13 +47,27 @@ using File = std::unique_ptr<std::FILE, FileCloser>;
 
 }  // namespace
 
-bool is_shadow(BatchKind kind) { return kind == BatchKind::shadow; }
+int bounce_of(BatchKind kind) {
+    const auto k = std::uint32_t(kind);
+    return k >= 1 && k <= std::uint32_t(kMaxBounces) ? int(k) : 0;
+}
+
+int diffuse_of(BatchKind kind) {
+    const auto k = std::uint32_t(kind);
+    return k >= 12 && k <= 21 ? int(k - 11) : 0;
+}
+
+bool is_any_hit(BatchKind kind) { return kind == BatchKind::shadow || kind == BatchKind::ao; }
+
+bool is_paper_kind(BatchKind kind) { return std::uint32_t(kind) <= std::uint32_t(BatchKind::shadow); }
 
 std::string batch_name(BatchKind kind) {
-    const auto k = std::uint32_t(kind);
     if (kind == BatchKind::primary) return "primary";
     if (kind == BatchKind::shadow) return "shadow";
-    return fmt::format("bounce{}", k);
+    if (kind == BatchKind::ao) return "ao";
+    if (kind == BatchKind::random) return "random";
+    if (diffuse_of(kind)) return fmt::format("diffuse{}", diffuse_of(kind));
+    return fmt::format("bounce{}", std::uint32_t(kind));
 }
 
 std::optional<BatchKind> parse_batch_name(const std::string& name) {
@@ -55,7 +80,41 @@ std::vector<BatchKind> all_batch_kinds() {
     std::vector<BatchKind> kinds{BatchKind::primary};
     for (int k = 1; k <= kMaxBounces; ++k) kinds.push_back(bounce_kind(k));
     kinds.push_back(BatchKind::shadow);
+    for (int k = 1; k <= kMaxBounces; ++k) kinds.push_back(diffuse_kind(k));
+    kinds.push_back(BatchKind::ao);
+    kinds.push_back(BatchKind::random);
     return kinds;
+}
+
+double batch_coherence(const std::vector<Ray>& rays) {
+    if (rays.empty()) return 0.0;
+    Aabb bounds;
+    for (const Ray& r : rays) bounds.extend(r.org);
+    // The length scale of "near": one cell of a 64^3 grid over the origins' bounds.
+    const double scale = std::max(double(bounds.diagonal()) / 64.0, 1e-30);
+    constexpr std::size_t kGroup = 8;
+    double sum = 0.0;
+    std::size_t groups = 0;
+    for (std::size_t g = 0; g < rays.size(); g += kGroup) {
+        const std::size_t end = std::min(rays.size(), g + kGroup), size = end - g;
+        Vec3 mean_dir(0.0f);
+        double centroid[3] = {0, 0, 0};  // in double: equal origins give a spread of exactly 0
+        for (std::size_t i = g; i < end; ++i) {
+            mean_dir = mean_dir + normalize(rays[i].dir);
+            for (int a = 0; a < 3; ++a) centroid[a] += double(rays[i].org[a]) / double(size);
+        }
+        const float len = length(mean_dir);
+        double cosine = 0.0, spread = 0.0;
+        for (std::size_t i = g; i < end; ++i) {
+            if (len > 0.0f) cosine += std::max(0.0f, dot(normalize(rays[i].dir), mean_dir / len));
+            double d2 = 0.0;
+            for (int a = 0; a < 3; ++a) d2 += (rays[i].org[a] - centroid[a]) * (rays[i].org[a] - centroid[a]);
+            spread += std::sqrt(d2);
+        }
+        sum += cosine / double(size) * std::exp(-spread / double(size) / scale);
+        ++groups;
+    }
+    return sum / double(groups);
 }
 
 std::string batch_path(const std::string& dir, BatchKind kind) {
@@ -71,6 +130,7 @@ void write_batch(const std::string& path, const RayBatch& batch) {
     h.scene_hash = batch.scene_hash;
     h.view = batch.view;
     h.resolution = batch.resolution;
+    h.params = batch.params;
     h.payload_crc = crc_of(batch.rays.data(), batch.rays.size() * sizeof(Ray));
     h.header_crc = crc_of(&h, offsetof(BatchHeader, header_crc));
 
@@ -103,21 +163,44 @@ BatchHeader open_and_check(const std::string& path, std::optional<std::uint64_t>
     const auto size = std::filesystem::file_size(path, ec);
     if (ec) throw InputError(fmt::format("cannot read ray batch '{}': {}", path, ec.message()));
 
-    BatchHeader h{};
-    if (size < sizeof h || std::fread(&h, sizeof h, 1, f.get()) != 1)
-        throw InputError(fmt::format("ray batch '{}' is truncated: {} bytes, the header alone is {}", path, size, sizeof h));
-    if (std::memcmp(h.magic, kMagic, sizeof kMagic) != 0)
+    // Magic and version first: they say how long the header is.
+    char start[12];
+    if (size < sizeof(BatchHeaderV1) || std::fread(start, sizeof start, 1, f.get()) != 1)
+        throw InputError(fmt::format("ray batch '{}' is truncated: {} bytes, the header alone is at least {}", path, size,
+                                     sizeof(BatchHeaderV1)));
+    if (std::memcmp(start, kMagic, sizeof kMagic) != 0)
         throw InputError(fmt::format("'{}' is not an lsbench ray batch (wrong magic)", path));
-    if (h.header_crc != crc_of(&h, offsetof(BatchHeader, header_crc)))
-        throw InputError(fmt::format("ray batch '{}' has a corrupt header (checksum mismatch)", path));
-    if (h.version != kBatchVersion)
-        throw InputError(fmt::format("ray batch '{}' has format version {}; this lsbench reads version {}", path,
-                                     h.version, kBatchVersion));
-    if (h.kind > std::uint32_t(BatchKind::shadow))
+    std::uint32_t version;
+    std::memcpy(&version, start + 8, sizeof version);
+    BatchHeader h{};
+    std::size_t header_bytes = sizeof h;
+    if (version == 1) {
+        BatchHeaderV1 v1{};
+        std::memcpy(&v1, start, sizeof start);
+        if (std::fread(reinterpret_cast<char*>(&v1) + sizeof start, sizeof v1 - sizeof start, 1, f.get()) != 1)
+            throw InputError(fmt::format("ray batch '{}' is truncated", path));
+        if (v1.header_crc != crc_of(&v1, offsetof(BatchHeaderV1, header_crc)))
+            throw InputError(fmt::format("ray batch '{}' has a corrupt header (checksum mismatch)", path));
+        std::memcpy(h.magic, v1.magic, sizeof h.magic);
+        h.version = 1, h.kind = v1.kind, h.count = v1.count, h.scene_hash = v1.scene_hash;
+        h.view = v1.view, h.resolution = v1.resolution, h.payload_crc = v1.payload_crc;
+        header_bytes = sizeof v1;
+    } else if (version == kBatchVersion) {
+        std::memcpy(&h, start, sizeof start);
+        if (size < sizeof h || std::fread(reinterpret_cast<char*>(&h) + sizeof start, sizeof h - sizeof start, 1, f.get()) != 1)
+            throw InputError(fmt::format("ray batch '{}' is truncated: {} bytes, the header alone is {}", path, size, sizeof h));
+        if (h.header_crc != crc_of(&h, offsetof(BatchHeader, header_crc)))
+            throw InputError(fmt::format("ray batch '{}' has a corrupt header (checksum mismatch)", path));
+    } else {
+        throw InputError(fmt::format("ray batch '{}' has format version {}; this lsbench reads versions 1 and {} "
+                                     "(record it again with 'lsbench record')",
+                                     path, version, kBatchVersion));
+    }
+    if (h.kind > kLastBatchKind || (version == 1 && h.kind > std::uint32_t(BatchKind::shadow)))
         throw InputError(fmt::format("ray batch '{}' has an unknown batch kind {}", path, h.kind));
-    if (h.count > (size - sizeof h) / sizeof(Ray) || size != sizeof h + h.count * sizeof(Ray))
+    if (h.count > (size - header_bytes) / sizeof(Ray) || size != header_bytes + h.count * sizeof(Ray))
         throw InputError(fmt::format("ray batch '{}' is truncated or padded: header says {} rays ({} bytes), file has {} bytes",
-                                     path, h.count, sizeof h + h.count * sizeof(Ray), size));
+                                     path, h.count, header_bytes + h.count * sizeof(Ray), size));
     if (expected_scene_hash && *expected_scene_hash != h.scene_hash)
         throw InputError(fmt::format("ray batch '{}' was recorded on another scene (scene hash {:016x}, expected {:016x})",
                                      path, h.scene_hash, *expected_scene_hash));
@@ -139,6 +222,7 @@ RayBatch read_batch(const std::string& path, std::optional<std::uint64_t> expect
     batch.scene_hash = h.scene_hash;
     batch.view = h.view;
     batch.resolution = h.resolution;
+    batch.params = h.params;
     batch.rays.resize(h.count);
     if (h.count > 0 && std::fread(batch.rays.data(), sizeof(Ray), h.count, f.get()) != h.count)
         throw InputError(fmt::format("ray batch '{}' is truncated", path));

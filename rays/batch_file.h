@@ -10,28 +10,47 @@
 
 namespace lsb {
 
-/// primary = 0, bounce K = K (1..10), shadow = 11.
-enum class BatchKind : std::uint32_t { primary = 0, shadow = 11 };
+/// primary = 0, mirror bounce K = K (1..10), shadow = 11, diffuse bounce K = 11 + K (12..21),
+/// ao = 22, random = 23.
+enum class BatchKind : std::uint32_t { primary = 0, shadow = 11, ao = 22, random = 23 };
 inline constexpr int kMaxBounces = 10;
+inline constexpr std::uint32_t kLastBatchKind = 23;
 
 inline BatchKind bounce_kind(int k) { return BatchKind(std::uint32_t(k)); }
-bool is_shadow(BatchKind kind);
-/// "primary", "bounce3", "shadow".
+inline BatchKind diffuse_kind(int k) { return BatchKind(11u + std::uint32_t(k)); }
+/// Mirror bounce K of the paper's workload (1..10), else 0.
+int bounce_of(BatchKind kind);
+/// Diffuse bounce K (1..10), else 0.
+int diffuse_of(BatchKind kind);
+/// Any-hit queries (shadow, ao): occluded or not; every other kind asks for the closest hit.
+bool is_any_hit(BatchKind kind);
+/// The paper's batches (primary, bounceK, shadow) rather than the incoherent ones.
+bool is_paper_kind(BatchKind kind);
+/// "primary", "bounce3", "shadow", "diffuse2", "ao", "random".
 std::string batch_name(BatchKind kind);
 /// Inverse of batch_name; nullopt for anything else.
 std::optional<BatchKind> parse_batch_name(const std::string& name);
-/// Every kind in workload order: primary, bounce1..10, shadow.
+/// Every kind in workload order: primary, bounce1..10, shadow, diffuse1..10, ao, random.
 std::vector<BatchKind> all_batch_kinds();
+
+/// How a batch was recorded, beyond its scene, view and resolution (version 2 headers).
+struct RecordParams {
+    std::uint32_t bounces = 0;   ///< mirror or diffuse bounces of the recording
+    std::uint32_t ao_rays = 0;   ///< ambient-occlusion rays per primary hit
+    float ao_distance = 0;       ///< their tfar, as a fraction of the scene diagonal
+    std::uint32_t seed = 0;      ///< of the counter-based generator
+};
 
 struct RayBatch {
     BatchKind kind = BatchKind::primary;
     std::uint64_t scene_hash = 0;
     std::uint32_t view = 0;
     std::uint32_t resolution = 0;
+    RecordParams params;  ///< zeros for a version-1 file
     std::vector<Ray> rays;
 };
 
-/// On-disk header, little-endian, 48 bytes.
+/// On-disk header, little-endian, 64 bytes (version 2; version 1 had 48, without `params`).
 struct BatchHeader {
     char magic[8];               ///< "LSBRAYS\0"
     std::uint32_t version;       ///< kBatchVersion
@@ -40,11 +59,19 @@ struct BatchHeader {
     std::uint64_t scene_hash;    ///< Scene::hash of the scene recorded on
     std::uint32_t view;          ///< camera view index
     std::uint32_t resolution;    ///< image resolution of the primary rays
+    RecordParams params;         ///< how it was recorded
     std::uint32_t payload_crc;   ///< CRC-32 of the ray bytes
-    std::uint32_t header_crc;    ///< CRC-32 of the 44 bytes before it
+    std::uint32_t header_crc;    ///< CRC-32 of the 60 bytes before it
 };
-static_assert(sizeof(BatchHeader) == 48);
-inline constexpr std::uint32_t kBatchVersion = 1;
+static_assert(sizeof(BatchHeader) == 64);
+inline constexpr std::uint32_t kBatchVersion = 2;
+
+/// How coherent a batch is, from its rays alone, in [0, 1]: the mean over consecutive groups of
+/// 8 rays in batch order of (the mean cosine between each ray's direction and the group's mean
+/// direction) x exp(-(mean distance of the group's origins to their centroid) / h), h one cell
+/// of a 64^3 grid over the bounds of all origins (HARNESS.md, "Ray batches"). 1 for rays from
+/// one point in one direction, near 0 for random rays; 0 for a batch without rays.
+double batch_coherence(const std::vector<Ray>& rays);
 
 /// Writes to a temporary name and renames it into place: an interrupted write never leaves
 /// a file that looks complete. Throws InputError when the folder cannot be written.

@@ -201,8 +201,8 @@ TEST_F(BadInput, BatchWithWrongMagic) {
 }
 
 TEST_F(BadInput, BatchWithWrongVersion) {
-    expect_batch_refused(batch_folder("version", edited_batch([](BatchHeader& h) { h.version = 2; })),
-                         "format version 2; this lsbench reads version 1");
+    expect_batch_refused(batch_folder("version", edited_batch([](BatchHeader& h) { h.version = 3; })),
+                         "format version 3; this lsbench reads versions 1 and 2 (record it again");
 }
 
 TEST_F(BadInput, BatchWithAbsurdCounts) {
@@ -220,7 +220,7 @@ TEST_F(BadInput, BatchWithAbsurdCounts) {
 }
 
 TEST_F(BadInput, BatchWithUnknownKind) {
-    expect_batch_refused(batch_folder("kind", edited_batch([](BatchHeader& h) { h.kind = 12; })), "unknown batch kind 12");
+    expect_batch_refused(batch_folder("kind", edited_batch([](BatchHeader& h) { h.kind = 24; })), "unknown batch kind 24");
 }
 
 TEST_F(BadInput, EmptyAndUnreadableBatchFiles) {

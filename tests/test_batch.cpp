@@ -126,7 +126,77 @@ TEST_F(BatchFileTest, MissingFileAndUnwritableFolder) {
 
 TEST(BatchNames, RoundTrip) {
     for (BatchKind k : all_batch_kinds()) EXPECT_EQ(parse_batch_name(batch_name(k)), k);
-    EXPECT_EQ(all_batch_kinds().size(), 12u);
+    EXPECT_EQ(all_batch_kinds().size(), 24u);
     EXPECT_FALSE(parse_batch_name("bounce11"));
     EXPECT_FALSE(parse_batch_name("bounce0"));
+    EXPECT_FALSE(parse_batch_name("diffuse0"));
+    EXPECT_FALSE(parse_batch_name("diffuse11"));
+    EXPECT_EQ(parse_batch_name("diffuse3"), diffuse_kind(3));
+    EXPECT_EQ(batch_name(BatchKind::ao), "ao");
+    EXPECT_EQ(batch_name(BatchKind::random), "random");
+    EXPECT_TRUE(is_any_hit(BatchKind::ao) && is_any_hit(BatchKind::shadow) && !is_any_hit(diffuse_kind(1)));
+}
+
+TEST_F(BatchFileTest, RecordingParametersRoundTrip) {
+    RayBatch b = sample();
+    b.kind = BatchKind::ao;
+    b.params = {3, 4, 0.1f, 77};
+    write_batch(path("ao.rays"), b);
+    const RayBatch r = read_batch(path("ao.rays"));
+    EXPECT_EQ(r.kind, BatchKind::ao);
+    EXPECT_EQ(r.params.bounces, 3u);
+    EXPECT_EQ(r.params.ao_rays, 4u);
+    EXPECT_EQ(r.params.ao_distance, 0.1f);
+    EXPECT_EQ(r.params.seed, 77u);
+}
+
+TEST_F(BatchFileTest, VersionOneFilesStillRead) {
+    // A version-1 file as lsbench wrote it: the 48-byte header without recording parameters.
+    const RayBatch b = sample();
+    struct V1 {
+        char magic[8];
+        std::uint32_t version, kind;
+        std::uint64_t count, scene_hash;
+        std::uint32_t view, resolution, payload_crc, header_crc;
+    } h{};
+    static_assert(sizeof(V1) == 48);
+    std::memcpy(h.magic, "LSBRAYS", 8);
+    h.version = 1;
+    h.kind = std::uint32_t(b.kind);
+    h.count = b.rays.size();
+    h.scene_hash = b.scene_hash;
+    h.view = b.view;
+    h.resolution = b.resolution;
+    h.payload_crc = std::uint32_t(crc32(0, reinterpret_cast<const Bytef*>(b.rays.data()), uInt(b.rays.size() * sizeof(Ray))));
+    h.header_crc = std::uint32_t(crc32(0, reinterpret_cast<const Bytef*>(&h), uInt(offsetof(V1, header_crc))));
+    {
+        std::ofstream f(path("v1.rays"), std::ios::binary);
+        f.write(reinterpret_cast<const char*>(&h), sizeof h);
+        f.write(reinterpret_cast<const char*>(b.rays.data()), std::streamsize(b.rays.size() * sizeof(Ray)));
+    }
+    const RayBatch r = read_batch(path("v1.rays"), b.scene_hash);
+    EXPECT_EQ(r.kind, b.kind);
+    EXPECT_EQ(r.view, 2u);
+    EXPECT_EQ(r.params.seed, 0u);
+    ASSERT_EQ(r.rays.size(), b.rays.size());
+    EXPECT_EQ(std::memcmp(r.rays.data(), b.rays.data(), b.rays.size() * sizeof(Ray)), 0);
+    // A version-1 file cannot hold the kinds that came with version 2.
+    h.kind = std::uint32_t(BatchKind::ao);
+    h.header_crc = std::uint32_t(crc32(0, reinterpret_cast<const Bytef*>(&h), uInt(offsetof(V1, header_crc))));
+    rewrite(path("v1.rays"), 0, &h, sizeof h);
+    EXPECT_NE(error_of(path("v1.rays")).find("unknown batch kind 22"), std::string::npos);
+}
+
+TEST(BatchCoherence, SameOriginAndDirectionIsOneAndRandomRaysAreNearZero) {
+    std::vector<Ray> same(64, Ray{Vec3(1, 2, 3), 0.0f, Vec3(0, 0, 1)});
+    EXPECT_NEAR(batch_coherence(same), 1.0, 1e-6);
+    const double random = batch_coherence(lsb::testing::random_rays(3, 4096));
+    EXPECT_LT(random, 0.05);
+    EXPECT_EQ(batch_coherence({}), 0.0);
+    // A fan from one point: coherent origins, spread directions.
+    std::vector<Ray> fan;
+    for (int i = 0; i < 64; ++i) fan.push_back({Vec3(0), 0.0f, normalize(Vec3(std::cos(i * 0.3f), std::sin(i * 0.3f), 0.2f))});
+    const double c = batch_coherence(fan);
+    EXPECT_GT(c, random);
+    EXPECT_LT(c, 1.0);
 }

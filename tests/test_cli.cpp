@@ -97,6 +97,13 @@ TEST_F(Cli, BadArgumentsAreInputErrors) {
     expect_input_error(lsbench("record --scene sphereflake:2 --out " + (dir / "y").string() + " --res 0"), "--res");
     expect_input_error(lsbench("record --scene sphereflake:2 --out " + (dir / "y").string() + " --bounces 11"), "--bounces");
     expect_input_error(lsbench("record --scene sphereflake:2 --out " + (dir / "y").string() + " --view 7"), "--view");
+    const std::string rec = "record --scene sphereflake:2 --out " + (dir / "y").string();
+    expect_input_error(lsbench(rec + " --workload mirror"), "--workload 'mirror'");
+    expect_input_error(lsbench(rec + " --workload all --ao-rays 0"), "--ao-rays 0");
+    expect_input_error(lsbench(rec + " --workload all --ao-distance -0.5"), "--ao-distance");
+    expect_input_error(lsbench(rec + " --workload all --diffuse-bounces 11"), "--diffuse-bounces 11");
+    expect_input_error(lsbench("verify --scene sphereflake:2 --rays " + rays() + " --accel grid --batch diffuse0"),
+                       "unknown batch 'diffuse0'");
     expect_input_error(lsbench("record --scene sphereflake:2 --out /proc/lsb_cannot_write"), "/proc/lsb_cannot_write");
     expect_input_error(lsbench("verify --scene sphereflake:2"), "required");
     expect_input_error(lsbench("frobnicate"), "frobnicate");
