@@ -12,6 +12,9 @@ KEY = ("scene", "structure", "params", "batch", "view", "threads")
 COUNTERS = ("node_visits_per_ray", "prim_tests_per_ray", "ls_lookups_per_ray", "ls_skips_per_ray")
 # Batches numbered by bounce (bounce1..bounce10, diffuse1..diffuse10): one kind per name.
 NUMBERED_BATCH = re.compile(r"(bounce|diffuse)\d+")
+# The throughput columns over the repetitions: mrays_per_s is their mean (HARNESS.md).
+RATE_COLUMNS = {"mean": "mrays_per_s", "median": "mrays_per_s_median", "min": "mrays_per_s_min",
+                "max": "mrays_per_s_max"}
 
 
 def results_path(path):
@@ -61,6 +64,14 @@ def number(text):
     return float(text) if text not in ("", None) else None
 
 
+def rate_of(row, column="mrays_per_s"):
+    """A row's Mrays/s from a throughput column (RATE_COLUMNS); mrays_per_s, the mean, when the
+    row lacks that column or its cell is empty (results from before the column); None when
+    untimed."""
+    value = number(row.get(column))
+    return value if value is not None else number(row.get("mrays_per_s"))
+
+
 def kind_of(batch):
     """The kind a batch counts for: bounce1..bounce10 -> "bounce", diffuse1.. -> "diffuse";
     any other batch (primary, shadow, ao, ...) is its own kind."""
@@ -87,10 +98,12 @@ class StructureRun:
     The rate of a kind is its traceable rays over the summed time of its batches, so each batch
     weighs by its rays (a ray-weighted harmonic mean of the batch rates); "frame" is every batch.
     Counters are per traced ray, weighted the same way. A kind with a traced but untimed batch
-    has no rate; a batch without traceable rays weighs nothing."""
+    has no rate; a batch without traceable rays weighs nothing. The rate of a batch is its
+    `rate_column` (default mrays_per_s, the mean over repetitions; see rate_of)."""
 
-    def __init__(self, structure, params):
+    def __init__(self, structure, params, rate_column="mrays_per_s"):
         self.structure, self.params = structure, params
+        self.rate_column = rate_column
         self.label = label_of(structure, params)
         self.traced = defaultdict(float)      # traceable rays per kind
         self.seconds = defaultdict(float)     # summed batch time per kind: traced / rate
@@ -98,17 +111,23 @@ class StructureRun:
         self.counter_sums = defaultdict(lambda: defaultdict(float))  # kind -> counter -> value x traced
         self.uncounted = defaultdict(set)     # kind -> counters missing from one of its batches
         self.batch_rate = {}                  # (batch, view) -> Mrays/s of each timed batch
+        self.batch_traced = {}                # (batch, view) -> its traceable rays
+        self.batch_coherence = {}             # (batch, view) -> the batch's coherence, where the row has it
         self.batches = set()                  # (batch, view) of every row added
         self.memory_bytes = self.build_s = self.peak_rss_bytes = None
 
     def add(self, row):
         """Counts one row (one batch of one view) in its kind and in the frame."""
         traced = float(row["rays"]) - float(row.get("untraceable") or 0)
-        rate = number(row["mrays_per_s"])
+        rate = rate_of(row, self.rate_column)
         batch = (row["batch"], row.get("view", ""))
         self.batches.add(batch)
+        self.batch_traced[batch] = traced
         if rate:
             self.batch_rate[batch] = rate
+        coherence = number(row.get("coherence"))
+        if coherence is not None:
+            self.batch_coherence[batch] = coherence
         for kind in (kind_of(row["batch"]), "frame"):
             self.traced[kind] += traced
             if rate:
@@ -136,6 +155,20 @@ class StructureRun:
         if kind in self.untimed or self.seconds[kind] == 0:
             return None
         return self.traced[kind] / self.seconds[kind] / 1e6
+
+    def mrays_over(self, batches):
+        """Mrays/s over some of the batches ((batch, view) pairs), ray-weighted like a kind; None
+        when none of them has traced rays or one with traced rays is untimed."""
+        traced = seconds = 0.0
+        for b in batches:
+            rays = self.batch_traced.get(b, 0.0)
+            if rays <= 0:
+                continue
+            if b not in self.batch_rate:
+                return None
+            traced += rays
+            seconds += rays / (self.batch_rate[b] * 1e6)
+        return traced / seconds / 1e6 if seconds > 0 else None
 
     def counter(self, kind, name):
         """A counter per traced ray of a kind; None when a batch of the kind lacks it."""

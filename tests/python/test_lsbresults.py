@@ -18,6 +18,8 @@ import lsbresults  # noqa: E402
 COLUMNS = ("scene,prims,structure,params,batch,rays,threads,build_s,memory_bytes,mrays_per_s,node_visits_per_ray,"
            "prim_tests_per_ray,ls_lookups_per_ray,ls_skips_per_ray,mismatches,ties,git_sha,cpu,date,view,"
            "mrays_per_s_stddev,repetitions,peak_rss_bytes,untraceable,status").split(",")
+# The columns after status, since the incoherent workloads (HARNESS.md, "Comparison CSV").
+NEW_COLUMNS = COLUMNS + ["mrays_per_s_median", "mrays_per_s_min", "mrays_per_s_max", "coherence"]
 
 
 def row(**cells):
@@ -31,11 +33,18 @@ def row(**cells):
     return r
 
 
-def write_csv(path, rows, comment=None):
+def new_row(**cells):
+    """A row with the newer columns too: the rate's median, min and max, and the coherence."""
+    r = dict({c: "" for c in NEW_COLUMNS}, **row())
+    r.update({k: str(v) for k, v in cells.items()})
+    return r
+
+
+def write_csv(path, rows, comment=None, columns=COLUMNS):
     with open(path, "w", newline="") as f:
         if comment:
             f.write("# %s\n" % comment)
-        w = csv.DictWriter(f, fieldnames=COLUMNS, lineterminator="\n")
+        w = csv.DictWriter(f, fieldnames=columns, lineterminator="\n")
         w.writeheader()
         w.writerows(rows)
     return path
@@ -167,6 +176,35 @@ class RayWeightedRates(unittest.TestCase):
     def test_a_kind_without_batches_has_no_rate(self):
         self.assertIsNone(self.run_of().mrays("diffuse"))
 
+    def test_rate_over_some_batches(self):
+        run = self.run_of()
+        self.assertAlmostEqual(run.mrays_over({("bounce1", "0"), ("bounce2", "0")}), 0.75)
+        self.assertAlmostEqual(run.mrays_over({("primary", "0"), ("shadow", "0")}), 1500 / 625e-6 / 1e6)
+        self.assertIsNone(run.mrays_over(set()))
+
+
+class RateColumns(unittest.TestCase):
+    def test_rate_of_a_column_falls_back_to_the_mean(self):
+        r = new_row(mrays_per_s=2, mrays_per_s_max=3, mrays_per_s_median="")
+        self.assertEqual(lsbresults.rate_of(r, "mrays_per_s_max"), 3.0)
+        self.assertEqual(lsbresults.rate_of(r, "mrays_per_s_median"), 2.0)  # empty cell
+        self.assertEqual(lsbresults.rate_of(row(mrays_per_s=2), "mrays_per_s_max"), 2.0)  # no such column
+        self.assertIsNone(lsbresults.rate_of(row(mrays_per_s=""), "mrays_per_s_max"))
+        self.assertEqual(lsbresults.RATE_COLUMNS["max"], "mrays_per_s_max")
+
+    def test_a_run_takes_its_rates_from_its_column(self):
+        rows = (new_row(batch="primary", mrays_per_s=1, mrays_per_s_max=2, coherence=0.9),
+                new_row(batch="random", mrays_per_s=0.5, mrays_per_s_max=1, coherence=0.01))
+        mean, best = lsbresults.StructureRun("ntree", "N=4,d=3"), lsbresults.StructureRun("ntree", "N=4,d=3",
+                                                                                          "mrays_per_s_max")
+        for r in rows:
+            mean.add(r)
+            best.add(r)
+        self.assertAlmostEqual(mean.mrays("random"), 0.5)
+        self.assertAlmostEqual(best.mrays("random"), 1.0)
+        self.assertAlmostEqual(best.mrays("frame"), 2000 / 1500e-6 / 1e6)
+        self.assertEqual(best.batch_coherence, {("primary", "0"): 0.9, ("random", "0"): 0.01})
+
 
 def perf_run_rows():
     """A small perf run: Embree, the N-tree and the line space at 2 threads and at 1 thread."""
@@ -230,8 +268,9 @@ class ScriptsRun(TempDir):
         self.assertEqual(p.returncode, 0, p.stderr)
         with open(out) as f:
             text = f.read()
-        self.assertIn("| bunny | N=4,d=3 | ntree | 1.50", text)  # line space 3 over N-tree 2 Mrays/s
-        self.assertIn("## Scaling", text)
+        # line space 3 over N-tree 2 Mrays/s at 1 thread
+        self.assertIn("| bunny | paper (every node) | N=4,d=3 | 1.50 | 1.50 ✓ | 1.50 ✓ | 1.50 |", text)
+        self.assertIn("## 6. Scaling: 2 threads over 1", text)
 
     @unittest.skipUnless(have_matplotlib(), "scripts/report needs matplotlib for /usr/bin/python3 "
                          "(apt-get install python3-matplotlib)")
@@ -245,6 +284,29 @@ class ScriptsRun(TempDir):
         self.assertIn("## Throughput (Mrays/s)", text)
         self.assertIn("| linespace:N=4,d=3 | 6.000 | 6.000 | 6.000 | 6.000 |", text)  # the 2-thread rows
         self.assertTrue(os.path.exists(os.path.join(out, "throughput.png")))
+        self.assertNotIn("coherence", text)  # results without the column get no coherence plot
+        self.assertFalse(os.path.exists(os.path.join(out, "coherence.png")))
+
+    @unittest.skipUnless(have_matplotlib(), "scripts/report needs matplotlib for /usr/bin/python3 "
+                         "(apt-get install python3-matplotlib)")
+    def test_report_plots_throughput_against_coherence_and_has_the_incoherent_kinds(self):
+        coherence = {"primary": 0.95, "bounce1": 0.3, "shadow": 0.5, "diffuse1": 0.2, "diffuse2": 0.1, "ao": 0.4,
+                     "random": 0.0}
+        rates = {"embree": 10, "ntree": 2, "linespace": 3}
+        rows = [new_row(structure=s, params="" if s == "embree" else "N=4,d=3", batch=b, mrays_per_s=rate,
+                        mrays_per_s_max=rate, coherence=c) for s, rate in rates.items() for b, c in coherence.items()]
+        write_csv(self.path("results.csv"), rows, columns=NEW_COLUMNS)
+        out = self.path("report")
+        p = run_script(os.path.join(SCRIPTS, "report"), self.dir, "--out", out, python="/usr/bin/python3")
+        self.assertEqual(p.returncode, 0, p.stdout + p.stderr)
+        with open(os.path.join(out, "report.md")) as f:
+            text = f.read()
+        self.assertTrue(os.path.getsize(os.path.join(out, "coherence.png")) > 0)
+        self.assertIn("## Throughput against coherence", text)
+        self.assertIn("![coherence](coherence.png)", text)
+        self.assertIn("| bunny | 0.95 | 0.30 | 0.50 | 0.15 | 0.40 | 0.00 |", text)  # diffuse: (0.2 + 0.1) / 2
+        self.assertIn("| structure | primary | bounce | shadow | diffuse | ao | random | frame |", text)
+        self.assertIn("| linespace:N=4,d=3 | 3.000 | 3.000 | 3.000 | 3.000 | 3.000 | 3.000 | 3.000 |", text)
 
 
 if __name__ == "__main__":
