@@ -66,6 +66,8 @@ public:
                           TraceCounters* counters) const = 0;
     virtual MemoryReport memory() const = 0;
     virtual CounterSupport counter_support() const { return {}; }
+    /// Counts that describe the built structure (inner nodes, leaves, ...), for `lsbench stats`.
+    virtual std::vector<std::pair<std::string, std::uint64_t>> shape() const { return {}; }
 };
 
 }  // namespace lsb

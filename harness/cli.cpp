@@ -83,6 +83,14 @@ void add_sweep(CLI::App& app, lsb::SweepOptions& o) {
                   "refuse structures above this many bytes (0: half the RAM; a plan's memory_budget column wins; Embree's reference keeps the default)");
 }
 
+void add_stats(CLI::App& app, lsb::StatsOptions& o) {
+    auto* c = app.add_subcommand("stats", "Build structures and print their build time, memory by part and shape");
+    c->add_option("--scene", o.scene, kSceneHelp)->required();
+    c->add_option("--accel", o.accels, "structure NAME[:key=value,...], repeatable")->required();
+    c->add_option("--threads", o.threads, "threads (0: all)")->capture_default_str();
+    c->add_option("--memory-budget", o.memory_budget_bytes, "refuse structures above this many bytes (0: half the RAM)");
+}
+
 void add_render(CLI::App& app, lsb::RenderOptions& o) {
     auto* c = app.add_subcommand("render", "Render a shaded image (or a cost heat map) of a scene view");
     c->add_option("--scene", o.scene, kSceneHelp)->required();
@@ -108,16 +116,18 @@ int lsbench_main(int argc, char** argv) {
     BenchOptions bench;
     SweepOptions sweep;
     RenderOptions render;
+    StatsOptions stats;
     add_record(app, record);
     add_verify(app, verify);
     add_bench(app, bench);
     add_sweep(app, sweep);
     add_render(app, render);
+    add_stats(app, stats);
     bool known = argc < 2 || argv[1][0] == '-';
     for (const CLI::App* sub : app.get_subcommands([](const CLI::App*) { return true; }))
         known |= argc > 1 && sub->get_name() == argv[1];
     if (!known) {
-        fmt::print(stderr, "lsbench: error: unknown command '{}' (accepted: record, verify, bench, sweep, render)\n",
+        fmt::print(stderr, "lsbench: error: unknown command '{}' (accepted: record, verify, bench, sweep, render, stats)\n",
                    argv[1]);
         return 2;
     }
@@ -137,6 +147,7 @@ int lsbench_main(int argc, char** argv) {
         if (app.got_subcommand("bench")) return run_bench(bench);
         if (app.got_subcommand("sweep")) return run_sweep(sweep);
         if (app.got_subcommand("render")) return run_render(render);
+        if (app.got_subcommand("stats")) return run_stats(stats);
     } catch (const InputError& e) {
         fmt::print(stderr, "lsbench: error: {}\n", e.what());
         return 2;

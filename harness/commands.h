@@ -61,6 +61,15 @@ struct SweepOptions {
 };
 int run_sweep(const SweepOptions& o);
 
+struct StatsOptions {
+    std::string scene;
+    std::vector<std::string> accels;
+    int threads = 0;
+    std::uint64_t memory_budget_bytes = 0;
+};
+/// Builds each structure and prints its build time, its memory by part and its shape.
+int run_stats(const StatsOptions& o);
+
 struct RenderOptions {
     std::string scene, accel = "embree", out, heatmap;  ///< heatmap: "", "nodes" or "prims"
     int resolution = 512, view = 0, threads = 0;

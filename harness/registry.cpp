@@ -53,6 +53,7 @@ NTreeAccelConfig ntree_config(const std::map<std::string, int>& p, bool with_lin
     c.n = p.at("N");
     c.max_depth = p.at("d");
     c.max_leaf_prims = std::uint32_t(p.at("leaf"));
+    c.dense = p.at("dense") != 0;
     c.with_linespace = with_linespace;
     if (with_linespace) {
         c.share_percent = p.at("share");
@@ -76,13 +77,15 @@ std::vector<StructureDef>& structures() {
         {"ntree",
          {{"N", kNTreeMinN, kNTreeMaxN, 8, "children per axis"},
           {"d", kNTreeMinDepth, kNTreeMaxDepth, 3, "maximum depth"},
-          {"leaf", 1, kMaxNTreeLeaf, int(kDefaultMaxLeafPrims), "split nodes holding more primitives", false}},
+          {"leaf", 1, kMaxNTreeLeaf, int(kDefaultMaxLeafPrims), "split nodes holding more primitives", false},
+          {"dense", 0, 1, 0, "1: every inner node stores all N^3 child records, as the paper's N-tree", false}},
          "N-tree (paper 3.1)",
          [](auto& p) { return make_ntree_accel(ntree_config(p, false)); }},
         {"linespace",
          {{"N", kNTreeMinN, kNTreeMaxN, 8, "children per axis"},
           {"d", kNTreeMinDepth, kNTreeMaxDepth, 3, "maximum depth"},
           {"leaf", 1, kMaxNTreeLeaf, int(kDefaultMaxLeafPrims), "split nodes holding more primitives", false},
+          {"dense", 0, 1, 0, "1: every inner node stores all N^3 child records, as the paper's N-tree", false},
           {"share", 0, kMaxLineSpaceShare, 0,
            "mode=paper: line spaces only where they pay most, within this % of the tree's bytes; 0 = every inner node",
            false},

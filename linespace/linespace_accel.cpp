@@ -26,6 +26,7 @@ public:
         std::string s = std::string(c.with_linespace ? "linespace" : "ntree") + ":N=" + std::to_string(c.n) +
                         ",d=" + std::to_string(c.max_depth);
         if (c.max_leaf_prims != kDefaultMaxLeafPrims) s += ",leaf=" + std::to_string(c.max_leaf_prims);
+        if (c.dense) s += ",dense=1";
         if (!c.with_linespace) return s;
         if (c.share_percent != 0) s += ",share=" + std::to_string(c.share_percent);
         if (c.mode != LineSpaceMode::kPaper) s += std::string(",mode=") + kLineSpaceModeNames[int(c.mode)];
@@ -45,6 +46,7 @@ public:
         config.n = c.n;
         config.max_depth = c.max_depth;
         config.max_leaf_prims = c.max_leaf_prims;
+        config.dense = c.dense;
         const std::uint64_t budget = options.memory_budget_bytes;
         config.check_budget = paper ? line_space_budget_check(spec(), c.n, c.share_percent, budget)
                                     : ntree_budget(spec(), budget);
@@ -89,6 +91,19 @@ public:
     }
 
     CounterSupport counter_support() const override { return {true, true, config_.with_linespace}; }
+
+    std::vector<std::pair<std::string, std::uint64_t>> shape() const override {
+        std::uint64_t leaves = 0, refs = 0, max_depth = 0;
+        for (const NTreeChild& c : tree_.children)
+            if (c.count != 0 && c.count != kInnerChild) ++leaves, refs += c.count;
+        for (const NTreeNode& n : tree_.nodes) max_depth = std::max<std::uint64_t>(max_depth, n.depth + 1);
+        std::vector<std::pair<std::string, std::uint64_t>> s = {
+            {"inner nodes", tree_.nodes.size()}, {"leaves", leaves}, {"primitive references", refs},
+            {"child records", tree_.children.size()}, {"levels of inner nodes", max_depth}};
+        if (line_spaces_.stored() > 0) s.emplace_back("line spaces", line_spaces_.stored());
+        if (table_.m > 0) s.emplace_back("shaft table patches per face side", std::uint64_t(table_.m));
+        return s;
+    }
 
 private:
     NTreeView view() const {

@@ -1,5 +1,5 @@
 #pragma once
-/// `ntree[:N=n,d=d,leaf=L]` and `linespace[:N=n,d=d,leaf=L,share=P,mode=paper|table,M=m]`: the
+/// `ntree[:N=n,d=d,leaf=L,dense=0|1]` and `linespace[:N=n,d=d,leaf=L,dense=0|1,share=P,mode=paper|table,M=m]`: the
 /// N-tree of the paper (section 3.1), with or without a line-space skip (sections 3.2 to 3.4).
 ///   mode=paper: the paper's per-node line spaces (Algorithm 2), looked up at node entry;
 ///     `share` > 0 keeps them only for the nodes where they pay most (linespace_builder.h).
@@ -25,6 +25,7 @@ struct NTreeAccelConfig {
     int n = 8;
     int max_depth = 3;
     std::uint32_t max_leaf_prims = kDefaultMaxLeafPrims;
+    bool dense = false;        ///< all N^3 child records per inner node (the paper's layout)
     bool with_linespace = false;
     LineSpaceMode mode = LineSpaceMode::kPaper;
     int share_percent = 0;     ///< mode=paper only

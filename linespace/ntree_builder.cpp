@@ -242,6 +242,7 @@ NTree build_ntree(const Scene& scene, const NTreeBuildConfig& config) {
     const int n = config.n;
     NTree tree;
     tree.n = n;
+    tree.dense = config.dense;
     tree.max_depth = config.max_depth;
     tree.occupancy_words = (tree.cells_per_node() + 63) / 64;
     const BudgetLedger ledger{config};
@@ -283,7 +284,7 @@ NTree build_ntree(const Scene& scene, const NTreeBuildConfig& config) {
         if (over) ledger.check(tree.nodes.size(), tree.children.size(), refs_so_far + growth);
         // Room for the level at once: its slots, and its references should all become leaves.
         std::size_t slots = 0;
-        for (const ChildBins& b : bins) slots += b.cells.size();
+        for (const ChildBins& b : bins) slots += config.dense ? tree.cells_per_node() : b.cells.size();
         tree.children.reserve(tree.children.size() + slots);
         tree.prim_ids.reserve(tree.prim_ids.size() + binned_refs);
 
@@ -298,6 +299,8 @@ NTree build_ntree(const Scene& scene, const NTreeBuildConfig& config) {
             OccupancyWord* occ = tree.occupancy.data() + std::size_t(parent) * tree.occupancy_words;
             for (std::size_t k = 0; k < bins[i].cells.size(); ++k) {
                 const std::uint32_t c = bins[i].cells[k];
+                if (config.dense)  // a record for every empty cell before this one
+                    while (tree.children.size() < tree.nodes[parent].first_child + c) tree.children.push_back({0, 0});
                 const std::uint32_t begin = bins[i].offsets[k], count = bins[i].offsets[k + 1] - begin;
                 occ[c >> 6].bits |= std::uint64_t(1) << (c & 63u);
                 const Aabb box = child_box(node, n, int(c % n), int(c / n % n), int(c / (n * n)));
@@ -313,6 +316,9 @@ NTree build_ntree(const Scene& scene, const NTreeBuildConfig& config) {
                     tree.children.push_back({std::uint32_t(first), count});
                 }
             }
+            if (config.dense)
+                while (tree.children.size() < tree.nodes[parent].first_child + tree.cells_per_node())
+                    tree.children.push_back({0, 0});
             std::uint32_t rank = 0;  // occupied cells before each word
             for (std::uint32_t w = 0; w < tree.occupancy_words; ++w) {
                 occ[w].rank = rank;

@@ -35,6 +35,9 @@ struct NTreeBuildConfig {
     int n = 8;
     int max_depth = 3;
     std::uint32_t max_leaf_prims = kDefaultMaxLeafPrims;
+    /// Every inner node stores all N^3 child records, empty ones included, as a pointer-based
+    /// N-tree does (the paper's); the walk then reads a cell's record to learn it is empty.
+    bool dense = false;
     NTreeBudgetCheck check_budget;  ///< empty: no budget
 };
 

@@ -3,8 +3,8 @@
 /// by ntree_traversal. Every inner node has N x N x N equal children; only leaves hold
 /// primitive ids; an empty child is never entered. The root, when the tree is not empty, is
 /// inner node 0 (it is always subdivided), and inner nodes are numbered level by level.
-/// Only non-empty children have a slot, so a sparse node costs its occupancy bits, not N^3
-/// slots.
+/// By default only non-empty children have a slot, so a sparse node costs its occupancy bits,
+/// not N^3 slots; a dense tree (the paper's layout) gives every cell a slot.
 #include <bit>
 #include <cstdint>
 #include <vector>
@@ -17,8 +17,8 @@ namespace lsb {
 inline constexpr int kNTreeMinN = 2, kNTreeMaxN = 16;
 inline constexpr int kNTreeMinDepth = 1, kNTreeMaxDepth = 8;
 
-/// A non-empty child of an inner node: a leaf (count > 0 slots from prim_ids[first], laid out
-/// in blocks: core/leaf_blocks.h)
+/// A child of an inner node: a leaf (count > 0 slots from prim_ids[first], laid out in blocks:
+/// core/leaf_blocks.h), an empty cell (count == 0, only in a dense tree)
 /// or an inner node (count == kInnerChild, first = its node index). Empty children have no
 /// slot: a node's slots are stored densely in cell order, found through its occupancy bits.
 struct NTreeChild {
@@ -69,6 +69,7 @@ inline Aabb child_box(const NTreeNode& node, int n, int x, int y, int z) {
 
 struct NTree {
     int n = 0;                                ///< children per axis
+    bool dense = false;                       ///< every inner node has all N^3 child records
     int max_depth = 0;                        ///< d: leaves are at depth <= d
     Aabb root_box;                            ///< padded scene bounds (empty for an empty tree)
     float root_max_abs = 0;                   ///< largest |coordinate| of the root box
@@ -93,9 +94,10 @@ struct NTree {
         const std::uint64_t below = (std::uint64_t(1) << (cell & 63u)) - 1;
         return w.rank + std::uint32_t(std::popcount(w.bits & below));
     }
-    /// Slot of an occupied child cell: the node's first slot plus the cell's rank.
-    static std::uint32_t slot_of(const NTreeNode& node, const OccupancyWord* occ, std::uint32_t cell) {
-        return node.first_child + rank_of(occ, cell);
+    /// Slot of an occupied child cell: the node's first slot plus the cell's rank (a dense
+    /// tree: plus the cell).
+    std::uint32_t slot_of(const NTreeNode& node, const OccupancyWord* occ, std::uint32_t cell) const {
+        return node.first_child + (dense ? cell : rank_of(occ, cell));
     }
     /// Bytes of the node records, occupancy words and child slots.
     std::uint64_t node_bytes() const {

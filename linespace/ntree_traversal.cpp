@@ -136,7 +136,7 @@ struct RayFrame {
 };
 
 /// One ray's walk down the tree; `leaves` (core/leaf_loop.h) tests the leaves it reaches.
-template <Mode kMode, class Leaves>
+template <Mode kMode, bool kDense, class Leaves>
 class Traversal {
 public:
     static constexpr bool kCount = Leaves::kCounting;
@@ -162,7 +162,11 @@ public:
                     if (leaves_.best_t() <= c.t_in) return;
                 if constexpr (kCount) ++counters_.node_visits;
                 const std::uint32_t cell = c.index;
-                const bool occupied = NTree::is_occupied(w.occupancy, cell);
+                // A dense tree reads the cell's record to learn it is empty (the paper's layout);
+                // the sparse one tests its occupancy bit.
+                NTreeChild record{0, 0};
+                if constexpr (kDense) record = tree_.children[w.first_child + cell];
+                const bool occupied = kDense ? record.count != 0 : NTree::is_occupied(w.occupancy, cell);
                 if constexpr (kMode == Mode::kTable) {
                     // Leaving a non-empty cell: ask the table about the rest of this walk.
                     if (w.passed_occupied && !occupied) {
@@ -174,7 +178,8 @@ public:
                     }
                     if (occupied) w.passed_occupied = w.lookups;
                 }
-                const std::uint32_t slot = occupied ? w.first_child + NTree::rank_of(w.occupancy, cell) : 0;
+                const std::uint32_t slot =
+                    kDense || !occupied ? 0 : w.first_child + NTree::rank_of(w.occupancy, cell);
                 // Step the walk first, so that an entered child resumes it at the next cell.
                 const float t_out = c.step(w, ray_);
                 const bool walking = c.inside(tree_.n) && t_out <= w.t_end;
@@ -183,7 +188,7 @@ public:
                     if (walking) continue;
                     break;
                 }
-                const NTreeChild child = tree_.children[slot];
+                const NTreeChild child = kDense ? record : tree_.children[slot];
                 if (child.count == kInnerChild) {
                     if (walking) c.store(w);
                     enter(child.first);  // on top of w, or in its place once it has ended
@@ -330,28 +335,33 @@ private:
     int depth_ = 0;
 };
 
-template <Mode kMode>
+template <Mode kMode, bool kDense>
 auto walk(const NTreeView& view) {
     return [&view](const PreparedRay& pr, auto& leaves, TraceCounters& counters) {
-        Traversal<kMode, std::remove_reference_t<decltype(leaves)>>(view, pr.ray, leaves, counters).run();
+        Traversal<kMode, kDense, std::remove_reference_t<decltype(leaves)>>(view, pr.ray, leaves, counters).run();
     };
+}
+
+/// Runs `trace(walk)` with the walk of the view's line space and layout.
+template <class Trace>
+void with_walk(const NTreeView& view, Trace&& trace) {
+    const bool dense = view.tree->dense;
+    if (view.table) dense ? trace(walk<Mode::kTable, true>(view)) : trace(walk<Mode::kTable, false>(view));
+    else if (view.line_spaces) dense ? trace(walk<Mode::kPaper, true>(view)) : trace(walk<Mode::kPaper, false>(view));
+    else dense ? trace(walk<Mode::kPlain, true>(view)) : trace(walk<Mode::kPlain, false>(view));
 }
 
 }  // namespace
 
 void ntree_intersect(const NTreeView& view, std::span<const Ray> rays, std::span<Hit> hits, TraceCounters* counters) {
     const LeafData leaf = view.tree->leaf_data();
-    if (view.table) trace_closest_hits(*view.scene, leaf, rays, hits, counters, walk<Mode::kTable>(view));
-    else if (view.line_spaces) trace_closest_hits(*view.scene, leaf, rays, hits, counters, walk<Mode::kPaper>(view));
-    else trace_closest_hits(*view.scene, leaf, rays, hits, counters, walk<Mode::kPlain>(view));
+    with_walk(view, [&](auto walk) { trace_closest_hits(*view.scene, leaf, rays, hits, counters, walk); });
 }
 
 void ntree_occluded(const NTreeView& view, std::span<const Ray> rays, std::span<std::uint8_t> occluded,
                     TraceCounters* counters) {
     const LeafData leaf = view.tree->leaf_data();
-    if (view.table) trace_any_hits(*view.scene, leaf, rays, occluded, counters, walk<Mode::kTable>(view));
-    else if (view.line_spaces) trace_any_hits(*view.scene, leaf, rays, occluded, counters, walk<Mode::kPaper>(view));
-    else trace_any_hits(*view.scene, leaf, rays, occluded, counters, walk<Mode::kPlain>(view));
+    with_walk(view, [&](auto walk) { trace_any_hits(*view.scene, leaf, rays, occluded, counters, walk); });
 }
 
 }  // namespace lsb

@@ -118,6 +118,16 @@ std::vector<int> mismatches_of(const std::string& verify_output) {
     return out;
 }
 
+TEST_F(Cli, StatsPrintsMemoryByPartAndTheShape) {
+    const CliResult r = lsbench("stats --scene sphereflake:2 --accel ntree:N=4,d=2,leaf=4 --accel linespace:N=4,d=2,dense=1");
+    ASSERT_EQ(r.status, 0) << r.err;
+    EXPECT_NE(r.out.find("ntree:N=4,d=2,leaf=4: built in"), std::string::npos) << r.out;
+    EXPECT_NE(r.out.find("memory leaf blocks"), std::string::npos) << r.out;
+    EXPECT_NE(r.out.find("inner nodes: "), std::string::npos) << r.out;
+    EXPECT_NE(r.out.find("line spaces: "), std::string::npos) << r.out;
+    expect_input_error(lsbench("stats --scene sphereflake:2 --accel ntree:dense=2"), "dense=2");
+}
+
 TEST_F(Cli, VerifyExitsOneOnAMismatch) {
     const std::string args = "verify --scene sphereflake:3 --rays " + sf3_rays() + " --accel linespace:N=4,d=3,leaf=16";
     const CliResult r = faulty_lsbench("inverted", args);

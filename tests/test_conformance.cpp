@@ -33,7 +33,8 @@ const char* const kSpecs[] = {
     "linespace:N=4,d=3,share=10",                 "linespace:share=10",
     "linespace:N=3,d=3,mode=table",  "linespace:N=8,d=2,mode=table", "linespace:N=5,d=3,mode=table,M=2",
     "linespace:N=2,d=3,mode=table",  "linespace:mode=table",          "ntree:N=4,d=3,leaf=1",
-    "linespace:N=4,d=3,leaf=2,mode=table,M=4",
+    "linespace:N=4,d=3,leaf=2,mode=table,M=4", "ntree:N=3,d=3,leaf=2,dense=1", "linespace:N=4,d=3,leaf=4,dense=1",
+    "linespace:N=5,d=2,dense=1,mode=table",
 };
 
 /// Structures the suite does not cover: the reference itself, and Embree (not bit-exact).

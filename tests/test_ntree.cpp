@@ -259,7 +259,7 @@ TEST(NTreeBuilder, FlattenedTreeIsConsistent) {
                         ASSERT_EQ(occ[cell >> 6].rank, rank) << what;
                     }
                     if (!NTree::is_occupied(occ, cell)) continue;
-                    const std::uint32_t slot = NTree::slot_of(node, occ, cell);
+                    const std::uint32_t slot = tree.slot_of(node, occ, cell);
                     ASSERT_EQ(slot, node.first_child + rank++) << what;
                     const NTreeChild& child = tree.children[slot];
                     if (child.count == kInnerChild) {
@@ -327,6 +327,30 @@ TEST(ShaftTable, SkipsTheRestOfWalksAndSavesMoreThanThePaperSkip) {
     }
 }
 
+TEST(NTree, DenseTreeHasEveryChildRecordAndTheSparseTreesCells) {
+    const Case& c = ntree_case("clusters");
+    NTreeBuildConfig sparse_config;
+    sparse_config.n = 5;
+    sparse_config.max_depth = 3;
+    sparse_config.max_leaf_prims = 4;
+    NTreeBuildConfig dense_config = sparse_config;
+    dense_config.dense = true;
+    const NTree sparse = build_ntree(c.scene, sparse_config), dense = build_ntree(c.scene, dense_config);
+    ASSERT_EQ(dense.nodes.size(), sparse.nodes.size());
+    EXPECT_EQ(dense.children.size(), dense.nodes.size() * dense.cells_per_node());
+    EXPECT_LT(sparse.children.size(), dense.children.size());
+    for (std::uint32_t i = 0; i < dense.nodes.size(); ++i) {
+        const OccupancyWord* occ = dense.occupancy_of(i);
+        for (std::uint32_t cell = 0; cell < dense.cells_per_node(); ++cell) {
+            const NTreeChild& d = dense.children[dense.nodes[i].first_child + cell];
+            ASSERT_EQ(d.count != 0, NTree::is_occupied(occ, cell)) << "node " << i << " cell " << cell;
+            if (!NTree::is_occupied(occ, cell)) continue;
+            const NTreeChild& s = sparse.children[sparse.slot_of(sparse.nodes[i], sparse.occupancy_of(i), cell)];
+            EXPECT_EQ(d.count, s.count);
+        }
+    }
+}
+
 TEST(LineSpace, FarFromTheOriginTheSkipIsOnlyUsedWhereItIsProvablySafe) {
     // |origin| + |root box| is about 2000 here, so the error bound of a float point is about
     // 2000 * 32 ulp = 0.004: the 1/16-cell atlas margin covers three of them in the root's
@@ -348,7 +372,8 @@ TEST(LineSpace, FarFromTheOriginTheSkipIsOnlyUsedWhereItIsProvablySafe) {
 TEST(NTree, ReportsSpecCountersAndMemoryByPart) {
     // spec() is the registry's canonical form, so CSV rows of both name the same structure.
     for (const char* text : {"linespace:N=9,d=3", "linespace:share=10,N=9", "ntree:N=9,d=3", "ntree:leaf=4",
-                             "linespace:mode=table", "linespace:M=3,mode=table,leaf=8", "linespace:leaf=16"}) {
+                             "linespace:mode=table", "linespace:M=3,mode=table,leaf=8", "linespace:leaf=16", "ntree:dense=1",
+                             "linespace:dense=1,share=10"}) {
         const AccelSpec parsed = parse_accel_spec(text);
         EXPECT_EQ(make_accel(parsed)->spec(), parsed.canonical()) << text;
     }

@@ -53,7 +53,8 @@ class FaultyLineSpace final : public Accel {
 public:
     FaultyLineSpace(const std::map<std::string, int>& params, Fault fault)
         : spec_(AccelSpec{"linespace", params}.canonical()), n_(params.at("N")), max_depth_(params.at("d")),
-          leaf_(std::uint32_t(params.at("leaf"))), share_(params.at("share")), fault_(fault) {
+          leaf_(std::uint32_t(params.at("leaf"))), dense_(params.at("dense") != 0), share_(params.at("share")),
+          fault_(fault) {
         if (params.at("mode") != int(LineSpaceMode::kPaper)) throw InputError("lsbench_faulty breaks mode=paper only");
     }
 
@@ -67,6 +68,7 @@ public:
         config.n = n_;
         config.max_depth = max_depth_;
         config.max_leaf_prims = leaf_;
+        config.dense = dense_;
         config.check_budget = line_space_budget_check(spec_, n_, share_, options.memory_budget_bytes);
         tree_ = build_ntree(scene, config);
         if (tree_.empty()) return;
@@ -102,6 +104,7 @@ private:
     std::string spec_;
     int n_, max_depth_;
     std::uint32_t leaf_;
+    bool dense_;
     int share_;
     Fault fault_;
     const Scene* scene_ = nullptr;
