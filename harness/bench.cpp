@@ -118,37 +118,44 @@ TraceTimer::~TraceTimer() {
 
 std::vector<std::optional<Throughput>> TraceTimer::time(const std::vector<TimedTrace>& traces) {
     const TimingSettings& s = state_->settings;
+    // Interleaved: one benchmark per (repetition, trace), registered round by round (Google
+    // Benchmark runs them in registration order); otherwise one per trace with its repetitions.
+    const int rounds = s.interleave ? s.repetitions : 1;
     std::map<std::string, std::size_t> index;
-    for (std::size_t i = 0; i < traces.size(); ++i) {
-        const TimedTrace& t = traces[i];
-        if (t.batch->traceable.rays.empty()) continue;  // nothing to time
-        if (!index.emplace(t.name, i).second) throw std::logic_error("duplicate benchmark name " + t.name);
-        auto warmed = std::make_shared<bool>(false);
-        const int threads = t.threads.value_or(s.threads);
-        benchmark::RegisterBenchmark(t.name.c_str(), [t, threads, warmed](benchmark::State& state) {
-            const std::vector<Ray>& rays = t.batch->traceable.rays;
-            const bool shadow = is_any_hit(t.batch->batch.kind);
-            std::vector<Hit> hits(shadow ? 0 : rays.size());
-            std::vector<std::uint8_t> occluded(shadow ? rays.size() : 0);
-            const auto trace = [&] {
-                if (shadow) trace_occluded_compact(*t.accel, rays, threads, occluded, nullptr);
-                else trace_closest_compact(*t.accel, rays, threads, hits, nullptr);
-            };
-            if (!*warmed) {  // one untimed warm-up trace per benchmark: caches, pages, arena
-                trace();
-                *warmed = true;
-            }
-            for (auto _ : state) {
-                trace();
-                benchmark::ClobberMemory();
-            }
-            state.counters[kRateCounter] =
-                benchmark::Counter(double(rays.size()) * double(state.iterations()), benchmark::Counter::kIsRate);
-        })
-            ->Repetitions(s.repetitions)
-            ->MinTime(s.min_time_s)
-            ->UseRealTime()
-            ->Unit(benchmark::kMillisecond);
+    std::vector<std::shared_ptr<bool>> warmed(traces.size());
+    for (auto& w : warmed) w = std::make_shared<bool>(false);
+    for (int round = 0; round < rounds; ++round) {
+        for (std::size_t i = 0; i < traces.size(); ++i) {
+            const TimedTrace& t = traces[i];
+            if (t.batch->traceable.rays.empty()) continue;  // nothing to time
+            const std::string name = s.interleave ? fmt::format("{}/round:{}", t.name, round + 1) : t.name;
+            if (!index.emplace(name, i).second) throw std::logic_error("duplicate benchmark name " + t.name);
+            const int threads = t.threads.value_or(s.threads);
+            benchmark::RegisterBenchmark(name.c_str(), [t, threads, warm = warmed[i]](benchmark::State& state) {
+                const std::vector<Ray>& rays = t.batch->traceable.rays;
+                const bool any_hit = is_any_hit(t.batch->batch.kind);
+                std::vector<Hit> hits(any_hit ? 0 : rays.size());
+                std::vector<std::uint8_t> occluded(any_hit ? rays.size() : 0);
+                const auto trace = [&] {
+                    if (any_hit) trace_occluded_compact(*t.accel, rays, threads, occluded, nullptr);
+                    else trace_closest_compact(*t.accel, rays, threads, hits, nullptr);
+                };
+                if (!*warm) {  // one untimed warm-up trace per trace: caches, pages, arena
+                    trace();
+                    *warm = true;
+                }
+                for (auto _ : state) {
+                    trace();
+                    benchmark::ClobberMemory();
+                }
+                state.counters[kRateCounter] = benchmark::Counter(double(rays.size()) * double(state.iterations()),
+                                                                  benchmark::Counter::kIsRate);
+            })
+                ->Repetitions(s.interleave ? 1 : s.repetitions)
+                ->MinTime(s.min_time_s)
+                ->UseRealTime()
+                ->Unit(benchmark::kMillisecond);
+        }
     }
     std::vector<std::optional<Throughput>> out(traces.size());
     if (index.empty()) return out;
@@ -217,6 +224,8 @@ ResultRow batch_row(const Scene& scene, const BuiltAccel& built, const LoadedBat
     row.view = int(batch.batch.view);
     row.untraceable = batch.traceable.untraceable();
     row.coherence = batch.coherence;
+    for (const auto& [what, count] : built.accel->shape())
+        row.shape += fmt::format("{}{}={}", row.shape.empty() ? "" : ";", what, count);
     return row;
 }
 

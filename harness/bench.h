@@ -31,6 +31,10 @@ struct TimingSettings {
     int threads = 0;
     int repetitions = 3;
     double min_time_s = 0.5;
+    /// Repetitions of the traces of one time() call in rounds (A B C A B C ...) instead of
+    /// one trace's repetitions after another, so that compared traces share the machine's
+    /// state over the whole measurement.
+    bool interleave = false;
 };
 /// Throws InputError for repetitions < 1, min_time_s <= 0 or threads < 0.
 void check_timing_settings(const TimingSettings& settings);

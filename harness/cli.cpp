@@ -76,7 +76,7 @@ void add_sweep(CLI::App& app, lsb::SweepOptions& o) {
                   "threads (0: all); a plan's threads column wins for its rows (not for recording and Embree's "
                   "reference answers)")
         ->capture_default_str();
-    c->add_option("--repetitions", o.repetitions, "timed repetitions per benchmark")->capture_default_str();
+    c->add_option("--repetitions", o.repetitions, "timed rounds: every structure and batch of a scene once per round")->capture_default_str();
     c->add_option("--min-time", o.min_time_s, "minimum seconds per repetition")->capture_default_str();
     c->add_option("--tolerance", o.relative_tolerance, "t tolerance relative to the scene diagonal")->capture_default_str();
     c->add_option("--memory-budget", o.memory_budget_bytes,

@@ -54,7 +54,7 @@ struct SweepOptions {
     std::string plan, out;
     bool resume = false;
     int threads = 0;
-    int repetitions = 3;
+    int repetitions = 5;
     double min_time_s = 0.5;
     float relative_tolerance = 1e-5f;
     std::uint64_t memory_budget_bytes = 0;  ///< 0: the default budget; a plan row may set its own

@@ -33,6 +33,7 @@ struct ResultRow {
     std::string status = "ok";  ///< ok, mismatch, failed
     std::optional<double> mrays_per_s_median, mrays_per_s_min, mrays_per_s_max;  ///< over the repetitions
     std::optional<double> coherence;  ///< of the batch's rays (rays/batch_file.h)
+    std::string shape;                ///< Accel::shape(): "inner nodes=214;leaves=25816;..."
 };
 
 /// Column names, in order.

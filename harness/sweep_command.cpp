@@ -80,11 +80,53 @@ struct SweepState {
 class Sweep {
 public:
     Sweep(const SweepOptions& o, std::map<RowKey, std::string> finished)
-        : o_(o), finished_(std::move(finished)), timer_({o.threads, o.repetitions, o.min_time_s}),
+        : o_(o), finished_(std::move(finished)), timer_({o.threads, o.repetitions, o.min_time_s, true}),
           csv_(o.out + "/results.csv"), context_(RunContext::current()) {}
 
-    /// Runs one plan row; false when it was skipped (every batch already in results.csv).
-    bool run(const PlanRow& row) {
+    /// Runs a group of plan rows on one scene and ray folder: builds each, verifies each of its
+    /// pending batches against Embree, then times every verified (row, batch) in rounds, so that
+    /// the rows compared with each other alternate (A B A B ...). Returns how many rows ran
+    /// (0: every batch was already in results.csv).
+    int run_group(const std::vector<const PlanRow*>& rows) {
+        std::vector<Pending> group;
+        std::uint64_t held = 0;
+        int ran = 0;
+        for (const PlanRow* row : rows) {
+            Pending p{row, nullptr, {}, {}};
+            if (!prepare(*row, p.built, p.results, p.timed)) continue;
+            ++ran;
+            if (!p.built) continue;  // failed: its rows are written
+            held += p.built->accel->memory().total();
+            group.push_back(std::move(p));
+            // Structures of a group stay built until they are timed; bound what they hold.
+            if (held > default_memory_budget() / 2) {
+                time_and_write(group);
+                group.clear();
+                held = 0;
+            }
+        }
+        time_and_write(group);
+        return ran;
+    }
+
+    bool any_mismatch() const { return mismatch_; }
+    int failed() const { return failed_; }
+    int written() const { return written_; }
+
+private:
+    /// A built row of a group, its verified batches awaiting their throughput.
+    struct Pending {
+        const PlanRow* row;
+        std::unique_ptr<BuiltAccel> built;
+        std::vector<ResultRow> results;
+        std::vector<const LoadedBatch*> timed;  ///< their batches
+    };
+
+    /// Builds a row and verifies its pending batches: mismatched ones are written at once,
+    /// verified ones go to `results` (and `timed`). False when nothing of the row is pending;
+    /// `built` stays empty when the row failed (its failed rows are written).
+    bool prepare(const PlanRow& row, std::unique_ptr<BuiltAccel>& built, std::vector<ResultRow>& results,
+                 std::vector<const LoadedBatch*>& timed) {
         use_scene(row.scene);
         const std::string scene_name = state_.scene ? state_.scene->name : row.scene;
         std::vector<BatchKind> pending;
@@ -101,15 +143,22 @@ public:
             return fail(row, pending, e.what()), true;
         }
         const std::uint64_t budget = row.memory_budget_bytes ? row.memory_budget_bytes : o_.memory_budget_bytes;
-        std::unique_ptr<BuiltAccel> built;
         try {
             built = std::make_unique<BuiltAccel>(build_structure(row.accel, *state_.scene, {threads(row), budget}));
         } catch (const std::exception& e) {  // refused (budget), out of memory: a failed row
             return fail(row, pending, e.what()), true;
         }
+        const double peak = double(peak_rss_bytes());  // since its build (the group's earlier members resident)
         for (BatchKind kind : pending) {
             try {
-                measure(row, *built, kind);
+                ResultRow r = verify(row, *built, kind);
+                r.peak_rss_bytes = peak;
+                if (r.status == "mismatch") {
+                    write(r);
+                } else {
+                    results.push_back(std::move(r));
+                    timed.push_back(&state_.batches.at(kind));
+                }
             } catch (const std::exception& e) {
                 fail(row, {kind}, e.what());
             }
@@ -117,11 +166,27 @@ public:
         return true;
     }
 
-    bool any_mismatch() const { return mismatch_; }
-    int failed() const { return failed_; }
-    int written() const { return written_; }
+    /// Times the group's verified batches in rounds and writes their rows in plan order.
+    void time_and_write(std::vector<Pending>& group) {
+        std::vector<TimedTrace> traces;
+        for (const Pending& p : group)
+            for (const LoadedBatch* b : p.timed)
+                traces.push_back({benchmark_name(state_.scene->name, p.built->spec, b->batch.kind) +
+                                      fmt::format("/threads:{}", resolve_threads(threads(*p.row))),
+                                  p.built->accel.get(), b, threads(*p.row)});
+        const std::vector<std::optional<Throughput>> times = timer_.time(traces);
+        std::size_t k = 0;
+        for (Pending& p : group)
+            for (ResultRow& r : p.results) {
+                set_throughput(r, times[k++]);
+                write(r);
+                fmt::print("sweep {} {}:{} {} ({} thread{}): {} rays, {} mismatches, {} ties, {}\n", r.scene,
+                           r.structure, r.params, r.batch, r.threads, r.threads == 1 ? "" : "s", r.rays, *r.mismatches,
+                           *r.ties, r.mrays_per_s ? fmt::format("{:.3f} Mrays/s", *r.mrays_per_s) : "not timed");
+            }
+        std::fflush(stdout);
+    }
 
-private:
     RowKey key(const std::string& scene, const PlanRow& row, BatchKind kind) const {
         return row_key(scene, row.accel.name, params_of(row.accel), batch_name(kind), row.view,
                        resolve_threads(threads(row)));
@@ -176,8 +241,9 @@ private:
         state_.rays_dir = dir;
     }
 
-    /// Verifies one batch against Embree, then times it unless it mismatched; one row.
-    void measure(const PlanRow& row, const BuiltAccel& built, BatchKind kind) {
+    /// Verifies one batch against Embree: its row, with counters, mismatches and ties, status
+    /// "mismatch" when it has any (a wrong answer is not timed).
+    ResultRow verify(const PlanRow& row, const BuiltAccel& built, BatchKind kind) {
         const Scene& scene = *state_.scene;
         const LoadedBatch& batch = state_.batches.at(kind);
         auto answers = state_.answers.find(kind);
@@ -190,23 +256,17 @@ private:
             verify_batch(scene, ExactnessRule::for_scene(scene, o_.relative_tolerance), batch.batch, batch.traceable,
                          *built.accel, *reference().accel, answers->second, threads(row), counters,
                          built.spec.canonical());
-        ResultRow out;
-        if (tally.mismatches == 0) {
-            out = bench_structure(scene, built, {&batch}, timer_, threads(row), context_).front();
-        } else {  // a wrong answer is not timed
-            out = batch_row(scene, built, batch, threads(row), context_);
-            set_counters(out, built.accel->counter_support(), counters, batch.traceable.rays.size());
-            out.peak_rss_bytes = double(peak_rss_bytes());
-            out.status = "mismatch";
-            mismatch_ = true;
-        }
+        ResultRow out = batch_row(scene, built, batch, threads(row), context_);
+        set_counters(out, built.accel->counter_support(), counters, batch.traceable.rays.size());
         out.mismatches = tally.mismatches;
         out.ties = tally.ties;
-        write(out);
-        fmt::print("sweep {} {} {} ({} thread{}): {} rays, {} mismatches, {} ties, {}\n", scene.name,
-                   built.spec.canonical(), batch_name(kind), out.threads, out.threads == 1 ? "" : "s", batch.batch.rays.size(), tally.mismatches, tally.ties,
-                   out.mrays_per_s ? fmt::format("{:.3f} Mrays/s", *out.mrays_per_s) : std::string("not timed"));
-        std::fflush(stdout);
+        if (tally.mismatches) {
+            out.status = "mismatch";
+            mismatch_ = true;
+            fmt::print("sweep {} {} {}: {} mismatches, not timed\n", scene.name, built.spec.canonical(),
+                       batch_name(kind), tally.mismatches);
+        }
+        return out;
     }
 
     /// One "failed" row per pending batch: the structure (or scene, or recording) refused.
@@ -264,27 +324,37 @@ int run_sweep(const SweepOptions& o) {
         throw InputError(fmt::format("{} exists: rerun with --resume to continue it, or choose another --out", results));
     Sweep sweep(o, o.resume ? read_finished_rows(results) : std::map<RowKey, std::string>{});
 
+    // Rows on the same scene and ray folder form a group, timed together in rounds; groups run
+    // in the order of their first row, rows in plan order within a group.
+    std::vector<std::vector<const PlanRow*>> groups;
+    std::map<std::string, std::size_t> group_of;
+    for (const PlanRow& row : plan) {
+        const std::string key = row.scene + "\x1f" + ray_folder_name(row);
+        const auto [it, fresh] = group_of.emplace(key, groups.size());
+        if (fresh) groups.emplace_back();
+        groups[it->second].push_back(&row);
+    }
     using clock = std::chrono::steady_clock;
     const auto start = clock::now();
     double run_seconds = 0;
-    int run_rows = 0;
-    for (std::size_t k = 0; k < plan.size(); ++k) {
-        const PlanRow& row = plan[k];
-        const std::string scene = std::filesystem::path(row.scene).filename().string();  // short for paths
+    std::size_t done_rows = 0, run_rows = 0;
+    for (std::size_t g = 0; g < groups.size(); ++g) {
+        const auto& group = groups[g];
+        const std::string scene = std::filesystem::path(group.front()->scene).filename().string();  // short for paths
         const auto t0 = clock::now();
-        const bool ran = sweep.run(row);
+        const int ran = sweep.run_group(group);
+        done_rows += group.size();
         const double elapsed = std::chrono::duration<double>(clock::now() - start).count();
-        if (!ran) {
-            fmt::print(stderr, "[{}/{}] {} {}: already in {}, skipped\n", k + 1, plan.size(), scene,
-                       row.accel.canonical(), results);
+        if (ran == 0) {
+            fmt::print(stderr, "[{}/{} rows] {}: {} rows already in {}, skipped\n", done_rows, plan.size(), scene,
+                       group.size(), results);
             continue;
         }
         run_seconds += std::chrono::duration<double>(clock::now() - t0).count();
-        ++run_rows;
-        const double remaining = run_seconds / run_rows * double(plan.size() - k - 1);
-        fmt::print(stderr, "[{}/{}] {} {}{}: elapsed {:.1f} s, ~{:.0f} s remaining\n", k + 1, plan.size(), scene,
-                   row.accel.canonical(), row.threads ? fmt::format(" ({} thread{})", row.threads, row.threads == 1 ? "" : "s") : std::string(),
-                   elapsed, remaining);
+        run_rows += std::size_t(ran);
+        const double remaining = run_seconds / double(run_rows) * double(plan.size() - done_rows);
+        fmt::print(stderr, "[{}/{} rows] {}: {} rows built, verified and timed; elapsed {:.1f} s, ~{:.0f} s remaining\n",
+                   done_rows, plan.size(), scene, ran, elapsed, remaining);
     }
     fmt::print(stderr, "sweep: {} rows written to {}, {} failed{}\n", sweep.written(), results, sweep.failed(),
                sweep.any_mismatch() ? ", MISMATCHES against Embree (exit 1)" : "");
