@@ -3,11 +3,13 @@
 #include <embree3/rtcore.h>
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <atomic>
-#include <limits>
 #include <stdexcept>
 #include <thread>
+#include <vector>
 
+#include "baselines/embree_queries.h"
 #include "core/budget.h"
 #include "core/error.h"
 
@@ -31,14 +33,45 @@ std::uint64_t estimated_build_bytes(const Scene& scene) {
     return kBuildBytesFixed + kBuildBytesPerPrim * scene.prim_count() + scene.vertices.size() * 3 * sizeof(float);
 }
 
+/// Packet widths the device runs natively (Embree's NATIVE_RAYn_SUPPORTED properties: false
+/// where the ISA has no kernels of that width and Embree would emulate it).
+std::vector<int> native_packet_widths(RTCDevice device) {
+    std::vector<int> widths;
+    const std::pair<int, RTCDeviceProperty> properties[] = {{4, RTC_DEVICE_PROPERTY_NATIVE_RAY4_SUPPORTED},
+                                                            {8, RTC_DEVICE_PROPERTY_NATIVE_RAY8_SUPPORTED},
+                                                            {16, RTC_DEVICE_PROPERTY_NATIVE_RAY16_SUPPORTED}};
+    for (const auto& [width, property] : properties)
+        if (rtcGetDeviceProperty(device, property) != 0) widths.push_back(width);
+    return widths;
+}
+
+int packet_width(EmbreeMode mode) {
+    switch (mode) {
+    case EmbreeMode::packet4: return 4;
+    case EmbreeMode::packet8: return 8;
+    case EmbreeMode::packet16: return 16;
+    default: return 0;
+    }
+}
+
+std::string mode_name(EmbreeMode mode) { return kEmbreeModeNames[int(mode)]; }
+
+std::string version_of(RTCDevice device) {
+    const auto v = rtcGetDeviceProperty(device, RTC_DEVICE_PROPERTY_VERSION);  // e.g. 31305
+    return fmt::format("{}.{}.{}", v / 10000, v / 100 % 100, v % 100);
+}
+
 class EmbreeAccel final : public Accel {
 public:
+    explicit EmbreeAccel(EmbreeMode mode) : mode_(mode) {}
     ~EmbreeAccel() override {
         if (scene_) rtcReleaseScene(scene_);
         if (device_) rtcReleaseDevice(device_);
     }
 
-    std::string spec() const override { return "embree"; }
+    std::string spec() const override {
+        return mode_ == EmbreeMode::single ? "embree" : "embree:mode=" + mode_name(mode_);
+    }
 
     void build(const Scene& scene, const BuildOptions& options) override {
         // Pinned ISA and thread count so that runs are reproducible across machines.
@@ -48,14 +81,17 @@ public:
                               "estimated: " + std::to_string(kBuildBytesPerPrim) + " bytes per primitive for the BVH build",
                               options.memory_budget_bytes);
         const int threads = options.threads > 0 ? options.threads : int(std::thread::hardware_concurrency());
-        const char* isa = __builtin_cpu_supports("avx2") ? "avx2" : "sse4.2";
+        const std::string isa = embree_isa();
         const std::string config = fmt::format("threads={},isa={},set_affinity=0,verbose=0", threads, isa);
         device_ = rtcNewDevice(config.c_str());
         if (!device_) throw std::runtime_error("embree: rtcNewDevice failed (" + config + ")");
+        check_mode(isa);
         rtcSetDeviceMemoryMonitorFunction(device_, count_device_memory, &device_bytes_);
         scene_ = rtcNewScene(device_);
         rtcSetSceneFlags(scene_, RTC_SCENE_FLAG_ROBUST);
         rtcSetSceneBuildQuality(scene_, RTC_BUILD_QUALITY_MEDIUM);
+        settings_ = fmt::format("isa={},quality=medium,flags=robust,threads={},version={}", isa, threads,
+                                version_of(device_));
 
         if (scene.triangle_count() > 0) attach_triangles(scene);
         if (scene.sphere_count() > 0) attach_spheres(scene);
@@ -63,61 +99,76 @@ public:
         if (rtcGetDeviceError(device_) != RTC_ERROR_NONE) throw std::runtime_error("embree: scene build failed");
     }
 
-    void intersect(std::span<const Ray> rays, std::span<Hit> hits, TraceCounters*) const override {
-        RTCIntersectContext context;
-        rtcInitIntersectContext(&context);
-        for (std::size_t i = 0; i < rays.size(); ++i) {
-            RTCRayHit rh;
-            set_ray(rays[i], rh.ray);
-            rh.hit.geomID = RTC_INVALID_GEOMETRY_ID;
-            rh.hit.primID = RTC_INVALID_GEOMETRY_ID;
-            rtcIntersect1(scene_, &context, &rh);
-            Hit hit;
-            if (rh.hit.geomID != RTC_INVALID_GEOMETRY_ID) {
-                hit.t = rh.ray.tfar;
-                hit.prim = rh.hit.geomID == triangle_geom_ ? triangle_id(rh.hit.primID) : sphere_base_ + rh.hit.primID;
-            }
-            hits[i] = hit;
+    void intersect(std::span<const Ray> rays, std::span<Hit> hits, TraceCounters* counters) const override {
+        intersect_chunk(rays, hits, counters, Coherence::incoherent);
+    }
+
+    void occluded(std::span<const Ray> rays, std::span<std::uint8_t> occluded, TraceCounters* counters) const override {
+        occluded_chunk(rays, occluded, counters, Coherence::incoherent);
+    }
+
+    void intersect_chunk(std::span<const Ray> rays, std::span<Hit> hits, TraceCounters*,
+                         Coherence coherence) const override {
+        RTCIntersectContext context = context_for(coherence);
+        switch (mode_) {
+        case EmbreeMode::single: return embree_intersect_single(scene_, context, ids_, rays, hits);
+        case EmbreeMode::packet4: return embree_intersect_packets<4>(scene_, context, ids_, rays, hits);
+        case EmbreeMode::packet8: return embree_intersect_packets<8>(scene_, context, ids_, rays, hits);
+        case EmbreeMode::packet16: return embree_intersect_packets<16>(scene_, context, ids_, rays, hits);
+        case EmbreeMode::stream: return embree_intersect_stream(scene_, context, ids_, rays, hits);
         }
     }
 
-    void occluded(std::span<const Ray> rays, std::span<std::uint8_t> occluded, TraceCounters*) const override {
-        RTCIntersectContext context;
-        rtcInitIntersectContext(&context);
-        for (std::size_t i = 0; i < rays.size(); ++i) {
-            RTCRay r;
-            set_ray(rays[i], r);
-            rtcOccluded1(scene_, &context, &r);
-            occluded[i] = r.tfar == -std::numeric_limits<float>::infinity() ? 1 : 0;
+    void occluded_chunk(std::span<const Ray> rays, std::span<std::uint8_t> occluded, TraceCounters*,
+                        Coherence coherence) const override {
+        RTCIntersectContext context = context_for(coherence);
+        switch (mode_) {
+        case EmbreeMode::single: return embree_occluded_single(scene_, context, rays, occluded);
+        case EmbreeMode::packet4: return embree_occluded_packets<4>(scene_, context, rays, occluded);
+        case EmbreeMode::packet8: return embree_occluded_packets<8>(scene_, context, rays, occluded);
+        case EmbreeMode::packet16: return embree_occluded_packets<16>(scene_, context, rays, occluded);
+        case EmbreeMode::stream: return embree_occluded_stream(scene_, context, rays, occluded);
         }
     }
+
+    std::string settings() const override { return settings_; }
 
     MemoryReport memory() const override {
         MemoryReport report{{{"bvh (device monitor)", std::uint64_t(device_bytes_.load())}}};
-        if (!triangle_map_.empty()) {
-            report.parts.push_back({"triangle id map", triangle_map_.size() * sizeof(std::uint32_t)});
+        if (!ids_.triangle_map.empty()) {
+            report.parts.push_back({"triangle id map", ids_.triangle_map.size() * sizeof(std::uint32_t)});
             report.parts.push_back({"valid triangle indices", valid_indices_.size() * sizeof(std::uint32_t)});
         }
         return report;
     }
 
 private:
-    static void set_ray(const Ray& src, RTCRay& r) {
-        r.org_x = src.org.x;
-        r.org_y = src.org.y;
-        r.org_z = src.org.z;
-        r.dir_x = src.dir.x;
-        r.dir_y = src.dir.y;
-        r.dir_z = src.dir.z;
-        r.tnear = src.tnear;
-        r.tfar = src.tfar;
-        r.time = 0.0f;
-        r.mask = 0xffffffffu;
-        r.id = 0;
-        r.flags = 0;
+    /// Refuses a mode this Embree would not run natively: a packet width without kernels at the
+    /// pinned ISA, or packets and streams in a library built without them.
+    void check_mode(const std::string& isa) const {
+        const int width = packet_width(mode_);
+        const bool streams = rtcGetDeviceProperty(device_, RTC_DEVICE_PROPERTY_RAY_STREAM_SUPPORTED) != 0;
+        const std::vector<int> widths = streams ? native_packet_widths(device_) : std::vector<int>{};
+        if (mode_ == EmbreeMode::single || (mode_ == EmbreeMode::stream && streams) ||
+            std::find(widths.begin(), widths.end(), width) != widths.end())
+            return;
+        std::string accepted = "single";
+        for (int w : widths) accepted += fmt::format("|packet{}", w);
+        if (streams) accepted += "|stream";
+        throw InputError(fmt::format("embree: mode={} is not native at the pinned ISA {} (Embree would emulate it); "
+                                     "accepted here: mode={}",
+                                     mode_name(mode_), isa, accepted));
     }
 
-    std::uint32_t triangle_id(std::uint32_t prim) const { return triangle_map_.empty() ? prim : triangle_map_[prim]; }
+    /// Single rays and packets keep Embree's default context; a stream is told the coherence.
+    RTCIntersectContext context_for(Coherence coherence) const {
+        RTCIntersectContext context;
+        rtcInitIntersectContext(&context);
+        if (mode_ == EmbreeMode::stream)
+            context.flags = coherence == Coherence::coherent ? RTC_INTERSECT_CONTEXT_FLAG_COHERENT
+                                                             : RTC_INTERSECT_CONTEXT_FLAG_INCOHERENT;
+        return context;
+    }
 
     void attach_triangles(const Scene& scene) {
         // Zero-area triangles are never hit by the in-house intersector; leave them out here
@@ -129,11 +180,11 @@ private:
         if (any_degenerate) {
             for (std::uint32_t i = 0; i < scene.triangle_count(); ++i) {
                 if (scene.degenerate[i]) continue;
-                triangle_map_.push_back(i);
+                ids_.triangle_map.push_back(i);
                 valid_indices_.insert(valid_indices_.end(), &scene.indices[3 * i], &scene.indices[3 * i] + 3);
             }
             indices = valid_indices_.data();
-            count = triangle_map_.size();
+            count = ids_.triangle_map.size();
         }
         // Embree reads 16 bytes at the last vertex: keep a padded copy of the positions.
         padded_vertices_.assign(scene.vertices.size() * 3 + 1, 0.0f);
@@ -146,7 +197,7 @@ private:
         rtcSetSharedGeometryBuffer(g, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3, indices, 0,
                                    3 * sizeof(std::uint32_t), count);
         rtcCommitGeometry(g);
-        triangle_geom_ = rtcAttachGeometry(scene_, g);
+        ids_.triangle_geom = rtcAttachGeometry(scene_, g);
         rtcReleaseGeometry(g);
     }
 
@@ -158,21 +209,23 @@ private:
         rtcCommitGeometry(g);
         rtcAttachGeometry(scene_, g);
         rtcReleaseGeometry(g);
-        sphere_base_ = scene.triangle_count();
+        ids_.sphere_base = scene.triangle_count();
     }
 
+    EmbreeMode mode_;
     RTCDevice device_ = nullptr;
     RTCScene scene_ = nullptr;
     mutable std::atomic<std::int64_t> device_bytes_{0};
-    unsigned triangle_geom_ = RTC_INVALID_GEOMETRY_ID;
-    std::uint32_t sphere_base_ = 0;
+    EmbreeIds ids_;
     std::vector<float> padded_vertices_;
     std::vector<std::uint32_t> valid_indices_;
-    std::vector<std::uint32_t> triangle_map_;
+    std::string settings_;
 };
 
 }  // namespace
 
-std::unique_ptr<Accel> make_embree_accel() { return std::make_unique<EmbreeAccel>(); }
+std::string embree_isa() { return __builtin_cpu_supports("avx2") ? "avx2" : "sse4.2"; }
+
+std::unique_ptr<Accel> make_embree_accel(EmbreeMode mode) { return std::make_unique<EmbreeAccel>(mode); }
 
 }  // namespace lsb

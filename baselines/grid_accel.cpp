@@ -45,6 +45,12 @@ public:
 
     CounterSupport counter_support() const override { return {true, true, false}; }
 
+    /// The cells it was built with (res=0 picks them from the primitive count).
+    std::string settings() const override {
+        return "cells=" + std::to_string(grid_.res[0]) + "x" + std::to_string(grid_.res[1]) + "x" +
+               std::to_string(grid_.res[2]);
+    }
+
 private:
     int res_;
     const Scene* scene_ = nullptr;

@@ -47,6 +47,11 @@ struct MemoryReport {
     }
 };
 
+/// How alike the rays of a chunk are: coherent when neighbours start near each other and run
+/// alike. The harness knows it from the kind of batch the chunk comes from (coherence_of in
+/// harness/trace.h); incoherent is what a structure assumes when not told (Embree's default).
+enum class Coherence : std::uint8_t { incoherent, coherent };
+
 struct BuildOptions {
     int threads = 0;                        ///< 0: all hardware threads
     std::uint64_t memory_budget_bytes = 0;  ///< 0: no budget check
@@ -64,8 +69,23 @@ public:
     /// Any hit per ray in [tnear, tfar]: occluded[i] = 1 when something is hit.
     virtual void occluded(std::span<const Ray> rays, std::span<std::uint8_t> occluded,
                           TraceCounters* counters) const = 0;
+    /// What the trace loop calls for each chunk: intersect() and occluded() told the chunk's
+    /// coherence. A structure may use the hint to choose how it queries (Embree's stream mode
+    /// passes it on as its context flag), never what it answers; by default it is ignored.
+    virtual void intersect_chunk(std::span<const Ray> rays, std::span<Hit> hits, TraceCounters* counters,
+                                 Coherence /*coherence*/) const {
+        intersect(rays, hits, counters);
+    }
+    virtual void occluded_chunk(std::span<const Ray> rays, std::span<std::uint8_t> flags, TraceCounters* counters,
+                                Coherence /*coherence*/) const {
+        occluded(rays, flags, counters);
+    }
     virtual MemoryReport memory() const = 0;
     virtual CounterSupport counter_support() const { return {}; }
+    /// How the structure was built beyond its parameters, as "key=value,..." for the results'
+    /// accel_settings column (Embree: ISA, build quality, scene flags, threads, version); empty
+    /// when there is nothing to add. Valid after build().
+    virtual std::string settings() const { return {}; }
 };
 
 }  // namespace lsb

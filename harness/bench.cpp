@@ -128,11 +128,12 @@ std::vector<std::optional<Throughput>> TraceTimer::time(const std::vector<TimedT
         benchmark::RegisterBenchmark(t.name.c_str(), [t, threads, warmed](benchmark::State& state) {
             const std::vector<Ray>& rays = t.batch->traceable.rays;
             const bool shadow = is_shadow(t.batch->batch.kind);
+            const Coherence coherence = coherence_of(t.batch->batch.kind);
             std::vector<Hit> hits(shadow ? 0 : rays.size());
             std::vector<std::uint8_t> occluded(shadow ? rays.size() : 0);
             const auto trace = [&] {
-                if (shadow) trace_occluded_compact(*t.accel, rays, threads, occluded, nullptr);
-                else trace_closest_compact(*t.accel, rays, threads, hits, nullptr);
+                if (shadow) trace_occluded_compact(*t.accel, rays, threads, occluded, nullptr, coherence);
+                else trace_closest_compact(*t.accel, rays, threads, hits, nullptr, coherence);
             };
             if (!*warmed) {  // one untimed warm-up trace per benchmark: caches, pages, arena
                 trace();
@@ -186,12 +187,13 @@ std::string benchmark_name(const std::string& scene, const AccelSpec& spec, Batc
 TraceCounters count_trace(const Accel& accel, const LoadedBatch& batch, int threads) {
     TraceCounters counters;
     const std::vector<Ray>& rays = batch.traceable.rays;
+    const Coherence coherence = coherence_of(batch.batch.kind);
     if (is_shadow(batch.batch.kind)) {
         std::vector<std::uint8_t> occluded(rays.size());
-        trace_occluded_compact(accel, rays, threads, occluded, &counters);
+        trace_occluded_compact(accel, rays, threads, occluded, &counters, coherence);
     } else {
         std::vector<Hit> hits(rays.size());
-        trace_closest_compact(accel, rays, threads, hits, &counters);
+        trace_closest_compact(accel, rays, threads, hits, &counters, coherence);
     }
     return counters;
 }
@@ -211,6 +213,7 @@ ResultRow batch_row(const Scene& scene, const BuiltAccel& built, const LoadedBat
     row.context = context;
     row.view = int(batch.batch.view);
     row.untraceable = batch.traceable.untraceable();
+    row.accel_settings = built.accel->settings();
     return row;
 }
 

@@ -65,7 +65,16 @@ NTreeAccelConfig ntree_config(const std::map<std::string, int>& p, bool with_lin
 /// Not const only so that a test build can replace a factory (replace_structure_factory).
 std::vector<StructureDef>& structures() {
     static std::vector<StructureDef> defs = {
-        {"embree", {}, "Embree 3 BVH, single-ray queries", [](auto&) { return make_embree_accel(); }},
+        {"embree",
+         {choice("mode",
+                 {kEmbreeModeNames[0], kEmbreeModeNames[1], kEmbreeModeNames[2], kEmbreeModeNames[3],
+                  kEmbreeModeNames[4]},
+                 0,
+                 "single: rtcIntersect1 per ray; packetW: rtcIntersectW on W consecutive rays (the widths native to "
+                 "the pinned ISA); stream: rtcIntersect1M on a chunk, told its coherence",
+                 false)},
+         "Embree 3 BVH, single-ray queries, or packets (the pinned ISA's widths) or streams",
+         [](auto& p) { return make_embree_accel(EmbreeMode(p.at("mode"))); }},
         {"grid", {{"res", 0, kMaxGridRes, 0, "cells per axis, 0 = from the primitive count"}}, "uniform grid, 3D-DDA",
          [](auto& p) { return make_grid_accel(p.at("res")); }},
         {"octree",

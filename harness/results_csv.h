@@ -32,6 +32,7 @@ struct ResultRow {
     std::uint64_t untraceable = 0;
     std::string status = "ok";  ///< ok, mismatch, failed
     std::optional<double> mrays_per_s_median, mrays_per_s_min, mrays_per_s_max;  ///< over the repetitions
+    std::string accel_settings;       ///< how the structure was built beyond params (Accel::settings)
 };
 
 /// Column names, in order.

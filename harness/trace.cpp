@@ -61,32 +61,39 @@ TraceableRays select_traceable(std::span<const Ray> batch) {
     return out;
 }
 
+Coherence coherence_of(BatchKind kind) {
+    const auto k = std::uint32_t(kind);
+    const bool bounce = k >= 1 && k <= std::uint32_t(kMaxBounces);
+    return kind == BatchKind::primary || bounce || kind == BatchKind::shadow ? Coherence::coherent
+                                                                               : Coherence::incoherent;
+}
+
 void trace_closest_compact(const Accel& accel, std::span<const Ray> rays, int threads, std::span<Hit> hits,
-                           TraceCounters* counters) {
+                           TraceCounters* counters, Coherence coherence) {
     for_each_chunk(rays.size(), threads, counters, [&](std::size_t b, std::size_t e, TraceCounters* c) {
-        accel.intersect(rays.subspan(b, e - b), hits.subspan(b, e - b), c);
+        accel.intersect_chunk(rays.subspan(b, e - b), hits.subspan(b, e - b), c, coherence);
     });
 }
 
 void trace_occluded_compact(const Accel& accel, std::span<const Ray> rays, int threads,
-                            std::span<std::uint8_t> occluded, TraceCounters* counters) {
+                            std::span<std::uint8_t> occluded, TraceCounters* counters, Coherence coherence) {
     for_each_chunk(rays.size(), threads, counters, [&](std::size_t b, std::size_t e, TraceCounters* c) {
-        accel.occluded(rays.subspan(b, e - b), occluded.subspan(b, e - b), c);
+        accel.occluded_chunk(rays.subspan(b, e - b), occluded.subspan(b, e - b), c, coherence);
     });
 }
 
 void trace_closest(const Accel& accel, const TraceableRays& rays, int threads, std::vector<Hit>& hits,
-                   TraceCounters* counters) {
+                   TraceCounters* counters, Coherence coherence) {
     std::vector<Hit> compact(rays.rays.size());
-    trace_closest_compact(accel, rays.rays, threads, compact, counters);
+    trace_closest_compact(accel, rays.rays, threads, compact, counters, coherence);
     hits.assign(rays.total, Hit{});
     for (std::size_t i = 0; i < compact.size(); ++i) hits[rays.index[i]] = compact[i];
 }
 
 void trace_occluded(const Accel& accel, const TraceableRays& rays, int threads, std::vector<std::uint8_t>& occluded,
-                    TraceCounters* counters) {
+                    TraceCounters* counters, Coherence coherence) {
     std::vector<std::uint8_t> compact(rays.rays.size());
-    trace_occluded_compact(accel, rays.rays, threads, compact, counters);
+    trace_occluded_compact(accel, rays.rays, threads, compact, counters, coherence);
     occluded.assign(rays.total, 0);
     for (std::size_t i = 0; i < compact.size(); ++i) occluded[rays.index[i]] = compact[i];
 }

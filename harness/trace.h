@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "core/accel.h"
+#include "rays/batch_file.h"
 
 namespace lsb {
 
@@ -22,18 +23,25 @@ struct TraceableRays {
 };
 TraceableRays select_traceable(std::span<const Ray> batch);
 
-/// Closest hits for the whole batch (misses for untraceable rays). `counters` may be null
-/// (the timed pass); otherwise the counting pass sums into it.
+/// The coherence every chunk of a batch of this kind is traced with (Accel::intersect_chunk):
+/// primary, bounceK and shadow rays are coherent (neighbours in a batch come from neighbouring
+/// pixels of one view); any other kind is incoherent.
+Coherence coherence_of(BatchKind kind);
+
+/// Closest hits for the whole batch (misses for untraceable rays), in batch order whatever the
+/// order of `rays.rays`. `counters` may be null (the timed pass); otherwise the counting pass
+/// sums into it. Every chunk is handed over with `coherence` (incoherent: no claim).
 void trace_closest(const Accel& accel, const TraceableRays& rays, int threads, std::vector<Hit>& hits,
-                   TraceCounters* counters);
+                   TraceCounters* counters, Coherence coherence = Coherence::incoherent);
 void trace_occluded(const Accel& accel, const TraceableRays& rays, int threads, std::vector<std::uint8_t>& occluded,
-                    TraceCounters* counters);
+                    TraceCounters* counters, Coherence coherence = Coherence::incoherent);
 
 /// Same as above on the traceable rays only, without scattering: what the timed pass runs.
 void trace_closest_compact(const Accel& accel, std::span<const Ray> rays, int threads, std::span<Hit> hits,
-                           TraceCounters* counters);
+                           TraceCounters* counters, Coherence coherence = Coherence::incoherent);
 void trace_occluded_compact(const Accel& accel, std::span<const Ray> rays, int threads,
-                            std::span<std::uint8_t> occluded, TraceCounters* counters);
+                            std::span<std::uint8_t> occluded, TraceCounters* counters,
+                            Coherence coherence = Coherence::incoherent);
 
 /// The thread count a request of `threads` means (0: all hardware threads).
 int resolve_threads(int threads);

@@ -46,8 +46,8 @@ Tally compare_occluded_batch(const Scene& scene, const ExactnessRule& rule, cons
 ReferenceAnswers trace_reference(const Accel& reference, const RayBatch& batch, const TraceableRays& rays,
                                  int threads) {
     ReferenceAnswers answers;
-    if (is_shadow(batch.kind)) trace_occluded(reference, rays, threads, answers.occluded, nullptr);
-    else trace_closest(reference, rays, threads, answers.hits, nullptr);
+    if (is_shadow(batch.kind)) trace_occluded(reference, rays, threads, answers.occluded, nullptr, coherence_of(batch.kind));
+    else trace_closest(reference, rays, threads, answers.hits, nullptr, coherence_of(batch.kind));
     return answers;
 }
 
@@ -56,11 +56,11 @@ Tally verify_batch(const Scene& scene, const ExactnessRule& rule, const RayBatch
                    TraceCounters& counters, const std::string& who) {
     if (is_shadow(batch.kind)) {
         std::vector<std::uint8_t> occluded;
-        trace_occluded(accel, rays, threads, occluded, &counters);
+        trace_occluded(accel, rays, threads, occluded, &counters, coherence_of(batch.kind));
         return compare_occluded_batch(scene, rule, batch, occluded, answers.occluded, accel, reference, who);
     }
     std::vector<Hit> hits;
-    trace_closest(accel, rays, threads, hits, &counters);
+    trace_closest(accel, rays, threads, hits, &counters, coherence_of(batch.kind));
     return compare_closest_batch(scene, rule, batch, hits, answers.hits, who);
 }
 

@@ -90,6 +90,9 @@ public:
 
     CounterSupport counter_support() const override { return {true, true, config_.with_linespace}; }
 
+    /// mode=table: the patches per face side of its shaft table (M=0 picks them from the tree).
+    std::string settings() const override { return table_.m > 0 ? "M=" + std::to_string(table_.m) : std::string(); }
+
 private:
     NTreeView view() const {
         NTreeView v{&tree_, scene_, nullptr, nullptr};

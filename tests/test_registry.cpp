@@ -19,6 +19,9 @@ std::string error_of(const std::string& text) {
 
 TEST(Registry, DefaultsAndCanonicalForm) {
     EXPECT_EQ(parse_accel_spec("embree").canonical(), "embree");
+    // Embree's single-ray mode is its default and the name existing results carry.
+    EXPECT_EQ(parse_accel_spec("embree:mode=single").canonical(), "embree");
+    EXPECT_EQ(parse_accel_spec("embree:mode=packet8").canonical(), "embree:mode=packet8");
     // share is left out at its default (0: the paper's structure, every inner node).
     EXPECT_EQ(parse_accel_spec("linespace").canonical(), "linespace:N=8,d=3");
     EXPECT_EQ(parse_accel_spec("linespace:share=0").canonical(), "linespace:N=8,d=3");
@@ -44,7 +47,8 @@ TEST(Registry, UnknownKeyListsKeys) {
     const std::string e = error_of("ntree:M=3");
     EXPECT_NE(e.find("M=3"), std::string::npos);
     EXPECT_NE(e.find("N=2..16"), std::string::npos);
-    EXPECT_NE(error_of("embree:x=1").find("no keys"), std::string::npos);
+    EXPECT_NE(error_of("embree:x=1").find("mode=single|packet4|packet8|packet16|stream"), std::string::npos);
+    EXPECT_NE(error_of("bruteforce:x=1").find("no keys"), std::string::npos);
 }
 
 TEST(Registry, OutOfRangeAndMalformedValues) {
