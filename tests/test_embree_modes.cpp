@@ -162,33 +162,37 @@ TEST_F(EmbreeModesCli, AWidthThePinnedIsaLacksIsOneLineExitTwo) {
         const CliResult r =
             lsbench(std::string(command) + " --scene sphereflake:2 --rays " + rays() + " --accel embree:mode=packet16");
         expect_input_error(r, "mode=packet16 is not native at the pinned ISA " + embree_isa());
-        const std::string accepted = embree_isa() == "avx2" ? "mode=single|packet4|packet8|stream" : "mode=single|packet4|stream";
+        const std::string accepted =
+            embree_isa() == "avx2" ? "mode=single|packet4|packet8|stream" : "mode=single|packet4|stream";
         EXPECT_NE(r.err.find("accepted here: " + accepted), std::string::npos) << r.err;
     }
 }
 
 TEST_F(EmbreeModesCli, VerifyBenchAndSweepRunAPacketMode) {
-    const CliResult v = lsbench("verify --scene sphereflake:2 --rays " + rays() + " --accel embree:mode=packet4");
+    const std::string mode = embree_isa() == "avx2" ? "packet8" : "packet4";  // the widest native
+    const CliResult v = lsbench("verify --scene sphereflake:2 --rays " + rays() + " --accel embree:mode=" + mode);
     ASSERT_EQ(v.status, 0) << v.err;
-    EXPECT_NE(v.out.find("verify embree:mode=packet4 shadow: "), std::string::npos) << v.out;
+    EXPECT_NE(v.out.find("verify embree:mode=" + mode + " shadow: "), std::string::npos) << v.out;
     EXPECT_NE(v.out.find(" 0 mismatches"), std::string::npos) << v.out;
 
     const std::string csv = temp->file("bench.csv");
     const CliResult b = lsbench("bench --scene sphereflake:2 --rays " + rays() +
-                                " --accel embree --accel embree:mode=packet4 --accel bruteforce --repetitions 1 "
+                                " --accel embree --accel embree:mode=" + mode + " --accel bruteforce --repetitions 1 "
                                 "--min-time 0.01 --threads 1 --batch primary --csv " + csv);
     ASSERT_EQ(b.status, 0) << b.err;
     const std::vector<CsvRow> rows = read_rows(csv);
     ASSERT_EQ(rows.size(), 3u);
     EXPECT_EQ(rows[0].at("params"), "") << "the single mode keeps the name 'embree'";
-    EXPECT_EQ(rows[1].at("params"), "mode=packet4");
-    for (int i = 0; i < 2; ++i)
-        EXPECT_EQ(rows[std::size_t(i)].at("accel_settings").rfind("isa=" + embree_isa() + ",quality=medium,flags=robust,threads=1,", 0), 0u)
-            << rows[std::size_t(i)].at("accel_settings");
+    EXPECT_EQ(rows[1].at("params"), "mode=" + mode);
+    for (std::size_t i = 0; i < 2; ++i) {
+        const std::string& settings = rows[i].at("accel_settings");
+        EXPECT_EQ(settings.rfind("isa=" + embree_isa() + ",quality=medium,flags=robust,threads=1,", 0), 0u) << settings;
+    }
     EXPECT_EQ(rows[2].at("accel_settings"), "") << "bruteforce has no settings beyond its (empty) params";
 
     const std::string plan = write_file(temp->path() / "plan.csv", "scene,accel,batches,res,bounces,view\n"
-                                                                   "sphereflake:2,embree:mode=packet4,primary;shadow,16,1,0\n");
+                                                                   "sphereflake:2,embree:mode=" + mode +
+                                                                       ",primary;shadow,16,1,0\n");
     const CliResult s = lsbench("sweep --plan " + plan + " --out " + temp->file("sweep") +
                                 " --repetitions 1 --min-time 0.01 --threads 1");
     ASSERT_EQ(s.status, 0) << s.err;
@@ -196,7 +200,7 @@ TEST_F(EmbreeModesCli, VerifyBenchAndSweepRunAPacketMode) {
     ASSERT_EQ(swept.size(), 2u);
     for (const CsvRow& r : swept) {
         EXPECT_EQ(r.at("structure"), "embree");
-        EXPECT_EQ(r.at("params"), "mode=packet4");
+        EXPECT_EQ(r.at("params"), "mode=" + mode);
         EXPECT_EQ(r.at("status"), "ok");
         EXPECT_EQ(r.at("mismatches"), "0");
         EXPECT_FALSE(r.at("accel_settings").empty());
