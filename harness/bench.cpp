@@ -180,8 +180,18 @@ void check_timing_settings(const TimingSettings& s) {
     if (s.threads < 0) throw InputError(fmt::format("--threads {} must be >= 0 (0: all)", s.threads));
 }
 
-std::string benchmark_name(const std::string& scene, const AccelSpec& spec, BatchKind kind) {
-    return scene + "/" + spec.canonical() + "/" + batch_name(kind);
+void put_in_order(LoadedBatch& batch, RayOrder order, const Aabb& bounds) {
+    if (order == batch.order) return;
+    if (order == RayOrder::sorted) {
+        batch.traceable = sorted_by_octant_and_origin(batch.traceable, bounds);
+    } else {
+        batch.traceable = select_traceable(batch.batch.rays);
+    }
+    batch.order = order;
+}
+
+std::string benchmark_name(const std::string& scene, const AccelSpec& spec, BatchKind kind, RayOrder order) {
+    return scene + "/" + spec.canonical() + "/" + batch_name(kind) + (order == RayOrder::sorted ? "/sorted" : "");
 }
 
 TraceCounters count_trace(const Accel& accel, const LoadedBatch& batch, int threads) {
@@ -214,6 +224,7 @@ ResultRow batch_row(const Scene& scene, const BuiltAccel& built, const LoadedBat
     row.view = int(batch.batch.view);
     row.untraceable = batch.traceable.untraceable();
     row.accel_settings = built.accel->settings();
+    row.order = ray_order_name(batch.order);
     return row;
 }
 
@@ -239,7 +250,8 @@ std::vector<ResultRow> bench_structure(const Scene& scene, const BuiltAccel& bui
                                        int threads, const RunContext& context) {
     std::vector<TimedTrace> traces;
     for (const LoadedBatch* b : batches)
-        traces.push_back({benchmark_name(scene.name, built.spec, b->batch.kind), built.accel.get(), b, threads});
+        traces.push_back(
+            {benchmark_name(scene.name, built.spec, b->batch.kind, b->order), built.accel.get(), b, threads});
     const std::vector<std::optional<Throughput>> times = timer.time(traces);
     const CounterSupport support = built.accel->counter_support();
     std::vector<ResultRow> rows;

@@ -9,20 +9,27 @@
 #include <vector>
 
 #include "harness/built_accel.h"
+#include "harness/ray_order.h"
 #include "harness/results_csv.h"
 #include "harness/trace.h"
 #include "rays/batch_file.h"
 
 namespace lsb {
 
-/// A batch as every structure gets it: read once, its traceable rays selected once.
+/// A batch as every structure gets it: read once, its traceable rays selected (and put in
+/// order) once.
 struct LoadedBatch {
     RayBatch batch;
-    TraceableRays traceable;
+    TraceableRays traceable;              ///< in `order`; traceable.index maps back to batch order
+    RayOrder order = RayOrder::recorded;
 };
 /// Reads the batches `kinds` of a ray folder, checked against the scene hash.
 std::vector<LoadedBatch> load_batches(const std::string& dir, const std::vector<BatchKind>& kinds,
                                       std::uint64_t scene_hash);
+
+/// Puts the traceable rays of `batch` in `order` (sorted: by octant and origin over `bounds`,
+/// the scene's), the same for every structure that traces it.
+void put_in_order(LoadedBatch& batch, RayOrder order, const Aabb& bounds);
 
 struct TimingSettings {
     int threads = 0;
@@ -42,12 +49,14 @@ struct Throughput {
 
 /// One Google Benchmark: a structure tracing the traceable rays of one batch.
 struct TimedTrace {
-    std::string name;  ///< scene/structure/batch, e.g. "bunny/linespace:N=9,d=3/bounce1"
+    std::string name;  ///< scene/structure/batch[/sorted], e.g. "bunny/linespace:N=9,d=3/bounce1"
     const Accel* accel = nullptr;
     const LoadedBatch* batch = nullptr;
     std::optional<int> threads;  ///< trace threads (0: all); empty: the timer's settings
 };
-std::string benchmark_name(const std::string& scene, const AccelSpec& spec, BatchKind kind);
+/// scene/structure/batch, and "/sorted" for a batch traced in sorted order.
+std::string benchmark_name(const std::string& scene, const AccelSpec& spec, BatchKind kind,
+                           RayOrder order = RayOrder::recorded);
 
 /// Runs traces through Google Benchmark with our own reporter, which collects the rate of
 /// every repetition. With a JSON path, every run is also teed into Google Benchmark's

@@ -19,6 +19,7 @@ int run_bench(const BenchOptions& o) {
     if (o.accels.empty()) throw InputError("bench needs at least one --accel");
     std::vector<AccelSpec> specs;
     for (const auto& a : o.accels) specs.push_back(parse_accel_spec(a));
+    const RayOrder order = parse_ray_order(o.order);
     const TimingSettings settings{o.threads, o.repetitions, o.min_time_s};
     check_timing_settings(settings);
     const std::vector<BatchKind> kinds = select_batches(o.rays, o.batches);
@@ -27,7 +28,8 @@ int run_bench(const BenchOptions& o) {
     TraceTimer timer(settings, o.json);
 
     const Scene scene = load_scene(o.scene);
-    const std::vector<LoadedBatch> batches = load_batches(o.rays, kinds, scene.hash);
+    std::vector<LoadedBatch> batches = load_batches(o.rays, kinds, scene.hash);
+    for (LoadedBatch& b : batches) put_in_order(b, order, scene.bounds);
     std::vector<const LoadedBatch*> batch_ptrs;
     for (const LoadedBatch& b : batches) batch_ptrs.push_back(&b);
     const BuildOptions options{o.threads, o.memory_budget_bytes};
@@ -45,8 +47,8 @@ int run_bench(const BenchOptions& o) {
             rows.push_back(std::move(row));
         }
     }
-    fmt::print("bench {}: {} primitives, {} threads, {} repetitions of at least {} s\n", scene.name,
-               scene.prim_count(), resolve_threads(o.threads), o.repetitions, o.min_time_s);
+    fmt::print("bench {}: {} primitives, {} threads, {} repetitions of at least {} s, {} order\n", scene.name,
+               scene.prim_count(), resolve_threads(o.threads), o.repetitions, o.min_time_s, ray_order_name(order));
     print_bench_table(stdout, rows);
     return 0;
 }

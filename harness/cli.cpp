@@ -46,6 +46,10 @@ void add_bench(CLI::App& app, lsb::BenchOptions& o) {
     c->add_option("--rays", o.rays, "folder written by 'lsbench record'")->required();
     c->add_option("--accel", o.accels, "structure NAME[:key=value,...], repeatable")->required();
     c->add_option("--batch", o.batches, "batch name; default all present");
+    c->add_option("--order", o.order,
+                  "ray order traced: recorded, or sorted (per batch by direction octant, then by the Morton code of "
+                  "the origin; the same for every structure)")
+        ->capture_default_str();
     c->add_option("--csv", o.csv, "append comparison rows to this CSV file");
     c->add_option("--json", o.json, "also write Google Benchmark's JSON here");
     c->add_option("--threads", o.threads, "threads (0: all)")->capture_default_str();

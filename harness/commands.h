@@ -37,6 +37,7 @@ struct BenchOptions {
     std::string scene, rays, csv, json;
     std::vector<std::string> accels;
     std::vector<std::string> batches;
+    std::string order = "recorded";  ///< recorded or sorted (harness/ray_order.h)
     int threads = 0;
     int repetitions = 3;
     double min_time_s = 0.5;

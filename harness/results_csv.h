@@ -33,6 +33,7 @@ struct ResultRow {
     std::string status = "ok";  ///< ok, mismatch, failed
     std::optional<double> mrays_per_s_median, mrays_per_s_min, mrays_per_s_max;  ///< over the repetitions
     std::string accel_settings;       ///< how the structure was built beyond params (Accel::settings)
+    std::string order = "recorded";   ///< the ray order traced: recorded or sorted (ray_order.h)
 };
 
 /// Column names, in order.
