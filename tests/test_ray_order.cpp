@@ -19,6 +19,7 @@
 #include "tests/support/lsbench_process.h"
 #include "tests/support/results_rows.h"
 #include "tests/support/temp_files.h"
+#include "tests/support/test_scenes.h"
 
 using namespace lsb;
 using namespace lsb::testing;
@@ -79,8 +80,9 @@ TEST(RayOrder, ParsesRecordedAndSortedOnly) {
     EXPECT_EQ(ray_order_name(RayOrder::sorted), "sorted");
 }
 
-TEST(RayOrder, EveryStructureAnswersTheSameInBothOrders) {
-    const Scene scene = load_scene("sphereflake:2");
+namespace {
+
+void expect_same_answers_in_both_orders(const Scene& scene, const std::string& scene_name) {
     auto reference = make_accel(parse_accel_spec("embree"));
     build_accel(*reference, scene, {2, 0});
     const auto trace = [&](std::span<const Ray> r, std::span<Hit> h) {
@@ -106,7 +108,7 @@ TEST(RayOrder, EveryStructureAnswersTheSameInBothOrders) {
             put_in_order(loaded, RayOrder::sorted, scene.bounds);
             ASSERT_EQ(loaded.order, RayOrder::sorted);
             const Answers sorted = answers();
-            EXPECT_EQ(expect_bit_exact(recorded, sorted, b.rays, spec + " " + batch_name(b.kind)), 0);
+            EXPECT_EQ(expect_bit_exact(recorded, sorted, b.rays, scene_name + " " + spec + " " + batch_name(b.kind)), 0);
             if (b.kind == BatchKind::primary) {
                 EXPECT_GT(hit_count(recorded), 100) << spec;
             }
@@ -114,6 +116,18 @@ TEST(RayOrder, EveryStructureAnswersTheSameInBothOrders) {
             EXPECT_EQ(loaded.traceable.index, select_traceable(b.rays).index) << "back to the recorded order";
         }
     }
+}
+
+}  // namespace
+
+TEST(RayOrder, EveryStructureAnswersTheSameInBothOrdersOnSpheres) {
+    expect_same_answers_in_both_orders(load_scene("sphereflake:2"), "sphereflake:2");
+}
+
+TEST(RayOrder, EveryStructureAnswersTheSameInBothOrdersOnTrianglesAndSpheres) {
+    Scene scene = mixed_scene(7);  // a triangle soup, small spheres and a big one
+    scene.add_default_views_and_lights();
+    expect_same_answers_in_both_orders(scene, "mixed scene");
 }
 
 struct RayOrderCli : ::testing::Test {
