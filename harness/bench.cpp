@@ -134,11 +134,12 @@ std::vector<std::optional<Throughput>> TraceTimer::time(const std::vector<TimedT
             benchmark::RegisterBenchmark(name.c_str(), [t, threads, warm = warmed[i]](benchmark::State& state) {
                 const std::vector<Ray>& rays = t.batch->traceable.rays;
                 const bool any_hit = is_any_hit(t.batch->batch.kind);
+                const Coherence coherence = coherence_of(t.batch->batch.kind);
                 std::vector<Hit> hits(any_hit ? 0 : rays.size());
                 std::vector<std::uint8_t> occluded(any_hit ? rays.size() : 0);
                 const auto trace = [&] {
-                    if (any_hit) trace_occluded_compact(*t.accel, rays, threads, occluded, nullptr);
-                    else trace_closest_compact(*t.accel, rays, threads, hits, nullptr);
+                    if (any_hit) trace_occluded_compact(*t.accel, rays, threads, occluded, nullptr, coherence);
+                    else trace_closest_compact(*t.accel, rays, threads, hits, nullptr, coherence);
                 };
                 if (!*warm) {  // one untimed warm-up trace per trace: caches, pages, arena
                     trace();
@@ -191,19 +192,30 @@ void check_timing_settings(const TimingSettings& s) {
     if (s.threads < 0) throw InputError(fmt::format("--threads {} must be >= 0 (0: all)", s.threads));
 }
 
-std::string benchmark_name(const std::string& scene, const AccelSpec& spec, BatchKind kind) {
-    return scene + "/" + spec.canonical() + "/" + batch_name(kind);
+void put_in_order(LoadedBatch& batch, RayOrder order, const Aabb& bounds) {
+    if (order == batch.order) return;
+    if (order == RayOrder::sorted) {
+        batch.traceable = sorted_by_octant_and_origin(batch.traceable, bounds);
+    } else {
+        batch.traceable = select_traceable(batch.batch.rays);
+    }
+    batch.order = order;
+}
+
+std::string benchmark_name(const std::string& scene, const AccelSpec& spec, BatchKind kind, RayOrder order) {
+    return scene + "/" + spec.canonical() + "/" + batch_name(kind) + (order == RayOrder::sorted ? "/sorted" : "");
 }
 
 TraceCounters count_trace(const Accel& accel, const LoadedBatch& batch, int threads) {
     TraceCounters counters;
     const std::vector<Ray>& rays = batch.traceable.rays;
+    const Coherence coherence = coherence_of(batch.batch.kind);
     if (is_any_hit(batch.batch.kind)) {
         std::vector<std::uint8_t> occluded(rays.size());
-        trace_occluded_compact(accel, rays, threads, occluded, &counters);
+        trace_occluded_compact(accel, rays, threads, occluded, &counters, coherence);
     } else {
         std::vector<Hit> hits(rays.size());
-        trace_closest_compact(accel, rays, threads, hits, &counters);
+        trace_closest_compact(accel, rays, threads, hits, &counters, coherence);
     }
     return counters;
 }
@@ -224,6 +236,8 @@ ResultRow batch_row(const Scene& scene, const BuiltAccel& built, const LoadedBat
     row.view = int(batch.batch.view);
     row.untraceable = batch.traceable.untraceable();
     row.coherence = batch.coherence;
+    row.accel_settings = built.accel->settings();
+    row.order = ray_order_name(batch.order);
     for (const auto& [what, count] : built.accel->shape())
         row.shape += fmt::format("{}{}={}", row.shape.empty() ? "" : ";", what, count);
     return row;
@@ -251,7 +265,8 @@ std::vector<ResultRow> bench_structure(const Scene& scene, const BuiltAccel& bui
                                        int threads, const RunContext& context) {
     std::vector<TimedTrace> traces;
     for (const LoadedBatch* b : batches)
-        traces.push_back({benchmark_name(scene.name, built.spec, b->batch.kind), built.accel.get(), b, threads});
+        traces.push_back(
+            {benchmark_name(scene.name, built.spec, b->batch.kind, b->order), built.accel.get(), b, threads});
     const std::vector<std::optional<Throughput>> times = timer.time(traces);
     const CounterSupport support = built.accel->counter_support();
     std::vector<ResultRow> rows;

@@ -34,6 +34,8 @@ struct ResultRow {
     std::optional<double> mrays_per_s_median, mrays_per_s_min, mrays_per_s_max;  ///< over the repetitions
     std::optional<double> coherence;  ///< of the batch's rays (rays/batch_file.h)
     std::string shape;                ///< Accel::shape(): "inner nodes=214;leaves=25816;..."
+    std::string accel_settings;       ///< how the structure was built beyond params (Accel::settings)
+    std::string order = "recorded";   ///< the ray order traced: recorded or sorted (ray_order.h)
 };
 
 /// Column names, in order.

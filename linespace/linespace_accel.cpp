@@ -104,6 +104,8 @@ public:
         if (table_.m > 0) s.emplace_back("shaft table patches per face side", std::uint64_t(table_.m));
         return s;
     }
+    /// mode=table: the patches per face side of its shaft table (M=0 picks them from the tree).
+    std::string settings() const override { return table_.m > 0 ? "M=" + std::to_string(table_.m) : std::string(); }
 
 private:
     NTreeView view() const {
