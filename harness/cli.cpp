@@ -85,6 +85,9 @@ void add_sweep(CLI::App& app, lsb::SweepOptions& o) {
     c->add_option("--tolerance", o.relative_tolerance, "t tolerance relative to the scene diagonal")->capture_default_str();
     c->add_option("--memory-budget", o.memory_budget_bytes,
                   "refuse structures above this many bytes (0: half the RAM; a plan's memory_budget column wins; Embree's reference keeps the default)");
+    c->add_option("--shard", o.shard,
+                  "K/N: run plan rows K, K+N, K+2N, ... (1-based), e.g. one CI job per shard; scripts/merge joins the "
+                  "shards' results");
 }
 
 void add_stats(CLI::App& app, lsb::StatsOptions& o) {

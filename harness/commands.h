@@ -59,6 +59,7 @@ struct SweepOptions {
     double min_time_s = 0.5;
     float relative_tolerance = 1e-5f;
     std::uint64_t memory_budget_bytes = 0;  ///< 0: the default budget; a plan row may set its own
+    std::string shard;                      ///< "K/N": every N-th plan row from the K-th; empty: all
 };
 int run_sweep(const SweepOptions& o);
 

@@ -3,6 +3,8 @@
 #include <fmt/format.h>
 
 #include <chrono>
+#include <cstdio>
+#include <iterator>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -76,6 +78,33 @@ struct SweepState {
     std::map<BatchKind, LoadedBatch> batches;
     std::map<BatchKind, ReferenceAnswers> answers;
 };
+
+std::string read_text(const std::string& path) {
+    std::ifstream in(path, std::ios::binary);
+    return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+}
+
+/// The rows of shard "K/N": plan rows K, K + N, K + 2N, ... (1-based).
+std::vector<PlanRow> shard_of(const std::vector<PlanRow>& plan, const std::string& text) {
+    unsigned k = 0, n = 0;
+    char slash = 0, extra = 0;
+    if (std::sscanf(text.c_str(), "%u%c%u%c", &k, &slash, &n, &extra) != 3 || slash != '/' || n < 1 || k < 1 || k > n)
+        throw InputError(fmt::format("--shard '{}' is not K/N with 1 <= K <= N (e.g. 1/4)", text));
+    std::vector<PlanRow> out;
+    for (std::size_t i = k - 1; i < plan.size(); i += n) out.push_back(plan[i]);
+    return out;
+}
+
+/// DIR/sweep.txt: which plan (and its FNV-1a hash), shard and commit made DIR/results.csv, for
+/// scripts/merge to refuse joining shards of different plans or commits.
+void write_sweep_note(const SweepOptions& o, const std::string& plan_text) {
+    std::ofstream note(o.out + "/sweep.txt", std::ios::trunc);
+    note << "plan=" << o.plan << "\n"
+         << "plan_hash=" << fmt::format("{:016x}", fnv1a64(plan_text.data(), plan_text.size())) << "\n"
+         << "shard=" << (o.shard.empty() ? "1/1" : o.shard) << "\n"
+         << "git_sha=" << RunContext::current().git_sha << "\n";
+    if (!note) throw InputError(fmt::format("cannot write '{}/sweep.txt'", o.out));
+}
 
 class Sweep {
 public:
@@ -315,7 +344,9 @@ int run_sweep(const SweepOptions& o) {
     check_timing_settings({o.threads, o.repetitions, o.min_time_s});
     if (!(o.relative_tolerance >= 0) || !std::isfinite(o.relative_tolerance))
         throw InputError(fmt::format("--tolerance {} must be a number >= 0", o.relative_tolerance));
-    const std::vector<PlanRow> plan = read_plan(o.plan);
+    std::vector<PlanRow> plan = read_plan(o.plan);
+    const std::string plan_text = read_text(o.plan);
+    if (!o.shard.empty()) plan = shard_of(plan, o.shard);
     std::error_code ec;
     std::filesystem::create_directories(o.out + "/rays", ec);
     if (ec) throw InputError(fmt::format("cannot create output folder '{}': {}", o.out, ec.message()));
@@ -323,6 +354,7 @@ int run_sweep(const SweepOptions& o) {
     if (!o.resume && std::filesystem::exists(results) && std::filesystem::file_size(results) > 0)
         throw InputError(fmt::format("{} exists: rerun with --resume to continue it, or choose another --out", results));
     Sweep sweep(o, o.resume ? read_finished_rows(results) : std::map<RowKey, std::string>{});
+    write_sweep_note(o, plan_text);
 
     // Rows on the same scene and ray folder form a group, timed together in rounds; groups run
     // in the order of their first row, rows in plan order within a group.

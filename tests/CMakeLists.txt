@@ -28,4 +28,5 @@ file(GLOB LSB_PYTHON_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/python/
 foreach(src ${LSB_PYTHON_TESTS})
   get_filename_component(name ${src} NAME_WE)
   add_test(NAME python.${name} COMMAND ${Python3_EXECUTABLE} ${src} WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+  set_tests_properties(python.${name} PROPERTIES ENVIRONMENT "LSBENCH=$<TARGET_FILE:lsbench>;LSB_SCENE_DIR=${PROJECT_SOURCE_DIR}/scenes")
 endforeach()
