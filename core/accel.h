@@ -82,6 +82,9 @@ public:
     }
     virtual MemoryReport memory() const = 0;
     virtual CounterSupport counter_support() const { return {}; }
+    /// True for a structure that answers any-hit queries approximately and refuses closest hit
+    /// (the harness never asks it one; verify reports its error instead of mismatches).
+    virtual bool approximate() const { return false; }
     /// Counts that describe the built structure (inner nodes, leaves, ...), for `lsbench stats`.
     virtual std::vector<std::pair<std::string, std::uint64_t>> shape() const { return {}; }
     /// How the structure was built beyond its parameters, as "key=value,..." for the results'

@@ -110,6 +110,8 @@ public:
 
     float best_t() const { return std::numeric_limits<float>::infinity(); }
     bool occluded() const { return occluded_; }
+    /// For an approximate walk that decides without a primitive test.
+    void mark_occluded() { occluded_ = true; }
     std::uint64_t prim_tests() const { return prim_tests_; }
 
 private:

@@ -10,6 +10,7 @@
 #include <map>
 
 #include "core/error.h"
+#include "harness/verify_batch.h"
 
 namespace lsb {
 namespace {
@@ -263,6 +264,7 @@ void set_throughput(ResultRow& row, const std::optional<Throughput>& t) {
 std::vector<ResultRow> bench_structure(const Scene& scene, const BuiltAccel& built,
                                        const std::vector<const LoadedBatch*>& batches, TraceTimer& timer,
                                        int threads, const RunContext& context) {
+    for (const LoadedBatch* b : batches) check_answerable(*built.accel, built.spec.canonical(), b->batch.kind);
     std::vector<TimedTrace> traces;
     for (const LoadedBatch* b : batches)
         traces.push_back(

@@ -59,6 +59,7 @@ NTreeAccelConfig ntree_config(const std::map<std::string, int>& p, bool with_lin
         c.share_percent = p.at("share");
         c.mode = LineSpaceMode(p.at("mode"));
         c.table_resolution = p.at("M");
+        c.approx_depth = p.at("approx");
     }
     return c;
 }
@@ -103,6 +104,10 @@ std::vector<StructureDef>& structures() {
                  "at entry and for the rest of a walk",
                  false),
           {"M", 0, kNTreeMaxN, 0, "mode=table: patches per face side, 2..N; 0 = the largest within 10 % of the tree",
+           false},
+          {"approx", 0, kNTreeMaxDepth, 0,
+           "mode=paper: any-hit answered from the line-space bits from this depth on, no primitive test below "
+           "(approximate shadows; closest hit refused); 0 = exact",
            false}},
          "N-tree with line-space skips (paper 3.2-3.4)",
          [](auto& p) { return make_ntree_accel(ntree_config(p, true)); }},

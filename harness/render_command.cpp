@@ -36,11 +36,13 @@ struct ShadowLink {
 };
 
 /// Diffuse grey tinted by the normal (so that faces are told apart), lit by every light
-/// of the scene that a shadow ray reaches; misses get a dim sky.
-std::vector<std::uint8_t> shade(const Scene& scene, const Accel& accel, const std::vector<Ray>& primary, int threads) {
+/// of the scene that a shadow ray reaches; misses get a dim sky. `visible` finds the surfaces,
+/// `shadows` answers the shadow rays (an approximate structure only does the latter).
+std::vector<std::uint8_t> shade(const Scene& scene, const Accel& visible, const Accel& shadows,
+                                const std::vector<Ray>& primary, int threads) {
     const TraceableRays traceable = select_traceable(primary);
     std::vector<Hit> hits;
-    trace_closest(accel, traceable, threads, hits, nullptr);
+    trace_closest(visible, traceable, threads, hits, nullptr);
 
     std::vector<Vec3> albedo(primary.size(), Vec3(0));
     std::vector<Ray> shadow;
@@ -68,7 +70,7 @@ std::vector<std::uint8_t> shade(const Scene& scene, const Accel& accel, const st
         }
     }
     std::vector<std::uint8_t> occluded;
-    trace_occluded(accel, select_traceable(shadow), threads, occluded, nullptr);
+    trace_occluded(shadows, select_traceable(shadow), threads, occluded, nullptr);
     for (std::size_t s = 0; s < links.size(); ++s)
         if (!occluded[s]) light[links[s].pixel] += links[s].cosine * light_weight;
 
@@ -156,8 +158,16 @@ int run_render(const RenderOptions& o) {
     primary.reserve(std::size_t(o.resolution) * std::size_t(o.resolution));
     for (int y = 0; y < o.resolution; ++y)
         for (int x = 0; x < o.resolution; ++x) primary.push_back(camera.primary_ray(x, y, o.resolution));
+    // An approximate structure answers the shadow rays only; Embree finds the visible surfaces.
+    std::unique_ptr<BuiltAccel> finder;
+    if (built.accel->approximate()) {
+        if (!o.heatmap.empty())
+            throw InputError(fmt::format("{} is approximate: render it without --heatmap (its shadows)", spec.canonical()));
+        finder = std::make_unique<BuiltAccel>(build_structure(parse_accel_spec("embree"), scene, {o.threads, 0}));
+    }
+    const Accel& visible = finder ? *finder->accel : *built.accel;
     const std::vector<std::uint8_t> rgb = o.heatmap.empty()
-                                              ? shade(scene, *built.accel, primary, o.threads)
+                                              ? shade(scene, visible, *built.accel, primary, o.threads)
                                               : heat_map(*built.accel, primary, nodes, o.threads, o.heatmap);
     write_png(o.out, o.resolution, o.resolution, rgb);
     fmt::print("render {} {} view {}: {}x{}, built in {:.3f} s, traced in {:.3f} s, wrote {}\n", scene.name,

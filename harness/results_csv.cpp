@@ -78,7 +78,7 @@ const std::vector<std::string>& result_columns() {
         "mrays_per_s", "node_visits_per_ray", "prim_tests_per_ray", "ls_lookups_per_ray", "ls_skips_per_ray",
         "mismatches", "ties", "git_sha", "cpu", "date", "view", "mrays_per_s_stddev", "repetitions",
         "peak_rss_bytes", "untraceable", "status", "mrays_per_s_median", "mrays_per_s_min", "mrays_per_s_max", "coherence", "shape",
-        "accel_settings", "order"};
+        "accel_settings", "order", "false_occlusions", "false_visibilities"};
     return cols;
 }
 
@@ -97,7 +97,7 @@ std::string csv_line(const ResultRow& r) {
         quote(r.context.date), fmt::format("{}", r.view), opt(r.mrays_per_s_stddev), opt(r.repetitions),
         opt(r.peak_rss_bytes), fmt::format("{}", r.untraceable), quote(r.status), opt(r.mrays_per_s_median),
         opt(r.mrays_per_s_min), opt(r.mrays_per_s_max), opt(r.coherence), quote(r.shape),
-        quote(r.accel_settings), quote(r.order)};
+        quote(r.accel_settings), quote(r.order), opt(r.false_occlusions), opt(r.false_visibilities)};
     std::string out;
     for (std::size_t i = 0; i < f.size(); ++i) out += (i ? "," : "") + f[i];
     return out;

@@ -36,6 +36,7 @@ struct ResultRow {
     std::string shape;                ///< Accel::shape(): "inner nodes=214;leaves=25816;..."
     std::string accel_settings;       ///< how the structure was built beyond params (Accel::settings)
     std::string order = "recorded";   ///< the ray order traced: recorded or sorted (ray_order.h)
+    std::optional<std::uint64_t> false_occlusions, false_visibilities;  ///< an approximate structure's error
 };
 
 /// Column names, in order.

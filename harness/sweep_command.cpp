@@ -209,9 +209,11 @@ private:
             for (ResultRow& r : p.results) {
                 set_throughput(r, times[k++]);
                 write(r);
-                fmt::print("sweep {} {}:{} {} ({} thread{}): {} rays, {} mismatches, {} ties, {}\n", r.scene,
-                           r.structure, r.params, r.batch, r.threads, r.threads == 1 ? "" : "s", r.rays, *r.mismatches,
-                           *r.ties, r.mrays_per_s ? fmt::format("{:.3f} Mrays/s", *r.mrays_per_s) : "not timed");
+                fmt::print("sweep {} {}:{} {} ({} thread{}): {} rays, {}, {}\n", r.scene, r.structure, r.params, r.batch,
+                           r.threads, r.threads == 1 ? "" : "s", r.rays,
+                           r.false_occlusions ? fmt::format("{} false occlusions", *r.false_occlusions)
+                                              : fmt::format("{} mismatches, {} ties", *r.mismatches, *r.ties),
+                           r.mrays_per_s ? fmt::format("{:.3f} Mrays/s", *r.mrays_per_s) : "not timed");
             }
         std::fflush(stdout);
     }
@@ -287,10 +289,8 @@ private:
                          built.spec.canonical());
         ResultRow out = batch_row(scene, built, batch, threads(row), context_);
         set_counters(out, built.accel->counter_support(), counters, batch.traceable.rays.size());
-        out.mismatches = tally.mismatches;
-        out.ties = tally.ties;
+        set_tally(out, tally);
         if (tally.mismatches) {
-            out.status = "mismatch";
             mismatch_ = true;
             fmt::print("sweep {} {} {}: {} mismatches, not timed\n", scene.name, built.spec.canonical(),
                        batch_name(kind), tally.mismatches);

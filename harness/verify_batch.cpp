@@ -2,6 +2,8 @@
 
 #include <fmt/format.h>
 
+#include "core/error.h"
+
 namespace lsb {
 namespace {
 
@@ -51,9 +53,50 @@ ReferenceAnswers trace_reference(const Accel& reference, const RayBatch& batch, 
     return answers;
 }
 
+std::string tally_text(const Tally& t, std::size_t rays) {
+    if (!t.approximate) return fmt::format("{} mismatches, {} ties", t.mismatches, t.ties);
+    const double n = rays ? double(rays) : 1.0;
+    return fmt::format("approximate: {} false occlusions ({:.2f} %), {} false visibilities ({:.2f} %)",
+                       t.false_occlusions, 100.0 * double(t.false_occlusions) / n, t.false_visibilities,
+                       100.0 * double(t.false_visibilities) / n);
+}
+
+void set_tally(ResultRow& row, const Tally& t) {
+    if (t.approximate) {
+        row.false_occlusions = t.false_occlusions;
+        row.false_visibilities = t.false_visibilities;
+        row.mismatches.reset();
+        row.ties.reset();
+        row.status = "ok";
+        return;
+    }
+    row.mismatches = t.mismatches;
+    row.ties = t.ties;
+    row.status = t.mismatches ? "mismatch" : "ok";
+}
+
+void check_answerable(const Accel& accel, const std::string& who, BatchKind kind) {
+    if (accel.approximate() && !is_any_hit(kind))
+        throw InputError(fmt::format("{} answers any-hit batches (shadow, ao) only, approximately; {} is a closest-hit "
+                                     "batch: leave it out (--batch shadow, --batch ao)",
+                                     who, batch_name(kind)));
+}
+
 Tally verify_batch(const Scene& scene, const ExactnessRule& rule, const RayBatch& batch, const TraceableRays& rays,
                    const Accel& accel, const Accel& reference, const ReferenceAnswers& answers, int threads,
                    TraceCounters& counters, const std::string& who) {
+    check_answerable(accel, who, batch.kind);
+    if (accel.approximate()) {
+        std::vector<std::uint8_t> occluded;
+        trace_occluded(accel, rays, threads, occluded, &counters, coherence_of(batch.kind));
+        Tally tally;
+        tally.approximate = true;
+        for (std::size_t i = 0; i < occluded.size(); ++i) {
+            tally.false_occlusions += occluded[i] && !answers.occluded[i];
+            tally.false_visibilities += !occluded[i] && answers.occluded[i];
+        }
+        return tally;
+    }
     if (is_any_hit(batch.kind)) {
         std::vector<std::uint8_t> occluded;
         trace_occluded(accel, rays, threads, occluded, &counters, coherence_of(batch.kind));

@@ -39,6 +39,9 @@ int run_verify(const VerifyOptions& o) {
                    format_bytes(built.back().accel->memory().total()));
     }
 
+    for (const BuiltAccel& b : built)
+        for (BatchKind kind : kinds) check_answerable(*b.accel, b.spec.canonical(), kind);
+
     bool any_mismatch = false;
     for (BatchKind kind : kinds) {  // one batch in memory at a time
         const LoadedBatch loaded = std::move(load_batches(o.rays, {kind}, scene.hash).front());
@@ -50,15 +53,13 @@ int run_verify(const VerifyOptions& o) {
             const Tally tally = verify_batch(scene, rule, batch, loaded.traceable, *b.accel, *reference.accel, answers,
                                              o.threads, counters, who);
             any_mismatch |= tally.mismatches > 0;
-            fmt::print("verify {} {}: {} rays, {} mismatches, {} ties\n", who, batch_name(batch.kind),
-                       batch.rays.size(), tally.mismatches, tally.ties);
+            fmt::print("verify {} {}: {} rays, {}\n", who, batch_name(batch.kind), batch.rays.size(),
+                       tally_text(tally, batch.rays.size()));
             std::fflush(stdout);
             if (!csv) continue;
             ResultRow row = batch_row(scene, b, loaded, o.threads, context);
             set_counters(row, b.accel->counter_support(), counters, loaded.traceable.rays.size());
-            row.mismatches = tally.mismatches;
-            row.ties = tally.ties;
-            row.status = tally.mismatches ? "mismatch" : "ok";
+            set_tally(row, tally);
             csv->write(row);
         }
     }

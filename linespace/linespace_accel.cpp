@@ -31,6 +31,7 @@ public:
         if (c.share_percent != 0) s += ",share=" + std::to_string(c.share_percent);
         if (c.mode != LineSpaceMode::kPaper) s += std::string(",mode=") + kLineSpaceModeNames[int(c.mode)];
         if (c.table_resolution != 0) s += ",M=" + std::to_string(c.table_resolution);
+        if (c.approx_depth != 0) s += ",approx=" + std::to_string(c.approx_depth);
         return s;
     }
 
@@ -69,6 +70,7 @@ public:
     }
 
     void intersect(std::span<const Ray> rays, std::span<Hit> hits, TraceCounters* counters) const override {
+        if (approximate()) throw std::logic_error(spec() + " answers any-hit queries only");
         ntree_intersect(view(), rays, hits, counters);
     }
 
@@ -91,6 +93,7 @@ public:
     }
 
     CounterSupport counter_support() const override { return {true, true, config_.with_linespace}; }
+    bool approximate() const override { return config_.approx_depth > 0; }
 
     std::vector<std::pair<std::string, std::uint64_t>> shape() const override {
         std::uint64_t leaves = 0, refs = 0, max_depth = 0;
@@ -109,8 +112,9 @@ public:
 
 private:
     NTreeView view() const {
-        NTreeView v{&tree_, scene_, nullptr, nullptr};
+        NTreeView v{&tree_, scene_, nullptr, nullptr, 0};
         if (line_spaces_.stored() > 0) v.line_spaces = &line_spaces_;  // none stored: the plain walk
+        if (v.line_spaces) v.approx_depth = config_.approx_depth;
         if (table_.m > 0) v.table = &table_;
         return v;
     }
@@ -127,7 +131,8 @@ private:
 std::unique_ptr<Accel> make_ntree_accel(const NTreeAccelConfig& c) {
     if (c.n < kNTreeMinN || c.n > kNTreeMaxN || c.max_depth < kNTreeMinDepth || c.max_depth > kNTreeMaxDepth ||
         c.max_leaf_prims < 1 || c.max_leaf_prims > std::uint32_t(kMaxNTreeLeaf) || c.share_percent < 0 ||
-        c.share_percent > kMaxLineSpaceShare || c.table_resolution < 0 || c.table_resolution > kNTreeMaxN)
+        c.share_percent > kMaxLineSpaceShare || c.table_resolution < 0 || c.table_resolution > kNTreeMaxN ||
+        c.approx_depth < 0 || c.approx_depth > kNTreeMaxDepth)
         throw std::invalid_argument("make_ntree_accel: a parameter outside the registry's ranges");
     const std::string name = c.with_linespace ? "linespace" : "ntree";
     if (c.share_percent != 0 && !(c.with_linespace && c.mode == LineSpaceMode::kPaper))
@@ -137,6 +142,11 @@ std::unique_ptr<Accel> make_ntree_accel(const NTreeAccelConfig& c) {
     if (c.table_resolution > c.n)
         throw InputError("structure '" + name + "': M=" + std::to_string(c.table_resolution) +
                          " is above N=" + std::to_string(c.n) + " (patches per face side: 2..N)");
+    if (c.approx_depth != 0 && !(c.with_linespace && c.mode == LineSpaceMode::kPaper))
+        throw InputError("structure '" + name + "': approx=" + std::to_string(c.approx_depth) + " goes with mode=paper");
+    if (c.approx_depth > c.max_depth)
+        throw InputError("structure '" + name + "': approx=" + std::to_string(c.approx_depth) + " is deeper than d=" +
+                         std::to_string(c.max_depth) + " (approx: the depth from which line spaces decide, 1..d)");
     if (c.table_resolution == 1)
         throw InputError("structure '" + name + "': M=1 gives one patch per face: use M=2..N or 0 (automatic)");
     return std::make_unique<NTreeAccel>(c);

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <limits>
+#include <stdexcept>
 #include <type_traits>
 
 #include "core/leaf_loop.h"
@@ -24,6 +25,7 @@ struct Walk {
     float t_base[3], t_delta[3];
     float t_in;       ///< t where it entered the current cell
     float t_end;      ///< end of the ray's interval in the node
+    std::uint32_t depth;  ///< of the node
     // The shaft table's lookups (Mode::kTable only).
     bool lookups;                      ///< allowed in this walk (trusted scale, faces differ)
     bool passed_occupied;              ///< an occupied cell was passed since the last lookup
@@ -142,8 +144,8 @@ public:
     static constexpr bool kCount = Leaves::kCounting;
 
     Traversal(const NTreeView& view, const Ray& ray, Leaves& leaves, TraceCounters& counters)
-        : tree_(*view.tree), ls_(view.line_spaces), table_(view.table), ray_(ray, tree_), leaves_(leaves),
-          counters_(counters) {
+        : tree_(*view.tree), ls_(view.line_spaces), table_(view.table), approx_(view.approx_depth), ray_(ray, tree_),
+          leaves_(leaves), counters_(counters) {
         if constexpr (kMode == Mode::kTable)
             for (int a = 0; a < 3; ++a) ahead_[a] = table_->ahead_of(a, ray_.step[a] < 0 ? 1 : 0, 0);
     }
@@ -162,6 +164,7 @@ public:
                     if (leaves_.best_t() <= c.t_in) return;
                 if constexpr (kCount) ++counters_.node_visits;
                 const std::uint32_t cell = c.index;
+                const float t_cell_in = c.t_in;
                 // A dense tree reads the cell's record to learn it is empty (the paper's layout);
                 // the sparse one tests its occupancy bit.
                 NTreeChild record{0, 0};
@@ -192,7 +195,15 @@ public:
                 if (child.count == kInnerChild) {
                     if (walking) c.store(w);
                     enter(child.first);  // on top of w, or in its place once it has ended
+                    if constexpr (Leaves::kAnyHit && kMode == Mode::kPaper)
+                        if (blocked_) return leaves_.mark_occluded();
                     break;
+                }
+                if constexpr (Leaves::kAnyHit && kMode == Mode::kPaper) {
+                    // Approximate: a non-empty leaf below depth approx that the segment crosses
+                    // from face to face blocks it.
+                    if (approx_ > 0 && int(w.depth) + 1 >= approx_ && t_cell_in > ray_.tnear && t_out < ray_.tfar)
+                        return leaves_.mark_occluded();
                 }
                 if (leaves_(child.first, child.count, t_out)) return;
                 if (!walking) break;
@@ -247,6 +258,7 @@ private:
         Walk& w = stack_[depth_];
         w.occupancy = tree_.occupancy_of(index);
         w.first_child = node.first_child;
+        w.depth = node.depth;
         w.t_in = t0;
         w.t_end = t1;
         for (int a = 0; a < 3; ++a) {
@@ -261,9 +273,19 @@ private:
         // save it (a ray leaving a surface starts in such a cell at every level).
         const bool first_cell_empty = !NTree::is_occupied(w.occupancy, w.index);
         if constexpr (kMode == Mode::kPaper) {
-            if (first_cell_empty && ray_.scale <= ls_->max_ray_scale[node.depth]) {
+            // Approximate any-hit: a node at depth >= approx that the segment crosses from face to
+            // face is decided by its shaft's bit alone (set: blocked), nothing below it tested.
+            const bool decide = Leaves::kAnyHit && approx_ > 0 && int(node.depth) >= approx_ &&
+                                line_in > ray_.tnear && line_out < ray_.tfar;
+            if ((first_cell_empty || decide) && ray_.scale <= ls_->max_ray_scale[node.depth]) {
                 const std::uint64_t* bits = ls_->of(index);  // nullptr: no line space stored here
-                if (bits && skip_by_line_space(bits, node, line_in, axis_in, line_out, axis_out)) return false;
+                if (bits) {
+                    if (skip_by_line_space(bits, node, line_in, axis_in, line_out, axis_out)) return false;
+                    if (decide) {
+                        blocked_ = true;
+                        return false;
+                    }
+                }
             }
         }
         if constexpr (kMode == Mode::kTable) {
@@ -327,6 +349,8 @@ private:
     const NTree& tree_;
     const LineSpaces* ls_;
     const ShaftTable* table_;
+    const int approx_;      ///< approximate any-hit from this depth on (0: exact)
+    bool blocked_ = false;  ///< an approximate decision said: blocked
     const std::uint64_t* ahead_[3] = {};
     const RayFrame ray_;
     Leaves& leaves_;
@@ -354,6 +378,7 @@ void with_walk(const NTreeView& view, Trace&& trace) {
 }  // namespace
 
 void ntree_intersect(const NTreeView& view, std::span<const Ray> rays, std::span<Hit> hits, TraceCounters* counters) {
+    if (view.approx_depth > 0) throw std::logic_error("an approximate line space answers any-hit queries only");
     const LeafData leaf = view.tree->leaf_data();
     with_walk(view, [&](auto walk) { trace_closest_hits(*view.scene, leaf, rays, hits, counters, walk); });
 }

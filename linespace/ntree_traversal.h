@@ -32,6 +32,10 @@ struct NTreeView {
     const Scene* scene = nullptr;
     const LineSpaces* line_spaces = nullptr;  ///< the paper's per-node line spaces
     const ShaftTable* table = nullptr;        ///< or the shared shaft table
+    /// > 0 (with line_spaces): any-hit answered approximately: a node at this depth or deeper
+    /// that the segment crosses from face to face is decided by its shaft's bit, a crossed
+    /// non-empty leaf there blocks; nothing below is tested. Closest hit is not answered.
+    int approx_depth = 0;
 };
 
 /// Closest hit per ray (tie rule of ray.h); counters may be null (the timed pass).

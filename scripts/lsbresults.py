@@ -5,7 +5,7 @@ import math
 import os
 import re
 import sys
-from collections import defaultdict
+from collections import defaultdict, namedtuple
 
 # What identifies a row; `lsbench sweep --resume` keys its finished rows the same way.
 KEY = ("scene", "structure", "params", "batch", "view", "threads")
@@ -72,6 +72,66 @@ def rate_of(row, column="mrays_per_s"):
     return value if value is not None else number(row.get("mrays_per_s"))
 
 
+def parse_shape(text):
+    """The `shape` column, "inner nodes=214;leaves=25816;..." -> {"inner nodes": 214, "leaves": 25816, ...};
+    {} for an empty cell or a row from before the column. Counts that are not integers stay floats."""
+    out = {}
+    for part in (text or "").split(";"):
+        if "=" not in part:
+            continue
+        name, value = part.rsplit("=", 1)
+        try:
+            out[name.strip()] = int(value)
+        except ValueError:
+            try:
+                out[name.strip()] = float(value)
+            except ValueError:
+                pass
+    return out
+
+
+def view_order(view):
+    """Sort key of a view cell: numerically where it is a number ("2" < "10")."""
+    return (0, int(view), "") if str(view).isdigit() else (1, 0, str(view))
+
+
+class FrameTime(namedtuple("FrameTime", "seconds fastest slowest views")):
+    """Seconds per frame: for each view, the sum over its batches of traced rays / rate, averaged
+    over `views`. `fastest` and `slowest` are the same with every batch at its maximum and at its
+    minimum rate over the repetitions (None when a batch lacks them: results from before those
+    columns)."""
+
+    @property
+    def has_spread(self):
+        return self.fastest is not None and self.slowest is not None
+
+
+class TimeRatio(namedtuple("TimeRatio", "value low high")):
+    """T_a / T_b with its noise interval: a's fastest over b's slowest .. a's slowest over b's
+    fastest (low and high None without spreads)."""
+
+    @property
+    def within_noise(self):
+        """The interval contains 1.0: no gain or loss beyond the repetitions' spread."""
+        return self.low is not None and self.high is not None and self.low <= 1.0 <= self.high
+
+    @property
+    def above_one(self):
+        """a takes longer than b beyond noise (b is faster): the whole interval above 1.0, or,
+        without an interval, the value."""
+        return self.low > 1.0 if self.low is not None else self.value > 1.0
+
+
+def time_ratio(a, b):
+    """T_a / T_b of two FrameTimes, with its noise interval where both have spreads; None when
+    either is missing."""
+    if a is None or b is None or not b.seconds:
+        return None
+    if a.has_spread and b.has_spread and b.slowest > 0 and b.fastest > 0:
+        return TimeRatio(a.seconds / b.seconds, a.fastest / b.slowest, a.slowest / b.fastest)
+    return TimeRatio(a.seconds / b.seconds, None, None)
+
+
 def kind_of(batch):
     """The kind a batch counts for: bounce1..bounce10 -> "bounce", diffuse1.. -> "diffuse";
     any other batch (primary, shadow, ao, ...) is its own kind."""
@@ -114,7 +174,12 @@ class StructureRun:
         self.batch_traced = {}                # (batch, view) -> its traceable rays
         self.batch_coherence = {}             # (batch, view) -> the batch's coherence, where the row has it
         self.batches = set()                  # (batch, view) of every row added
+        self.batch_min = {}                   # (batch, view) -> the slowest repetition's Mrays/s, where the row has it
+        self.batch_max = {}                   # (batch, view) -> the fastest repetition's Mrays/s, where the row has it
         self.memory_bytes = self.build_s = self.peak_rss_bytes = None
+        self.shape = {}                       # the `shape` column (parse_shape), where the rows have it
+        self.settings = ""                    # the `accel_settings` column
+        self.git_shas = set()
 
     def add(self, row):
         """Counts one row (one batch of one view) in its kind and in the frame."""
@@ -128,6 +193,13 @@ class StructureRun:
         coherence = number(row.get("coherence"))
         if coherence is not None:
             self.batch_coherence[batch] = coherence
+        low, high = number(row.get("mrays_per_s_min")), number(row.get("mrays_per_s_max"))
+        if low and high:
+            self.batch_min[batch], self.batch_max[batch] = low, high
+        self.shape = parse_shape(row.get("shape")) or self.shape
+        self.settings = row.get("accel_settings") or self.settings
+        if row.get("git_sha"):
+            self.git_shas.add(row["git_sha"])
         for kind in (kind_of(row["batch"]), "frame"):
             self.traced[kind] += traced
             if rate:
@@ -169,6 +241,57 @@ class StructureRun:
             traced += rays
             seconds += rays / (self.batch_rate[b] * 1e6)
         return traced / seconds / 1e6 if seconds > 0 else None
+
+    def views(self):
+        """The views of the rows added, in order."""
+        return sorted({v for _, v in self.batches}, key=view_order)
+
+    def view_seconds(self, view, names=None):
+        """One view's time per frame: (seconds, fastest, slowest) summed over its batches (`names`,
+        default the batches added on that view) as traced rays / rate; fastest and slowest from the
+        batches' max and min rates, None when a batch lacks them. None when a batch of `names` was
+        not added or has traced rays but no rate."""
+        names = {b for b, v in self.batches if v == view} if names is None else names
+        if not names:
+            return None
+        seconds = fastest = slowest = 0.0
+        spread = True
+        for name in names:
+            key = (name, view)
+            if key not in self.batches:
+                return None
+            rays = self.batch_traced[key]
+            if rays <= 0:
+                continue
+            rate = self.batch_rate.get(key)
+            if not rate:
+                return None
+            seconds += rays / (rate * 1e6)
+            if key in self.batch_max:
+                fastest += rays / (self.batch_max[key] * 1e6)
+                slowest += rays / (self.batch_min[key] * 1e6)
+            else:
+                spread = False
+        return seconds, (fastest if spread else None), (slowest if spread else None)
+
+    def complete_views(self, expected=None):
+        """The views whose frame is timed: every batch of `expected[view]` (default: the batches
+        added on that view) added and timed."""
+        return [v for v in self.views()
+                if self.view_seconds(v, None if expected is None else expected.get(v)) is not None]
+
+    def frame_time(self, views=None, expected=None):
+        """The time per frame (FrameTime), averaged over `views` (default: every view added);
+        `expected` maps a view to the batches a frame of it has (default: the batches added on it).
+        None when a view is not complete or no view is given."""
+        views = self.views() if views is None else sorted(views, key=view_order)
+        per = [self.view_seconds(v, None if expected is None else expected.get(v)) for v in views]
+        if not per or any(p is None for p in per):
+            return None
+        n = len(per)
+        spread = all(p[1] is not None for p in per)
+        return FrameTime(sum(p[0] for p in per) / n, sum(p[1] for p in per) / n if spread else None,
+                         sum(p[2] for p in per) / n if spread else None, tuple(views))
 
     def counter(self, kind, name):
         """A counter per traced ray of a kind; None when a batch of the kind lacks it."""

@@ -128,6 +128,23 @@ TEST_F(Cli, StatsPrintsMemoryByPartAndTheShape) {
     expect_input_error(lsbench("stats --scene sphereflake:2 --accel ntree:dense=2"), "dense=2");
 }
 
+TEST_F(Cli, AnApproximateStructureReportsItsErrorAndRefusesClosestHit) {
+    const std::string v = "verify --scene sphereflake:3 --rays " + sf3_rays() + " --accel linespace:N=4,d=3,leaf=16,approx=2";
+    const CliResult r = lsbench(v + " --batch shadow --csv " + (dir / "approx.csv").string());
+    ASSERT_EQ(r.status, 0) << r.err;  // its error is reported, not failed
+    EXPECT_NE(r.out.find("shadow: 1878 rays, approximate: "), std::string::npos) << r.out;
+    EXPECT_NE(r.out.find("false occlusions"), std::string::npos) << r.out;
+    const auto rows = read_rows(dir / "approx.csv");
+    ASSERT_EQ(rows.size(), 1u);
+    EXPECT_FALSE(rows[0].at("false_occlusions").empty());
+    EXPECT_EQ(rows[0].at("false_visibilities"), "0");
+    EXPECT_EQ(rows[0].at("mismatches"), "");
+    expect_input_error(lsbench(v + " --batch primary"), "answers any-hit batches (shadow, ao) only");
+    expect_input_error(lsbench("verify --scene sphereflake:3 --rays " + sf3_rays() +
+                               " --accel linespace:N=4,d=3,approx=2,mode=table"),
+                       "approx=2 goes with mode=paper");
+}
+
 TEST_F(Cli, VerifyExitsOneOnAMismatch) {
     const std::string args = "verify --scene sphereflake:3 --rays " + sf3_rays() + " --accel linespace:N=4,d=3,leaf=16";
     const CliResult r = faulty_lsbench("inverted", args);

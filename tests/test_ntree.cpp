@@ -351,6 +351,56 @@ TEST(NTree, DenseTreeHasEveryChildRecordAndTheSparseTreesCells) {
     }
 }
 
+TEST(ApproximateShadows, NeverMissAnOccluderAndStopAtTheirDepth) {
+    // The bits are conservative: an approximate answer may call a visible segment blocked,
+    // never a blocked one visible; and approx deeper than every node answers exactly.
+    const Case& c = ntree_case("soup");
+    auto exact = make_ntree_accel(4, 3, true, 4);
+    exact->build(c.scene, {});
+    std::vector<Ray> segments;  // finite segments between random points: some blocked, some not
+    std::mt19937 rng(5);
+    for (int i = 0; i < 3000; ++i) {
+        const Vec3 a = testing::random_point(rng, Vec3(-1.2f), Vec3(1.2f)), b = testing::random_point(rng, Vec3(-1.2f), Vec3(1.2f));
+        segments.push_back({a, 0.0f, normalize(b - a), length(b - a)});
+    }
+    auto occluded = [&](const Accel& accel, TraceCounters* counters) {
+        std::vector<std::uint8_t> out(segments.size());
+        accel.occluded(segments, out, counters);
+        return out;
+    };
+    const std::vector<std::uint8_t> truth = occluded(*exact, nullptr);
+    std::size_t blocked = 0;
+    for (std::uint8_t o : truth) blocked += o;
+    ASSERT_GT(blocked, 300u);
+    ASSERT_LT(blocked, 2700u);
+    std::size_t previous_false = ~std::size_t(0);
+    for (int depth : {1, 2, 3}) {
+        NTreeAccelConfig config;
+        config.n = 4;
+        config.max_depth = 3;
+        config.max_leaf_prims = 4;
+        config.with_linespace = true;
+        config.approx_depth = depth;
+        auto approx = make_ntree_accel(config);
+        approx->build(c.scene, {});
+        EXPECT_TRUE(approx->approximate());
+        TraceCounters counters;
+        const std::vector<std::uint8_t> a = occluded(*approx, &counters);
+        std::size_t false_occlusions = 0;
+        for (std::size_t i = 0; i < segments.size(); ++i) {
+            ASSERT_FALSE(truth[i] && !a[i]) << "approx=" << depth << " missed an occluder, ray " << i;
+            false_occlusions += a[i] && !truth[i];
+        }
+        EXPECT_LE(false_occlusions, previous_false) << "deciding deeper is no coarser, approx=" << depth;
+        previous_false = false_occlusions;
+        if (depth == 1) EXPECT_GT(false_occlusions, 0u);
+    }
+    Hit h;
+    EXPECT_THROW(make_accel(parse_accel_spec("linespace:N=4,d=3,approx=1"))->intersect(std::span(&segments[0], 1),
+                                                                                         std::span(&h, 1), nullptr),
+                 std::logic_error);
+}
+
 TEST(LineSpace, FarFromTheOriginTheSkipIsOnlyUsedWhereItIsProvablySafe) {
     // |origin| + |root box| is about 2000 here, so the error bound of a float point is about
     // 2000 * 32 ulp = 0.004: the 1/16-cell atlas margin covers three of them in the root's
