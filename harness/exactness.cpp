@@ -1,61 +1,109 @@
 #include "harness/exactness.h"
 
+#include <algorithm>
 #include <cmath>
 
 namespace lsb {
 namespace {
 
-float point_segment_distance(Vec3 p, Vec3 a, Vec3 b) {
-    const Vec3 ab = b - a;
-    const float len2 = dot(ab, ab);
-    const float s = len2 > 0.0f ? std::clamp(dot(p - a, ab) / len2, 0.0f, 1.0f) : 0.0f;
-    return length(p - (a + ab * s));
+/// The rule's geometry in double: the float inputs are exact there, so only the tolerance
+/// decides, not the rounding of the check itself.
+struct D3 {
+    double x, y, z;
+    explicit D3(Vec3 v) : x(v.x), y(v.y), z(v.z) {}
+    D3(double x_, double y_, double z_) : x(x_), y(y_), z(z_) {}
+};
+D3 operator+(D3 a, D3 b) { return {a.x + b.x, a.y + b.y, a.z + b.z}; }
+D3 operator-(D3 a, D3 b) { return {a.x - b.x, a.y - b.y, a.z - b.z}; }
+D3 operator*(D3 a, double s) { return {a.x * s, a.y * s, a.z * s}; }
+double dot(D3 a, D3 b) { return a.x * b.x + a.y * b.y + a.z * b.z; }
+double norm(D3 a) { return std::sqrt(dot(a, a)); }
+
+/// Closest point of the segment a + s (b - a), s in [0, 1], to the point p.
+double point_segment_distance(D3 p, D3 a, D3 b) {
+    const D3 ab = b - a;
+    const double len2 = dot(ab, ab);
+    const double s = len2 > 0.0 ? std::clamp(dot(p - a, ab) / len2, 0.0, 1.0) : 0.0;
+    return norm(p - (a + ab * s));
 }
+
+/// Distance between the ray's segment o + t d, t in [t0, t1] (t1 may be infinite), and the
+/// segment [a, b]: the minimum of a convex quadratic over a box, at its critical point when
+/// that is inside, else on a side, where it is a one-variable clamp.
+double ray_segment_distance(D3 o, D3 d, double t0, double t1, D3 a, D3 b) {
+    const D3 e = b - a;
+    const double dd = dot(d, d), ee = dot(e, e), de = dot(d, e);
+    auto ray_point = [&](double t) { return o + d * std::clamp(t, t0, t1); };
+    auto on_ray = [&](D3 p) { return ray_point(dot(p - o, d) / dd); };  // nearest ray point to p
+    double best = std::min(norm(a - on_ray(a)), norm(b - on_ray(b)));
+    best = std::min(best, point_segment_distance(ray_point(t0), a, b));
+    if (std::isfinite(t1)) best = std::min(best, point_segment_distance(ray_point(t1), a, b));
+    const double det = dd * ee - de * de;
+    if (det > 0.0) {
+        const D3 w = o - a;
+        const double dw = dot(d, w), ew = dot(e, w);
+        const double t = (de * ew - ee * dw) / det, s = (dd * ew - de * dw) / det;
+        if (t >= t0 && t <= t1 && s >= 0.0 && s <= 1.0) best = std::min(best, norm((o + d * t) - (a + e * s)));
+    }
+    return best;
+}
+
+double dir_length(const Ray& ray) { return norm(D3(ray.dir)); }
 
 }  // namespace
 
-ExactnessRule ExactnessRule::for_scene(const Scene& scene, float relative) {
-    return {relative * std::max(scene.bounds.diagonal(), 1e-30f)};
+double ExactnessRule::at(const Ray& ray, float t) const {
+    constexpr double kUlp = 0x1p-23;
+    const double reach = std::isfinite(t) ? double(t) * dir_length(ray) : 0.0;
+    return absolute + kToleranceUlps * kUlp * (double(max_component(abs(ray.org))) + reach + magnitude);
 }
 
-bool grazes(const Scene& scene, const Ray& ray, std::uint32_t prim, float t, float tol) {
-    const float dir_len = length(ray.dir);
-    if ((t - ray.tnear) * dir_len <= tol) return true;  // starts on the surface
-    const Vec3 p = ray.org + ray.dir * t;
+ExactnessRule ExactnessRule::for_scene(const Scene& scene, float relative) {
+    const Aabb& b = scene.bounds;
+    const double diagonal = b.is_empty() ? 0.0 : norm(D3(b.hi) - D3(b.lo));
+    const double largest = b.is_empty() ? 0.0 : double(max_component(max(abs(b.lo), abs(b.hi))));
+    return {double(relative) * std::max(diagonal, 1e-30), std::max(largest, diagonal)};
+}
+
+bool grazes(const Scene& scene, const ExactnessRule& rule, const Ray& ray, std::uint32_t prim, float t) {
+    const double tol = rule.at(ray, t), len = dir_length(ray);
+    if ((double(t) - ray.tnear) * len <= tol) return true;                                  // starts on it
+    if (std::isfinite(ray.tfar) && (double(ray.tfar) - t) * len <= tol) return true;  // ends on it
     if (!scene.is_sphere(prim)) {
+        // Whether the segment meets the triangle flips under a perturbation of at most tol
+        // only where it passes within tol of an edge, wherever along it that is (at grazing
+        // incidence the point at t is ill-conditioned, the segment is not).
         const Triangle& tri = scene.triangles[prim];
-        const float d = std::min({point_segment_distance(p, tri.a, tri.b), point_segment_distance(p, tri.b, tri.c),
-                                  point_segment_distance(p, tri.c, tri.a)});
-        return d <= tol;
+        const D3 a(tri.a), b(tri.b), c(tri.c), o(ray.org), d(ray.dir);
+        const double t0 = ray.tnear, t1 = ray.tfar;
+        return std::min({ray_segment_distance(o, d, t0, t1, a, b), ray_segment_distance(o, d, t0, t1, b, c),
+                         ray_segment_distance(o, d, t0, t1, c, a)}) <= tol;
     }
     const Sphere& s = scene.sphere(prim);
-    const Vec3 dn = ray.dir / dir_len;
-    const Vec3 f = s.center - ray.org;
-    const float line_dist = length(f - dn * dot(f, dn));
+    const D3 dn = D3(ray.dir) * (1.0 / len), f = D3(s.center) - D3(ray.org);
+    const double line_dist = norm(f - dn * dot(f, dn));
     return std::fabs(line_dist - s.radius) <= tol;
 }
 
 Verdict compare_closest(const Scene& scene, const ExactnessRule& rule, const Ray& ray, const Hit& ours,
                         const Hit& reference) {
     if (!ours.found() && !reference.found()) return Verdict::match;
-    const float tol = rule.tolerance;
-    const float scale = length(ray.dir);  // t is in units of the direction's length
     if (ours.found() && reference.found()) {
-        const bool close = std::fabs(ours.t - reference.t) * scale <= tol;
-        if (close) return ours.prim == reference.prim ? Verdict::match : Verdict::tie;
+        const double gap = std::fabs(double(ours.t) - reference.t) * dir_length(ray);
+        if (gap <= rule.at(ray, std::max(ours.t, reference.t)))
+            return ours.prim == reference.prim ? Verdict::match : Verdict::tie;
         const Hit& nearer = ours.t < reference.t ? ours : reference;
-        return grazes(scene, ray, nearer.prim, nearer.t, tol) ? Verdict::tie : Verdict::mismatch;
+        return grazes(scene, rule, ray, nearer.prim, nearer.t) ? Verdict::tie : Verdict::mismatch;
     }
     const Hit& only = ours.found() ? ours : reference;
-    return grazes(scene, ray, only.prim, only.t, tol) ? Verdict::tie : Verdict::mismatch;
+    return grazes(scene, rule, ray, only.prim, only.t) ? Verdict::tie : Verdict::mismatch;
 }
 
 Verdict compare_occluded(const Scene& scene, const ExactnessRule& rule, const Ray& ray, bool ours, bool reference,
                          const Hit& occluder) {
     if (ours == reference) return Verdict::match;
     if (!occluder.found()) return Verdict::mismatch;
-    if ((ray.tfar - occluder.t) * length(ray.dir) <= rule.tolerance) return Verdict::tie;
-    return grazes(scene, ray, occluder.prim, occluder.t, rule.tolerance) ? Verdict::tie : Verdict::mismatch;
+    return grazes(scene, rule, ray, occluder.prim, occluder.t) ? Verdict::tie : Verdict::mismatch;
 }
 
 }  // namespace lsb

@@ -6,15 +6,25 @@ namespace lsb {
 
 enum class Verdict { match, tie, mismatch };
 
+/// Float ulps of the magnitudes involved that the tolerance allows on top of its absolute
+/// part: Embree's float computation of the same hit is off by up to about 5 of them
+/// (DESIGN.md, "The tolerance against Embree").
+inline constexpr double kToleranceUlps = 8;
+
 struct ExactnessRule {
-    float tolerance = 0;  ///< absolute, in scene units
-    /// tolerance = relative * scene diagonal.
+    double absolute = 0;   ///< scene units: the relative tolerance times the scene diagonal
+    double magnitude = 0;  ///< the scene's largest |coordinate| or its diagonal, the larger
+    /// The tolerance in scene units at the point of parameter t of `ray`: the absolute part
+    /// plus kToleranceUlps ulps (2^-23 each) of |origin| (max norm) + t |dir| + magnitude.
+    double at(const Ray& ray, float t) const;
+    /// absolute = relative * scene diagonal.
     static ExactnessRule for_scene(const Scene& scene, float relative = 1e-5f);
 };
 
-/// True when the ray passes within `tol` of the primitive's boundary at its hit t (a
-/// triangle's edges, a sphere's silhouette), or the hit lies within `tol` of the origin.
-bool grazes(const Scene& scene, const Ray& ray, std::uint32_t prim, float t, float tol);
+/// True when the ray's segment passes within the tolerance (at the hit t) of the primitive's
+/// boundary (a triangle's edges, a sphere's silhouette), or the hit lies within it of either
+/// end of the segment (tnear, or a finite tfar).
+bool grazes(const Scene& scene, const ExactnessRule& rule, const Ray& ray, std::uint32_t prim, float t);
 
 /// Closest hit: both miss, or the same primitive within tolerance, match; another primitive
 /// at the same t within tolerance, or a disagreement on a grazing ray, is a tie.

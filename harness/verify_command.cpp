@@ -1,6 +1,7 @@
 // lsbench verify: every ray of every batch against Embree (HARNESS.md, "Exactness").
 #include <fmt/format.h>
 
+#include <cmath>
 #include <memory>
 
 #include "harness/batch_set.h"
@@ -19,6 +20,8 @@ namespace lsb {
 
 int run_verify(const VerifyOptions& o) {
     if (o.accels.empty()) throw InputError("verify needs at least one --accel");
+    if (!(o.relative_tolerance >= 0) || !std::isfinite(o.relative_tolerance))
+        throw InputError(fmt::format("--tolerance {} must be a number >= 0", o.relative_tolerance));
     std::vector<AccelSpec> specs;
     for (const auto& a : o.accels) specs.push_back(parse_accel_spec(a));
     const std::vector<BatchKind> kinds = select_batches(o.rays, o.batches);
