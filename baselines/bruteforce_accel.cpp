@@ -13,7 +13,7 @@ public:
     void intersect(std::span<const Ray> rays, std::span<Hit> hits, TraceCounters* counters) const override {
         const std::uint32_t n = scene_->prim_count();
         for (std::size_t i = 0; i < rays.size(); ++i) {
-            const PreparedRay pr(rays[i]);
+            const PreparedRay pr(*scene_, rays[i]);
             Hit hit;
             for (std::uint32_t p = 0; p < n; ++p) update_closest(*scene_, p, pr, hit);
             hits[i] = hit;
@@ -24,7 +24,7 @@ public:
     void occluded(std::span<const Ray> rays, std::span<std::uint8_t> occluded, TraceCounters* counters) const override {
         const std::uint32_t n = scene_->prim_count();
         for (std::size_t i = 0; i < rays.size(); ++i) {
-            const PreparedRay pr(rays[i]);
+            const PreparedRay pr(*scene_, rays[i]);
             std::uint8_t hit = 0;
             std::uint32_t p = 0;
             float t;

@@ -39,7 +39,7 @@ public:
         org_k_[2] = _mm256_set1_ps(org[w.kz]);
         sx_ = _mm256_set1_ps(w.sx);
         sy_ = _mm256_set1_ps(w.sy);
-        const Ray& r = pr.ray;
+        const Ray& r = pr.frame;  // the origin the scalar tests compute from (primitive.h)
         for (int k = 0; k < 3; ++k) {
             org_[k] = _mm256_set1_ps(r.org[k]);
             dir_[k] = _mm256_set1_ps(r.dir[k]);

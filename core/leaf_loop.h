@@ -9,6 +9,7 @@
 
 #include "core/accel.h"
 #include "core/candidate_filter.h"
+#include "core/near_walk.h"
 #include "core/primitive.h"
 
 namespace lsb {
@@ -115,9 +116,9 @@ void closest_hits(const Scene& scene, std::span<const Ray> rays, std::span<Hit> 
                   Walk&& walk) {
     TraceCounters sum;
     for (std::size_t i = 0; i < rays.size(); ++i) {
-        const PreparedRay pr(rays[i]);
+        const PreparedRay pr(scene, rays[i]);
         ClosestHitLeaves<kCount> leaves(scene, pr);
-        walk(pr, leaves, sum);
+        walk_ray(pr, leaves, sum, walk);  // far rays: DESIGN.md, "Far rays"
         hits[i] = leaves.hit();
         if constexpr (kCount) sum.prim_tests += leaves.prim_tests();
     }
@@ -129,9 +130,9 @@ void any_hits(const Scene& scene, std::span<const Ray> rays, std::span<std::uint
               TraceCounters* counters, Walk&& walk) {
     TraceCounters sum;
     for (std::size_t i = 0; i < rays.size(); ++i) {
-        const PreparedRay pr(rays[i]);
+        const PreparedRay pr(scene, rays[i]);
         AnyHitLeaves<kCount> leaves(scene, pr);
-        walk(pr, leaves, sum);
+        walk_ray(pr, leaves, sum, walk);  // far rays: DESIGN.md, "Far rays"
         occluded[i] = leaves.occluded() ? 1 : 0;
         if constexpr (kCount) sum.prim_tests += leaves.prim_tests();
     }

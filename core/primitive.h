@@ -1,14 +1,40 @@
 #pragma once
 /// The one primitive intersector every in-house structure calls: dispatch on the id.
+#include <limits>
+#include <optional>
+
 #include "core/scene.h"
 
 namespace lsb {
 
-/// A ray with the per-ray set-up of the shared intersectors.
+/// A ray with the per-ray set-up of the shared intersectors. They compute from `frame`: the
+/// ray itself, or for a ray whose origin is far from the scene the same line from a point
+/// near it (core/far_ray.h), with t converted back to the ray's own parameter.
 struct PreparedRay {
-    Ray ray;
-    WatertightRay watertight;
-    explicit PreparedRay(const Ray& r) : ray(r), watertight(r) {}
+    Ray ray;     ///< the ray; [ray.tnear, ray.tfar] filters every hit
+    Ray frame;   ///< what the intersectors (and a far ray's walk) compute from
+    WatertightRay watertight;  ///< of `frame`
+    float shift = 0;           ///< t of frame's origin on `ray`'s line (far rays)
+    bool far = false;
+    bool misses_scene = false;  ///< a far ray whose segment misses the scene's box: no hit
+
+    /// The ray as it is, near or far: for a walk's own ray and for tests of one primitive.
+    explicit PreparedRay(const Ray& r) : ray(r), frame(r), watertight(r) {}
+    /// The form every structure and the brute force use: far origins get their near frame.
+    PreparedRay(const Scene& scene, const Ray& r) : PreparedRay(r) {
+        if (!scene.far_rays.is_far(r)) return;
+        far = true;
+        if (const std::optional<NearFrame> near = scene.far_rays.near_frame(r)) {
+            frame = near->ray;
+            watertight = WatertightRay(frame);
+            shift = near->shift;
+        } else {
+            misses_scene = true;
+            ray.tfar = -std::numeric_limits<float>::infinity();  // every hit filtered out
+        }
+    }
+    /// t of the frame to t of the ray: one rounding of the exact sum.
+    float to_ray_t(float t_frame) const { return float(double(shift) + double(t_frame)); }
 };
 
 /// t of the hit of primitive `prim` in [tnear, tfar], or false.
@@ -18,11 +44,15 @@ inline bool intersect_primitive(const Scene& scene, std::uint32_t prim, const Pr
         if (scene.degenerate[prim]) return false;
         float th;
         if (!intersect_triangle(pr.watertight, scene.triangles[prim], th)) return false;
+        if (pr.far) th = pr.to_ray_t(th);
         if (!(th >= tnear && th <= tfar)) return false;
         t = th;
         return true;
     }
-    return intersect_sphere(pr.ray, scene.sphere(prim), tnear, tfar, t);
+    if (!pr.far) return intersect_sphere(pr.ray, scene.sphere(prim), tnear, tfar, t);
+    float t0, t1;
+    if (!sphere_roots(pr.frame, scene.sphere(prim), t0, t1)) return false;
+    return nearest_root_in(pr.to_ray_t(t0), pr.to_ray_t(t1), tnear, tfar, t);
 }
 
 /// Applies the tie rule: updates `hit` when `prim` is hit closer. Returns whether it did.

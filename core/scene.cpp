@@ -61,6 +61,7 @@ void Scene::finalize() {
         bounds.extend(prim_bounds(i));
     }
     for (const Sphere& s : spheres) bounds.extend(sphere_bounds(s));
+    far_rays = FarRays(bounds);
 
     hash = fnv1a64(triangles.data(), triangles.size() * sizeof(Triangle));
     hash = fnv1a64(spheres.data(), spheres.size() * sizeof(Sphere), hash);

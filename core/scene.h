@@ -7,6 +7,7 @@
 
 #include "core/aabb.h"
 #include "core/camera.h"
+#include "core/far_ray.h"
 #include "core/sphere.h"
 #include "core/triangle.h"
 
@@ -25,6 +26,7 @@ struct Scene {
     std::vector<std::uint8_t> degenerate;   ///< 1 for a zero-area triangle (never hit)
     Aabb bounds;
     std::uint64_t hash = 0;                 ///< of the geometry; batch files carry it
+    FarRays far_rays;                       ///< which ray origins are far (core/far_ray.h)
 
     std::uint32_t triangle_count() const { return std::uint32_t(indices.size() / 3); }
     std::uint32_t sphere_count() const { return std::uint32_t(spheres.size()); }
