@@ -50,10 +50,14 @@ public:
         return prims;
     }
 
-    /// Top-down: a node becomes a leaf when it holds at most leaf_size primitives or is at
-    /// the maximum depth; otherwise its primitives go to every child they overlap.
+    /// Top-down: a node becomes a leaf when it holds at most leaf_size primitives, is at the
+    /// maximum depth or its children would be narrower than twice the margin; otherwise its
+    /// primitives go to every child they overlap.
     void build(BuildNode& node, const Aabb& box, int depth, std::vector<std::uint32_t> prims) {
-        if (prims.size() <= std::size_t(config_.leaf_size) || depth >= config_.depth) {
+        // Children narrower than twice the margin would each hold what their parent holds
+        // (DESIGN.md, "Binning margin"): a scene small against its coordinates stops here.
+        const bool too_narrow = 0.5f * min_component(box.extent()) < 2.0f * margin_;
+        if (prims.size() <= std::size_t(config_.leaf_size) || depth >= config_.depth || too_narrow) {
             charge(0, prims.size());
             node.prims = std::move(prims);
             return;

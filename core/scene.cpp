@@ -1,8 +1,11 @@
 #include "core/scene.h"
 
 #include <cmath>
+#include <cstdio>
 #include <stdexcept>
 #include <string>
+
+#include "core/float_range.h"
 
 namespace lsb {
 
@@ -27,6 +30,14 @@ Aabb Scene::prim_bounds(std::uint32_t prim) const {
     }
     return sphere_bounds(sphere(prim));
 }
+
+namespace {
+std::string fmt_float(float x) {
+    char buf[32];
+    std::snprintf(buf, sizeof buf, "%.9g", double(x));
+    return buf;
+}
+}  // namespace
 
 static bool zero_area(Vec3 a, Vec3 b, Vec3 c) {
     // Exactly zero area, decided in double so that float rounding cannot hide it.
@@ -61,10 +72,31 @@ void Scene::finalize() {
         bounds.extend(prim_bounds(i));
     }
     for (const Sphere& s : spheres) bounds.extend(sphere_bounds(s));
+    check_range();
     far_rays = FarRays(bounds);
 
     hash = fnv1a64(triangles.data(), triangles.size() * sizeof(Triangle));
     hash = fnv1a64(spheres.data(), spheres.size() * sizeof(Sphere), hash);
+}
+
+void Scene::check_range() const {
+    if (scene_box_in_range(bounds)) return;
+    auto g = [](float x) { return fmt_float(x); };
+    auto outside = [](Vec3 p) { return !(max_component(abs(p)) <= kMaxSceneCoordinate); };
+    std::string what;
+    for (std::size_t k = 0; k < indices.size() && what.empty(); ++k) {
+        const Vec3 v = vertices[indices[k]];
+        if (outside(v))
+            what = "vertex " + std::to_string(indices[k]) + " (of face " + std::to_string(k / 3) + ") at (" + g(v.x) +
+                   ", " + g(v.y) + ", " + g(v.z) + ")";
+    }
+    for (std::size_t i = 0; i < spheres.size() && what.empty(); ++i) {
+        const Aabb b = sphere_bounds(spheres[i]);
+        if (outside(b.lo) || outside(b.hi)) what = "sphere " + std::to_string(i) + " of radius " + g(spheres[i].radius);
+    }
+    if (what.empty()) what = "its largest extent " + g(max_component(bounds.extent()));
+    throw std::runtime_error("scene '" + name + "': " + what + " is outside the supported range (" + scene_range_text() +
+                             ")");
 }
 
 void Scene::add_default_views_and_lights() {
@@ -76,7 +108,9 @@ void Scene::add_default_views_and_lights() {
         return;
     }
     const Vec3 c = bounds.center();
-    const float r = std::max(bounds.diagonal() * 0.5f, 1e-6f);
+    // A point (nothing to hit) still gets a camera its float coordinates can tell from it.
+    const float diagonal = bounds.diagonal();
+    const float r = diagonal > 0.0f ? 0.5f * diagonal : std::max(1e-6f, 1e-3f * max_component(abs(c)));
     const float dist = r / std::sin(22.5f * 3.14159265f / 180.0f) * 1.05f;  // frame the bounding sphere
     const Vec3 dirs[3] = {normalize(Vec3(0.3f, 0.25f, 1.0f)), normalize(Vec3(-1.0f, 0.4f, 0.35f)),
                           normalize(Vec3(0.7f, 0.8f, -0.6f))};

@@ -35,11 +35,14 @@ struct Scene {
     const Sphere& sphere(std::uint32_t prim) const { return spheres[prim - triangle_count()]; }
     Aabb prim_bounds(std::uint32_t prim) const;
 
-    /// Checks indices and coordinates (throws std::runtime_error with a clear message),
-    /// fills the derived fields and the hash.
+    /// Checks indices and coordinates, the supported range included (core/float_range.h;
+    /// throws std::runtime_error with a clear message), fills the derived fields and the hash.
     void finalize();
     /// Default camera views and lights that frame the bounds (for scenes not in the manifest).
     void add_default_views_and_lights();
+
+private:
+    void check_range() const;
 };
 
 /// FNV-1a, 64 bit: the scene hash and batch checks.

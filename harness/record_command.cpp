@@ -1,6 +1,7 @@
 // lsbench record: the paper's workload of one view, written as one file per batch.
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <chrono>
 #include <filesystem>
 
@@ -35,8 +36,13 @@ std::vector<RayBatch> record_into(const Scene& scene, const Accel& tracer, const
         throw InputError(fmt::format("cannot create output folder '{}': {}", out, ec ? ec.message() : "not a folder"));
 
     const auto t1 = std::chrono::steady_clock::now();
+    // The recorder's own rays get the batch files' checks too: a camera or a bounce outside
+    // the supported range is refused, and an untraceable ray is a miss, never handed to Embree.
     const auto trace = [&](std::span<const Ray> rays, std::span<Hit> hits) {
-        trace_closest_compact(tracer, rays, threads, hits, nullptr);
+        check_rays_in_range(rays, "the rays recorded on scene '" + scene.name + "'");
+        std::vector<Hit> found;
+        trace_closest(tracer, select_traceable(rays), threads, found, nullptr);
+        std::copy(found.begin(), found.end(), hits.begin());
     };
     std::vector<RayBatch> batches = record_workload(scene, trace, config);
     const auto t2 = std::chrono::steady_clock::now();

@@ -11,6 +11,7 @@
 #include <memory>
 
 #include "core/error.h"
+#include "core/float_range.h"
 
 namespace lsb {
 namespace {
@@ -126,6 +127,16 @@ BatchHeader open_and_check(const std::string& path, std::optional<std::uint64_t>
 
 }  // namespace
 
+void check_rays_in_range(std::span<const Ray> rays, const std::string& source) {
+    for (std::size_t i = 0; i < rays.size(); ++i) {
+        const Ray& r = rays[i];
+        if (!is_traceable(r) || ray_in_range(r)) continue;
+        throw InputError(fmt::format("{}: ray {} (origin ({:g}, {:g}, {:g}), direction ({:g}, {:g}, {:g})) is outside the "
+                                     "supported range: {}",
+                                     source, i, r.org.x, r.org.y, r.org.z, r.dir.x, r.dir.y, r.dir.z, ray_range_text()));
+    }
+}
+
 BatchHeader read_batch_header(const std::string& path, std::optional<std::uint64_t> expected_scene_hash) {
     File f;
     return open_and_check(path, expected_scene_hash, f);
@@ -144,6 +155,7 @@ RayBatch read_batch(const std::string& path, std::optional<std::uint64_t> expect
         throw InputError(fmt::format("ray batch '{}' is truncated", path));
     if (crc_of(batch.rays.data(), batch.rays.size() * sizeof(Ray)) != h.payload_crc)
         throw InputError(fmt::format("ray batch '{}' is corrupt (payload checksum mismatch)", path));
+    check_rays_in_range(batch.rays, fmt::format("ray batch '{}'", path));
     return batch;
 }
 

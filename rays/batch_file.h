@@ -3,6 +3,7 @@
 /// Reading never trusts the header: sizes and checksums are checked before any allocation.
 #include <cstdint>
 #include <optional>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -49,12 +50,16 @@ inline constexpr std::uint32_t kBatchVersion = 1;
 /// Writes to a temporary name and renames it into place: an interrupted write never leaves
 /// a file that looks complete. Throws InputError when the folder cannot be written.
 void write_batch(const std::string& path, const RayBatch& batch);
-/// Throws InputError on a missing, truncated or corrupt file, or (when expected_scene_hash
-/// is given) a file recorded on another scene.
+/// Throws InputError on a missing, truncated or corrupt file, (when expected_scene_hash is
+/// given) a file recorded on another scene, or a traceable ray outside the supported range.
 RayBatch read_batch(const std::string& path, std::optional<std::uint64_t> expected_scene_hash = std::nullopt);
 /// The checks of read_batch that need only the header and the file size (not the payload
 /// checksum): cheap enough to run on every batch before any long work starts.
 BatchHeader read_batch_header(const std::string& path, std::optional<std::uint64_t> expected_scene_hash = std::nullopt);
+
+/// Throws InputError, naming `source`, the ray and the limits, when a traceable ray (core/ray.h)
+/// is outside the supported range (core/float_range.h). Untraceable rays stay misses.
+void check_rays_in_range(std::span<const Ray> rays, const std::string& source);
 
 /// Path of a batch in a ray folder: DIR/<name>.rays.
 std::string batch_path(const std::string& dir, BatchKind kind);
