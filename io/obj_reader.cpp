@@ -3,7 +3,13 @@
 #include <tiny_obj_loader.h>
 
 #include <algorithm>
+#include <cctype>
+#include <charconv>
+#include <cmath>
+#include <cstdint>
 #include <limits>
+#include <string_view>
+#include <vector>
 
 #include "core/error.h"
 
@@ -35,6 +41,120 @@ void refuse_overlong_exponents(const std::string& file, const std::string& file_
     }
 }
 
+/// tinyobjloader reads a word that is not a number (`nan`, `inf`, `abc`) as 0 and wraps a
+/// face index beyond 32 bits into range, so a file would load as another scene: every `v`
+/// coordinate and every `f` index is checked here first, strictly, naming line and token.
+class ObjNumberCheck {
+public:
+    ObjNumberCheck(const std::string& file, const std::string& file_name) : file_(file), file_name_(file_name) {}
+
+    void run() {
+        // Lines end at \n, \r\n or a lone \r, as tinyobjloader reads them.
+        std::size_t begin = 0;
+        while (begin < file_.size()) {
+            std::size_t end = file_.find_first_of("\r\n", begin);
+            if (end == std::string::npos) end = file_.size();
+            ++line_;
+            check_line(std::string_view(file_).substr(begin, end - begin));
+            begin = end + (end + 1 < file_.size() && file_[end] == '\r' && file_[end + 1] == '\n' ? 2 : 1);
+        }
+    }
+
+private:
+    static bool blank(char c) { return c == ' ' || c == '\t' || c == '\r' || c == '\f' || c == '\v'; }
+
+    /// The words of a line up to a comment.
+    static std::vector<std::string_view> words(std::string_view line) {
+        std::vector<std::string_view> out;
+        std::size_t i = 0;
+        while (i < line.size()) {
+            while (i < line.size() && blank(line[i])) ++i;
+            if (i == line.size() || line[i] == '#') break;
+            const std::size_t start = i;
+            while (i < line.size() && !blank(line[i])) ++i;
+            out.push_back(line.substr(start, i - start));
+        }
+        return out;
+    }
+
+    [[noreturn]] void fail(std::string_view token, const std::string& what) const {
+        std::string shown(token.substr(0, 40));
+        for (char& c : shown)
+            if (c < 0x20 || c > 0x7e) c = '?';
+        throw InputError(file_name_ + ": OBJ line " + std::to_string(line_) + ": '" + shown + "' " + what);
+    }
+
+    void check_line(std::string_view line) {
+        const std::vector<std::string_view> w = words(line);
+        if (w.empty()) return;
+        if (w[0] == "v") {
+            if (w.size() < 4) fail(line.substr(0, 60), "is a vertex with fewer than three coordinates");
+            for (std::size_t k = 1; k < w.size(); ++k) check_coordinate(w[k]);
+        } else if (w[0] == "f") {
+            if (w.size() < 4) fail(line.substr(0, 60), "is a face of fewer than three vertices");
+            for (std::size_t k = 1; k < w.size(); ++k) check_corner(w[k]);
+        }
+    }
+
+    /// [+-] (digits [. digits] | . digits) [(e|E) [+-] digits], and finite as a float.
+    void check_coordinate(std::string_view t) const {
+        std::size_t i = 0;
+        if (i < t.size() && (t[i] == '+' || t[i] == '-')) ++i;
+        const std::size_t mantissa = i;
+        std::size_t digits = 0;
+        while (i < t.size() && std::isdigit(static_cast<unsigned char>(t[i]))) ++i, ++digits;
+        if (i < t.size() && t[i] == '.') {
+            ++i;
+            while (i < t.size() && std::isdigit(static_cast<unsigned char>(t[i]))) ++i, ++digits;
+        }
+        bool negative_exponent = false;
+        if (digits > 0 && i < t.size() && (t[i] == 'e' || t[i] == 'E')) {
+            ++i;
+            if (i < t.size() && (t[i] == '+' || t[i] == '-')) negative_exponent = t[i++] == '-';
+            std::size_t exponent_digits = 0;
+            while (i < t.size() && std::isdigit(static_cast<unsigned char>(t[i]))) ++i, ++exponent_digits;
+            if (exponent_digits == 0) digits = 0;
+        }
+        if (digits == 0 || i != t.size()) fail(t, "is not a number (a vertex coordinate)");
+        double value = 0;
+        const auto [end, ec] = std::from_chars(t.data() + mantissa, t.data() + t.size(), value);
+        (void)end;
+        // Underflow reads as 0 (as tinyobjloader reads it); overflow, or beyond float's range, is
+        // not a coordinate.
+        const bool underflow = ec == std::errc::result_out_of_range && negative_exponent;
+        if ((ec != std::errc() && !underflow) || !std::isfinite(float(value)))
+            fail(t, "is not a finite float: a NaN or infinite coordinate");
+    }
+
+    /// v, v/vt, v//vn or v/vt/vn: non-zero integers (negative: relative) of at most 31 bits.
+    void check_corner(std::string_view t) const {
+        std::size_t start = 0;
+        for (int part = 0; part < 3; ++part) {
+            const std::size_t slash = t.find('/', start);
+            const std::string_view index = t.substr(start, slash == std::string_view::npos ? std::string_view::npos : slash - start);
+            if (!(part > 0 && index.empty())) check_index(t, index);
+            if (slash == std::string_view::npos) return;
+            start = slash + 1;
+        }
+        fail(t, "is not a face corner (v, v/vt, v//vn or v/vt/vn)");
+    }
+
+    void check_index(std::string_view corner, std::string_view index) const {
+        const char* first = index.data() + (index.size() > 1 && index[0] == '+' ? 1 : 0);
+        std::int64_t value = 0;
+        const auto [end, ec] = std::from_chars(first, index.data() + index.size(), value);
+        if (index.empty() || ec != std::errc() || end != index.data() + index.size())
+            fail(corner, "is not a face index (an integer)");
+        if (value == 0) fail(corner, "is face index 0 (OBJ indices start at 1; negative ones are relative)");
+        if (value > std::numeric_limits<std::int32_t>::max() || value < -std::int64_t(std::numeric_limits<std::int32_t>::max()))
+            fail(corner, "is a face index beyond 32 bits");
+    }
+
+    const std::string& file_;
+    const std::string& file_name_;
+    std::uint64_t line_ = 0;
+};
+
 }  // namespace
 
 IndexedMesh read_obj(const std::string& file, const std::string& file_name) {
@@ -42,6 +162,7 @@ IndexedMesh read_obj(const std::string& file, const std::string& file_name) {
     config.triangulate = false;  // fan-triangulated below, as SOURCES.md counts triangles
     config.vertex_color = false;
     refuse_overlong_exponents(file, file_name);
+    ObjNumberCheck(file, file_name).run();
     tinyobj::ObjReader reader;
     if (!reader.ParseFromString(file, std::string(), config))
         throw InputError(file_name + ": invalid OBJ file (" + first_line(reader.Error()) + ")");

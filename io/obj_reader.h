@@ -8,7 +8,9 @@
 namespace lsb {
 
 /// Parses a whole OBJ file held in memory; `file_name` names it in error messages.
-/// tinyobjloader is permissive, so faces and index ranges are checked here too.
+/// tinyobjloader is permissive, so every `v` coordinate and `f` index is checked strictly
+/// first (a finite float; a non-zero 32-bit integer; at least three corners), naming the
+/// line and token, and index ranges after it.
 IndexedMesh read_obj(const std::string& file, const std::string& file_name);
 
 }  // namespace lsb

@@ -1,6 +1,7 @@
 #include "io/ply_reader.h"
 
 #include <algorithm>
+#include <cmath>
 #include <limits>
 #include <type_traits>
 
@@ -133,9 +134,12 @@ private:
     void read_property(const PlyProperty& p, Role role, double xyz[3]) {
         if (!p.is_list) {
             const double v = next(p.type);
-            if (role == Role::x) xyz[0] = v;
-            else if (role == Role::y) xyz[1] = v;
-            else if (role == Role::z) xyz[2] = v;
+            if (role == Role::skip) return;
+            // nan, inf, or beyond float's range: not a coordinate (read strictly, as OBJ's are).
+            if (!std::isfinite(float(v)))
+                fail(cursor_.position() + ": " + (kAscii ? "'" + cursor_.last_word() + "'" : std::string("the value")) +
+                     " is a NaN or infinite coordinate (" + p.name + " of " + record_name() + ")");
+            xyz[role == Role::x ? 0 : (role == Role::y ? 1 : 2)] = v;
             return;
         }
         const double length = next(p.count_type);
@@ -145,13 +149,16 @@ private:
             for (std::uint64_t i = 0; i < count; ++i) next(p.type);
             return;
         }
-        if (count < 3) fail("PLY face " + std::to_string(record_) + " has " + std::to_string(count) + " corners (at least 3 needed)");
+        if (count < 3)
+            fail(cursor_.position() + ": PLY face " + std::to_string(record_) + " has " + std::to_string(count) +
+                 " corners (at least 3 needed)");
         corners_.clear();
         for (std::uint64_t i = 0; i < count; ++i) {
             const double index = next(p.type);
             if (index < 0 || index >= double(vertex_count_))
-                fail("PLY face " + std::to_string(record_) + " uses vertex " + std::to_string(std::int64_t(index)) +
-                     " of " + std::to_string(vertex_count_));
+                fail(cursor_.position() + ": PLY face " + std::to_string(record_) + " uses vertex " +
+                     std::to_string(std::int64_t(index)) + " of " +
+                     std::to_string(vertex_count_));
             corners_.push_back(std::uint32_t(index));
         }
         mesh_.add_polygon(corners_);
