@@ -1,6 +1,7 @@
 #include "linespace/ntree_traversal.h"
 
 #include <algorithm>
+#include <cmath>
 #include <limits>
 #include <type_traits>
 
@@ -93,8 +94,12 @@ struct RayFrame {
         : org(r.org), dir(r.dir), inv_dir(1.0f / r.dir.x, 1.0f / r.dir.y, 1.0f / r.dir.z), tnear(r.tnear),
           tfar(r.tfar), scale(max_component(abs(r.org)) + tree.root_max_abs) {
         const int stride[3] = {1, tree.n, tree.n * tree.n};
+        // A component below 2^-40 of the largest walks as parallel: across the root box it moves
+        // the ray by less than 2^-40 of the box, far below the binning margin, while its 1/d
+        // (infinite for a subnormal) would make the crossings inf - inf (DESIGN.md, "The supported range").
+        const float negligible = max_component(abs(r.dir)) * 0x1p-40f;
         for (int a = 0; a < 3; ++a) {
-            step[a] = r.dir[a] > 0.0f ? 1 : (r.dir[a] < 0.0f ? -1 : 0);
+            step[a] = std::fabs(r.dir[a]) <= negligible ? 0 : (r.dir[a] > 0.0f ? 1 : -1);
             far_offset[a] = step[a] > 0 ? 1 : 0;
             index_step[a] = step[a] * stride[a];
         }

@@ -161,6 +161,49 @@ TEST(FloatRange, FarCamerasAtTheRayLimitTraceCorrectly) {
     EXPECT_GT(hits, 100u);
 }
 
+TEST(FloatRange, DirectionsWithSubnormalOrTinyComponentsTraceCorrectly) {
+    // (1, 1e-40, 0): 1/d of the tiny component is infinite (or, for 1e-38, huge), and a walk
+    // that steps along that axis computes inf - inf; the N-tree answered 10 % of these wrong.
+    const Scene scene = sphere_of_triangles(Vec3(0.1f, 0.2f, 0.3f), 1.0f);
+    const BuiltAccel embree = build_structure(parse_accel_spec("embree"), scene, {2, 0});
+    const BuiltAccel brute = build_structure(parse_accel_spec("bruteforce"), scene, {2, 0});
+    const float tiny[] = {1e-40f, -1e-40f, 1e-45f, 0.0f, -0.0f, 1e-38f, 1e-30f, 1e-13f};
+    std::vector<Ray> rays;
+    for (int i = 0; i < 4000; ++i) {
+        const float a = float(i % 61) / 61.0f * 2.4f - 1.1f, b = float(i % 37) / 37.0f * 2.4f - 1.0f;
+        Ray r;
+        r.org = i % 3 == 0 ? Vec3(-2.0f, a, b) : Vec3(a, b, float(i % 7) * 0.3f - 0.9f);
+        r.dir = i % 2 ? Vec3(1, tiny[i % 8], tiny[(i / 8) % 8]) : Vec3(tiny[(i / 3) % 8], -1, tiny[i % 8]);
+        rays.push_back(r);
+    }
+    const TraceableRays traceable = select_traceable(rays);
+    std::vector<Hit> ref, want;
+    std::vector<std::uint8_t> want_occ;
+    trace_closest(*embree.accel, traceable, 2, ref, nullptr);
+    trace_closest(*brute.accel, traceable, 2, want, nullptr);
+    trace_occluded(*brute.accel, traceable, 2, want_occ, nullptr);
+    const ExactnessRule rule = ExactnessRule::for_scene(scene);
+    std::size_t hits = 0;
+    for (const char* spec : {"grid", "octree", "ntree:N=4,d=3", "linespace:N=4,d=3", "ntree:N=8,d=2"}) {
+        const BuiltAccel s = build_structure(parse_accel_spec(spec), scene, {2, 0});
+        std::vector<Hit> got;
+        std::vector<std::uint8_t> occ;
+        trace_closest(*s.accel, traceable, 2, got, nullptr);
+        trace_occluded(*s.accel, traceable, 2, occ, nullptr);
+        std::size_t differ = 0, mismatches = 0;
+        for (std::size_t i = 0; i < got.size(); ++i) {
+            differ += got[i].prim != want[i].prim ||
+                      std::bit_cast<std::uint32_t>(got[i].t) != std::bit_cast<std::uint32_t>(want[i].t) ||
+                      occ[i] != want_occ[i];
+            mismatches += compare_closest(scene, rule, rays[i], got[i], ref[i]) == Verdict::mismatch;
+            hits += got[i].found();
+        }
+        EXPECT_EQ(differ, 0u) << spec << " against the brute force";
+        EXPECT_EQ(mismatches, 0u) << spec;
+    }
+    EXPECT_GT(hits, 5000u);
+}
+
 TEST(FloatRange, TheLimitsAreWhatTheChecksUse) {
     EXPECT_TRUE(scene_box_in_range({Vec3(-kMaxSceneCoordinate), Vec3(kMaxSceneCoordinate)}));
     EXPECT_FALSE(scene_box_in_range({Vec3(0), Vec3(std::nextafter(kMaxSceneCoordinate, 1e38f))}));
