@@ -100,3 +100,22 @@ put("fuzz_batch", "primary.batch", batch(0, RAYS))
 put("fuzz_batch", "bounce3.batch", batch(3, RAYS[:2], view=2))
 put("fuzz_batch", "shadow.batch", batch(11, RAYS[1:3]))
 put("fuzz_batch", "empty.batch", batch(0, []))
+
+
+# fuzz_scene_trace: a scene file, optionally "\n#rays\n" and rays of 7 little-endian floats.
+def rays(*rs):
+    return b"\n#rays\n" + b"".join(struct.pack("<7f", *r) for r in rs)
+
+
+CUBE = ("".join(f"v {x} {y} {z}\n" for x in (0, 1) for y in (0, 1) for z in (0, 1))
+        + "f 1 3 4 2\nf 5 6 8 7\nf 1 2 6 5\nf 3 7 8 4\nf 1 5 7 3\nf 2 4 8 6\n")
+put("fuzz_scene_trace", "cube.obj", CUBE)
+put("fuzz_scene_trace", "quad_and_triangle_rays.obj",
+    OBJ.encode() + rays((0.5, 0.5, 3, 0, 0, -1, 10), (-1, 0.5, 0.5, 1, 0, 0, float("inf")), (0.5, 0.5, 0.5, 1, 1e-40, 0, 5)))
+put("fuzz_scene_trace", "triangle.ply",
+    "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\nproperty float z\n"
+    "element face 1\nproperty list uchar int vertex_indices\nend_header\n0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n")
+put("fuzz_scene_trace", "flat_and_coincident.obj",
+    "v 0 0 0\nv 2 0 0\nv 2 2 0\nv 0 2 0\nv 1 1 0\nf 1 2 3 4\nf 1 2 5\nf 1 2 5\nf 3 4 5\n")
+put("fuzz_scene_trace", "large.obj", "v 0 0 0\nv 2e11 0 0\nv 0 2e11 0\nv 0 0 2e11\nf 1 2 3\nf 1 2 4\nf 1 3 4\nf 2 3 4\n")
+put("fuzz_scene_trace", "small.obj", "v 0 0 0\nv 1e-9 0 0\nv 0 1e-9 0\nv 0 0 1e-9\nf 1 2 3\nf 1 2 4\nf 1 3 4\nf 2 3 4\n")
