@@ -108,17 +108,6 @@ struct RayFrame {
 
     /// The far plane of child c along axis a: c + 1 for a positive direction, c otherwise.
     int far_plane(int a, int c) const { return c + far_offset[a]; }
-
-    /// In-face index u * n + v (shaft.h) of the patch of `face` that holds the point at t of
-    /// the line, clamped into the face.
-    std::uint32_t patch_at(const NTreeNode& node, int n, int face, float t) const {
-        const int a = face_axis(face), b = (a + 1) % 3, c = (a + 2) % 3;
-        auto index = [&](int ax) {
-            const float f = (org[ax] + t * dir[ax] - node.lo[ax]) * node.inv_cell[ax];
-            return std::uint32_t(std::clamp(f, 0.0f, float(n - 1)));
-        };
-        return index(b) * std::uint32_t(n) + index(c);
-    }
 };
 
 /// One ray's walk down the tree; `leaves` (core/leaf_loop.h) tests the leaves it reaches.
@@ -245,8 +234,8 @@ private:
         const int face_out = face_of(axis_out, ray_.step[axis_out] > 0 ? 1 : 0);
         if (face_in == face_out) return false;  // a coplanar pair has no shaft: traverse
         const int n = tree_.n;
-        const std::uint32_t shaft = shaft_of_faces(n, face_in, ray_.patch_at(node, n, face_in, line_in), face_out,
-                                                   ray_.patch_at(node, n, face_out, line_out));
+        const std::uint32_t shaft = shaft_of_segment(n, face_in, line_in, face_out, line_out, ray_.org, ray_.dir,
+                                                     node.lo, node.inv_cell);
         if constexpr (kCount) ++counters_.ls_lookups;
         if (shaft_bit(bits, shaft)) return false;
         if constexpr (kCount) ++counters_.ls_skips;

@@ -7,8 +7,11 @@
 /// Conventions shared by the atlas, the set-up and the traversal:
 ///   face = 2 * axis + side, side 0 at the box's low coordinate, 1 at the high one;
 ///   on a face of axis a, u runs along axis (a + 1) % 3 and v along (a + 2) % 3.
+#include <algorithm>
 #include <cstdint>
 #include <utility>
+
+#include "core/vec.h"
 
 namespace lsb {
 
@@ -65,6 +68,31 @@ constexpr std::uint32_t shaft_of_faces(int n, int face_a, std::uint32_t local_a,
     }
     const std::uint32_t n2 = std::uint32_t(n) * std::uint32_t(n);
     return (std::uint32_t(face_pair_index(face_a, face_b)) * n2 + local_a) * n2 + local_b;
+}
+
+/// The slice, of a node's n equal slices along one axis, that holds the coordinate x:
+/// floor((x - lo) * inv_cell) clamped into [0, n - 1] (clamped first, then truncated, which is
+/// the floor of a value >= 0). A coordinate on the boundary of two slices is in the upper one.
+inline std::uint32_t slice_of(float x, float lo, float inv_cell, int n) {
+    return std::uint32_t(std::clamp((x - lo) * inv_cell, 0.0f, float(n - 1)));
+}
+
+/// In-face index u * n + v of the patch of `face` that holds the point org + t dir of a line,
+/// clamped into the face (u along axis (a + 1) % 3, v along (a + 2) % 3; the node is lo with
+/// cells of 1 / inv_cell). The traversal's form: the point's coordinate along each face axis is
+/// org + t dir, evaluated in float.
+inline std::uint32_t patch_of_point(int n, int face, Vec3 org, Vec3 dir, float t, Vec3 lo, Vec3 inv_cell) {
+    const int a = face_axis(face), b = (a + 1) % 3, c = (a + 2) % 3;
+    return slice_of(org[b] + t * dir[b], lo[b], inv_cell[b], n) * std::uint32_t(n) +
+           slice_of(org[c] + t * dir[c], lo[c], inv_cell[c], n);
+}
+
+/// The shaft of the segment of a line from its point at t_a on face_a to its point at t_b on
+/// face_b (section 3.4: the entry and exit of a node); kNoShaft for one face.
+inline std::uint32_t shaft_of_segment(int n, int face_a, float t_a, int face_b, float t_b, Vec3 org, Vec3 dir, Vec3 lo,
+                                      Vec3 inv_cell) {
+    return shaft_of_faces(n, face_a, patch_of_point(n, face_a, org, dir, t_a, lo, inv_cell), face_b,
+                          patch_of_point(n, face_b, org, dir, t_b, lo, inv_cell));
 }
 
 /// Inverse of shaft_index: the two patches, the one on the lower face first.
