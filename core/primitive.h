@@ -1,5 +1,6 @@
 #pragma once
 /// The one primitive intersector every in-house structure calls: dispatch on the id.
+#include <cmath>
 #include <limits>
 #include <optional>
 
@@ -66,10 +67,21 @@ inline bool update_closest(const Scene& scene, std::uint32_t prim, const Prepare
     return true;
 }
 
-/// Geometric unit normal of a primitive at a point on it (for shading and bounces).
+/// Geometric unit normal of a primitive at a point on it (for shading and bounces). A
+/// triangle's cross product is a product of two edges: its float square overflows for edges
+/// beyond about 2^31 and is subnormal below 2^-32, both inside the supported range, so such
+/// a triangle's normal is normalized in double.
 inline Vec3 geometric_normal(const Scene& scene, std::uint32_t prim, Vec3 p) {
-    if (prim < scene.triangle_count()) return normalize(triangle_normal(scene.triangles[prim]));
-    return normalize(p - scene.sphere(prim).center);
+    if (prim >= scene.triangle_count()) return normalize(p - scene.sphere(prim).center);
+    const Triangle& tri = scene.triangles[prim];
+    const Vec3 n = triangle_normal(tri);
+    const float len2 = dot(n, n);
+    if (len2 >= std::numeric_limits<float>::min() && len2 <= std::numeric_limits<float>::max()) return normalize(n);
+    const double ux = double(tri.b.x) - tri.a.x, uy = double(tri.b.y) - tri.a.y, uz = double(tri.b.z) - tri.a.z;
+    const double vx = double(tri.c.x) - tri.a.x, vy = double(tri.c.y) - tri.a.y, vz = double(tri.c.z) - tri.a.z;
+    const double nx = uy * vz - uz * vy, ny = uz * vx - ux * vz, nz = ux * vy - uy * vx;
+    const double len = std::sqrt(nx * nx + ny * ny + nz * nz);
+    return {float(nx / len), float(ny / len), float(nz / len)};
 }
 
 }  // namespace lsb

@@ -47,6 +47,7 @@ std::vector<std::uint8_t> shade(const Scene& scene, const Accel& accel, const st
     std::vector<ShadowLink> links;
     const float light_weight = scene.lights.empty() ? 1.0f : 1.0f / float(scene.lights.size());
     std::vector<float> light(primary.size(), 0.0f);
+    const float magnitude = scene_magnitude(scene.bounds);
     for (std::size_t i = 0; i < primary.size(); ++i) {
         if (!hits[i].found()) continue;
         const Vec3 p = hit_point(scene, primary[i], hits[i]);
@@ -57,7 +58,7 @@ std::vector<std::uint8_t> shade(const Scene& scene, const Accel& accel, const st
             light[i] = std::max(0.0f, -dot(n, normalize(primary[i].dir)));
             continue;
         }
-        const Vec3 org = offset_origin(p, n);
+        const Vec3 org = offset_origin(p, n, magnitude);
         for (const Vec3& l : scene.lights) {
             const Vec3 to_light = l - org;
             const float dist = length(to_light);

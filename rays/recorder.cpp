@@ -1,5 +1,6 @@
 #include "rays/recorder.h"
 
+#include <algorithm>
 #include <bit>
 #include <cmath>
 #include <cstring>
@@ -15,14 +16,22 @@ Vec3 hit_point(const Scene& scene, const Ray& ray, const Hit& hit) {
     return s.center + normalize(p - s.center) * s.radius;
 }
 
-Vec3 offset_origin(Vec3 p, Vec3 n) {
+float scene_magnitude(const Aabb& bounds) {
+    if (bounds.is_empty()) return 0.0f;
+    return std::max(max_component(max(abs(bounds.lo), abs(bounds.hi))), bounds.diagonal());
+}
+
+Vec3 offset_origin(Vec3 p, Vec3 n, float scene_magnitude) {
     constexpr float kOrigin = 1.0f / 32.0f, kFloatScale = 1.0f / 65536.0f, kIntScale = 256.0f;
+    // 1 for every scene of magnitude 1/32 and up (the five bundled ones): their constants as
+    // published. A point scene (magnitude 0) keeps them too.
+    const float s = scene_magnitude > 0.0f ? std::min(1.0f, scene_magnitude / kOrigin) : 1.0f;
     Vec3 out;
     for (int a = 0; a < 3; ++a) {
         const int of = int(kIntScale * n[a]);
         const std::int32_t bits = std::bit_cast<std::int32_t>(p[a]);
         const float moved = std::bit_cast<float>(bits + (p[a] < 0.0f ? -of : of));
-        out[a] = std::fabs(p[a]) < kOrigin ? p[a] + kFloatScale * n[a] : moved;
+        out[a] = std::fabs(p[a]) < kOrigin * s ? p[a] + kFloatScale * s * n[a] : moved;
     }
     return out;
 }
@@ -40,6 +49,7 @@ std::vector<RayBatch> record_workload(const Scene& scene, const ClosestTracer& t
         return b;
     };
 
+    const float magnitude = scene_magnitude(scene.bounds);
     std::vector<RayBatch> out;
     RayBatch current = make_batch(BatchKind::primary);
     current.rays.reserve(std::size_t(res) * std::size_t(res));
@@ -60,7 +70,7 @@ std::vector<RayBatch> record_workload(const Scene& scene, const ClosestTracer& t
             Vec3 n = geometric_normal(scene, hits[i].prim, p);
             if (dot(n, in.dir) > 0.0f) n = -n;  // the side the ray came from
             if (!is_finite(n)) continue;        // cannot happen for a hit; keeps garbage out
-            const Vec3 org = offset_origin(p, n);
+            const Vec3 org = offset_origin(p, n, magnitude);
             for (std::size_t l = 0; l < lights; ++l) {
                 const Vec3 to_light = scene.lights[l] - org;
                 if (dot(to_light, n) <= 0.0f) continue;

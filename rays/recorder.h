@@ -29,6 +29,11 @@ std::vector<RayBatch> record_workload(const Scene& scene, const ClosestTracer& t
 Vec3 hit_point(const Scene& scene, const Ray& ray, const Hit& hit);
 /// Origin offset from a surface point along the normal n that faces the new ray
 /// (Waechter and Binder, Ray Tracing Gems, chapter 6), so it does not re-hit the surface.
-Vec3 offset_origin(Vec3 p, Vec3 n);
+/// Their constants assume a scene of size about 1: for a scene whose magnitude (largest
+/// |coordinate| or diagonal) is below 1/32, the near-origin offset and its threshold shrink
+/// with it, so that a tiny scene's bounces and shadow rays start next to its surfaces.
+Vec3 offset_origin(Vec3 p, Vec3 n, float scene_magnitude = 1.0f);
+/// The magnitude offset_origin takes: the larger of the largest |coordinate| and the diagonal.
+float scene_magnitude(const Aabb& bounds);
 
 }  // namespace lsb

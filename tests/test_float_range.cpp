@@ -204,6 +204,42 @@ TEST(FloatRange, DirectionsWithSubnormalOrTinyComponentsTraceCorrectly) {
     EXPECT_GT(hits, 5000u);
 }
 
+TEST(FloatRange, TheRecordedWorkloadIsTheMirrorWorkloadAtBothEnds) {
+    // Triangles of edge 4e11 have a cross product whose float square overflows, those of edge
+    // 2e-9 one whose square is subnormal: their normals, and with them the bounces and the
+    // shadow rays, must still be those of the plane.
+    for (const float half : {2e11f, 1e-9f, 1.0f}) {
+        SCOPED_TRACE(half);
+        Scene s;
+        s.name = "square";
+        s.vertices = {{-half, -half, 0}, {half, -half, 0}, {half, half, 0}, {-half, half, 0}};
+        s.indices = {0, 1, 2, 0, 2, 3};
+        s.finalize();
+        s.add_default_views_and_lights();
+        const BuiltAccel brute = build_structure(parse_accel_spec("bruteforce"), s, {2, 0});
+        const auto tracer = [&](std::span<const Ray> r, std::span<Hit> h) { trace_closest_compact(*brute.accel, r, 2, h, nullptr); };
+        const std::vector<RayBatch> batches = record_workload(s, tracer, {16, 1, 3, 0});
+        ASSERT_EQ(batches.size(), 3u);
+        std::vector<Hit> hits;
+        trace_closest(*brute.accel, select_traceable(batches[0].rays), 2, hits, nullptr);
+        std::vector<Vec3> mirrored;
+        for (std::size_t i = 0; i < hits.size(); ++i)
+            if (hits[i].found()) {
+                const Vec3 d = normalize(batches[0].rays[i].dir);
+                mirrored.push_back({d.x, d.y, -d.z});
+            }
+        ASSERT_GT(mirrored.size(), 50u);
+        ASSERT_EQ(batches[1].rays.size(), mirrored.size());
+        for (std::size_t i = 0; i < mirrored.size(); ++i) {
+            const Vec3 d = batches[1].rays[i].dir;
+            EXPECT_NEAR(d.x, mirrored[i].x, 1e-5f);
+            EXPECT_NEAR(d.y, mirrored[i].y, 1e-5f);
+            EXPECT_NEAR(d.z, mirrored[i].z, 1e-5f);
+        }
+        EXPECT_GT(batches[2].rays.size(), mirrored.size()) << "shadow rays towards the lights above the plane";
+    }
+}
+
 TEST(FloatRange, TheLimitsAreWhatTheChecksUse) {
     EXPECT_TRUE(scene_box_in_range({Vec3(-kMaxSceneCoordinate), Vec3(kMaxSceneCoordinate)}));
     EXPECT_FALSE(scene_box_in_range({Vec3(0), Vec3(std::nextafter(kMaxSceneCoordinate, 1e38f))}));
