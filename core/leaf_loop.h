@@ -9,6 +9,7 @@
 
 #include "core/accel.h"
 #include "core/candidate_filter.h"
+#include "core/near_walk.h"
 #include "core/primitive.h"
 
 namespace lsb {
@@ -133,9 +134,9 @@ void closest_hits(const Scene& scene, const LeafData& leaf, std::span<const Ray>
                   TraceCounters* counters, Walk&& walk) {
     TraceCounters sum;
     for (std::size_t i = 0; i < rays.size(); ++i) {
-        const PreparedRay pr(rays[i]);
+        const PreparedRay pr(scene, rays[i]);
         ClosestHitLeaves<kCount> leaves(scene, leaf, pr);
-        walk(pr, leaves, sum);
+        walk_ray(pr, leaves, sum, walk);  // far rays: DESIGN.md, "Far rays"
         hits[i] = leaves.hit();
         if constexpr (kCount) sum.prim_tests += leaves.prim_tests();
     }
@@ -147,9 +148,9 @@ void any_hits(const Scene& scene, const LeafData& leaf, std::span<const Ray> ray
               TraceCounters* counters, Walk&& walk) {
     TraceCounters sum;
     for (std::size_t i = 0; i < rays.size(); ++i) {
-        const PreparedRay pr(rays[i]);
+        const PreparedRay pr(scene, rays[i]);
         AnyHitLeaves<kCount> leaves(scene, leaf, pr);
-        walk(pr, leaves, sum);
+        walk_ray(pr, leaves, sum, walk);  // far rays: DESIGN.md, "Far rays"
         occluded[i] = leaves.occluded() ? 1 : 0;
         if constexpr (kCount) sum.prim_tests += leaves.prim_tests();
     }

@@ -7,6 +7,7 @@
 
 #include "core/aabb.h"
 #include "core/camera.h"
+#include "core/far_ray.h"
 #include "core/sphere.h"
 #include "core/triangle.h"
 
@@ -25,6 +26,7 @@ struct Scene {
     std::vector<std::uint8_t> degenerate;   ///< 1 for a zero-area triangle (never hit)
     Aabb bounds;
     std::uint64_t hash = 0;                 ///< of the geometry; batch files carry it
+    FarRays far_rays;                       ///< which ray origins are far (core/far_ray.h)
 
     std::uint32_t triangle_count() const { return std::uint32_t(indices.size() / 3); }
     std::uint32_t sphere_count() const { return std::uint32_t(spheres.size()); }
@@ -33,11 +35,14 @@ struct Scene {
     const Sphere& sphere(std::uint32_t prim) const { return spheres[prim - triangle_count()]; }
     Aabb prim_bounds(std::uint32_t prim) const;
 
-    /// Checks indices and coordinates (throws std::runtime_error with a clear message),
-    /// fills the derived fields and the hash.
+    /// Checks indices and coordinates, the supported range included (core/float_range.h;
+    /// throws std::runtime_error with a clear message), fills the derived fields and the hash.
     void finalize();
     /// Default camera views and lights that frame the bounds (for scenes not in the manifest).
     void add_default_views_and_lights();
+
+private:
+    void check_range() const;
 };
 
 /// FNV-1a, 64 bit: the scene hash and batch checks.

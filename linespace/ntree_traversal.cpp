@@ -1,6 +1,7 @@
 #include "linespace/ntree_traversal.h"
 
 #include <algorithm>
+#include <cmath>
 #include <limits>
 #include <stdexcept>
 #include <type_traits>
@@ -108,8 +109,12 @@ struct RayFrame {
         : org(r.org), dir(r.dir), inv_dir(1.0f / r.dir.x, 1.0f / r.dir.y, 1.0f / r.dir.z), tnear(r.tnear),
           tfar(r.tfar), scale(max_component(abs(r.org)) + tree.root_max_abs) {
         const int stride[3] = {1, tree.n, tree.n * tree.n};
+        // A component below 2^-40 of the largest walks as parallel: across the root box it moves
+        // the ray by less than 2^-40 of the box, far below the binning margin, while its 1/d
+        // (infinite for a subnormal) would make the crossings inf - inf (DESIGN.md, "The supported range").
+        const float negligible = max_component(abs(r.dir)) * 0x1p-40f;
         for (int a = 0; a < 3; ++a) {
-            step[a] = r.dir[a] > 0.0f ? 1 : (r.dir[a] < 0.0f ? -1 : 0);
+            step[a] = std::fabs(r.dir[a]) <= negligible ? 0 : (r.dir[a] > 0.0f ? 1 : -1);
             far_offset[a] = step[a] > 0 ? 1 : 0;
             index_step[a] = step[a] * stride[a];
         }
@@ -119,20 +124,10 @@ struct RayFrame {
     /// The far plane of child c along axis a: c + 1 for a positive direction, c otherwise.
     int far_plane(int a, int c) const { return c + far_offset[a]; }
 
-    /// In-face index u * n + v (shaft.h) of the patch of `face` that holds the point at t of
-    /// the line, clamped into the face.
-    std::uint32_t patch_at(const NTreeNode& node, int n, int face, float t) const {
-        const int a = face_axis(face), b = (a + 1) % 3, c = (a + 2) % 3;
-        auto index = [&](int ax) {
-            const float f = (org[ax] + t * dir[ax] - node.lo[ax]) * node.inv_cell[ax];
-            return std::uint32_t(std::clamp(f, 0.0f, float(n - 1)));
-        };
-        return index(b) * std::uint32_t(n) + index(c);
-    }
-
-    /// The same point's patch on the table's coarser M x M grid of the face: U * m + V.
+    /// The in-face patch (shaft.h) of the point at t of the line on the table's coarser M x M
+    /// grid of the face: U * m + V.
     std::uint32_t coarse_patch_at(const NTreeNode& node, int n, int face, float t, const std::uint8_t* coarse, int m) const {
-        const std::uint32_t fine = patch_at(node, n, face, t);
+        const std::uint32_t fine = patch_of_point(n, face, org, dir, t, node.lo, node.inv_cell);
         return std::uint32_t(coarse[fine / std::uint32_t(n)]) * std::uint32_t(m) + coarse[fine % std::uint32_t(n)];
     }
 };
@@ -311,8 +306,8 @@ private:
         const int face_out = face_of(axis_out, ray_.step[axis_out] > 0 ? 1 : 0);
         if (face_in == face_out) return false;  // a coplanar pair has no shaft: traverse
         const int n = tree_.n;
-        const std::uint32_t shaft = shaft_of_faces(n, face_in, ray_.patch_at(node, n, face_in, line_in), face_out,
-                                                   ray_.patch_at(node, n, face_out, line_out));
+        const std::uint32_t shaft = shaft_of_segment(n, face_in, line_in, face_out, line_out, ray_.org, ray_.dir,
+                                                     node.lo, node.inv_cell);
         if constexpr (kCount) ++counters_.ls_lookups;
         if (shaft_bit(bits, shaft)) return false;
         if constexpr (kCount) ++counters_.ls_skips;

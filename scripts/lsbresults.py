@@ -1,5 +1,6 @@
 """The results CSVs of lsbench (HARNESS.md, "Comparison CSV"), read the same way by every script:
-the rows, the row key, batch kinds and ray-weighted rates. Python 3 standard library only."""
+the rows, the row key, batch kinds, ray-weighted rates, the time per frame with its spread over
+the repetitions (FrameTime, TimeRatio) and the `shape` column. Python 3 standard library only."""
 import csv
 import math
 import os

@@ -1,0 +1,476 @@
+"""scripts/report against the paper: time per frame, noise, Table 1 and Table 2 beside ours, the
+verdicts of the Reproduction section and --readme, on small synthetic results with hand-chosen
+rates (a tiny Table 1: bunny and dragon, views 0 and 1, lean and faithful trees; a tiny Table 2:
+three (N, d) rows on the bunny)."""
+import csv
+import importlib.machinery
+import importlib.util
+import os
+import shutil
+import subprocess
+import sys
+import tempfile
+import unittest
+
+ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
+SCRIPTS = os.path.join(ROOT, "scripts")
+REPORT = os.path.join(SCRIPTS, "report")
+sys.path.insert(0, SCRIPTS)
+import lsbresults  # noqa: E402
+
+
+def load_report():
+    """scripts/report as a module (it loads matplotlib only to plot)."""
+    loader = importlib.machinery.SourceFileLoader("lsb_report", REPORT)
+    spec = importlib.util.spec_from_loader("lsb_report", loader)
+    module = importlib.util.module_from_spec(spec)
+    loader.exec_module(module)
+    return module
+
+
+report = load_report()
+
+# The columns lsbench writes (harness/results_csv.cpp, HARNESS.md "Comparison CSV").
+COLUMNS = ("scene,prims,structure,params,batch,rays,threads,build_s,memory_bytes,mrays_per_s,node_visits_per_ray,"
+           "prim_tests_per_ray,ls_lookups_per_ray,ls_skips_per_ray,mismatches,ties,git_sha,cpu,date,view,"
+           "mrays_per_s_stddev,repetitions,peak_rss_bytes,untraceable,status,mrays_per_s_median,mrays_per_s_min,"
+           "mrays_per_s_max,coherence,shape,accel_settings,order").split(",")
+OLD_COLUMNS = COLUMNS[:COLUMNS.index("status") + 1]
+
+# Every structure traces the same three batches per view; its rate on a batch is
+# base x speed x view factor (Mrays/s). Traced rays: primary 1000, bounce1 600 - 100 untraceable
+# = 500, shadow 500. At speed 1: view 0 = 1000/2 + 500/1 + 500/4 us = 1.125 ms, view 1 = 2.25 ms;
+# the time per frame is their mean, 1.6875 ms / speed.
+BATCHES = (("primary", 1000, 0, 2.0), ("bounce1", 600, 100, 1.0), ("shadow", 500, 0, 4.0))
+VIEW_FACTOR = {"0": 1.0, "1": 0.5}
+FRAME_AT_SPEED_1 = (1.125e-3 + 2.25e-3) / 2
+SPREAD = 0.02  # min and max rates are 2 % below and above the median; the mean is 0.9 x the median
+V0 = ("0",)
+LEAN9, FAITHFUL9 = "N=9,d=3", "N=9,d=3,leaf=10,dense=1"
+
+
+def structure_rows(scene, label, speed, memory, views=("0", "1"), shape="", sha="abc123", spread=SPREAD,
+                   columns=COLUMNS):
+    structure, _, params = label.partition(":")
+    rows = []
+    for view in views:
+        for batch, rays, untraceable, base in BATCHES:
+            rate = base * speed * VIEW_FACTOR[view]
+            cells = dict(scene=scene, prims="100", structure=structure, params=params, batch=batch, rays=rays,
+                         threads="2", build_s="0.1", memory_bytes=memory, mrays_per_s=0.9 * rate, mismatches="0",
+                         ties="0", git_sha=sha, cpu="test", date="2026-01-01T00:00:00Z", view=view, repetitions="5",
+                         peak_rss_bytes="1e8", untraceable=untraceable, status="ok", mrays_per_s_median=rate,
+                         mrays_per_s_min=rate * (1 - spread), mrays_per_s_max=rate * (1 + spread), coherence="0.5",
+                         shape=shape, order="recorded")
+            rows.append({c: str(cells.get(c, "")) for c in columns})
+    return rows
+
+
+def write_results(folder, spec, sha="abc123", columns=COLUMNS, spread=SPREAD):
+    """spec: {scene: {label: (speed, memory bytes[, views[, shape]])}} -> folder/results.csv."""
+    os.makedirs(folder, exist_ok=True)
+    rows = []
+    for scene, per in spec.items():
+        for label, args in per.items():
+            speed, memory = args[0], args[1]
+            views = args[2] if len(args) > 2 else ("0", "1")
+            shape = args[3] if len(args) > 3 else ""
+            rows += structure_rows(scene, label, speed, memory, views, shape, sha, spread, columns)
+    with open(os.path.join(folder, "results.csv"), "w", newline="") as f:
+        w = csv.DictWriter(f, fieldnames=columns, lineterminator="\n")
+        w.writeheader()
+        w.writerows(rows)
+    return folder
+
+
+def table1_spec(holds=True):
+    """A tiny Table 1 where every claim holds, or one where they do not."""
+    bunny = {
+        "embree": (4.0, 4e6),
+        "grid:res=128": (1.0, 10e6),
+        "octree:depth=7,leaf=8": (0.8 if holds else 1.1, 5e6),
+        "ntree:" + LEAN9: (0.9, 80e6 if holds else 2e6),
+        "linespace:" + LEAN9: (1.2 if holds else 0.927, 100e6 if holds else 18.8e6),  # 1.33 / 1.03 over the N-tree
+        "ntree:" + FAITHFUL9: (0.85, 82.5e6),
+        "linespace:" + FAITHFUL9: (1.1, 106.7e6 if holds else 130e6),
+        # view 0 only: the equal-resolution comparison and the search
+        "grid:res=512": (0.5 if holds else 1.0, 600e6, V0),
+        "octree:depth=9,leaf=8": (0.7, 20e6, V0),
+        "ntree:N=8,d=3": (0.85, 10e6, V0),
+        "linespace:N=8,d=3": (1.1 if holds else 1.3, 12e6, V0),
+        "grid:res=64": (0.6, 2e6, V0),
+    }
+    dragon = {
+        "embree": (4.0, 70e6),
+        "grid:res=256": (0.8, 400e6),
+        "octree:depth=9,leaf=8": (1.0, 400e6),
+        "ntree:N=7,d=4": (1.0, 800e6),
+        "linespace:N=7,d=4": (1.25 if holds else 0.9, 900e6),
+        "ntree:N=7,d=4,leaf=10,dense=1": (0.9, 820e6),
+        "linespace:N=7,d=4,leaf=10,dense=1": (1.1 if holds else 0.99, 925e6),
+    }
+    return {"bunny": bunny, "dragon": dragon}
+
+
+# Our inner nodes per (N, d), lean and faithful (the `shape` column).
+INNER = {("lean", 5, 4): 40, ("lean", 8, 3): 30, ("lean", 9, 3): 25,
+         ("faithful", 5, 4): 2500, ("faithful", 8, 3): 1700, ("faithful", 9, 3): 2000}
+
+
+def table2_spec(holds=True):
+    """A tiny Table 2: N=5,d=4; N=8,d=3; N=9,d=3, lean and faithful, on the bunny."""
+    if holds:  # N=9,d=3 best for both trees; the line space clearly faster everywhere
+        ntree = {"lean": (0.7, 0.8, 0.9), "faithful": (0.7, 0.8, 0.85)}
+        ls = {"lean": (0.8, 1.0, 1.2), "faithful": (0.8, 0.95, 1.1)}
+    else:  # N=5,d=4 best (outside the paper's N 6-10); the faithful line space best at N=8,d=3
+        ntree = {"lean": (1.0, 0.8, 0.9), "faithful": (1.0, 0.8, 0.9)}
+        ls = {"lean": (1.2, 1.0, 1.1), "faithful": (1.2, 1.5, 1.1)}
+    per = {"embree": (5.0, 4e6)}
+    for v, extra in (("lean", ""), ("faithful", ",leaf=10,dense=1")):
+        for i, (n, d) in enumerate(((5, 4), (8, 3), (9, 3))):
+            shape = "inner nodes=%d;leaves=100;primitive references=200;child records=300;levels of inner nodes=2" \
+                % INNER[(v, n, d)]
+            per["ntree:N=%d,d=%d%s" % (n, d, extra)] = (ntree[v][i], 10e6 * (i + 1), ("0", "1"), shape)
+            per["linespace:N=%d,d=%d%s" % (n, d, extra)] = (ls[v][i], 12e6 * (i + 1), ("0", "1"),
+                                                            shape + ";line spaces=%d" % INNER[(v, n, d)])
+    return {"bunny": per}
+
+
+def have_matplotlib():
+    return os.path.exists("/usr/bin/python3") and subprocess.run(
+        ["/usr/bin/python3", "-c", "import matplotlib"], capture_output=True).returncode == 0
+
+
+class Synthetic(unittest.TestCase):
+    def setUp(self):
+        self.dir = tempfile.mkdtemp(prefix="lsb_report_")
+
+    def tearDown(self):
+        shutil.rmtree(self.dir)
+
+    def path(self, *names):
+        return os.path.join(self.dir, *names)
+
+    def analysis(self, holds=True, rate="median", table2=True, **kw):
+        folders = [write_results(self.path("t1"), table1_spec(holds), "t1sha", **kw)]
+        if table2:
+            folders.append(write_results(self.path("t2"), table2_spec(holds), "t2sha", **kw))
+        sources = []
+        for f in folders:
+            src = report.Source(f, len(sources))
+            src.rows = lsbresults.read_rows(f)
+            sources.append(src)
+        paper = lsbresults.read_rows(os.path.join(SCRIPTS, "paper_tables.csv"))
+        return report.Analysis(sources, paper, rate)
+
+    @staticmethod
+    def entry(an, scene):
+        return next(e for e in an.t1 if e["scene"] == scene)
+
+    def verdict(self, an, key):
+        return next(v for v in report.verdicts(an) if v.key == key)
+
+
+class FrameTime(Synthetic):
+    def test_a_frame_time_by_hand(self):
+        an = self.analysis()
+        t = self.entry(an, "bunny")["ours"]["lean"]["time"]["linespace"]
+        # speed 1.2: view 0 1.125 ms / 1.2, view 1 2.25 ms / 1.2, averaged
+        self.assertAlmostEqual(t.seconds, (1.125e-3 / 1.2 + 2.25e-3 / 1.2) / 2)
+        self.assertAlmostEqual(t.seconds, 1.40625e-3)
+        self.assertEqual(t.views, ("0", "1"))
+        self.assertAlmostEqual(t.fastest, 1.40625e-3 / 1.02)  # every batch at its max rate
+        self.assertAlmostEqual(t.slowest, 1.40625e-3 / 0.98)
+
+    def test_untraceable_rays_are_not_timed(self):
+        run = lsbresults.StructureRun("ntree", "N=4,d=3", "mrays_per_s_median")
+        for r in structure_rows("bunny", "ntree:N=4,d=3", 1.0, 1e6, views=V0):
+            run.add(r)
+        # bounce1 has 600 rays of which 100 untraceable: 500 at 1 Mrays/s
+        self.assertAlmostEqual(run.frame_time().seconds, 1000 / 2e6 + 500 / 1e6 + 500 / 4e6)
+
+    def test_a_ratio_by_hand(self):
+        an = self.analysis()
+        r = self.entry(an, "bunny")["ours"]["lean"]["ratio"]["ntree"]  # T_ntree / T_LS
+        self.assertAlmostEqual(r.value, 1.2 / 0.9)
+        # the N-tree's fastest over the line space's slowest .. its slowest over their fastest
+        self.assertAlmostEqual(r.low, (1.2 / 0.9) * 0.98 / 1.02)
+        self.assertAlmostEqual(r.high, (1.2 / 0.9) * 1.02 / 0.98)
+        self.assertFalse(r.within_noise)
+        self.assertEqual(report.fmt_ratio(r), "1.33")
+        grid = self.entry(an, "bunny")["ours"]["lean"]["ratio"]["grid"]
+        self.assertAlmostEqual(grid.value, 1.2 / 1.0)
+
+    def test_the_rate_column(self):
+        median = self.entry(self.analysis(), "bunny")["ours"]["lean"]["time"]["linespace"].seconds
+        mean = self.entry(self.analysis(rate="mean"), "bunny")["ours"]["lean"]["time"]["linespace"].seconds
+        self.assertAlmostEqual(mean, median / 0.9)  # the synthetic mean is 0.9 x the median
+
+    def test_a_ratio_over_the_views_both_have(self):
+        an = self.analysis()
+        g = self.entry(an, "bunny")["group"]
+        # the N=8 line space has view 0 only: its ratio to the N=9 N-tree is over view 0
+        r = g.pair(g.runs["ntree:N=9,d=3"], g.runs["linespace:N=8,d=3"])
+        self.assertAlmostEqual(r.value, 1.1 / 0.9)
+
+
+class Noise(Synthetic):
+    def test_an_overlapping_spread_is_within_noise_and_a_clear_one_is_not(self):
+        an = self.analysis(holds=False)
+        close = self.entry(an, "bunny")["ours"]["lean"]["ratio"]["ntree"]  # 0.927 / 0.9 = 1.03
+        self.assertAlmostEqual(close.value, 0.927 / 0.9)
+        self.assertTrue(close.within_noise)
+        self.assertEqual(report.fmt_ratio(close), "1.03 (within noise)")
+        clear = self.entry(an, "bunny")["ours"]["faithful"]["ratio"]["ntree"]  # 1.1 / 0.85
+        self.assertFalse(clear.within_noise)
+        self.assertEqual(report.fmt_ratio(clear), "1.29")
+
+    def test_without_min_and_max_columns_there_is_no_noise_marking(self):
+        an = self.analysis(holds=False, columns=OLD_COLUMNS)
+        close = self.entry(an, "bunny")["ours"]["lean"]["ratio"]["ntree"]
+        self.assertIsNone(close.low)
+        self.assertFalse(close.within_noise)
+        self.assertEqual(report.fmt_ratio(close), "1.03")
+        self.assertFalse(an.has_spread)
+        # the mean (the only rate column) then gives the time: 0.9 x the synthetic median
+        t = self.entry(an, "bunny")["ours"]["lean"]["time"]["linespace"]
+        self.assertAlmostEqual(t.seconds, FRAME_AT_SPEED_1 / (0.9 * 0.927))
+        self.assertFalse(t.has_spread)
+
+
+class Tables(Synthetic):
+    def test_the_table1_group_and_the_table2_group_come_from_their_own_sweeps(self):
+        an = self.analysis()
+        self.assertEqual(self.entry(an, "bunny")["group"].source.name, "t1")
+        self.assertEqual(an.t2["group"].source.name, "t2")
+        self.assertEqual(sorted(g.name for g in an.groups), ["bunny [t1]", "bunny [t2]", "dragon"])
+
+    def test_table2_inner_nodes(self):
+        an = self.analysis()
+        rows = {(e["N"], e["d"]): e for e in an.t2["rows"]}
+        self.assertEqual(len(an.t2["rows"]), 11)  # every row of the paper's Table 2
+        # the paper's implied: (LS MB - N-tree MB) x 1e6 x 8 / (15 N^4)
+        self.assertAlmostEqual(rows[(5, 4)]["paper"]["inner"], (60.3 - 57.1) * 1e6 * 8 / (15 * 5 ** 4))
+        self.assertAlmostEqual(rows[(9, 3)]["paper"]["inner"], (106.7 - 82.5) * 1e6 * 8 / (15 * 9 ** 4))
+        for (n, d) in ((5, 4), (8, 3), (9, 3)):
+            self.assertEqual(rows[(n, d)]["lean"]["inner"], INNER[("lean", n, d)])
+            self.assertEqual(rows[(n, d)]["faithful"]["inner"], INNER[("faithful", n, d)])
+        self.assertIsNone(rows[(5, 3)]["lean"]["inner"])  # not measured
+        self.assertAlmostEqual(rows[(8, 3)]["lean"]["ratio"].value, 1.0 / 0.8)
+        md = "\n".join(report.table2_markdown(an))
+        self.assertIn("| 5, 4 | 2731 | 40 | 2500 | 1.11 | 1.14 | 1.14 | 57.1 | 10.0 | 10.0 | 60.3 | 12.0 | 12.0 |", md)
+        self.assertIn("| 9, 3 | 1967 | 25 | 2000 | 1.22 | 1.33 | 1.29 | 82.5 | 30.0 | 30.0 | 106.7 | 36.0 | 36.0 |", md)
+        self.assertIn("| 5, 3 | 427 | - | - | 1.03 | - | - |", md)
+
+    def test_table1_rows_lean_and_faithful(self):
+        an = self.analysis(holds=False)
+        md = "\n".join(report.table1_markdown(an))
+        self.assertIn("| bunny | paper (grid 128³, octree d 7, N 9, d 3) | 1.22 | 1.10 | 1.36 | 1.29 | 0.101 | 0.123 |"
+                      " 0.111 | 0.137 | - | 106.7 | 82.5 |", md)
+        # lean: T_ntree/T_LS 0.927/0.9 within noise; T_grid/T_LS 0.927/1.0; memory 18.8 / 2 MB; Embree 1.6875 / 5 ms
+        # lean: T_ntree/T_LS = 0.927/0.9 within noise, T_grid/T_LS 0.927/1.0, T_octree/T_LS 0.927/1.1; memory
+        # 18.8 / 2 MB; frame times 1.6875 ms / speed (Embree at 4)
+        self.assertIn("|  | ours, lean [t1] | 1.03 (within noise) | 0.93 | 0.84 | 9.40 | 0.00182 | 0.00187 | 0.00169 |"
+                      " 0.00153 | 0.000422 | 18.8 | 2.0 |", md)
+        # faithful: the octree (1.1) as fast as the line space (1.1): 1.00 within noise
+        self.assertIn("|  | ours, faithful [t1] | 1.29 | 1.10 | 1.00 (within noise) | 1.58 |", md)
+        self.assertIn("|  | ours, lean | 0.90 | 1.13 | 0.90 | 1.12 |", md)  # dragon, only in the Table 1 sweep
+        self.assertIn("| sponza | paper (grid 128³, octree d 10, N 10, d 3) |", md)
+        self.assertNotIn("ours, faithful |", md.split("| sphereflake |")[1])  # no faithful rows: no faithful line
+
+    def test_the_search_names_the_best_parameters(self):
+        an = self.analysis()
+        (bunny,) = [s for s in an.search if s["scene"] == "bunny"]
+        per = bunny["structures"]
+        self.assertEqual(report.search_params(per["grid"]["best"]), "res=128")
+        self.assertEqual(per["grid"]["match"], "yes")
+        self.assertEqual(report.search_params(per["octree"]["best"]), "depth=7")
+        self.assertEqual(report.search_params(per["ntree"]["best"]), "N=9,d=3")
+        an = self.analysis(holds=False)
+        per = [s for s in an.search if s["scene"] == "bunny"][0]["structures"]
+        self.assertEqual(report.search_params(per["linespace"]["best"]), "N=8,d=3")
+        self.assertEqual(per["linespace"]["match"], "no")
+        self.assertEqual(report.search_params(per["octree"]["best"]), "depth=7")
+
+    def test_equal_resolution(self):
+        an = self.analysis()
+        (e,) = an.eqres
+        self.assertEqual(e["scene"], "bunny")
+        self.assertAlmostEqual(e["time"]["grid 512³"].seconds, 1.125e-3 / 0.5)  # view 0 only
+        self.assertAlmostEqual(e["mem"]["N-tree N 8, d 3"], 10.0)
+
+
+class Verdicts(Synthetic):
+    def assertVerdict(self, an, key, status, *phrases):
+        v = self.verdict(an, key)
+        line = report.verdict_line(v)
+        self.assertEqual(v.status, status, line)
+        self.assertIn("**%s**" % status, line)
+        for p in phrases:
+            self.assertIn(p, line)
+        return line
+
+    def test_combine(self):
+        c = report.combine
+        self.assertEqual(c(True, True), report.HOLDS)
+        self.assertEqual(c(True, None), report.HOLDS)
+        self.assertEqual(c(None, True), report.HOLDS)
+        self.assertEqual(c(False, True), "holds only for the paper-faithful tree")
+        self.assertEqual(c(True, False), "does not hold")
+        self.assertEqual(c(False, None), "does not hold")
+        self.assertEqual(c(None, None), "not measured")
+
+    def test_a_beneficial_in_all_cases(self):
+        self.assertVerdict(self.analysis(), "a", "holds", "lean faster beyond noise on 5 of 5 measured (of 16) rows",
+                           "Paper: faster on all 16 rows (T_ntree/T_LS 1.03-1.48)")
+        line = self.assertVerdict(self.analysis(holds=False), "a", "holds only for the paper-faithful tree",
+                                  "faithful faster beyond noise on 5 of 5")
+        self.assertIn("lean: within noise on 1 of 5 (bunny 1.03); slower on 1 of 5 (dragon 0.90)", line)
+
+    def test_b_speed_up_over_the_ntree(self):
+        self.assertVerdict(self.analysis(), "b", "holds", "The line space is 1.17-1.39x faster",
+                           "lean bunny 1.33, dragon 1.25", "Paper: bunny 1.22, dragon 1.17")
+        line = self.assertVerdict(self.analysis(holds=False), "b", "does not hold")
+        self.assertIn("lean below 1.17 on bunny (1.03), dragon (0.90); faithful below 1.17 on dragon (1.10)", line)
+
+    def test_c_optimal_n_and_d(self):
+        line = self.assertVerdict(self.analysis(), "c", "holds", "bunny: N-tree N=9,d=3, line space N=9,d=3")
+        self.assertIn("we tried N 5, 8, 9 and d 3, 4", line)
+        line = self.assertVerdict(self.analysis(holds=False), "c", "does not hold")
+        self.assertIn("N-tree N=5,d=4 on Table 2 bunny", line)
+        self.assertIn("outside N 6-10, d 3-4", line)
+
+    def test_d_grid_and_octree(self):
+        line = self.assertVerdict(self.analysis(), "d", "holds", "dragon octree 0.00169 s, grid 0.00211 s")
+        self.assertIn("the paper's own Table 1 has the grid ahead of the octree on dragon (0.327 against 0.332 s)", line)
+        line = self.assertVerdict(self.analysis(holds=False), "d", "does not hold")
+        self.assertIn("lean on bunny: the grid is not faster than the octree (T_octree/T_grid 0.91)", line)
+
+    def test_e_memory_over_the_ntree(self):
+        self.assertVerdict(self.analysis(), "e", "holds", "+6-34 % memory", "lean bunny +25 %, dragon +12 %",
+                           "faithful bunny +29 %")
+        line = self.assertVerdict(self.analysis(holds=False), "e", "does not hold", "lean bunny +840 %")
+        self.assertIn("our lean tree stores only non-empty children: on bunny our N-tree is 2.0 MB against the "
+                      "paper's 82.5 MB and its line spaces add 16.8 MB against the paper's 24.2 MB", line)
+
+    def test_f_is_not_measured(self):
+        self.assertVerdict(self.analysis(), "f", "not measured", "not measured by these plans",
+                           "the largest N and d we ran are N 9 and d 4",
+                           "linespace:N=7,d=4,leaf=10,dense=1 on dragon, 925.0 MB")
+
+    def test_g_equal_resolution(self):
+        self.assertVerdict(self.analysis(), "g", "holds", "bunny N-tree 0.00132 s / 10.0 MB, grid 0.00225 s / 600.0 MB")
+        line = self.assertVerdict(self.analysis(holds=False), "g", "does not hold")
+        self.assertIn("bunny: the grid 512³ is faster (T_grid/T_ntree 0.85)", line)
+
+    def test_h_same_optimum(self):
+        self.assertVerdict(self.analysis(), "h", "holds", "lean: the same on 2 of 2")
+        line = self.assertVerdict(self.analysis(holds=False), "h", "does not hold")
+        self.assertIn("lean on bunny: N-tree best N=9,d=3, line space best N=8,d=3", line)
+        self.assertIn("faithful on Table 2 bunny: N-tree best N=5,d=4, line space best N=8,d=3", line)
+
+    def test_without_table2_rows_the_table2_parts_are_not_measured(self):
+        an = self.analysis(table2=False)
+        # Table 2 then comes from the Table 1 sweep's bunny, which has N=9,d=3 and N=8,d=3 (lean)
+        rows = {(e["N"], e["d"]): e for e in an.t2["rows"]}
+        self.assertIsNotNone(rows[(9, 3)]["lean"]["ratio"])
+        self.assertIsNone(rows[(5, 4)]["lean"]["ratio"])
+        self.assertVerdict(an, "a", "holds", "lean faster beyond noise on 4 of 4 measured (of 16) rows",
+                           "faithful faster beyond noise on 3 of 3 measured (of 16) rows")
+
+
+class Readme(Synthetic):
+    README = ("# project\n\nSome text.\r\n\n## Reproduction\n\n" + report.BEGIN + "\n(not yet measured)\n" + report.END
+              + "\n\n## After\n\ntrailing text without a final newline")
+
+    def run_report(self, *args):
+        return subprocess.run(["/usr/bin/python3", REPORT] + list(args), capture_output=True, text=True, cwd=self.dir)
+
+    def test_replace_readme_changes_only_the_block(self):
+        path = self.path("README.md")
+        with open(path, "w", newline="") as f:
+            f.write(self.README)
+        self.assertIsNone(report.replace_readme(path, "- one\n- two"))
+        with open(path, newline="") as f:
+            text = f.read()
+        head, tail = self.README.split(report.BEGIN)[0], self.README.split(report.END)[1]
+        self.assertTrue(text.startswith(head + report.BEGIN + "\n- one\n- two\n" + report.END))
+        self.assertTrue(text.endswith(report.END + tail))
+        self.assertEqual(text, head + report.BEGIN + "\n- one\n- two\n" + report.END + tail)
+
+    def test_replace_readme_refuses_without_markers(self):
+        path = self.path("README.md")
+        with open(path, "w") as f:
+            f.write("# no markers\n")
+        self.assertIn("lacks the markers", report.replace_readme(path, "x"))
+        with open(path) as f:
+            self.assertEqual(f.read(), "# no markers\n")
+
+    @unittest.skipUnless(have_matplotlib(), "scripts/report needs matplotlib for /usr/bin/python3")
+    def test_readme_from_the_command_line(self):
+        write_results(self.path("results", "t1"), table1_spec(False), "t1sha")
+        write_results(self.path("results", "t2"), table2_spec(False), "t2sha")
+        path = self.path("README.md")
+        with open(path, "w", newline="") as f:
+            f.write(self.README)
+        p = self.run_report("results/t1", "results/t2", "--out", self.path("out"), "--readme", path)
+        self.assertEqual(p.returncode, 0, p.stdout + p.stderr)
+        with open(path, newline="") as f:
+            text = f.read()
+        before, rest = text.split(report.BEGIN)
+        block, after = rest.split(report.END)
+        self.assertEqual(before, self.README.split(report.BEGIN)[0])
+        self.assertEqual(after, self.README.split(report.END)[1])
+        self.assertIn("From `results/t1/` (commit t1sha) and `results/t2/` (commit t2sha)", block)
+        lines = [line for line in block.splitlines() if line.startswith("- (")]
+        self.assertEqual([line[3] for line in lines], list("abcdefgh"))
+        self.assertIn("- (a) The line space is beneficial in all cases", block)
+        self.assertIn("**holds only for the paper-faithful tree**", block)
+        with open(self.path("out", "report.md")) as f:
+            md = f.read()
+        self.assertIn("## Reproduction of the paper's claims", md)
+        self.assertIn("1.03 (within noise)", md)
+        for png in ("paper_table1.png", "paper_table2.png", "frame_time.png", "table2_gain.png"):
+            self.assertTrue(os.path.getsize(self.path("out", png)) > 0, png)
+
+        # again: the block is replaced, not added to
+        p = self.run_report("results/t1", "results/t2", "--out", self.path("out"), "--readme", path)
+        self.assertEqual(p.returncode, 0, p.stdout + p.stderr)
+        with open(path, newline="") as f:
+            self.assertEqual(f.read(), text)
+
+    @unittest.skipUnless(have_matplotlib(), "scripts/report needs matplotlib for /usr/bin/python3")
+    def test_readme_without_markers_exits_2_and_writes_nothing(self):
+        write_results(self.path("results", "t1"), table1_spec(), "t1sha")
+        path = self.path("README.md")
+        with open(path, "w") as f:
+            f.write("# no markers\n")
+        p = self.run_report("results/t1", "--out", self.path("out"), "--readme", path)
+        self.assertEqual(p.returncode, 2, p.stdout + p.stderr)
+        self.assertIn("lacks the markers", p.stderr)
+        with open(path) as f:
+            self.assertEqual(f.read(), "# no markers\n")
+        self.assertFalse(os.path.exists(self.path("out", "report.md")))
+
+
+class OldResults(unittest.TestCase):
+    @unittest.skipUnless(have_matplotlib(), "scripts/report needs matplotlib for /usr/bin/python3")
+    def test_the_committed_256_results_still_report(self):
+        """results/paper-table1-256: view 0 only, no min/max or shape columns, no faithful tree."""
+        out = tempfile.mkdtemp(prefix="lsb_report_old_")
+        try:
+            p = subprocess.run(["/usr/bin/python3", REPORT, os.path.join(ROOT, "results", "paper-table1-256"), "--out",
+                                out], capture_output=True, text=True, cwd=ROOT)
+            self.assertEqual(p.returncode, 0, p.stdout + p.stderr)
+            with open(os.path.join(out, "report.md")) as f:
+                md = f.read()
+            self.assertIn("## The paper's Table 1 and ours", md)
+            self.assertIn("no noise marking", md)
+            self.assertNotIn("(within noise)", md)
+            self.assertIn("- (c) The optimal N is 6-10 and the optimal d 3-4: **not measured**", md)
+        finally:
+            shutil.rmtree(out)
+
+
+if __name__ == "__main__":
+    unittest.main()
