@@ -27,7 +27,7 @@ struct BatchHeaderV1 {
     std::uint64_t count, scene_hash;
     std::uint32_t view, resolution, payload_crc, header_crc;
 };
-static_assert(sizeof(BatchHeaderV1) == 48);
+static_assert(sizeof(BatchHeaderV1) == batch_header_bytes(1));
 
 std::uint32_t crc_of(const void* data, std::size_t bytes) {
     uLong crc = crc32(0L, Z_NULL, 0);

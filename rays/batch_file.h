@@ -66,6 +66,8 @@ struct BatchHeader {
 };
 static_assert(sizeof(BatchHeader) == 64);
 inline constexpr std::uint32_t kBatchVersion = 2;
+/// Bytes before the rays in a file of this version: 48 for version 1 (no RecordParams), 64 now.
+constexpr std::size_t batch_header_bytes(std::uint32_t version) { return version == 1 ? 48 : sizeof(BatchHeader); }
 
 /// How coherent a batch is, from its rays alone, in [0, 1]: the mean over consecutive groups of
 /// 8 rays in batch order of (the mean cosine between each ray's direction and the group's mean

@@ -56,28 +56,35 @@ extern "C" int LLVMFuzzerInitialize(int*, char***) {
 extern "C" std::size_t LLVMFuzzerCustomMutator(std::uint8_t* data, std::size_t size, std::size_t max_size,
                                                unsigned int seed) {
     size = LLVMFuzzerMutate(data, size, max_size);
-    constexpr std::size_t kHeader = sizeof(lsb::BatchHeader);
-    if (size < kHeader || seed % 8 == 0) return size;  // an eighth keep whatever checksums they have
+    if (size < 12 || seed % 8 == 0) return size;  // an eighth keep whatever checksums they have
+    // The version says how long the header is; the two checksums are its last 8 bytes.
+    std::uint32_t version;
+    std::memcpy(&version, data + 8, 4);
+    const std::size_t header_bytes = lsb::batch_header_bytes(version);
+    if (size < header_bytes) return size;
     if (seed % 8 != 1) {
-        const std::uint32_t payload = crc_of(data + kHeader, size - kHeader);
-        std::memcpy(data + offsetof(lsb::BatchHeader, payload_crc), &payload, 4);
+        const std::uint32_t payload = crc_of(data + header_bytes, size - header_bytes);
+        std::memcpy(data + header_bytes - 8, &payload, 4);
     }
-    const std::uint32_t header = crc_of(data, offsetof(lsb::BatchHeader, header_crc));
-    std::memcpy(data + offsetof(lsb::BatchHeader, header_crc), &header, 4);
+    const std::uint32_t header = crc_of(data, header_bytes - 4);
+    std::memcpy(data + header_bytes - 4, &header, 4);
     return size;
 }
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
     write_input(data, size);
     std::uint64_t header_count = 0;
+    std::size_t header_bytes = 0;
     try {
-        header_count = lsb::read_batch_header(temp_path).count;
+        const lsb::BatchHeader header = lsb::read_batch_header(temp_path);
+        header_count = header.count;
+        header_bytes = lsb::batch_header_bytes(header.version);
     } catch (const lsb::InputError&) {
         return 0;
     }
     try {
         const lsb::RayBatch batch = lsb::read_batch(temp_path);
-        if (batch.rays.size() != header_count || sizeof(lsb::BatchHeader) + header_count * sizeof(lsb::Ray) != size)
+        if (batch.rays.size() != header_count || header_bytes + header_count * sizeof(lsb::Ray) != size)
             lsb::fuzz::fail("fuzz_batch", "read_batch returned another ray count than the header and size say");
         // The same file checked against another scene must be refused, never read.
         lsb::read_batch(temp_path, batch.scene_hash ^ 1);

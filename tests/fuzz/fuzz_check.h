@@ -4,7 +4,9 @@
 /// reported here and turned into a crash so that libFuzzer keeps the input.
 #include <cstdio>
 #include <cstdlib>
+#include <stdexcept>
 
+#include "core/float_range.h"
 #include "core/scene.h"
 #include "io/indexed_mesh.h"
 
@@ -17,6 +19,8 @@ namespace lsb::fuzz {
 
 /// A mesh a reader accepted must be one Scene::finalize accepts too: whole triangles, indices
 /// in range, finite positions, at least one face (both readers refuse a file without faces).
+/// The one refusal left to finalize is the supported range (core/float_range.h), a property of
+/// the whole scene that the loader reports as InputError: allowed only when the box is outside.
 inline void check_accepted_mesh(const char* target, IndexedMesh mesh) {
     if (mesh.indices.empty() || mesh.indices.size() % 3 != 0) fail(target, "accepted a mesh without whole triangles");
     for (std::uint32_t i : mesh.indices)
@@ -27,6 +31,16 @@ inline void check_accepted_mesh(const char* target, IndexedMesh mesh) {
     scene.name = "fuzz";
     scene.vertices = std::move(mesh.vertices);
     scene.indices = std::move(mesh.indices);
+    Aabb used = Aabb::empty();
+    for (std::uint32_t i : scene.indices) used.extend(scene.vertices[i]);
+    if (!scene_box_in_range(used)) {
+        try {
+            scene.finalize();
+        } catch (const std::runtime_error&) {
+            return;
+        }
+        fail(target, "finalize accepted a scene outside the supported range");
+    }
     scene.finalize();  // throws (uncaught: a crash) only if the checks above missed something
 }
 

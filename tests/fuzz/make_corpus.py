@@ -83,9 +83,13 @@ put("fuzz_gzip", "stored.gz", gzip.compress(OBJ.encode(), compresslevel=0, mtime
 
 
 # Named .batch, not .rays: the repository ignores *.rays (recorded batches).
-def batch(kind, rays, scene_hash=0x1234ABCD5678EF90, view=0, resolution=2):
+# Version 2 (rays/batch_file.h): the 64-byte header with RecordParams; version 1: 48 bytes without.
+def batch(kind, rays, scene_hash=0x1234ABCD5678EF90, view=0, resolution=2, version=2, params=(3, 0, 0.0, 7)):
     payload = b"".join(struct.pack("<8f", *r) for r in rays)
-    head = struct.pack("<8sIIQQIII", b"LSBRAYS\0", 1, kind, len(rays), scene_hash, view, resolution, zlib.crc32(payload))
+    head = struct.pack("<8sIIQQII", b"LSBRAYS\0", version, kind, len(rays), scene_hash, view, resolution)
+    if version == 2:
+        head += struct.pack("<IIfI", *params)
+    head += struct.pack("<I", zlib.crc32(payload))
     return head + struct.pack("<I", zlib.crc32(head)) + payload
 
 
@@ -100,6 +104,8 @@ put("fuzz_batch", "primary.batch", batch(0, RAYS))
 put("fuzz_batch", "bounce3.batch", batch(3, RAYS[:2], view=2))
 put("fuzz_batch", "shadow.batch", batch(11, RAYS[1:3]))
 put("fuzz_batch", "empty.batch", batch(0, []))
+put("fuzz_batch", "ao.batch", batch(22, RAYS[1:3], params=(0, 4, 0.1, 1)))
+put("fuzz_batch", "v1_primary.batch", batch(0, RAYS, version=1))
 
 
 # fuzz_scene_trace: a scene file, optionally "\n#rays\n" and rays of 7 little-endian floats.
