@@ -63,17 +63,44 @@ std::string version_of(RTCDevice device) {
 
 class EmbreeAccel final : public Accel {
 public:
-    explicit EmbreeAccel(EmbreeMode mode) : mode_(mode) {}
+    EmbreeAccel(EmbreeMode mode, bool refit) : mode_(mode), refit_(refit) {}
     ~EmbreeAccel() override {
         if (scene_) rtcReleaseScene(scene_);
         if (device_) rtcReleaseDevice(device_);
     }
 
     std::string spec() const override {
-        return mode_ == EmbreeMode::single ? "embree" : "embree:mode=" + mode_name(mode_);
+        std::string s = mode_ == EmbreeMode::single ? "embree" : "embree:mode=" + mode_name(mode_);
+        if (refit_) s += mode_ == EmbreeMode::single ? ":refit=1" : ",refit=1";
+        return s;
+    }
+
+    bool updatable() const override { return refit_; }
+    void remove(std::span<const std::uint32_t> prims) override {
+        if (!refit_) Accel::remove(prims);  // refuses
+        // A refit moves the boxes: nothing to take out.
+    }
+    /// Refits the BVH to the scene's new positions (RTC_BUILD_QUALITY_REFIT geometry).
+    void insert(std::span<const std::uint32_t> prims) override {
+        if (!refit_) Accel::insert(prims);  // refuses
+        if (scene_data_->triangle_count() > 0) {
+            for (std::size_t i = 0; i < scene_data_->vertices.size(); ++i)
+                for (int a = 0; a < 3; ++a) padded_vertices_[3 * i + a] = scene_data_->vertices[i][a];
+            RTCGeometry g = rtcGetGeometry(scene_, ids_.triangle_geom);
+            rtcUpdateGeometryBuffer(g, RTC_BUFFER_TYPE_VERTEX, 0);
+            rtcCommitGeometry(g);
+        }
+        if (scene_data_->sphere_count() > 0) {
+            RTCGeometry g = rtcGetGeometry(scene_, sphere_geom_);
+            rtcUpdateGeometryBuffer(g, RTC_BUFFER_TYPE_VERTEX, 0);
+            rtcCommitGeometry(g);
+        }
+        rtcCommitScene(scene_);
+        if (rtcGetDeviceError(device_) != RTC_ERROR_NONE) throw std::runtime_error("embree: refit failed");
     }
 
     void build(const Scene& scene, const BuildOptions& options) override {
+        scene_data_ = &scene;
         // Pinned ISA and thread count so that runs are reproducible across machines.
         const std::uint64_t estimate = estimated_build_bytes(scene);
         if (options.memory_budget_bytes != 0 && estimate > options.memory_budget_bytes)
@@ -90,8 +117,8 @@ public:
         scene_ = rtcNewScene(device_);
         rtcSetSceneFlags(scene_, RTC_SCENE_FLAG_ROBUST);
         rtcSetSceneBuildQuality(scene_, RTC_BUILD_QUALITY_MEDIUM);
-        settings_ = fmt::format("isa={},quality=medium,flags=robust,threads={},version={}", isa, threads,
-                                version_of(device_));
+        settings_ = fmt::format("isa={},quality=medium,flags=robust,threads={},version={}{}", isa, threads,
+                                version_of(device_), refit_ ? ",geometry=refit" : "");
 
         if (scene.triangle_count() > 0) attach_triangles(scene);
         if (scene.sphere_count() > 0) attach_spheres(scene);
@@ -196,6 +223,7 @@ private:
                                    3 * sizeof(float), scene.vertices.size());
         rtcSetSharedGeometryBuffer(g, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3, indices, 0,
                                    3 * sizeof(std::uint32_t), count);
+        if (refit_) rtcSetGeometryBuildQuality(g, RTC_BUILD_QUALITY_REFIT);
         rtcCommitGeometry(g);
         ids_.triangle_geom = rtcAttachGeometry(scene_, g);
         rtcReleaseGeometry(g);
@@ -206,13 +234,17 @@ private:
         RTCGeometry g = rtcNewGeometry(device_, RTC_GEOMETRY_TYPE_SPHERE_POINT);
         rtcSetSharedGeometryBuffer(g, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT4, scene.spheres.data(), 0,
                                    sizeof(Sphere), scene.sphere_count());
+        if (refit_) rtcSetGeometryBuildQuality(g, RTC_BUILD_QUALITY_REFIT);
         rtcCommitGeometry(g);
-        rtcAttachGeometry(scene_, g);
+        sphere_geom_ = rtcAttachGeometry(scene_, g);
         rtcReleaseGeometry(g);
         ids_.sphere_base = scene.triangle_count();
     }
 
     EmbreeMode mode_;
+    bool refit_;
+    const Scene* scene_data_ = nullptr;
+    unsigned sphere_geom_ = RTC_INVALID_GEOMETRY_ID;
     RTCDevice device_ = nullptr;
     RTCScene scene_ = nullptr;
     mutable std::atomic<std::int64_t> device_bytes_{0};
@@ -226,6 +258,8 @@ private:
 
 std::string embree_isa() { return __builtin_cpu_supports("avx2") ? "avx2" : "sse4.2"; }
 
-std::unique_ptr<Accel> make_embree_accel(EmbreeMode mode) { return std::make_unique<EmbreeAccel>(mode); }
+std::unique_ptr<Accel> make_embree_accel(EmbreeMode mode, bool refit) {
+    return std::make_unique<EmbreeAccel>(mode, refit);
+}
 
 }  // namespace lsb

@@ -19,6 +19,8 @@ inline constexpr const char* kEmbreeModeNames[] = {"single", "packet4", "packet8
 /// The ISA Embree is pinned to on this machine: "avx2" when the CPU has it, else "sse4.2".
 std::string embree_isa();
 
-std::unique_ptr<Accel> make_embree_accel(EmbreeMode mode = EmbreeMode::single);
+/// refit: its geometry is built for refitting (RTC_BUILD_QUALITY_REFIT) and insert() refits it
+/// to the scene's moved primitives (`lsbench update`).
+std::unique_ptr<Accel> make_embree_accel(EmbreeMode mode = EmbreeMode::single, bool refit = false);
 
 }  // namespace lsb

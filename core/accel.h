@@ -4,6 +4,7 @@
 #include <cstdint>
 #include <memory>
 #include <span>
+#include <stdexcept>
 #include <string>
 #include <utility>
 #include <vector>
@@ -55,6 +56,9 @@ enum class Coherence : std::uint8_t { incoherent, coherent };
 struct BuildOptions {
     int threads = 0;                        ///< 0: all hardware threads
     std::uint64_t memory_budget_bytes = 0;  ///< 0: no budget check
+    /// A box the scene stays inside while an updatable structure is updated: its root box
+    /// covers this box as well as the scene's bounds (empty: the bounds alone).
+    Aabb room = Aabb::empty();
 };
 
 class Accel {
@@ -85,6 +89,13 @@ public:
     /// True for a structure that answers any-hit queries approximately and refuses closest hit
     /// (the harness never asks it one; verify reports its error instead of mismatches).
     virtual bool approximate() const { return false; }
+
+    /// Structures that follow moving primitives instead of a rebuild (`lsbench update`):
+    /// remove() is called while the scene still holds the primitives' old geometry, insert()
+    /// once it holds the new one. Others throw std::logic_error.
+    virtual bool updatable() const { return false; }
+    virtual void remove(std::span<const std::uint32_t> /*prims*/) { throw std::logic_error(spec() + " does not update"); }
+    virtual void insert(std::span<const std::uint32_t> /*prims*/) { throw std::logic_error(spec() + " does not update"); }
     /// Counts that describe the built structure (inner nodes, leaves, ...), for `lsbench stats`.
     virtual std::vector<std::pair<std::string, std::uint64_t>> shape() const { return {}; }
     /// How the structure was built beyond its parameters, as "key=value,..." for the results'

@@ -59,6 +59,9 @@ public:
 
     const PrimBlock* data() const { return blocks_.data(); }
     std::uint64_t bytes() const { return blocks_.capacity() * sizeof(PrimBlock); }
+    /// Slot `slot` now holds `id` (kNoHit: nothing); the blocks grow to reach it. For the
+    /// structures that update their leaves in place.
+    void assign(const Scene& scene, std::uint64_t slot, std::uint32_t id);
 
 private:
     std::vector<PrimBlock> blocks_;

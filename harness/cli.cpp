@@ -98,6 +98,31 @@ void add_stats(CLI::App& app, lsb::StatsOptions& o) {
     c->add_option("--memory-budget", o.memory_budget_bytes, "refuse structures above this many bytes (0: half the RAM)");
 }
 
+void add_update(CLI::App& app, lsb::UpdateOptions& o) {
+    auto* c = app.add_subcommand(
+        "update",
+        "Move a band of the scene (the vertices nearest the middle of its longest axis) by 1 % of its diagonal and "
+        "back, step by step; update the structures in place and compare with rebuilding them and Embree. Exit 1 "
+        "when a ray mismatches Embree or an in-house structure differs from its rebuild");
+    c->add_option("--scene", o.scene, kSceneHelp)->required();
+    c->add_option("--rays", o.rays, "folder written by 'lsbench record' on the unmoved scene")->required();
+    c->add_option("--accel", o.accels,
+                  "structure that updates in place, repeatable: linespace:...,count=1, ntree:...,dense=1, "
+                  "embree:refit=1")
+        ->required();
+    c->add_option("--batch", o.batches, "batch name; default all present");
+    c->add_option("--move", o.move_fraction, "fraction of the primitives that move, (0, 1]")->capture_default_str();
+    c->add_option("--steps", o.steps, "update steps, 1..1000 (odd ones move the band, even ones move it back)")
+        ->capture_default_str();
+    c->add_option("--csv", o.csv, "append update rows to this CSV file (HARNESS.md, \"Update CSV\")");
+    c->add_option("--threads", o.threads, "threads of rebuilds and traces (0: all); updates run on one")
+        ->capture_default_str();
+    c->add_option("--repetitions", o.repetitions, "timed rounds after the last step")->capture_default_str();
+    c->add_option("--min-time", o.min_time_s, "minimum seconds per repetition")->capture_default_str();
+    c->add_option("--tolerance", o.relative_tolerance, "t tolerance relative to the scene diagonal")->capture_default_str();
+    c->add_option("--memory-budget", o.memory_budget_bytes, "refuse structures above this many bytes (0: half the RAM)");
+}
+
 void add_render(CLI::App& app, lsb::RenderOptions& o) {
     auto* c = app.add_subcommand("render", "Render a shaded image (or a cost heat map) of a scene view");
     c->add_option("--scene", o.scene, kSceneHelp)->required();
@@ -124,17 +149,19 @@ int lsbench_main(int argc, char** argv) {
     SweepOptions sweep;
     RenderOptions render;
     StatsOptions stats;
+    UpdateOptions update;
     add_record(app, record);
     add_verify(app, verify);
     add_bench(app, bench);
     add_sweep(app, sweep);
     add_render(app, render);
     add_stats(app, stats);
+    add_update(app, update);
     bool known = argc < 2 || argv[1][0] == '-';
     for (const CLI::App* sub : app.get_subcommands([](const CLI::App*) { return true; }))
         known |= argc > 1 && sub->get_name() == argv[1];
     if (!known) {
-        fmt::print(stderr, "lsbench: error: unknown command '{}' (accepted: record, verify, bench, sweep, render, stats)\n",
+        fmt::print(stderr, "lsbench: error: unknown command '{}' (accepted: record, verify, bench, sweep, render, stats, update)\n",
                    argv[1]);
         return 2;
     }
@@ -155,6 +182,7 @@ int lsbench_main(int argc, char** argv) {
         if (app.got_subcommand("sweep")) return run_sweep(sweep);
         if (app.got_subcommand("render")) return run_render(render);
         if (app.got_subcommand("stats")) return run_stats(stats);
+        if (app.got_subcommand("update")) return run_update(update);
     } catch (const InputError& e) {
         fmt::print(stderr, "lsbench: error: {}\n", e.what());
         return 2;

@@ -72,6 +72,24 @@ struct StatsOptions {
 /// Builds each structure and prints its build time, its memory by part and its shape.
 int run_stats(const StatsOptions& o);
 
+struct UpdateOptions {
+    std::string scene, rays, csv;
+    std::vector<std::string> accels;
+    std::vector<std::string> batches;
+    double move_fraction = 0.01;  ///< of the primitives, in (0, 1]
+    int steps = 4;
+    int threads = 0;
+    int repetitions = 5;
+    double min_time_s = 0.5;
+    float relative_tolerance = 1e-5f;
+    std::uint64_t memory_budget_bytes = 0;
+};
+/// Moves a band of the scene step by step, updates the structures in place, checks them
+/// against Embree and their own rebuild, and times update against rebuild (scene_motion.h).
+int run_update(const UpdateOptions& o);
+/// The columns of the update CSV (HARNESS.md, "Update CSV").
+std::string update_csv_header();
+
 struct RenderOptions {
     std::string scene, accel = "embree", out, heatmap;  ///< heatmap: "", "nodes" or "prims"
     int resolution = 512, view = 0, threads = 0;

@@ -60,6 +60,7 @@ NTreeAccelConfig ntree_config(const std::map<std::string, int>& p, bool with_lin
         c.mode = LineSpaceMode(p.at("mode"));
         c.table_resolution = p.at("M");
         c.approx_depth = p.at("approx");
+        c.counting = p.at("count") != 0;
     }
     return c;
 }
@@ -74,9 +75,10 @@ std::vector<StructureDef>& structures() {
                  0,
                  "single: rtcIntersect1 per ray; packetW: rtcIntersectW on W consecutive rays (the widths native to "
                  "the pinned ISA); stream: rtcIntersect1M on a chunk, told its coherence",
-                 false)},
+                 false),
+          {"refit", 0, 1, 0, "1: geometry built for refitting, refit by lsbench update", false}},
          "Embree 3 BVH, single-ray queries, or packets (the pinned ISA's widths) or streams",
-         [](auto& p) { return make_embree_accel(EmbreeMode(p.at("mode"))); }},
+         [](auto& p) { return make_embree_accel(EmbreeMode(p.at("mode")), p.at("refit") != 0); }},
         {"grid", {{"res", 0, kMaxGridRes, 0, "cells per axis, 0 = from the primitive count"}}, "uniform grid, 3D-DDA",
          [](auto& p) { return make_grid_accel(p.at("res")); }},
         {"octree",
@@ -105,6 +107,8 @@ std::vector<StructureDef>& structures() {
                  false),
           {"M", 0, kNTreeMaxN, 0, "mode=table: patches per face side, 2..N; 0 = the largest within 10 % of the tree",
            false},
+          {"count", 0, 1, 0,
+           "1: the counting line space (counters per shaft, a dense tree), updated in place by lsbench update", false},
           {"approx", 0, kNTreeMaxDepth, 0,
            "mode=paper: any-hit answered from the line-space bits from this depth on, no primitive test below "
            "(approximate shadows; closest hit refused); 0 = exact",

@@ -41,12 +41,7 @@ std::string cpu_model() {
     return "unknown";
 }
 
-std::string quote(const std::string& s) {
-    if (s.find_first_of(",\"\n") == std::string::npos) return s;
-    std::string out = "\"";
-    for (char c : s) out += c == '"' ? std::string("\"\"") : std::string(1, c);
-    return out + "\"";
-}
+std::string quote(const std::string& s) { return csv_quote(s); }
 
 template <class T>
 std::string opt(const std::optional<T>& v) {
@@ -119,24 +114,50 @@ std::vector<std::string> split_csv_line(const std::string& line) {
     return fields;
 }
 
-ResultsCsvWriter::ResultsCsvWriter(const std::string& path) : path_(path) {
-    file_ = std::fopen(path.c_str(), "a");
+std::string csv_quote(const std::string& s) {
+    if (s.find_first_of(",\"\n") == std::string::npos) return s;
+    std::string out = "\"";
+    for (char c : s) out += c == '"' ? std::string("\"\"") : std::string(1, c);
+    return out + "\"";
+}
+
+CsvAppender::CsvAppender(const std::string& path, const std::string& header) : path_(path) {
+    file_ = std::fopen(path.c_str(), "a+");
     if (!file_) throw InputError(fmt::format("cannot write CSV '{}': {}", path, std::strerror(errno)));
+    std::fseek(file_, 0, SEEK_END);
     if (std::ftell(file_) == 0) {
-        std::fputs((csv_header() + "\n").c_str(), file_);
+        std::fputs((header + "\n").c_str(), file_);
         std::fflush(file_);
+        return;
+    }
+    std::rewind(file_);
+    std::string first;
+    for (int c = std::fgetc(file_); c != EOF && c != '\n'; c = std::fgetc(file_)) first += char(c);
+    std::fseek(file_, 0, SEEK_END);
+    if (first != header) {
+        std::fclose(file_);
+        file_ = nullptr;
+        throw InputError(fmt::format("CSV '{}' has other columns (another command or lsbench version wrote it): "
+                                     "append to a new file",
+                                     path));
     }
 }
 
-ResultsCsvWriter::~ResultsCsvWriter() {
+CsvAppender::~CsvAppender() {
     if (file_) std::fclose(file_);
 }
 
-void ResultsCsvWriter::write(const ResultRow& row) {
-    const std::string line = csv_line(row) + "\n";
+void CsvAppender::append(const std::vector<std::string>& fields) {
+    std::string line;
+    for (std::size_t i = 0; i < fields.size(); ++i) line += (i ? "," : "") + fields[i];
+    line += "\n";
     if (std::fputs(line.c_str(), file_) < 0 || std::fflush(file_) != 0)
         throw InputError(fmt::format("cannot write CSV '{}': {}", path_, std::strerror(errno)));
     ::fsync(fileno(file_));
 }
+
+ResultsCsvWriter::ResultsCsvWriter(const std::string& path) : file_(path, csv_header()) {}
+
+void ResultsCsvWriter::write(const ResultRow& row) { file_.append({csv_line(row)}); }
 
 }  // namespace lsb

@@ -46,18 +46,34 @@ std::string csv_line(const ResultRow& row);
 /// Splits one CSV line (RFC 4180 quoting) into fields.
 std::vector<std::string> split_csv_line(const std::string& line);
 
-/// Appends rows to a CSV file, writing the header when the file is new or empty.
-class ResultsCsvWriter {
+/// One field, RFC 4180 quoted when it needs to be.
+std::string csv_quote(const std::string& s);
+
+/// Appends lines to a CSV file with the given header: writes the header when the file is new
+/// or empty and refuses (InputError) a file whose header differs. Every line is flushed and
+/// synced before append() returns, so an interrupted run loses no finished row.
+class CsvAppender {
 public:
-    explicit ResultsCsvWriter(const std::string& path);  ///< throws InputError if unwritable
-    ~ResultsCsvWriter();
-    ResultsCsvWriter(const ResultsCsvWriter&) = delete;
-    ResultsCsvWriter& operator=(const ResultsCsvWriter&) = delete;
-    void write(const ResultRow& row);  ///< appended, flushed and synced before it returns
+    CsvAppender(const std::string& path, const std::string& header);
+    ~CsvAppender();
+    CsvAppender(const CsvAppender&) = delete;
+    CsvAppender& operator=(const CsvAppender&) = delete;
+    /// Fields already quoted (csv_quote), joined by commas.
+    void append(const std::vector<std::string>& fields);
 
 private:
     std::FILE* file_ = nullptr;
     std::string path_;
+};
+
+/// Appends result rows to a CSV file (see CsvAppender).
+class ResultsCsvWriter {
+public:
+    explicit ResultsCsvWriter(const std::string& path);  ///< throws InputError if unwritable
+    void write(const ResultRow& row);
+
+private:
+    CsvAppender file_;
 };
 
 }  // namespace lsb

@@ -10,6 +10,7 @@
 #include "linespace/mask_atlas.h"
 #include "linespace/ntree_builder.h"
 #include "linespace/ntree_traversal.h"
+#include "linespace/ntree_update.h"
 #include "linespace/shaft_table.h"
 
 namespace lsb {
@@ -31,6 +32,7 @@ public:
         if (c.share_percent != 0) s += ",share=" + std::to_string(c.share_percent);
         if (c.mode != LineSpaceMode::kPaper) s += std::string(",mode=") + kLineSpaceModeNames[int(c.mode)];
         if (c.table_resolution != 0) s += ",M=" + std::to_string(c.table_resolution);
+        if (c.counting) s += ",count=1";
         if (c.approx_depth != 0) s += ",approx=" + std::to_string(c.approx_depth);
         return s;
     }
@@ -47,7 +49,8 @@ public:
         config.n = c.n;
         config.max_depth = c.max_depth;
         config.max_leaf_prims = c.max_leaf_prims;
-        config.dense = c.dense;
+        config.dense = c.dense || c.counting;  // in-place updates address every cell
+        config.room = options.room;
         const std::uint64_t budget = options.memory_budget_bytes;
         config.check_budget = paper ? line_space_budget_check(spec(), c.n, c.share_percent, budget)
                                     : ntree_budget(spec(), budget);
@@ -55,8 +58,12 @@ public:
         if (tree_.empty()) return;
         if (paper) {
             if (c.share_percent != 0) check_share_budget(tree_, c.share_percent, spec(), budget);
-            const MaskAtlas atlas(c.n);  // set-up data only (section 3.3): the lookups never read it
+            MaskAtlas atlas(c.n);  // set-up data only (section 3.3): the lookups never read it
             line_spaces_ = build_line_spaces(tree_, atlas, c.share_percent);
+            if (c.counting) {  // the updates need the atlas again: kept
+                counts_ = LineSpaceCounts(tree_, atlas);
+                atlas_ = std::move(atlas);
+            }
         } else if (table) {
             const int m = c.table_resolution ? c.table_resolution : shaft_table_resolution(c.n, tree_.bytes());
             const std::uint64_t needed = tree_.bytes() + shaft_table_bytes(c.n, m);
@@ -86,6 +93,10 @@ public:
         if (config_.with_linespace && config_.mode == LineSpaceMode::kPaper) {
             report.parts.emplace_back("line-space bits", line_spaces_.bytes());
             report.parts.emplace_back("line-space index", line_spaces_.index_bytes());
+            if (config_.counting) {
+                report.parts.emplace_back("line-space counters", counts_.bytes());
+                report.parts.emplace_back("mask atlas (kept for updates)", atlas_.bytes());
+            }
         } else if (config_.with_linespace) {
             report.parts.emplace_back("shaft table (M=" + std::to_string(table_.m) + ")", table_.bytes());
         }
@@ -94,6 +105,16 @@ public:
 
     CounterSupport counter_support() const override { return {true, true, config_.with_linespace}; }
     bool approximate() const override { return config_.approx_depth > 0; }
+
+    bool updatable() const override { return config_.counting || (!config_.with_linespace && config_.dense); }
+    void remove(std::span<const std::uint32_t> prims) override {
+        TreeUpdate u = update_target();
+        remove_primitives(u, prims);
+    }
+    void insert(std::span<const std::uint32_t> prims) override {
+        TreeUpdate u = update_target();
+        insert_primitives(u, prims);
+    }
 
     std::vector<std::pair<std::string, std::uint64_t>> shape() const override {
         std::uint64_t leaves = 0, refs = 0, max_depth = 0;
@@ -119,8 +140,17 @@ private:
         return v;
     }
 
+    TreeUpdate update_target() {
+        if (!updatable()) throw std::logic_error(spec() + " does not update");
+        TreeUpdate u{tree_, *scene_};
+        if (config_.counting) u.spaces = &line_spaces_, u.counts = &counts_, u.atlas = &atlas_;
+        return u;
+    }
+
     NTreeAccelConfig config_;
     const Scene* scene_ = nullptr;
+    LineSpaceCounts counts_;
+    MaskAtlas atlas_;
     NTree tree_;
     LineSpaces line_spaces_;
     ShaftTable table_;
@@ -142,6 +172,10 @@ std::unique_ptr<Accel> make_ntree_accel(const NTreeAccelConfig& c) {
     if (c.table_resolution > c.n)
         throw InputError("structure '" + name + "': M=" + std::to_string(c.table_resolution) +
                          " is above N=" + std::to_string(c.n) + " (patches per face side: 2..N)");
+    if (c.counting && !(c.with_linespace && c.mode == LineSpaceMode::kPaper && c.share_percent == 0))
+        throw InputError("structure '" + name + "': count=1 goes with mode=paper and share=0 (a line space per inner node)");
+    if (c.counting && c.approx_depth != 0)
+        throw InputError("structure '" + name + "': count=1 and approx do not go together");
     if (c.approx_depth != 0 && !(c.with_linespace && c.mode == LineSpaceMode::kPaper))
         throw InputError("structure '" + name + "': approx=" + std::to_string(c.approx_depth) + " goes with mode=paper");
     if (c.approx_depth > c.max_depth)

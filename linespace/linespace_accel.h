@@ -31,6 +31,7 @@ struct NTreeAccelConfig {
     int share_percent = 0;     ///< mode=paper only
     int table_resolution = 0;  ///< mode=table only: M, 0 = chosen from the tree's size
     int approx_depth = 0;      ///< mode=paper only: approximate any-hit from this depth (0: exact)
+    bool counting = false;     ///< mode=paper, share 0: counters per shaft, a dense tree, updates in place
 };
 
 /// Ranges as the registry checks them (std::invalid_argument otherwise); a key that does not

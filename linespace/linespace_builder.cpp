@@ -153,4 +153,50 @@ std::array<float, kNTreeMaxDepth + 1> trusted_ray_scales(const NTree& tree) {
     return scale;
 }
 
+LineSpaceCounts::LineSpaceCounts(const NTree& tree, const MaskAtlas& atlas)
+    : width_(tree.cells_per_node() <= 255 ? 1 : 2), shafts_(shaft_count(tree.n)) {
+    counts_.assign(tree.nodes.size() * std::size_t(shafts_) * std::size_t(width_), 0);
+    const std::uint32_t cells = tree.cells_per_node(), words = atlas.words_per_mask();
+    tbb::parallel_for(std::size_t(0), tree.nodes.size(), [&](std::size_t node) {
+        const OccupancyWord* occ = tree.occupancy_of(std::uint32_t(node));
+        for (std::uint32_t c = 0; c < cells; ++c) {
+            if (!NTree::is_occupied(occ, c)) continue;
+            const std::uint64_t* mask = atlas.mask(c);
+            for (std::uint32_t w = 0; w < words; ++w)
+                for (std::uint64_t bits = mask[w]; bits != 0; bits &= bits - 1)
+                    add((node * shafts_ + w * 64 + std::uint32_t(std::countr_zero(bits))) * std::size_t(width_), 1);
+        }
+    });
+}
+
+void LineSpaceCounts::add(std::size_t at, int delta) {
+    if (width_ == 1) {
+        counts_[at] = std::uint8_t(int(counts_[at]) + delta);
+        return;
+    }
+    const int v = int(counts_[at]) | int(counts_[at + 1]) << 8;
+    const int next = v + delta;
+    counts_[at] = std::uint8_t(next & 0xff);
+    counts_[at + 1] = std::uint8_t(next >> 8);
+}
+
+std::uint32_t LineSpaceCounts::count(std::uint32_t node, std::uint32_t shaft) const {
+    const std::size_t at = (std::size_t(node) * shafts_ + shaft) * std::size_t(width_);
+    return width_ == 1 ? counts_[at] : std::uint32_t(counts_[at]) | std::uint32_t(counts_[at + 1]) << 8;
+}
+
+void LineSpaceCounts::count_child(LineSpaces& spaces, const MaskAtlas& atlas, std::uint32_t node, std::uint32_t cell,
+                                  int delta) {
+    const std::uint64_t* mask = atlas.mask(cell);
+    std::uint64_t* bits = spaces.bits.data() + std::size_t(spaces.slot_of_node[node]) * spaces.words_per_node;
+    for (std::uint32_t w = 0; w < atlas.words_per_mask(); ++w)
+        for (std::uint64_t m = mask[w]; m != 0; m &= m - 1) {
+            const std::uint32_t shaft = w * 64 + std::uint32_t(std::countr_zero(m));
+            add((std::size_t(node) * shafts_ + shaft) * std::size_t(width_), delta);
+            const std::uint64_t bit = std::uint64_t(1) << (shaft & 63u);
+            if (count(node, shaft) > 0) bits[shaft >> 6] |= bit;
+            else bits[shaft >> 6] &= ~bit;
+        }
+}
+
 }  // namespace lsb

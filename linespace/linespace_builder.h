@@ -73,4 +73,28 @@ std::array<float, kNTreeMaxDepth + 1> trusted_ray_scales(const NTree& tree);
 /// Algorithm 2 for every inner node (share_percent = 0) or for the selected ones (see above).
 LineSpaces build_line_spaces(const NTree& tree, const MaskAtlas& atlas, int share_percent = 0);
 
+/// The counting line space (`linespace:...,count=1`, the paper's second future-work idea): per
+/// inner node and shaft, how many non-empty children the shaft's hull touches; a shaft is
+/// non-empty iff its count is > 0. A child that becomes empty or non-empty changes its node's
+/// counts by its atlas mask, and the bits the lookups read follow, without a rebuild.
+/// Counters have the smallest width that cannot overflow: 1 byte when N^3 <= 255, else 2.
+class LineSpaceCounts {
+public:
+    LineSpaceCounts() = default;
+    /// Counts of every inner node, from its occupied children (`spaces` must hold every one).
+    LineSpaceCounts(const NTree& tree, const MaskAtlas& atlas);
+
+    /// Child `cell` of inner node `node` became non-empty (delta +1) or empty (-1).
+    void count_child(LineSpaces& spaces, const MaskAtlas& atlas, std::uint32_t node, std::uint32_t cell, int delta);
+    std::uint32_t count(std::uint32_t node, std::uint32_t shaft) const;
+    int width() const { return width_; }
+    std::uint64_t bytes() const { return counts_.capacity(); }
+
+private:
+    void add(std::size_t at, int delta);
+    int width_ = 1;
+    std::uint32_t shafts_ = 0;
+    std::vector<std::uint8_t> counts_;  ///< node-major, width_ bytes per shaft
+};
+
 }  // namespace lsb

@@ -202,6 +202,13 @@ struct BudgetLedger {
 
 }  // namespace
 
+void child_cells_of(const Scene& scene, const NTreeNode& node, int n, float margin, std::uint32_t prim,
+                    std::vector<std::uint32_t>& out) {
+    out.clear();
+    const ChildPlanes planes(node, n, margin);
+    for_each_overlapped_child(scene, node, n, margin, planes, prim, [&](std::uint32_t cell) { out.push_back(cell); });
+}
+
 std::uint64_t NTreeSize::bytes() const {
     return inner_nodes * ntree_inner_node_bytes(n) + child_slots * sizeof(NTreeChild) + prim_ids * kBytesPerSlot;
 }
@@ -254,8 +261,11 @@ NTree build_ntree(const Scene& scene, const NTreeBuildConfig& config) {
     ledger.check(root.prims.empty() ? 0 : 1, 0, root.prims.size());
     if (root.prims.empty()) return tree;
 
-    const float margin = binning_margin(scene.bounds);
-    tree.root_box = ntree_root_box(scene.bounds);
+    Aabb covered = scene.bounds;
+    covered.extend(config.room);
+    const float margin = binning_margin(covered);
+    tree.margin = margin;
+    tree.root_box = ntree_root_box(covered);
     tree.root_max_abs = max_component(max(abs(tree.root_box.lo), abs(tree.root_box.hi)));
     tree.nodes.push_back(make_node(tree.root_box, n, 0));
     std::vector<PendingNode> level;

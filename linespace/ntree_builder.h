@@ -5,6 +5,7 @@
 #include <cstdint>
 #include <functional>
 #include <string>
+#include <vector>
 
 #include "core/scene.h"
 #include "linespace/ntree_node.h"
@@ -38,6 +39,7 @@ struct NTreeBuildConfig {
     /// Every inner node stores all N^3 child records, empty ones included, as a pointer-based
     /// N-tree does (the paper's); the walk then reads a cell's record to learn it is empty.
     bool dense = false;
+    Aabb room = Aabb::empty();      ///< the root box covers it too (BuildOptions::room)
     NTreeBudgetCheck check_budget;  ///< empty: no budget
 };
 
@@ -53,6 +55,11 @@ std::uint64_t ntree_inner_node_bytes(int n);
 /// extent, then enlarged by the binning margin on every side so that every point a float
 /// hit can be computed at lies strictly inside.
 Aabb ntree_root_box(const Aabb& scene_bounds);
+
+/// The child cells of `node` whose boxes, enlarged by `margin`, primitive `prim` overlaps, in
+/// cell order: the binning of build_ntree, for a tree updated in place (ntree_update.h).
+void child_cells_of(const Scene& scene, const NTreeNode& node, int n, float margin, std::uint32_t prim,
+                    std::vector<std::uint32_t>& out);
 
 /// Calls config.check_budget before the tree is allocated and level by level as it grows
 /// (binning stops early once the references alone exceed it).

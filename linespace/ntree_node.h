@@ -73,6 +73,7 @@ struct NTree {
     int max_depth = 0;                        ///< d: leaves are at depth <= d
     Aabb root_box;                            ///< padded scene bounds (empty for an empty tree)
     float root_max_abs = 0;                   ///< largest |coordinate| of the root box
+    float margin = 0;                         ///< binning margin the tree was built with
     std::vector<NTreeNode> nodes;             ///< inner nodes, root first
     std::vector<OccupancyWord> occupancy;     ///< occupancy_words per inner node
     std::uint32_t occupancy_words = 0;        ///< ceil(N^3 / 64)

@@ -1,6 +1,6 @@
 #pragma once
 // Reads a comparison CSV back as rows keyed by column name, for the tests of the commands
-// that write one (bench, sweep).
+// that write one (bench, sweep, update).
 #include <gtest/gtest.h>
 
 #include <filesystem>
@@ -15,12 +15,12 @@ namespace lsb::testing {
 
 using CsvRow = std::map<std::string, std::string>;
 
-/// Rows of a results CSV by column name; the header must be the writer's.
-inline std::vector<CsvRow> read_rows(const std::filesystem::path& path) {
+/// Rows of a CSV by column name; the header must be `header` (default: the results CSV's).
+inline std::vector<CsvRow> read_rows(const std::filesystem::path& path, const std::string& header = lsb::csv_header()) {
     std::ifstream in(path);
     std::string line;
     std::getline(in, line);
-    EXPECT_EQ(line, lsb::csv_header());
+    EXPECT_EQ(line, header);
     const std::vector<std::string> columns = lsb::split_csv_line(line);
     std::vector<CsvRow> rows;
     while (std::getline(in, line)) {

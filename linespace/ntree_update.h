@@ -1,0 +1,32 @@
+#pragma once
+/// A dense N-tree (every cell a record) and its counting line space updated in place when
+/// primitives move (`linespace:...,count=1`): remove() takes primitives out of the leaves their
+/// current geometry was binned into, insert() bins their new geometry into the tree as it is.
+/// A cell that becomes empty or non-empty updates its parent's counts and bits; the tree's
+/// shape is kept (no node is split or merged), so a leaf may grow past the split threshold.
+/// The result is exact like a build: the same binning, the same shared leaf test.
+#include <cstdint>
+#include <span>
+
+#include "core/scene.h"
+#include "linespace/linespace_builder.h"
+#include "linespace/mask_atlas.h"
+#include "linespace/ntree_node.h"
+
+namespace lsb {
+
+struct TreeUpdate {
+    NTree& tree;
+    const Scene& scene;
+    LineSpaces* spaces = nullptr;        ///< with counts and atlas: the counting line space
+    LineSpaceCounts* counts = nullptr;
+    const MaskAtlas* atlas = nullptr;
+};
+
+/// Takes the primitives out of the tree at the geometry the scene holds now.
+void remove_primitives(TreeUpdate& update, std::span<const std::uint32_t> prims);
+/// Puts the primitives into the tree at the geometry the scene holds now. Throws InputError
+/// when one lies outside the tree's root box (the structure must be built again).
+void insert_primitives(TreeUpdate& update, std::span<const std::uint32_t> prims);
+
+}  // namespace lsb
