@@ -1,6 +1,7 @@
 """The results CSVs of lsbench (HARNESS.md, "Comparison CSV"), read the same way by every script:
 the rows, the row key, batch kinds, ray-weighted rates, the time per frame with its spread over
-the repetitions (FrameTime, TimeRatio) and the `shape` column. Python 3 standard library only."""
+the repetitions (FrameTime, TimeRatio) and the `shape` column; and the columns of the update CSV
+(HARNESS.md, "Update CSV"). Python 3 standard library only."""
 import csv
 import math
 import os
@@ -16,6 +17,12 @@ NUMBERED_BATCH = re.compile(r"(bounce|diffuse)\d+")
 # The throughput columns over the repetitions: mrays_per_s is their mean (HARNESS.md).
 RATE_COLUMNS = {"mean": "mrays_per_s", "median": "mrays_per_s_median", "min": "mrays_per_s_min",
                 "max": "mrays_per_s_max"}
+# The columns `lsbench update --csv` writes (HARNESS.md, "Update CSV"), every one required: step
+# rows have `batch` empty, the throughput rows after the last step have a batch and no timings.
+UPDATE_COLUMNS = ("scene", "prims", "structure", "params", "accel_settings", "threads", "step", "move_fraction",
+                  "moved_prims", "batch", "rays", "remove_s", "insert_s", "update_s", "rebuild_s", "embree_rebuild_s",
+                  "mismatches", "ties", "rebuild_differences", "memory_bytes", "rebuilt_memory_bytes", "mrays_per_s",
+                  "rebuilt_mrays_per_s", "status", "git_sha", "cpu", "date")
 
 
 def results_path(path):
@@ -177,6 +184,7 @@ class StructureRun:
         self.batches = set()                  # (batch, view) of every row added
         self.batch_min = {}                   # (batch, view) -> the slowest repetition's Mrays/s, where the row has it
         self.batch_max = {}                   # (batch, view) -> the fastest repetition's Mrays/s, where the row has it
+        self.batch_errors = {}                # (batch, view) -> (false occlusions, false visibilities): approx=A rows
         self.memory_bytes = self.build_s = self.peak_rss_bytes = None
         self.shape = {}                       # the `shape` column (parse_shape), where the rows have it
         self.settings = ""                    # the `accel_settings` column
@@ -197,6 +205,9 @@ class StructureRun:
         low, high = number(row.get("mrays_per_s_min")), number(row.get("mrays_per_s_max"))
         if low and high:
             self.batch_min[batch], self.batch_max[batch] = low, high
+        occlusions, visibilities = number(row.get("false_occlusions")), number(row.get("false_visibilities"))
+        if occlusions is not None and visibilities is not None:
+            self.batch_errors[batch] = (occlusions, visibilities)
         self.shape = parse_shape(row.get("shape")) or self.shape
         self.settings = row.get("accel_settings") or self.settings
         if row.get("git_sha"):

@@ -423,7 +423,7 @@ class Readme(Synthetic):
         self.assertEqual(after, self.README.split(report.END)[1])
         self.assertIn("From `results/t1/` (commit t1sha) and `results/t2/` (commit t2sha)", block)
         lines = [line for line in block.splitlines() if line.startswith("- (")]
-        self.assertEqual([line[3] for line in lines], list("abcdefgh"))
+        self.assertEqual([line[3] for line in lines], list("abcdefghij"))  # (i), (j): the paper's future work
         self.assertIn("- (a) The line space is beneficial in all cases", block)
         self.assertIn("**holds only for the paper-faithful tree**", block)
         with open(self.path("out", "report.md")) as f:
