@@ -6,6 +6,7 @@
 #include "baselines/grid.h"
 #include "baselines/grid_accel.h"
 #include "baselines/grid_builder.h"
+#include "core/leaf_loop.h"
 #include "core/error.h"
 #include "tests/support/bit_exact.h"
 #include "tests/support/test_scenes.h"
@@ -106,6 +107,36 @@ TEST(Grid, MatchesBruteForceOnAFlatScene) {
 
 TEST(Grid, MatchesBruteForceOnASingleTriangle) {
     for (int res : kResolutions) check_grid(single_triangle(), res);
+}
+
+TEST(Grid, MailboxTestsAPrimitiveOncePerRay) {
+    // The mailbox of core/leaf_loop.h: a second meeting is reported as seen.
+    Mailbox box;
+    EXPECT_FALSE(box.seen(5));
+    EXPECT_TRUE(box.seen(5));
+    EXPECT_FALSE(box.seen(5 + 16));  // same slot, another primitive: evicts 5
+    EXPECT_FALSE(box.seen(5));
+
+    // A ray just above a large triangle, parallel to it, crosses a row of cells that all hold
+    // the triangle and never hits it: prim_tests counts the first meeting only.
+    Scene s;
+    add_triangle(s, Vec3(-1.0f, -1.0f, 0.0f), Vec3(3.0f, -1.0f, 0.0f), Vec3(-1.0f, 3.0f, 0.0f));
+    add_triangle(s, Vec3(0.0f, 0.0f, 1.0f), Vec3(0.1f, 0.0f, 1.0f), Vec3(0.0f, 0.1f, 1.0f));
+    s = finalized(std::move(s), "mailbox");
+    auto grid = make_grid_accel(8);
+    grid->build(s, BuildOptions{});
+    const std::vector<Ray> rays = {{Vec3(-0.99f, 0.05f, 0.01f), 0.0f, Vec3(1.0f, 0.0f, 0.0f), 2.5f}};
+    std::vector<Hit> hits(1);
+    TraceCounters closest;
+    grid->intersect(rays, hits, &closest);
+    EXPECT_FALSE(hits[0].found());
+    EXPECT_GE(closest.node_visits, 4u) << "the ray should cross several cells holding the triangle";
+    EXPECT_EQ(closest.prim_tests, 1u);
+    std::vector<std::uint8_t> occluded(1);
+    TraceCounters any;
+    grid->occluded(rays, occluded, &any);
+    EXPECT_EQ(occluded[0], 0);
+    EXPECT_EQ(any.prim_tests, 1u);
 }
 
 TEST(Grid, EmptySceneMissesEverything) {
