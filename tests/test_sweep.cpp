@@ -135,7 +135,7 @@ TEST(SweepPlan, RayFoldersNameSceneResolutionBouncesAndView) {
 }
 
 TEST(SweepPlan, ShippedPlansParse) {
-    for (const char* plan : {"paper-table1.csv", "paper-table2.csv", "ci.csv", "perf.csv"})
+    for (const char* plan : {"paper-table1.csv", "paper-table2.csv", "ci.csv", "perf.csv", "future-approx.csv"})
         EXPECT_NO_THROW(lsb::read_plan(std::string(LSB_SOURCE_DIR) + "/harness/plans/" + plan)) << plan;
 }
 
