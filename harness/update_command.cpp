@@ -110,9 +110,10 @@ int run_update(const UpdateOptions& o) {
         for (BatchKind kind : kinds) check_answerable(a, s.canonical(), kind);
     }
     const double moved = double(motion.prims.size()) / scene.prim_count();
-    fmt::print("update {}: {} of {} primitives ({:.2f} %) move by {:.4g} along {} and back, {} steps, {} threads\n",
+    const int threads = resolve_threads(o.threads);
+    fmt::print("update {}: {} of {} primitives ({:.2f} %) move by {:.4g} along {} and back, {} steps, {} thread{}\n",
                scene.name, motion.prims.size(), scene.prim_count(), 100.0 * moved, motion.offset, "xyz"[motion.axis],
-               o.steps, resolve_threads(o.threads));
+               o.steps, threads, threads == 1 ? "" : "s");
     std::fflush(stdout);
 
     auto write = [&](const UpdateRow& r) {
