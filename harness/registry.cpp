@@ -207,6 +207,16 @@ std::string accel_help() {
     return out;
 }
 
+std::vector<StructureInfo> structure_infos() {
+    std::vector<StructureInfo> out;
+    for (const auto& s : structures()) {
+        StructureInfo info{s.name, s.help, {}};
+        for (const auto& p : s.params) info.keys.push_back({p.key, p.accepted(), p.value_name(p.def), p.help});
+        out.push_back(std::move(info));
+    }
+    return out;
+}
+
 void replace_structure_factory(const std::string& name, AccelFactory factory) {
     for (auto& s : structures())
         if (s.name == name) {

@@ -4,6 +4,7 @@
 #include <map>
 #include <memory>
 #include <string>
+#include <vector>
 
 #include "core/accel.h"
 
@@ -20,6 +21,18 @@ AccelSpec parse_accel_spec(const std::string& text);
 std::unique_ptr<Accel> make_accel(const AccelSpec& spec);
 /// One line per structure with its keys and ranges, for --help and error messages.
 std::string accel_help();
+
+/// A key as the registry declares it: `accepted` as in messages ("N=2..16", "mode=paper|table"),
+/// its default's value name and its help. The registry is the one home of these facts; the
+/// README and HARNESS.md are checked against it (tests/test_registry.cpp).
+struct StructureKey {
+    std::string key, accepted, default_value, help;
+};
+struct StructureInfo {
+    std::string name, help;
+    std::vector<StructureKey> keys;  ///< declaration order
+};
+std::vector<StructureInfo> structure_infos();
 
 /// What makes a structure from its parameters (every key, defaults filled in).
 using AccelFactory = std::function<std::unique_ptr<Accel>(const std::map<std::string, int>&)>;
