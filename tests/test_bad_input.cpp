@@ -1,9 +1,9 @@
 // Every bad input, seen from the command line: lsbench exits with status 2 and
-// one error line that says what is wrong and where. The readers' own tests (test_io.cpp,
-// test_batch.cpp) cover these cases through the library; test_cli.cpp covers missing files,
-// unknown structures and keys, bad options, foreign, corrupt and truncated batches. This file
-// adds the rest at the CLI level: unreadable, empty, truncated, garbage and lying scene files,
-// batch headers that lie, structures over the memory budget, outputs that cannot be written.
+// one error line that says what is wrong and where. Bad scene files and scene arguments are
+// test_bad_scene_files.cpp's, by one rule; test_batch.cpp covers the batch reader through the
+// library; test_cli.cpp covers missing files, unknown structures and keys, bad options, foreign,
+// corrupt and truncated batches. This file adds the rest at the CLI level: batch headers that
+// lie, structures over the memory budget, outputs that cannot be written.
 #include <gtest/gtest.h>
 #include <sys/stat.h>
 #include <unistd.h>
@@ -26,35 +26,6 @@ namespace {
 namespace fs = std::filesystem;
 using namespace lsb::testing;
 
-/// A valid ASCII PLY: a quad and a triangle over five vertices.
-const std::string kPly =
-    "ply\nformat ascii 1.0\nelement vertex 5\nproperty float x\nproperty float y\nproperty float z\n"
-    "element face 2\nproperty list uchar int vertex_indices\nend_header\n"
-    "0 0 0\n1 0 0\n1 1 0\n0 1 0\n0.5 0.5 1\n4 0 1 2 3\n3 0 1 4\n";
-
-/// The same mesh as a binary little-endian PLY with float coordinates.
-std::string binary_ply(float first_x = 0.0f) {
-    std::string s =
-        "ply\nformat binary_little_endian 1.0\nelement vertex 5\nproperty float x\nproperty float y\n"
-        "property float z\nelement face 2\nproperty list uchar int vertex_indices\nend_header\n";
-    const float xyz[5][3] = {{first_x, 0, 0}, {1, 0, 0}, {1, 1, 0}, {0, 1, 0}, {0.5f, 0.5f, 1}};
-    s.append(reinterpret_cast<const char*>(xyz), sizeof xyz);
-    const std::int32_t quad[4] = {0, 1, 2, 3}, tri[3] = {0, 1, 4};
-    s += char(4);
-    s.append(reinterpret_cast<const char*>(quad), sizeof quad);
-    s += char(3);
-    s.append(reinterpret_cast<const char*>(tri), sizeof tri);
-    return s;
-}
-
-std::string replaced(std::string s, const std::string& from, const std::string& to) {
-    const auto at = s.find(from);
-    EXPECT_NE(at, std::string::npos) << from;
-    return at == std::string::npos ? s : s.replace(at, from.size(), to);
-}
-
-const std::string kObj = "v 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nf 1 2 3 4\n";
-
 struct BadInput : ::testing::Test {
     static inline std::unique_ptr<TempDir> temp;
     static inline fs::path dir;
@@ -63,24 +34,9 @@ struct BadInput : ::testing::Test {
         dir = temp->path();
         const CliResult r = lsbench("record --scene sphereflake:1 --out " + rays().string() + " --res 16 --bounces 1");
         ASSERT_EQ(r.status, 0) << r.err;
-        // The valid files really load: each bad variant below fails for its own defect.
-        for (const std::string& good : {write_file(dir / "good.ply", kPly), write_file(dir / "good_bin.ply", binary_ply()),
-                                         write_file(dir / "good.obj", kObj)}) {
-            const CliResult ok = lsbench("record --scene " + good + " --out " + (dir / "good_out").string() +
-                                         " --res 8 --bounces 0");
-            ASSERT_EQ(ok.status, 0) << good << ": " << ok.err;
-        }
     }
     static void TearDownTestSuite() { temp.reset(); }
     static fs::path rays() { return dir / "sf1"; }
-
-    /// Status 2 from `record --scene <file>`, the message naming the file and `needle`.
-    static void expect_scene_refused(const std::string& file, const std::string& needle) {
-        SCOPED_TRACE(file);
-        const CliResult r = lsbench("record --scene " + file + " --out " + (dir / "out").string() + " --res 8 --bounces 0");
-        expect_input_error(r, needle);
-        expect_input_error(r, file);
-    }
 
     /// A copy of the recorded folder whose primary batch is `bytes`.
     static fs::path batch_folder(const std::string& name, const std::string& bytes) {
@@ -109,87 +65,6 @@ struct BadInput : ::testing::Test {
         return bytes;
     }
 };
-
-// ---------------------------------------------------------------------------------------------
-// Scene files
-
-TEST_F(BadInput, UnreadableSceneFile) {
-    // A directory where the file should be: unreadable for anyone, root included.
-    fs::create_directories(dir / "folder.ply");
-    expect_scene_refused((dir / "folder.ply").string(), "is a directory");
-}
-
-TEST_F(BadInput, SceneFileWithoutReadPermission) {
-    const std::string file = write_file(dir / "locked.ply", kPly);
-    ::chmod(file.c_str(), 0);
-    if (::access(file.c_str(), R_OK) == 0)  // root reads it anyway
-        GTEST_SKIP() << "running as root: chmod 000 does not block reads (UnreadableSceneFile covers unreadable paths)";
-    expect_scene_refused(file, "cannot open");
-}
-
-TEST_F(BadInput, EmptySceneFiles) {
-    expect_scene_refused(write_file(dir / "empty.ply", ""), "not a PLY file");
-    expect_scene_refused(write_file(dir / "empty.obj", ""), "no faces");
-    expect_scene_refused(write_file(dir / "empty.ply.gz", ""), "gzip");
-    expect_scene_refused(write_file(dir / "empty_member.obj.gz", gzipped("")), "no faces");
-}
-
-TEST_F(BadInput, TruncatedSceneFiles) {
-    expect_scene_refused(write_file(dir / "cut.ply", kPly.substr(0, kPly.size() - 8)), "declares 2 face records");
-    expect_scene_refused(write_file(dir / "cut_record.ply", kPly.substr(0, kPly.size() - 3)), "ends inside face record 1");
-    const std::string bin = binary_ply();
-    expect_scene_refused(write_file(dir / "cut_bin.ply", bin.substr(0, bin.size() - 3)), "face");
-    expect_scene_refused(write_file(dir / "cut_header.ply", kPly.substr(0, 40)), "end_header");
-    const std::string gz = gzipped(kPly);
-    expect_scene_refused(write_file(dir / "cut.ply.gz", gz.substr(0, gz.size() / 2)), "truncated gzip");
-}
-
-TEST_F(BadInput, GarbageSceneFiles) {
-    expect_scene_refused(write_file(dir / "garbage.ply", random_bytes(4096, 1)), "not a PLY file");
-    expect_scene_refused(write_file(dir / "garbage_body.ply", replaced(kPly, "0 0 0\n1 0 0", "0 0 0\n\x01\xfe\x7f 0 0")),
-                         "is not a valid float");
-    expect_scene_refused(write_file(dir / "garbage.obj", random_bytes(4096, 2)), "garbage.obj");
-    expect_scene_refused(write_file(dir / "text.obj", "this is not an OBJ file\nat all\n"), "no faces");
-    expect_scene_refused(write_file(dir / "garbage.obj.gz", random_bytes(512, 3)), "not a gzip file");
-}
-
-TEST_F(BadInput, PlyHeadersLyingAboutCountsAndTypes) {
-    expect_scene_refused(write_file(dir / "more_vertices.ply", replaced(kPly, "vertex 5", "vertex 6")), "vertex");
-    expect_scene_refused(write_file(dir / "fewer_faces.ply", replaced(kPly, "face 2", "face 1")),
-                         "more data after the last element");
-    expect_scene_refused(write_file(dir / "absurd_faces.ply", replaced(kPly, "face 2", "face 3000000000")),
-                         "more than the");
-    expect_scene_refused(write_file(dir / "absurd_vertices_bin.ply", replaced(binary_ply(), "vertex 5", "vertex 4000000000")),
-                         "more than the");
-    // Binary data of floats declared as doubles: the records do not line up with the bytes.
-    const std::string doubles = replaced(replaced(replaced(binary_ply(), "float x", "double x"), "float y", "double y"),
-                                         "float z", "double z");
-    expect_scene_refused(write_file(dir / "doubles_declared.ply", doubles), "doubles_declared.ply");
-    expect_scene_refused(write_file(dir / "int_declared.ply", replaced(kPly, "float y", "int y")), "is not a valid int");
-    expect_scene_refused(write_file(dir / "unknown_type.ply", replaced(kPly, "float z", "float3 z")),
-                         "unknown property type");
-    expect_scene_refused(write_file(dir / "float_indices.ply", replaced(kPly, "uchar int", "uchar float")),
-                         "not a list of integers");
-}
-
-TEST_F(BadInput, FaceIndicesOutOfRange) {
-    expect_scene_refused(write_file(dir / "index.ply", replaced(kPly, "3 0 1 4", "3 0 1 5")), "uses vertex 5 of 5");
-    expect_scene_refused(write_file(dir / "negative.ply", replaced(kPly, "3 0 1 4", "3 0 -1 4")), "uses vertex -1");
-    expect_scene_refused(write_file(dir / "index.obj", replaced(kObj, "f 1 2 3 4", "f 1 2 3 5")), "uses vertex 5 of 4");
-    expect_scene_refused(write_file(dir / "relative.obj", replaced(kObj, "f 1 2 3 4", "f -1 -2 -5")), "uses vertex");
-}
-
-TEST_F(BadInput, NanAndInfCoordinates) {
-    expect_scene_refused(write_file(dir / "nan.ply", replaced(kPly, "0.5 0.5 1", "0.5 nan 1")), "NaN or infinite");
-    expect_scene_refused(write_file(dir / "inf.ply", replaced(kPly, "0.5 0.5 1", "0.5 inf 1")), "NaN or infinite");
-    expect_scene_refused(write_file(dir / "overflow.ply", replaced(kPly, "0.5 0.5 1", "0.5 1e39 1")),
-                         "'1e39' is not a valid float");
-    expect_scene_refused(write_file(dir / "nan_bin.ply", binary_ply(std::numeric_limits<float>::quiet_NaN())),
-                         "NaN or infinite");
-    expect_scene_refused(write_file(dir / "inf_bin.ply", binary_ply(-std::numeric_limits<float>::infinity())),
-                         "NaN or infinite");
-    expect_scene_refused(write_file(dir / "overflow.obj", replaced(kObj, "v 1 1 0", "v 1 1e39 0")), "NaN or infinite");
-}
 
 // ---------------------------------------------------------------------------------------------
 // Ray batch files

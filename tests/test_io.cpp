@@ -1,6 +1,6 @@
 // Scene loading: the bundled scenes as scenes/SOURCES.md describes them, the SPD sphereflake,
-// the PLY and OBJ readers on small files written here (valid and malformed), and the
-// manifest's camera views traced with Embree.
+// the PLY and OBJ readers on valid small files written here and on random corruptions, and the
+// manifest's camera views traced with Embree. Files refused by rule: test_bad_scene_files.cpp.
 #include <gtest/gtest.h>
 
 #include <chrono>
@@ -17,9 +17,11 @@
 
 #include "baselines/embree_accel.h"
 #include "core/error.h"
+#include "io/obj_reader.h"
 #include "io/scene_loader.h"
 #include "io/scene_manifest.h"
 #include "io/sphereflake.h"
+#include "tests/support/mesh_files.h"
 #include "tests/support/temp_files.h"
 
 namespace lsb {
@@ -30,14 +32,6 @@ using namespace lsb::testing;
 
 // ---------------------------------------------------------------------------------------------
 // Helpers
-
-template <class T>
-void append_binary(std::string& out, T value, bool big_endian = false) {
-    char bytes[sizeof(T)];
-    std::memcpy(bytes, &value, sizeof(T));
-    if (big_endian) std::reverse(bytes, bytes + sizeof(T));
-    out.append(bytes, sizeof(T));
-}
 
 /// load_scene must refuse the file with an InputError whose one-line message names it.
 void expect_input_error(const std::string& arg, const std::string& expected_part = "") {
@@ -301,41 +295,12 @@ TEST(Sphereflake, ViewsFrameTheSpheres) {
     }
 }
 
-TEST(Sphereflake, Level7IsAcceptedAndOthersAreRefused) {
+TEST(Sphereflake, Level7IsAccepted) {  // the levels refused: test_bad_scene_files.cpp
     EXPECT_EQ(load_scene("sphereflake:7").sphere_count(), 5380840u);
-    for (const char* bad : {"sphereflake:8", "sphereflake:-1", "sphereflake:", "sphereflake:x", "sphereflake:6x",
-                            "sphereflake:+3", "sphereflake:99999999999"})
-        expect_input_error(bad, "0 to 7");
 }
 
 // ---------------------------------------------------------------------------------------------
 // PLY
-
-const char* kAsciiPly =
-    "ply\n"
-    "format ascii 1.0\n"
-    "comment a quad and a triangle, with extra properties to skip\n"
-    "element vertex 5\n"
-    "property float x\n"
-    "property float nx\n"
-    "property float y\n"
-    "property float z\n"
-    "property uchar red\n"
-    "element face 2\n"
-    "property uchar flags\n"
-    "property list uchar int vertex_indices\n"
-    "element edge 1\n"
-    "property int vertex1\n"
-    "property list uchar float weights\n"
-    "end_header\n"
-    "0 9 0 0 255\n"
-    "1 9 0 0 0\n"
-    "1 9 1 0 7\n"
-    "0 9 1 0 1\n"
-    "0.5 9 0.5 1.25e0 3\n"
-    "7 4 0 1 2 3\n"
-    "0 3 0 1 4\n"
-    "0 2 0.5 0.25\n";
 
 void expect_quad_and_triangle(const Scene& scene) {
     ASSERT_EQ(scene.vertices.size(), 5u);
@@ -347,7 +312,7 @@ void expect_quad_and_triangle(const Scene& scene) {
 
 TEST(PlyReader, AsciiWithExtraPropertiesAndAQuad) {
     TempDir dir("lsb_test_io");
-    const Scene scene = load_scene(write_file(dir.file("tiny.ply"), kAsciiPly));
+    const Scene scene = load_scene(write_file(dir.file("tiny.ply"), kRichAsciiPly));
     expect_quad_and_triangle(scene);
     EXPECT_EQ(scene.name, "tiny");
     EXPECT_EQ(scene.views.size(), 3u);  // not in the manifest: default views and lights
@@ -357,122 +322,29 @@ TEST(PlyReader, AsciiWithExtraPropertiesAndAQuad) {
 TEST(PlyReader, AsciiWithCrLfLineEnds) {
     TempDir dir("lsb_test_io");
     std::string crlf;
-    for (const char* p = kAsciiPly; *p; ++p) {
+    for (const char* p = kRichAsciiPly; *p; ++p) {
         if (*p == '\n') crlf += '\r';
         crlf += *p;
     }
     expect_quad_and_triangle(load_scene(write_file(dir.file("crlf.ply"), crlf)));
 }
 
-std::string binary_ply(bool big_endian) {
-    std::string out = std::string("ply\nformat ") + (big_endian ? "binary_big_endian" : "binary_little_endian") +
-                      " 1.0\n"
-                      "element vertex 5\n"
-                      "property double x\n"
-                      "property short s\n"
-                      "property double y\n"
-                      "property list uchar float extra\n"
-                      "property double z\n"
-                      "property uint u\n"
-                      "element face 2\n"
-                      "property list uchar uint vertex_index\n"
-                      "property float quality\n"
-                      "end_header\n";
-    const double xyz[5][3] = {{0, 0, 0}, {1, 0, 0}, {1, 1, 0}, {0, 1, 0}, {0.5, 0.5, 1.25}};
-    for (const auto& v : xyz) {
-        append_binary<double>(out, v[0], big_endian);
-        append_binary<std::int16_t>(out, -3, big_endian);
-        append_binary<double>(out, v[1], big_endian);
-        append_binary<std::uint8_t>(out, 2, big_endian);
-        append_binary<float>(out, 1.5f, big_endian);
-        append_binary<float>(out, 2.5f, big_endian);
-        append_binary<double>(out, v[2], big_endian);
-        append_binary<std::uint32_t>(out, 0xdeadbeefu, big_endian);
-    }
-    append_binary<std::uint8_t>(out, 4, big_endian);
-    for (std::uint32_t i : {0u, 1u, 2u, 3u}) append_binary<std::uint32_t>(out, i, big_endian);
-    append_binary<float>(out, 0.5f, big_endian);
-    append_binary<std::uint8_t>(out, 3, big_endian);
-    for (std::uint32_t i : {0u, 1u, 4u}) append_binary<std::uint32_t>(out, i, big_endian);
-    append_binary<float>(out, 0.5f, big_endian);
-    return out;
-}
-
 TEST(PlyReader, BinaryLittleEndianWithDoublesListsAndVertexIndex) {
     TempDir dir("lsb_test_io");
-    expect_quad_and_triangle(load_scene(write_file(dir.file("le.ply"), binary_ply(false))));
+    expect_quad_and_triangle(load_scene(write_file(dir.file("le.ply"), rich_binary_ply(false))));
 }
 
 TEST(PlyReader, BinaryBigEndian) {
     TempDir dir("lsb_test_io");
-    expect_quad_and_triangle(load_scene(write_file(dir.file("be.ply"), binary_ply(true))));
+    expect_quad_and_triangle(load_scene(write_file(dir.file("be.ply"), rich_binary_ply(true))));
 }
 
 TEST(PlyReader, GzipCompressedThroughZlib) {
     TempDir dir("lsb_test_io");
-    const Scene ascii = load_scene(write_file(dir.file("tiny.ply.gz"), gzipped(kAsciiPly)));
+    const Scene ascii = load_scene(write_file(dir.file("tiny.ply.gz"), gzipped(kRichAsciiPly)));
     expect_quad_and_triangle(ascii);
     EXPECT_EQ(ascii.name, "tiny");
-    expect_quad_and_triangle(load_scene(write_file(dir.file("bin.PLY.GZ"), gzipped(binary_ply(false)))));
-}
-
-TEST(PlyReader, MalformedFilesAreInputErrorsNeverCrashes) {
-    TempDir dir("lsb_test_io");
-    const std::string good_binary = binary_ply(false);
-    const std::string header_end = "end_header\n";
-    const std::size_t body = good_binary.find(header_end) + header_end.size();
-    std::string ascii = kAsciiPly;
-    auto replaced = [&](const std::string& from, const std::string& to) {
-        std::string s = ascii;
-        s.replace(s.find(from), from.size(), to);
-        return s;
-    };
-    const std::string garbage = random_bytes(4096, 7);
-
-    const std::pair<std::string, std::string> cases[] = {
-        {"empty.ply", ""},
-        {"truncated_binary.ply", good_binary.substr(0, body + 50)},
-        {"truncated_binary_tail.ply", good_binary.substr(0, good_binary.size() - 4)},
-        {"binary_trailing_bytes.ply", good_binary + "xyz"},
-        {"binary_more_vertices_than_data.ply", [&] {
-             std::string s = good_binary;
-             s.replace(s.find("element vertex 5"), 16, "element vertex 6");
-             return s;
-         }()},
-        {"more_vertices_than_data.ply", replaced("element vertex 5", "element vertex 6")},
-        {"huge_vertex_count.ply", replaced("element vertex 5", "element vertex 18446744073709551615")},
-        {"huge_face_count_binary.ply", [&] {
-             std::string s = good_binary;
-             s.replace(s.find("element face 2"), 14, "element face 4000000000");
-             return s;
-         }()},
-        {"count_overflow.ply", replaced("element vertex 5", "element vertex 99999999999999999999999")},
-        {"unknown_type.ply", replaced("property uchar red", "property uchar24 red")},
-        {"face_index_out_of_range.ply", replaced("0 3 0 1 4", "0 3 0 1 5")},
-        {"negative_face_index.ply", replaced("0 3 0 1 4", "0 3 0 -1 4")},
-        {"nan_coordinate.ply", replaced("0.5 9 0.5 1.25e0 3", "0.5 9 nan 1.25e0 3")},
-        {"inf_coordinate.ply", replaced("0.5 9 0.5 1.25e0 3", "0.5 9 1e39 1.25e0 3")},
-        {"not_a_number.ply", replaced("0.5 9 0.5 1.25e0 3", "0.5 9 0.5z 1.25e0 3")},
-        {"uchar_out_of_range.ply", replaced("0.5 9 0.5 1.25e0 3", "0.5 9 0.5 1.25e0 300")},
-        {"two_corner_face.ply", replaced("0 3 0 1 4", "0 2 0 1 4")},
-        {"trailing_data.ply", ascii + "1 2 3\n"},
-        {"no_end_header.ply", "ply\nformat ascii 1.0\nelement vertex 1\nproperty float x\n"},
-        {"no_format.ply", "ply\nelement vertex 0\nend_header\n"},
-        {"no_faces.ply", "ply\nformat ascii 1.0\nelement vertex 1\nproperty float x\nproperty float y\n"
-                         "property float z\nend_header\n0 0 0\n"},
-        {"no_z.ply", replaced("property float z\n", "")},
-        {"list_coordinate.ply", replaced("property float x\n", "property list uchar float x\n")},
-        {"float_indices.ply", replaced("property list uchar int vertex_indices", "property list uchar float vertex_indices")},
-        {"float_list_count.ply", replaced("property list uchar int vertex_indices", "property list float int vertex_indices")},
-        {"unknown_format.ply", replaced("format ascii 1.0", "format binary_middle_endian 1.0")},
-        {"unknown_keyword.ply", replaced("comment", "commentary")},
-        {"garbage.ply", garbage},
-        {"ply_then_garbage.ply", "ply\n" + garbage},
-    };
-    for (const auto& [name, bytes] : cases) {
-        SCOPED_TRACE(name);
-        expect_input_error(write_file(dir.file(name), bytes));
-    }
+    expect_quad_and_triangle(load_scene(write_file(dir.file("bin.PLY.GZ"), gzipped(rich_binary_ply(false)))));
 }
 
 /// Loading must succeed or throw InputError; anything else (a crash, another exception) fails.
@@ -488,7 +360,7 @@ void expect_loads_or_input_error(const std::string& path) {
 TEST(PlyReader, RandomCorruptionsAreInputErrorsNeverCrashes) {
     TempDir dir("lsb_test_io");
     std::mt19937 rng(17);
-    const std::string originals[] = {kAsciiPly, binary_ply(false)};
+    const std::string originals[] = {kRichAsciiPly, rich_binary_ply(false)};
     for (int trial = 0; trial < 400; ++trial) {
         std::string bytes = originals[trial % 2];
         switch (rng() % 3) {
@@ -500,33 +372,11 @@ TEST(PlyReader, RandomCorruptionsAreInputErrorsNeverCrashes) {
     }
 }
 
-TEST(GzipFile, CorruptOrTruncatedGzipIsAnInputError) {
+TEST(GzipFile, ConcatenatedMembersAreOneStream) {
     TempDir dir("lsb_test_io");
-    const std::string garbage = random_bytes(2048, 11);
-    expect_input_error(write_file(dir.file("garbage.ply.gz"), garbage), "gzip");
-    expect_input_error(write_file(dir.file("magic_then_garbage.ply.gz"), "\x1f\x8b" + garbage));
-    const std::string good = gzipped(kAsciiPly);
-    expect_input_error(write_file(dir.file("truncated.ply.gz"), good.substr(0, good.size() / 2)), "truncated");
-    std::string flipped = good;
-    flipped[flipped.size() - 6] ^= 0x55;  // the CRC-32 trailer
-    expect_input_error(write_file(dir.file("bad_crc.ply.gz"), flipped));
-    expect_input_error(write_file(dir.file("trailing.ply.gz"), good + "junk"), "trailing");
-    expect_input_error(write_file(dir.file("empty.obj.gz"), ""));
-    // Concatenated gzip members are one valid stream.
-    const std::string half1 = gzipped(std::string(kAsciiPly).substr(0, 100));
-    const std::string half2 = gzipped(std::string(kAsciiPly).substr(100));
+    const std::string half1 = gzipped(std::string(kRichAsciiPly).substr(0, 100));
+    const std::string half2 = gzipped(std::string(kRichAsciiPly).substr(100));
     expect_quad_and_triangle(load_scene(write_file(dir.file("members.ply.gz"), half1 + half2)));
-}
-
-TEST(SceneArgument, MissingFilesAndUnknownFormsAreInputErrors) {
-    TempDir dir("lsb_test_io");
-    expect_input_error(dir.file("missing.ply"), "no such file");
-    expect_input_error(dir.file("missing.obj.gz"), "no such file");
-    fs::create_directories(dir.file("folder.obj"));
-    expect_input_error(dir.file("folder.obj"), "directory");
-    expect_input_error(write_file(dir.file("mesh.stl"), "solid"), ".obj.gz");
-    expect_input_error("bunnyy", ".ply.gz");
-    expect_input_error("", "sphereflake:L");
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -556,24 +406,24 @@ TEST(ObjReader, LongExponentsWithinNineDigitsStillLoad) {
     EXPECT_EQ(scene.vertices[3], Vec3(0, 0, 1));  // underflows to 0, as tinyobjloader reads it
 }
 
-TEST(ObjReader, MalformedFilesAreInputErrors) {
-    TempDir dir("lsb_test_io");
-    const std::string garbage = random_bytes(4096, 13);
-    const std::pair<std::string, std::string> cases[] = {
-        {"empty.obj", ""},
-        {"no_faces.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\n"},
-        {"index_out_of_range.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 4\n"},
-        {"relative_index_out_of_range.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 -4\n"},
-        {"zero_index.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 0 1 2\n"},
-        // tinyobjloader overflows an int on this exponent (UBSan, tests/fuzz) or reads it as 0.
-        {"overlong_exponent.obj", "v 0 0 0\nv 1 0 0\nv 0 1e2147483648 0\nf 1 2 3\n"},
-        {"overlong_exponent_vn.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nvn 0 0 1.E-00009999999999\nf 1 2 3\n"},
-        {"garbage.obj", garbage},
-    };
-    for (const auto& [name, bytes] : cases) {
-        SCOPED_TRACE(name);
-        expect_input_error(write_file(dir.file(name), bytes));
-    }
+// The number forms refused: test_bad_scene_files.cpp.
+TEST(ObjReader, EveryValidNumberFormStillLoads) {
+    const IndexedMesh mesh = read_obj(
+        "v -0 +1. .5\n"
+        "v 1e0 0 0   # a comment\n"
+        "\tv 0 1E-2 0 1.0\n"                     // w
+        "v 0 0 1 0.5 0.5 0.5\r\n"               // vertex colours
+        "v 0 0 2e-999\n"                         // underflows to 0, as tinyobjloader reads it
+        "vt 0.5 nan\n"                            // not a position: lsbench ignores it
+        "f 1 2 3\n"
+        "f 1/1 2/1 3/1\n"
+        "f 1//1 2//1 4//1\n"
+        "f -1 -2 -3 +1\n",
+        "good.obj");
+    EXPECT_EQ(mesh.vertices.size(), 5u);
+    EXPECT_EQ(mesh.triangle_count(), 5u);
+    EXPECT_EQ(mesh.vertices[0], Vec3(0, 1, 0.5f));
+    EXPECT_EQ(mesh.vertices[4], Vec3(0, 0, 0));
 }
 
 }  // namespace
