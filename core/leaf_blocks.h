@@ -62,6 +62,10 @@ public:
     /// Slot `slot` now holds `id` (kNoHit: nothing); the blocks grow to reach it. For the
     /// structures that update their leaves in place.
     void assign(const Scene& scene, std::uint64_t slot, std::uint32_t id);
+    /// Gives back the capacity assign() grew beyond a quarter over the blocks in use.
+    void trim() {
+        if (4 * blocks_.capacity() > 5 * blocks_.size()) blocks_.shrink_to_fit();
+    }
 
 private:
     std::vector<PrimBlock> blocks_;

@@ -199,4 +199,24 @@ void LineSpaceCounts::count_child(LineSpaces& spaces, const MaskAtlas& atlas, st
         }
 }
 
+void LineSpaceCounts::add_node(LineSpaces& spaces) {
+    spaces.slot_of_node.push_back(spaces.stored());
+    spaces.bits.resize(spaces.bits.size() + spaces.words_per_node, 0);
+    counts_.resize(counts_.size() + std::size_t(shafts_) * std::size_t(width_), 0);
+}
+
+void LineSpaceCounts::clear_node(LineSpaces& spaces, std::uint32_t node) {
+    std::fill_n(spaces.bits.begin() + std::size_t(spaces.slot_of_node[node]) * spaces.words_per_node,
+                spaces.words_per_node, std::uint64_t(0));
+    std::fill_n(counts_.begin() + std::size_t(node) * shafts_ * std::size_t(width_), std::size_t(shafts_) * width_,
+                std::uint8_t(0));
+}
+
+void LineSpaceCounts::trim(LineSpaces& spaces) {
+    auto trim = [](auto& v) {
+        if (4 * v.capacity() > 5 * v.size()) v.shrink_to_fit();
+    };
+    trim(spaces.bits), trim(spaces.slot_of_node), trim(counts_);
+}
+
 }  // namespace lsb

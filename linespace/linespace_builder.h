@@ -87,6 +87,12 @@ public:
     /// Child `cell` of inner node `node` became non-empty (delta +1) or empty (-1).
     void count_child(LineSpaces& spaces, const MaskAtlas& atlas, std::uint32_t node, std::uint32_t cell, int delta);
     std::uint32_t count(std::uint32_t node, std::uint32_t shaft) const;
+    /// A new inner node appended to the tree (an update's split): zero counts and bits.
+    void add_node(LineSpaces& spaces);
+    /// Inner node `node` reused for another cell: its counts and bits back to zero.
+    void clear_node(LineSpaces& spaces, std::uint32_t node);
+    /// Gives back the capacity the counts and bits grew beyond a quarter over their size.
+    void trim(LineSpaces& spaces);
     int width() const { return width_; }
     std::uint64_t bytes() const { return counts_.capacity(); }
 

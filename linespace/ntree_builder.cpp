@@ -251,6 +251,7 @@ NTree build_ntree(const Scene& scene, const NTreeBuildConfig& config) {
     tree.n = n;
     tree.dense = config.dense;
     tree.max_depth = config.max_depth;
+    tree.max_leaf_prims = config.max_leaf_prims;
     tree.occupancy_words = (tree.cells_per_node() + 63) / 64;
     const BudgetLedger ledger{config};
 

@@ -43,6 +43,18 @@ struct NTreeNode {
     std::uint32_t depth = 0;        ///< 0 for the root
 };
 
+/// An inner node over `box` at `depth`, its first child slot still to be set.
+inline NTreeNode make_ntree_node(const Aabb& box, int n, std::uint32_t depth) {
+    NTreeNode node;
+    node.lo = box.lo;
+    node.hi = box.hi;
+    const Vec3 ext = box.hi - box.lo;
+    node.cell = ext / float(n);
+    node.inv_cell = Vec3(float(n) / ext.x, float(n) / ext.y, float(n) / ext.z);
+    node.depth = depth;
+    return node;
+}
+
 /// Child cell (x, y, z) of a node, x fastest: the order of occupancy bits, child slots and
 /// atlas masks.
 constexpr std::uint32_t cell_index(int n, int x, int y, int z) {
@@ -71,6 +83,7 @@ struct NTree {
     int n = 0;                                ///< children per axis
     bool dense = false;                       ///< every inner node has all N^3 child records
     int max_depth = 0;                        ///< d: leaves are at depth <= d
+    std::uint32_t max_leaf_prims = 0;         ///< the split threshold it was built with
     Aabb root_box;                            ///< padded scene bounds (empty for an empty tree)
     float root_max_abs = 0;                   ///< largest |coordinate| of the root box
     float margin = 0;                         ///< binning margin the tree was built with

@@ -1,12 +1,21 @@
 #include "linespace/ntree_update.h"
 
+#include <algorithm>
+#include <bit>
 #include <stdexcept>
 #include <vector>
 
 #include "core/error.h"
+#include "linespace/ntree_builder.h"
 
 namespace lsb {
 namespace {
+
+/// A child record of an inner node, by node and cell.
+struct CellRef {
+    std::uint32_t node, cell, depth;  ///< depth of `node`
+    bool operator==(const CellRef& o) const { return node == o.node && cell == o.cell; }
+};
 
 NTreeChild& record(NTree& tree, std::uint32_t node, std::uint32_t cell) {
     return tree.children[tree.nodes[node].first_child + cell];
@@ -24,10 +33,20 @@ void changed(TreeUpdate& u, std::uint32_t node, std::uint32_t cell, bool occupie
     if (u.counts) u.counts->count_child(*u.spaces, *u.atlas, node, cell, occupied ? 1 : -1);
 }
 
-bool leaf_is_empty(const NTree& tree, const NTreeChild& leaf) {
-    for (std::uint64_t s = leaf.first; s < std::uint64_t(leaf.first) + leaf.count; ++s)
-        if (tree.prim_ids[s] != kNoHit) return false;
-    return true;
+bool is_leaf(const NTreeChild& c) { return c.count != 0 && c.count != kInnerChild; }
+
+std::uint32_t live_count(const NTree& tree, const NTreeChild& leaf) {
+    std::uint32_t live = 0;
+    for (std::uint64_t s = leaf.first; s < std::uint64_t(leaf.first) + leaf.count; ++s) live += tree.prim_ids[s] != kNoHit;
+    return live;
+}
+
+/// Calls visit(cell) for every non-empty child cell of `node`, in cell order.
+template <class Visit>
+void for_each_occupied(const NTree& tree, std::uint32_t node, Visit visit) {
+    const OccupancyWord* occ = tree.occupancy_of(node);
+    for (std::uint32_t w = 0; w < tree.occupancy_words; ++w)
+        for (std::uint64_t bits = occ[w].bits; bits != 0; bits &= bits - 1) visit(w * 64 + std::uint32_t(std::countr_zero(bits)));
 }
 
 bool node_is_empty(const NTree& tree, std::uint32_t node) {
@@ -43,60 +62,298 @@ void set_slot(TreeUpdate& u, std::uint64_t slot, std::uint32_t id) {
     u.tree.leaf_blocks.assign(u.scene, slot, id);
 }
 
-void remove_from(TreeUpdate& u, std::uint32_t node, std::uint32_t prim, std::vector<std::uint32_t>& cells) {
+/// Appends a leaf holding `ids` and `spare` empty slots after them (room to grow); returns its
+/// record. The slots a moved leaf leaves behind are no leaf's: compact() drops them.
+NTreeChild append_leaf_slots(TreeUpdate& u, const std::vector<std::uint32_t>& ids, std::uint32_t spare) {
     NTree& t = u.tree;
-    child_cells_of(u.scene, t.nodes[node], t.n, t.margin, prim, cells);
-    const std::vector<std::uint32_t> here = cells;  // the recursion reuses `cells`
-    for (const std::uint32_t cell : here) {
-        const NTreeChild child = record(t, node, cell);
-        if (child.count == 0) continue;
-        if (child.count == kInnerChild) {
-            remove_from(u, child.first, prim, cells);
-            if (node_is_empty(t, child.first)) {  // left in the node array, unreachable
-                record(t, node, cell) = {0, 0};
-                changed(u, node, cell, false);
-            }
-            continue;
-        }
-        for (std::uint64_t s = child.first; s < std::uint64_t(child.first) + child.count; ++s)
-            if (t.prim_ids[s] == prim) set_slot(u, s, kNoHit);
-        if (leaf_is_empty(t, child)) {
-            record(t, node, cell) = {0, 0};
-            changed(u, node, cell, false);
-        }
+    const std::uint64_t count = ids.size() + spare;
+    pad_to_blocks(t.prim_ids);
+    const std::uint64_t first = leaf_start(t.prim_ids.size(), count);
+    for (std::uint64_t k = 0; k < count; ++k) set_slot(u, first + k, k < ids.size() ? ids[k] : kNoHit);
+    if (first + count > 0xffffffffull) throw InputError("N-tree update: more primitive ids than 32-bit indices address");
+    return {std::uint32_t(first), std::uint32_t(count)};
+}
+
+std::vector<std::uint32_t> live_ids(const NTree& tree, const NTreeChild& leaf) {
+    std::vector<std::uint32_t> ids;
+    for (std::uint64_t s = leaf.first; s < std::uint64_t(leaf.first) + leaf.count; ++s)
+        if (tree.prim_ids[s] != kNoHit) ids.push_back(tree.prim_ids[s]);
+    return ids;
+}
+
+// ---------------------------------------------------------------------------------------------
+// Removal, and inner nodes merged back into leaves
+
+/// (cell, primitive) for every child cell of `node` that a primitive's geometry overlaps (the
+/// build's binning), sorted: the primitives of one cell together, in id order.
+std::vector<std::pair<std::uint32_t, std::uint32_t>> bin_by_cell(const TreeUpdate& u, std::uint32_t node,
+                                                                 std::span<const std::uint32_t> prims) {
+    std::vector<std::pair<std::uint32_t, std::uint32_t>> pairs;
+    std::vector<std::uint32_t> cells;
+    for (const std::uint32_t prim : prims) {
+        child_cells_of(u.scene, u.tree.nodes[node], u.tree.n, u.tree.margin, prim, cells);
+        for (const std::uint32_t cell : cells) pairs.emplace_back(cell, prim);
+    }
+    std::sort(pairs.begin(), pairs.end());
+    return pairs;
+}
+
+/// Calls visit(cell, prims) once per cell of the sorted pairs, with that cell's primitives.
+template <class Visit>
+void for_each_cell(const std::vector<std::pair<std::uint32_t, std::uint32_t>>& pairs, Visit visit) {
+    std::vector<std::uint32_t> group;
+    for (std::size_t i = 0; i < pairs.size();) {
+        const std::uint32_t cell = pairs[i].first;
+        group.clear();
+        for (; i < pairs.size() && pairs[i].first == cell; ++i) group.push_back(pairs[i].second);
+        visit(cell, std::span<const std::uint32_t>(group));
     }
 }
 
-void insert_into(TreeUpdate& u, std::uint32_t node, std::uint32_t prim, std::vector<std::uint32_t>& cells) {
+/// Takes `prims` out of the subtree of `node`, all at once as a build bins them: each leaf is
+/// read once however many of them it holds.
+void remove_below(TreeUpdate& u, std::uint32_t node, std::span<const std::uint32_t> prims,
+                  std::vector<CellRef>& inner_touched) {
     NTree& t = u.tree;
-    child_cells_of(u.scene, t.nodes[node], t.n, t.margin, prim, cells);
-    const std::vector<std::uint32_t> here = cells;
-    for (const std::uint32_t cell : here) {
+    for_each_cell(bin_by_cell(u, node, prims), [&](std::uint32_t cell, std::span<const std::uint32_t> here) {
+        const NTreeChild child = record(t, node, cell);
+        if (child.count == 0) return;
+        if (child.count == kInnerChild) {
+            remove_below(u, child.first, here, inner_touched);
+            if (node_is_empty(t, child.first)) {  // unreachable now: free for a later split
+                record(t, node, cell) = {0, 0};
+                changed(u, node, cell, false);
+            } else {
+                inner_touched.push_back({node, cell, t.nodes[node].depth});
+            }
+            return;
+        }
+        for (std::uint64_t s = child.first; s < std::uint64_t(child.first) + child.count; ++s)
+            if (t.prim_ids[s] != kNoHit && std::binary_search(here.begin(), here.end(), t.prim_ids[s]))
+                set_slot(u, s, kNoHit);
+        if (live_count(t, child) == 0) {  // its slots are holes already
+            record(t, node, cell) = {0, 0};
+            changed(u, node, cell, false);
+        }
+    });
+}
+
+/// The distinct primitives below inner node `node`, or false when there are more than `limit`
+/// slots' worth (the walk stops there).
+bool gather_subtree(const NTree& t, std::uint32_t node, std::size_t limit, std::vector<std::uint32_t>& ids) {
+    bool within = true;
+    for_each_occupied(t, node, [&](std::uint32_t cell) {
+        const NTreeChild c = t.children[t.nodes[node].first_child + cell];
+        if (!within) return;
+        if (c.count == kInnerChild) {
+            within = gather_subtree(t, c.first, limit, ids);
+            return;
+        }
+        for (std::uint64_t s = c.first; s < std::uint64_t(c.first) + c.count; ++s)
+            if (t.prim_ids[s] != kNoHit) ids.push_back(t.prim_ids[s]);
+        within = ids.size() <= limit;
+    });
+    return within;
+}
+
+/// Clears the subtree of inner node `node`, no longer reached: empty records, no occupancy,
+/// zero counts and bits, so that unreachable nodes hold nothing until a split reuses them.
+void release_subtree(TreeUpdate& u, std::uint32_t node) {
+    NTree& t = u.tree;
+    for_each_occupied(t, node, [&](std::uint32_t cell) {
+        NTreeChild& c = t.children[t.nodes[node].first_child + cell];
+        if (c.count == kInnerChild) release_subtree(u, c.first);
+        c = {0, 0};
+    });
+    std::fill_n(t.occupancy.begin() + std::size_t(node) * t.occupancy_words, t.occupancy_words, OccupancyWord{});
+    if (u.counts) u.counts->clear_node(*u.spaces, node);
+}
+
+/// The build's rule, undone: an inner child that holds no more than the split threshold of
+/// distinct primitives becomes a leaf of them. Its subtree is left unreachable, for reuse.
+void merge_if_small(TreeUpdate& u, const CellRef& at) {
+    NTree& t = u.tree;
+    const NTreeChild child = record(t, at.node, at.cell);
+    if (child.count != kInnerChild) return;
+    std::vector<std::uint32_t> ids;
+    // Slots overcount primitives that span cells; past this many do not sort to find out.
+    const std::size_t limit = std::max<std::size_t>(8 * std::size_t(t.max_leaf_prims), 1024);
+    if (!gather_subtree(t, child.first, limit, ids)) return;
+    std::sort(ids.begin(), ids.end());
+    ids.erase(std::unique(ids.begin(), ids.end()), ids.end());
+    if (ids.size() > t.max_leaf_prims || ids.empty()) return;
+    release_subtree(u, child.first);
+    record(t, at.node, at.cell) = append_leaf_slots(u, ids, 0);
+}
+
+// ---------------------------------------------------------------------------------------------
+// Insertion, and leaves split into inner nodes
+
+/// Puts `prims` into the subtree of `node`, all at once: each leaf takes its new primitives into
+/// the holes removals left, or moves once to the end with a quarter more room.
+void insert_below(TreeUpdate& u, std::uint32_t node, std::span<const std::uint32_t> prims,
+                  std::vector<CellRef>& leaves_touched) {
+    NTree& t = u.tree;
+    for_each_cell(bin_by_cell(u, node, prims), [&](std::uint32_t cell, std::span<const std::uint32_t> here) {
         const NTreeChild child = record(t, node, cell);
         if (child.count == kInnerChild) {
-            insert_into(u, child.first, prim, cells);
-            continue;
+            insert_below(u, child.first, here, leaves_touched);
+            return;
         }
-        if (child.count == 0) {  // a new leaf of one primitive
-            pad_to_blocks(t.prim_ids);
-            const std::uint64_t first = leaf_start(t.prim_ids.size(), 1);
-            set_slot(u, first, prim);
-            record(t, node, cell) = {std::uint32_t(first), 1};
+        leaves_touched.push_back({node, cell, t.nodes[node].depth});
+        if (child.count == 0) {  // a new leaf
+            record(t, node, cell) = append_leaf_slots(u, {here.begin(), here.end()}, 0);
             changed(u, node, cell, true);
-            continue;
+            return;
         }
-        bool placed = false;  // a hole a removal left, else the leaf moves to the end, compacted
-        for (std::uint64_t s = child.first; s < std::uint64_t(child.first) + child.count && !placed; ++s)
-            if (t.prim_ids[s] == kNoHit) set_slot(u, s, prim), placed = true;
-        if (placed) continue;
-        std::vector<std::uint32_t> ids(t.prim_ids.begin() + child.first, t.prim_ids.begin() + child.first + child.count);
-        ids.push_back(prim);
-        pad_to_blocks(t.prim_ids);
-        const std::uint64_t first = leaf_start(t.prim_ids.size(), ids.size());
-        for (std::uint64_t s = child.first; s < std::uint64_t(child.first) + child.count; ++s) set_slot(u, s, kNoHit);
-        for (std::size_t k = 0; k < ids.size(); ++k) set_slot(u, first + k, ids[k]);
-        record(t, node, cell) = {std::uint32_t(first), std::uint32_t(ids.size())};
+        std::size_t k = 0;
+        for (std::uint64_t s = child.first; s < std::uint64_t(child.first) + child.count && k < here.size(); ++s)
+            if (t.prim_ids[s] == kNoHit) set_slot(u, s, here[k++]);
+        if (k == here.size()) return;
+        std::vector<std::uint32_t> ids = live_ids(t, child);
+        ids.insert(ids.end(), here.begin() + std::ptrdiff_t(k), here.end());
+        record(t, node, cell) = append_leaf_slots(u, ids, std::uint32_t(ids.size() / 4));
+    });
+}
+
+/// A fresh inner node over `box`, at `depth`: a node no record reaches any more, cleared, or a
+/// new one. Its children are empty records, its occupancy and line space zero.
+std::uint32_t new_inner_node(TreeUpdate& u, std::vector<std::uint32_t>& free_nodes, const Aabb& box,
+                             std::uint32_t depth) {
+    NTree& t = u.tree;
+    NTreeNode fresh = make_ntree_node(box, t.n, depth);
+    std::uint32_t node;
+    if (!free_nodes.empty()) {
+        node = free_nodes.back();
+        free_nodes.pop_back();
+        fresh.first_child = t.nodes[node].first_child;
+        t.nodes[node] = fresh;
+        std::fill_n(t.children.begin() + fresh.first_child, t.cells_per_node(), NTreeChild{0, 0});
+        std::fill_n(t.occupancy.begin() + std::size_t(node) * t.occupancy_words, t.occupancy_words, OccupancyWord{});
+        if (u.counts) u.counts->clear_node(*u.spaces, node);
+        return node;
     }
+    node = std::uint32_t(t.nodes.size());
+    fresh.first_child = std::uint32_t(t.children.size());
+    t.nodes.push_back(fresh);
+    t.children.resize(t.children.size() + t.cells_per_node(), NTreeChild{0, 0});
+    t.occupancy.resize(t.occupancy.size() + t.occupancy_words, OccupancyWord{});
+    if (u.counts) u.counts->add_node(*u.spaces);
+    if (t.children.size() > 0xffffffffull) throw InputError("N-tree update: more child slots than 32-bit indices address");
+    return node;
+}
+
+/// The inner nodes no record reaches: the root's subtree is what the tree is.
+std::vector<std::uint32_t> unreachable_nodes(const NTree& t) {
+    std::vector<char> reached(t.nodes.size(), 0);
+    std::vector<std::uint32_t> stack = {0};
+    while (!stack.empty()) {
+        const std::uint32_t node = stack.back();
+        stack.pop_back();
+        reached[node] = 1;
+        for_each_occupied(t, node, [&](std::uint32_t cell) {
+            const NTreeChild c = t.children[t.nodes[node].first_child + cell];
+            if (c.count == kInnerChild) stack.push_back(c.first);
+        });
+    }
+    std::vector<std::uint32_t> out;
+    for (std::uint32_t node = std::uint32_t(t.nodes.size()); node-- > 1;)
+        if (!reached[node]) out.push_back(node);
+    return out;
+}
+
+/// The build's split rule for child `cell` of a node at `depth` holding `count` primitives.
+bool splits(const NTree& t, const Aabb& box, std::uint32_t depth, std::size_t count) {
+    return int(depth) + 1 < t.max_depth && count > t.max_leaf_prims &&
+           min_component(box.extent()) / float(t.n) >= 2.0f * t.margin;
+}
+
+/// Leaf `at` split into an inner node whose children bin its primitives as a build does,
+/// recursively while they are over the threshold.
+void split(TreeUpdate& u, std::vector<std::uint32_t>& free_nodes, const CellRef& at) {
+    NTree& t = u.tree;
+    const NTreeChild leaf = record(t, at.node, at.cell);
+    const std::uint32_t n = std::uint32_t(t.n), c = at.cell;
+    const Aabb box = child_box(t.nodes[at.node], t.n, int(c % n), int(c / n % n), int(c / (n * n)));
+    const std::vector<std::uint32_t> ids = live_ids(t, leaf);
+    const std::uint32_t node = new_inner_node(u, free_nodes, box, at.depth + 1);
+    record(t, at.node, at.cell) = {node, kInnerChild};  // still non-empty: the parent's counts stay
+
+    std::vector<std::vector<std::uint32_t>> binned(t.cells_per_node());
+    std::vector<std::uint32_t> cells;
+    for (const std::uint32_t prim : ids) {
+        child_cells_of(u.scene, t.nodes[node], t.n, t.margin, prim, cells);
+        for (const std::uint32_t cell : cells) binned[cell].push_back(prim);
+    }
+    for (std::uint32_t cell = 0; cell < t.cells_per_node(); ++cell) {
+        if (binned[cell].empty()) continue;
+        record(t, node, cell) = append_leaf_slots(u, binned[cell], 0);
+        changed(u, node, cell, true);
+        const Aabb child = child_box(t.nodes[node], t.n, int(cell % n), int(cell / n % n), int(cell / (n * n)));
+        if (splits(t, child, at.depth + 1, binned[cell].size())) split(u, free_nodes, {node, cell, at.depth + 1});
+    }
+}
+
+void split_if_large(TreeUpdate& u, std::vector<std::uint32_t>& free_nodes, bool& found_free, const CellRef& at) {
+    NTree& t = u.tree;
+    const NTreeChild leaf = record(t, at.node, at.cell);
+    if (!is_leaf(leaf)) return;
+    const std::uint32_t n = std::uint32_t(t.n), c = at.cell;
+    const Aabb box = child_box(t.nodes[at.node], t.n, int(c % n), int(c / n % n), int(c / (n * n)));
+    if (!splits(t, box, at.depth, live_count(t, leaf))) return;
+    if (!found_free) free_nodes = unreachable_nodes(t), found_free = true;
+    split(u, free_nodes, at);
+}
+
+// ---------------------------------------------------------------------------------------------
+// Compaction: the ids of reachable leaves, holes and moved leaves' old slots dropped
+
+/// Every leaf record the root reaches.
+void reachable_leaves(NTree& t, std::uint32_t node, std::vector<NTreeChild*>& out) {
+    for_each_occupied(t, node, [&](std::uint32_t cell) {
+        NTreeChild& c = t.children[t.nodes[node].first_child + cell];
+        if (c.count == kInnerChild) reachable_leaves(t, c.first, out);
+        else out.push_back(&c);
+    });
+}
+
+/// Rewrites the id array without holes once the slots no leaf uses are more than a fifth of
+/// it (so the array stays within 1.25x of what its leaves hold), and trims vectors that grew.
+void compact(TreeUpdate& u) {
+    NTree& t = u.tree;
+    std::vector<NTreeChild*> leaves;
+    reachable_leaves(t, 0, leaves);
+    std::uint64_t compacted = 0;  // the slots the leaves' ids take laid out afresh
+    for (const NTreeChild* leaf : leaves) {
+        const std::uint32_t live = live_count(t, *leaf);
+        compacted = leaf_start(compacted, live) + live;
+    }
+    if (4 * t.prim_ids.size() > 5 * compacted) {
+        std::vector<std::uint32_t> ids;
+        ids.reserve(compacted + kBlockLanes);
+        for (NTreeChild* leaf : leaves) {
+            const std::vector<std::uint32_t> held = live_ids(t, *leaf);
+            *leaf = {std::uint32_t(append_leaf(ids, held.data(), held.data() + held.size())), std::uint32_t(held.size())};
+        }
+        pad_to_blocks(ids);
+        ids.shrink_to_fit();
+        t.prim_ids = std::move(ids);
+        t.leaf_blocks = LeafBlocks(u.scene, t.prim_ids);
+    }
+    auto trim = [](auto& v) {
+        if (4 * v.capacity() > 5 * v.size()) v.shrink_to_fit();
+    };
+    trim(t.nodes), trim(t.children), trim(t.occupancy), trim(t.prim_ids);
+    t.leaf_blocks.trim();
+    if (u.counts) u.counts->trim(*u.spaces);
+}
+
+template <class T>
+void sort_deepest_first(std::vector<T>& refs) {
+    std::sort(refs.begin(), refs.end(), [](const CellRef& a, const CellRef& b) {
+        return a.depth != b.depth ? a.depth > b.depth : a.node != b.node ? a.node < b.node : a.cell < b.cell;
+    });
+    refs.erase(std::unique(refs.begin(), refs.end()), refs.end());
 }
 
 void check(const TreeUpdate& u) {
@@ -108,13 +365,17 @@ void check(const TreeUpdate& u) {
 
 void remove_primitives(TreeUpdate& u, std::span<const std::uint32_t> prims) {
     check(u);
-    std::vector<std::uint32_t> cells;
-    for (const std::uint32_t prim : prims) remove_from(u, 0, prim, cells);
+    std::vector<CellRef> inner_touched;
+    remove_below(u, 0, prims, inner_touched);
+    sort_deepest_first(inner_touched);  // a merged child can let its parent merge
+    for (const CellRef& at : inner_touched) merge_if_small(u, at);
+    pad_to_blocks(u.tree.prim_ids);
+    u.tree.leaf_blocks.assign(u.scene, u.tree.prim_ids.size() - 1, u.tree.prim_ids.back());
 }
 
 void insert_primitives(TreeUpdate& u, std::span<const std::uint32_t> prims) {
     check(u);
-    std::vector<std::uint32_t> cells;
+    std::vector<std::uint32_t> binned;
     const Aabb& root = u.tree.root_box;
     for (const std::uint32_t prim : prims) {
         if (prim < u.scene.triangle_count() && u.scene.degenerate[prim]) continue;  // never hit, never binned
@@ -122,10 +383,17 @@ void insert_primitives(TreeUpdate& u, std::span<const std::uint32_t> prims) {
         if (!(root.contains(b.lo) && root.contains(b.hi)))
             throw InputError("primitive " + std::to_string(prim) +
                              " moved outside the structure's root box: build the structure again");
-        insert_into(u, 0, prim, cells);
+        binned.push_back(prim);
     }
+    std::vector<CellRef> leaves_touched;
+    insert_below(u, 0, binned, leaves_touched);
+    sort_deepest_first(leaves_touched);
+    std::vector<std::uint32_t> free_nodes;
+    bool found_free = false;
+    for (const CellRef& at : leaves_touched) split_if_large(u, free_nodes, found_free, at);
     pad_to_blocks(u.tree.prim_ids);
     u.tree.leaf_blocks.assign(u.scene, u.tree.prim_ids.size() - 1, u.tree.prim_ids.back());
+    compact(u);
 }
 
 }  // namespace lsb

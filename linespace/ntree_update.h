@@ -2,9 +2,10 @@
 /// A dense N-tree (every cell a record) and its counting line space updated in place when
 /// primitives move (`linespace:...,count=1`): remove() takes primitives out of the leaves their
 /// current geometry was binned into, insert() bins their new geometry into the tree as it is.
-/// A cell that becomes empty or non-empty updates its parent's counts and bits; the tree's
-/// shape is kept (no node is split or merged), so a leaf may grow past the split threshold.
-/// The result is exact like a build: the same binning, the same shared leaf test.
+/// A cell that becomes empty or non-empty updates its parent's counts and bits. Leaves split
+/// and inner nodes merge as a build would decide, freed nodes are reused and the ids compacted,
+/// so the tree keeps a rebuild's shape and size (DESIGN.md, "Updating in place"). The result is
+/// exact like a build: the same binning, the same shared leaf test.
 #include <cstdint>
 #include <span>
 

@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <fstream>
 #include <string>
+#include <tuple>
 #include <vector>
 
 #include "baselines/bruteforce_accel.h"
@@ -66,6 +67,68 @@ TEST(Update, UpdatedNTreesAnswerAsTheBruteForceAfterEveryMove) {
                 }
             }
         }
+    }
+}
+
+/// What the root of `tree` reaches: inner nodes, and primitive references in leaves (holes
+/// left out).
+struct ReachedShape {
+    std::uint64_t inner_nodes = 0, refs = 0;
+};
+ReachedShape reached(const NTree& tree, std::uint32_t node = 0) {
+    ReachedShape shape{1, 0};
+    for (std::uint32_t cell = 0; cell < tree.cells_per_node(); ++cell) {
+        if (!NTree::is_occupied(tree.occupancy_of(node), cell)) continue;
+        const NTreeChild c = tree.children[tree.slot_of(tree.nodes[node], tree.occupancy_of(node), cell)];
+        if (c.count == kInnerChild) {
+            const ReachedShape below = reached(tree, c.first);
+            shape.inner_nodes += below.inner_nodes, shape.refs += below.refs;
+        } else {
+            for (std::uint64_t s = c.first; s < std::uint64_t(c.first) + c.count; ++s) shape.refs += tree.prim_ids[s] != kNoHit;
+        }
+    }
+    return shape;
+}
+
+TEST(Update, TheTreeKeepsTheShapeAndTheMemoryOfARebuild) {
+    // Leaves split when they pass the threshold and inner nodes merge back when they fall to it,
+    // as a build decides; the ids are compacted once a fifth of them is slack, and nodes no
+    // record reaches are reused. So after any number of steps the tree a rebuild makes is the
+    // one the root reaches, and the bytes stay within 1.3x of it.
+    for (const auto& [n, d, leaf] : {std::tuple{4, 3, 2u}, std::tuple{3, 4, 6u}}) {
+        std::uint64_t shapes_seen = 0;  // steps that changed how many inner nodes there are
+        for (const Scene& scene : scenes()) {
+            for (double fraction : {0.1, 0.3, 1.0}) {
+                Scene s = scene;
+                const SceneMotion motion = select_motion(s, fraction);
+                NTreeBuildConfig config;
+                config.n = n, config.max_depth = d, config.max_leaf_prims = leaf, config.dense = true;
+                config.room = motion_room(s, motion);
+                NTree tree = build_ntree(s, config);
+                const MaskAtlas atlas(n);
+                LineSpaces spaces = build_line_spaces(tree, atlas);
+                LineSpaceCounts counts(tree, atlas);
+                TreeUpdate update{tree, s, &spaces, &counts, &atlas};
+                std::uint64_t last_nodes = reached(tree).inner_nodes;
+                for (int step = 1; step <= 12; ++step) {
+                    remove_primitives(update, motion.prims);
+                    apply_motion(s, motion, step);
+                    insert_primitives(update, motion.prims);
+                    const NTree rebuilt = build_ntree(s, config);
+                    const ReachedShape now = reached(tree), fresh = reached(rebuilt);
+                    const std::string what = s.name + " N=" + std::to_string(n) + " leaf=" + std::to_string(leaf) +
+                                             " moving " + std::to_string(fraction) + ", step " + std::to_string(step);
+                    EXPECT_EQ(now.inner_nodes, fresh.inner_nodes) << what;
+                    EXPECT_EQ(now.refs, fresh.refs) << what;
+                    EXPECT_LE(double(tree.bytes()), 1.3 * double(rebuilt.bytes())) << what;
+                    // Line spaces and counts are per inner node: reachable or not, within 1.3x too.
+                    EXPECT_LE(double(tree.nodes.size()), 1.3 * double(fresh.inner_nodes)) << what;
+                    shapes_seen += now.inner_nodes != last_nodes;
+                    last_nodes = now.inner_nodes;
+                }
+            }
+        }
+        EXPECT_GT(shapes_seen, 0u) << "N=" << n << ": no step split or merged a node: the test tests nothing";
     }
 }
 
