@@ -125,3 +125,18 @@ put("fuzz_scene_trace", "flat_and_coincident.obj",
     "v 0 0 0\nv 2 0 0\nv 2 2 0\nv 0 2 0\nv 1 1 0\nf 1 2 3 4\nf 1 2 5\nf 1 2 5\nf 3 4 5\n")
 put("fuzz_scene_trace", "large.obj", "v 0 0 0\nv 2e11 0 0\nv 0 2e11 0\nv 0 0 2e11\nf 1 2 3\nf 1 2 4\nf 1 3 4\nf 2 3 4\n")
 put("fuzz_scene_trace", "small.obj", "v 0 0 0\nv 1e-9 0 0\nv 0 1e-9 0\nv 0 0 1e-9\nf 1 2 3\nf 1 2 4\nf 1 3 4\nf 2 3 4\n")
+
+
+# fuzz_update: bytes that choose N, d, the leaf threshold, the scene and then 8 bytes a step.
+def update_seed(n, d, leaf, triangles, spheres, seed, steps):
+    import random
+    rng = random.Random(seed)
+    head = bytes([n, d, leaf, triangles, spheres])
+    geometry = bytes(rng.randrange(256) for _ in range(2 * 3 * (3 * triangles + 4 * spheres)))
+    return head + geometry + bytes(rng.randrange(256) for _ in range(8 * steps))
+
+
+put("fuzz_update", "soup_n4_leaf2.bin", update_seed(2, 2, 1, 38, 0, 1, 10))
+put("fuzz_update", "spheres_n3_d3.bin", update_seed(1, 2, 3, 4, 7, 2, 10))
+put("fuzz_update", "deep_n2_leaf1.bin", update_seed(0, 2, 0, 30, 5, 3, 12))
+put("fuzz_update", "wide_n5.bin", update_seed(3, 1, 11, 39, 3, 4, 8))
