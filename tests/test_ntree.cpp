@@ -393,12 +393,48 @@ TEST(ApproximateShadows, NeverMissAnOccluderAndStopAtTheirDepth) {
         }
         EXPECT_LE(false_occlusions, previous_false) << "deciding deeper is no coarser, approx=" << depth;
         previous_false = false_occlusions;
-        if (depth == 1) EXPECT_GT(false_occlusions, 0u);
+        if (depth == 1) {
+            EXPECT_GT(false_occlusions, 0u);
+        }
     }
     Hit h;
     EXPECT_THROW(make_accel(parse_accel_spec("linespace:N=4,d=3,approx=1"))->intersect(std::span(&segments[0], 1),
                                                                                          std::span(&h, 1), nullptr),
                  std::logic_error);
+}
+
+TEST(ApproximateShadows, DecideLeavesFromDepthApproxOnAndWalkTheEndsExactly) {
+    // N = 2, d = 2 and a threshold above the scene: the root's children are leaves at depth 1.
+    // A tiny triangle in the corner of cell (0,0,0); a segment crossing that cell from face to
+    // face at x = y = 0.3 misses it. "From depth L on" (README): approx = 1 decides the leaf at
+    // depth 1 and calls the segment blocked; approx = 2 is deeper than every node and traces it
+    // exactly. A segment starting inside the cell is walked exactly at any approx.
+    Scene s;
+    add_triangle(s, Vec3(0.0f), Vec3(0.05f, 0.0f, 0.0f), Vec3(0.0f, 0.05f, 0.0f));
+    add_triangle(s, Vec3(1.0f), Vec3(0.9f, 1.0f, 1.0f), Vec3(1.0f, 0.9f, 1.0f));
+    s = finalized(s, "corners");
+    const Ray crossing{Vec3(0.3f, 0.3f, 0.75f), 0.0f, Vec3(0.0f, 0.0f, -1.0f), 0.85f};  // to z = -0.1
+    const Ray starting_inside{Vec3(0.3f, 0.3f, 0.2f), 0.0f, Vec3(0.0f, 0.0f, -1.0f), 0.3f};
+    auto occluded = [&](int approx) {
+        NTreeAccelConfig config;
+        config.n = 2, config.max_depth = 2, config.max_leaf_prims = 100, config.with_linespace = true;
+        config.approx_depth = approx;
+        auto accel = make_ntree_accel(config);
+        accel->build(s, {});
+        const Ray rays[] = {crossing, starting_inside};
+        std::uint8_t out[2] = {9, 9};
+        accel->occluded(rays, out, nullptr);
+        return std::pair<bool, bool>(out[0] != 0, out[1] != 0);
+    };
+    auto exact = make_bruteforce_accel();
+    exact->build(s, {});
+    const Ray rays[] = {crossing, starting_inside};
+    std::uint8_t truth[2] = {9, 9};
+    exact->occluded(rays, truth, nullptr);
+    ASSERT_EQ(truth[0], 0) << "the crossing segment must miss the triangle: the test tests nothing";
+    ASSERT_EQ(truth[1], 0);
+    EXPECT_EQ(occluded(1), std::pair(true, false)) << "approx=1: the leaf at depth 1 is decided by the bits";
+    EXPECT_EQ(occluded(2), std::pair(false, false)) << "approx=2: deeper than every node, exact";
 }
 
 TEST(LineSpace, FarFromTheOriginTheSkipIsOnlyUsedWhereItIsProvablySafe) {
