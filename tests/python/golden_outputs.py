@@ -1,0 +1,94 @@
+"""The golden outputs: scripts/report and scripts/perf-table run over the committed results/, as
+README's Reproduction and results/*/README.md make them. One place for the invocations, shared by
+test_golden_reports.py (compares) and golden/regenerate (rewrites the goldens on purpose)."""
+import glob
+import hashlib
+import os
+import subprocess
+import sys
+
+ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
+GOLDEN = os.path.join(ROOT, "tests", "python", "golden")
+MANIFEST = os.path.join(GOLDEN, "figures.txt")
+BEGIN, END = "<!-- reproduction:begin -->", "<!-- reproduction:end -->"
+
+
+def invocations():
+    """(output folder, arguments of the script) per run, paths relative to a work folder whose
+    `results` is the committed results/ (so the Markdown names them as README.md does)."""
+    updates = sorted(os.path.relpath(p, ROOT) for p in glob.glob(os.path.join(ROOT, "results", "future", "update", "*.csv")))
+    return [
+        ("readme", ["scripts/report", "results/paper-table1-512", "results/paper-table2-512", "results/future",
+                    "--update"] + updates + ["--readme", "README.md", "--out", "out/readme"]),
+        ("perf-report", ["scripts/report", "results/perf-256", "--out", "out/perf-report"]),
+        ("perf-table", ["scripts/perf-table", "results/perf-256", "--out", "out/perf-table/perf.md"]),
+    ]
+
+
+def produce(work):
+    """Runs every invocation in `work` with this interpreter (scripts/report finds matplotlib
+    itself). Returns {golden file name: produced text} and {figure path: sha256}; raises
+    RuntimeError naming the command that failed."""
+    os.symlink(os.path.join(ROOT, "results"), os.path.join(work, "results"))
+    with open(os.path.join(ROOT, "README.md"), "rb") as f:
+        readme = f.read()
+    with open(os.path.join(work, "README.md"), "wb") as f:
+        f.write(readme)
+    os.makedirs(os.path.join(work, "out", "perf-table"))
+    # A fixed hash seed: a frame time sums its batches in the order of a set of their names, so
+    # the last bits of the floats, and a figure's pixels, follow the seed.
+    env = dict(os.environ, PYTHONHASHSEED="0")
+    for _, args in invocations():
+        cmd = [sys.executable, os.path.join(ROOT, args[0])] + args[1:]
+        done = subprocess.run(cmd, cwd=work, capture_output=True, text=True, env=env)
+        if done.returncode != 0:
+            raise RuntimeError("%s exited %d: %s" % (" ".join(args), done.returncode, done.stderr.strip()))
+    texts = {"report.md": read(work, "out/readme/report.md"), "perf-report.md": read(work, "out/perf-report/report.md"),
+             "perf.md": read(work, "out/perf-table/perf.md"), "readme-block.md": readme_block(read(work, "README.md"))}
+    return texts, figures(os.path.join(work, "out"))
+
+
+def read(work, path):
+    with open(os.path.join(work, path), encoding="utf-8") as f:
+        return f.read()
+
+
+def readme_block(text):
+    """The text between the reproduction markers."""
+    return text.split(BEGIN, 1)[1].split(END, 1)[0]
+
+
+def figures(out):
+    """{"readme/throughput.png": sha256 hex} of every figure under `out`."""
+    found = {}
+    for path in sorted(glob.glob(os.path.join(out, "*", "*.png"))):
+        with open(path, "rb") as f:
+            found[os.path.relpath(path, out).replace(os.sep, "/")] = hashlib.sha256(f.read()).hexdigest()
+    return found
+
+
+def matplotlib_version():
+    """The matplotlib scripts/report plots with: this interpreter's, else /usr/bin/python3's (where
+    the report re-executes itself); None without one."""
+    for python in (sys.executable, "/usr/bin/python3"):
+        if not os.path.exists(python):
+            continue
+        done = subprocess.run([python, "-c", "import matplotlib; print(matplotlib.__version__)"], capture_output=True,
+                              text=True)
+        if done.returncode == 0:
+            return done.stdout.strip()
+    return None
+
+
+def read_manifest():
+    """(matplotlib version, {figure path: sha256}) of golden/figures.txt."""
+    with open(MANIFEST) as f:
+        lines = f.read().splitlines()
+    version = lines[0].split(" ", 1)[1]
+    return version, dict(reversed(line.split("  ", 1)) for line in lines[1:] if line)
+
+
+def write_manifest(version, shas):
+    with open(MANIFEST, "w") as f:
+        f.write("matplotlib %s\n" % version)
+        f.writelines("%s  %s\n" % (sha, name) for name, sha in sorted(shas.items()))
