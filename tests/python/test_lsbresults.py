@@ -1,4 +1,4 @@
-"""scripts/lsbresults.py: reading results CSVs, the row key, batch kinds and ray-weighted rates;
+"""scripts/lsb/results.py: reading results CSVs, the row key, batch kinds and ray-weighted rates;
 and the scripts built on it (compare, ci-gate, perf-table, report) on small synthetic runs."""
 import csv
 import os
@@ -12,7 +12,7 @@ import unittest
 ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
 SCRIPTS = os.path.join(ROOT, "scripts")
 sys.path.insert(0, SCRIPTS)
-import lsbresults  # noqa: E402
+from lsb import results as lsbresults  # noqa: E402
 
 # The columns `lsbench sweep` writes (harness/results_csv.cpp).
 COLUMNS = ("scene,prims,structure,params,batch,rays,threads,build_s,memory_bytes,mrays_per_s,node_visits_per_ray,"

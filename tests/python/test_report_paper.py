@@ -16,7 +16,7 @@ ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__)
 SCRIPTS = os.path.join(ROOT, "scripts")
 REPORT = os.path.join(SCRIPTS, "report")
 sys.path.insert(0, SCRIPTS)
-import lsbresults  # noqa: E402
+from lsb import results as lsbresults  # noqa: E402
 
 
 def load_report():
