@@ -10,7 +10,9 @@ import subprocess
 import tempfile
 import unittest
 
-from test_report_paper import REPORT, ROOT, SCRIPTS, have_matplotlib, lsbresults, report
+from test_report_paper import REPORT, ROOT, SCRIPTS, have_matplotlib, lsbresults
+
+from lsb import analysis, groups, paper_sections, readme, verdicts
 
 # The results columns with the approximate structures' error columns (HARNESS.md, "Comparison CSV").
 COLUMNS = ("scene,prims,structure,params,batch,rays,threads,build_s,memory_bytes,mrays_per_s,node_visits_per_ray,"
@@ -109,63 +111,63 @@ class FutureWork(unittest.TestCase):
 
     def analysis(self, rows=APPROX_ROWS, updates=True):
         write_csv(self.path("approx", "results.csv"), COLUMNS, [approx_row(*r) for r in rows])
-        src = report.Source(self.path("approx"), 0)
+        src = groups.Source(self.path("approx"), 0)
         src.rows = lsbresults.read_rows(src.path)
         ups = []
         if updates:
-            up = report.Source(self.update, 0)
+            up = groups.Source(self.update, 0)
             up.rows = lsbresults.read_rows(up.path, lsbresults.UPDATE_COLUMNS)
             ups.append(up)
         paper = lsbresults.read_rows(os.path.join(SCRIPTS, "paper_tables.csv"))
-        return report.Analysis([src], paper, "median", ups)
+        return analysis.Analysis([src], paper, "median", ups)
 
     @staticmethod
     def approx(an, scene, label, batch):
-        return next(e for e in an.approx if e["group"].name == scene and e["run"].label == label and e["batch"] == batch)
+        return next(e for e in an.approx if e.group.name == scene and e.run.label == label and e.batch == batch)
 
     @staticmethod
     def update_entry(an, label, fraction):
-        return next(e for e in an.updates if e["run"].label == label and e["run"].fraction == fraction)
+        return next(e for e in an.updates if e.run.label == label and e.run.fraction == fraction)
 
     def verdict_line(self, an, key):
-        return report.verdict_line(next(v for v in report.future_verdicts(an) if v.key == key))
+        return verdicts.verdict_line(next(v for v in verdicts.future_verdicts(an) if v.key == key))
 
     # ---- approximate shadows ----
 
     def test_error_rates_are_of_the_traced_rays(self):
         an = self.analysis()
         e = self.approx(an, "bunny", "linespace:N=9,d=3,approx=2", "shadow")
-        self.assertEqual(e["A"], "2")
-        self.assertAlmostEqual(e["occlusions"], 5.0)  # 50 of 1000
-        self.assertAlmostEqual(e["visibilities"], 0.0)
+        self.assertEqual(e.A, "2")
+        self.assertAlmostEqual(e.occlusions, 5.0)  # 50 of 1000
+        self.assertAlmostEqual(e.visibilities, 0.0)
         ao = self.approx(an, "bunny", "linespace:N=9,d=3,approx=2", "ao")
-        self.assertEqual(ao["traced"], 1000)  # 1200 rays - 200 untraceable
-        self.assertAlmostEqual(ao["occlusions"], 3.0)
-        self.assertAlmostEqual(self.approx(an, "dragon", "linespace:N=9,d=3,approx=2", "shadow")["visibilities"], 0.2)
+        self.assertEqual(ao.traced, 1000)  # 1200 rays - 200 untraceable
+        self.assertAlmostEqual(ao.occlusions, 3.0)
+        self.assertAlmostEqual(self.approx(an, "dragon", "linespace:N=9,d=3,approx=2", "shadow").visibilities, 0.2)
 
     def test_speed_ups_over_the_exact_line_space_and_embree(self):
         an = self.analysis()
         e = self.approx(an, "bunny", "linespace:N=9,d=3,approx=2", "shadow")
-        self.assertAlmostEqual(e["exact"].value, 2.5)  # (1000 / 2) / (1000 / 5)
-        self.assertAlmostEqual(e["embree"].value, 1.25)
-        self.assertAlmostEqual(e["exact"].low, 2.5 * 0.98 / 1.02)
+        self.assertAlmostEqual(e.exact.value, 2.5)  # (1000 / 2) / (1000 / 5)
+        self.assertAlmostEqual(e.embree.value, 1.25)
+        self.assertAlmostEqual(e.exact.low, 2.5 * 0.98 / 1.02)
         ao = self.approx(an, "bunny", "linespace:N=9,d=3,approx=2", "ao")
-        self.assertAlmostEqual(ao["exact"].value, 2.0)
-        self.assertAlmostEqual(ao["embree"].value, 0.5)
-        close = self.approx(an, "bunny", "linespace:N=8,d=3,approx=1", "shadow")["embree"]
+        self.assertAlmostEqual(ao.exact.value, 2.0)
+        self.assertAlmostEqual(ao.embree.value, 0.5)
+        close = self.approx(an, "bunny", "linespace:N=8,d=3,approx=1", "shadow").embree
         self.assertAlmostEqual(close.value, 1.01)
         self.assertTrue(close.within_noise)
 
     def test_the_approx_table_and_a_missing_partner(self):
         an = self.analysis()
-        md = "\n".join(report.approx_markdown(an))
+        md = "\n".join(paper_sections.approx_markdown(an))
         self.assertIn("| bunny | linespace:N=9,d=3,approx=2 | shadow | 1000 | 5.00 % | 0.00 % | 2.50 | 1.25 |", md)
         self.assertIn("| bunny | linespace:N=9,d=3,approx=2 | ao | 1000 | 3.00 % | 0.00 % | 2.00 | 0.50 |", md)
         self.assertIn("| bunny | linespace:N=8,d=3,approx=1 | shadow | 1000 | 12.00 % | 0.00 % | — | "
                       "1.01 (within noise) |", md)
         self.assertIn("| dragon | linespace:N=9,d=3,approx=2 | shadow | 1000 | 1.00 % | 0.20 % | — | — |", md)
         # the shadow batch first, then ao, for each structure
-        self.assertEqual([e["batch"] for e in an.approx], ["shadow", "ao", "shadow", "ao", "shadow"])
+        self.assertEqual([e.batch for e in an.approx], ["shadow", "ao", "shadow", "ao", "shadow"])
 
     def test_the_approx_verdict(self):
         line = self.verdict_line(self.analysis(), "i")
@@ -182,19 +184,19 @@ class FutureWork(unittest.TestCase):
     def test_update_medians_and_ratios(self):
         an = self.analysis()
         e = self.update_entry(an, "linespace:N=6,d=3,count=1", "0.01")
-        self.assertEqual(e["steps"], 4)
-        self.assertAlmostEqual(e["update"], 0.00175)  # median of 4, 1, 2, 1.5 ms
-        self.assertAlmostEqual(e["first"], 0.004)
-        self.assertAlmostEqual(e["rebuild"], 0.0205)
-        self.assertAlmostEqual(e["rebuild_ratio"], 0.0205 / 0.00175)
-        self.assertAlmostEqual(e["embree_ratio"], 4.0)
-        self.assertEqual((e["mismatches"], e["differences"]), (1, 2))
-        self.assertEqual(e["memory"], [3.0, 2.5])  # the last step, MiB
-        self.assertAlmostEqual(e["throughput"], (10 / 8 * 9 / 10) ** 0.5)
-        self.assertEqual(e["after"], 4)
+        self.assertEqual(e.steps, 4)
+        self.assertAlmostEqual(e.update, 0.00175)  # median of 4, 1, 2, 1.5 ms
+        self.assertAlmostEqual(e.first, 0.004)
+        self.assertAlmostEqual(e.rebuild, 0.0205)
+        self.assertAlmostEqual(e.rebuild_ratio, 0.0205 / 0.00175)
+        self.assertAlmostEqual(e.embree_ratio, 4.0)
+        self.assertEqual((e.mismatches, e.differences), (1, 2))
+        self.assertEqual((e.memory_mib, e.rebuilt_mib), (3.0, 2.5))  # the last step, MiB
+        self.assertAlmostEqual(e.throughput, (10 / 8 * 9 / 10) ** 0.5)
+        self.assertEqual(e.after, 4)
 
     def test_the_update_table(self):
-        md = "\n".join(report.update_markdown(self.analysis()))
+        md = "\n".join(paper_sections.update_markdown(self.analysis()))
         self.assertIn("| bunny | linespace:N=6,d=3,count=1 | 1 % | 10 | 4 | 1.75 | 4.00 | 20.5 | 11.71 | 7.00 | 4.00 "
                       "| 1 | 2 | 3.00 | 2.50 | 1.06 | 4 |", md)
         self.assertIn("| bunny | linespace:N=6,d=3,count=1 | 10 % | 100 | 2 | 10.0 | 10.0 | 20.0 | 2.00 | 7.00 | 0.70 "
@@ -219,16 +221,16 @@ class FutureWork(unittest.TestCase):
         self.assertEqual(an.approx, [])
         self.assertIn("**not measured**. Ours: no approximate line-space rows in these results", self.verdict_line(an, "i"))
         self.assertIn("**not measured**. Ours: no update CSVs (`--update`)", self.verdict_line(an, "j"))
-        block = report.reproduction_block(an)
-        self.assertIn(report.FUTURE_WORK, block)
+        block = readme.reproduction_block(an)
+        self.assertIn(readme.FUTURE_WORK, block)
         self.assertNotIn("Updates in place from", block)
-        self.assertIn("(not in these results", "\n".join(report.approx_markdown(an)))
+        self.assertIn("(not in these results", "\n".join(paper_sections.approx_markdown(an)))
 
     def test_the_block_has_the_future_work_after_the_claims(self):
-        block = report.reproduction_block(self.analysis(), self.dir)
+        block = readme.reproduction_block(self.analysis(), self.dir)
         keys = [line[3] for line in block.splitlines() if line.startswith("- (")]
         self.assertEqual(keys, list("abcdefghij"))
-        claims, future = block.split(report.FUTURE_WORK)
+        claims, future = block.split(readme.FUTURE_WORK)
         self.assertNotIn("- (i)", claims)
         self.assertIn("- (i) Approximate shadows", future)
         self.assertIn("- (j) A counting line space", future)
@@ -251,20 +253,20 @@ class FutureWork(unittest.TestCase):
 
     @unittest.skipUnless(have_matplotlib(), "scripts/report needs matplotlib for /usr/bin/python3")
     def test_readme_and_report_with_updates(self):
-        readme = ("# project\n\n## Reproduction\n\n" + report.BEGIN + "\n(not yet measured)\n" + report.END
+        original = ("# project\n\n## Reproduction\n\n" + readme.BEGIN + "\n(not yet measured)\n" + readme.END
                   + "\n\n## After\n\ntrailing text")
         path = self.path("README.md")
         with open(path, "w", newline="") as f:
-            f.write(readme)
+            f.write(original)
         p = self.run_report("approx", "--out", self.path("out"), "--readme", path, "--update", "update.csv")
         self.assertEqual(p.returncode, 0, p.stdout + p.stderr)
         with open(path, newline="") as f:
             text = f.read()
-        before, rest = text.split(report.BEGIN)
-        block, after = rest.split(report.END)
-        self.assertEqual(before, readme.split(report.BEGIN)[0])
-        self.assertEqual(after, readme.split(report.END)[1])
-        self.assertIn(report.FUTURE_WORK, block)
+        before, rest = text.split(readme.BEGIN)
+        block, after = rest.split(readme.END)
+        self.assertEqual(before, original.split(readme.BEGIN)[0])
+        self.assertEqual(after, original.split(readme.END)[1])
+        self.assertIn(readme.FUTURE_WORK, block)
         self.assertIn("Updates in place from `update.csv` (commit updsha).", block)
         self.assertIn("- (j) A counting line space", block)
         with open(self.path("out", "report.md")) as f:

@@ -3,8 +3,6 @@ verdicts of the Reproduction section and --readme, on small synthetic results wi
 rates (a tiny Table 1: bunny and dragon, views 0 and 1, lean and faithful trees; a tiny Table 2:
 three (N, d) rows on the bunny)."""
 import csv
-import importlib.machinery
-import importlib.util
 import os
 import shutil
 import subprocess
@@ -16,19 +14,8 @@ ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__)
 SCRIPTS = os.path.join(ROOT, "scripts")
 REPORT = os.path.join(SCRIPTS, "report")
 sys.path.insert(0, SCRIPTS)
+from lsb import analysis, groups, paper_sections, readme, tables, verdicts  # noqa: E402
 from lsb import results as lsbresults  # noqa: E402
-
-
-def load_report():
-    """scripts/report as a module (it loads matplotlib only to plot)."""
-    loader = importlib.machinery.SourceFileLoader("lsb_report", REPORT)
-    spec = importlib.util.spec_from_loader("lsb_report", loader)
-    module = importlib.util.module_from_spec(spec)
-    loader.exec_module(module)
-    return module
-
-
-report = load_report()
 
 # The columns lsbench writes (harness/results_csv.cpp, HARNESS.md "Comparison CSV").
 COLUMNS = ("scene,prims,structure,params,batch,rays,threads,build_s,memory_bytes,mrays_per_s,node_visits_per_ray,"
@@ -157,24 +144,24 @@ class Synthetic(unittest.TestCase):
             folders.append(write_results(self.path("t2"), table2_spec(holds), "t2sha", **kw))
         sources = []
         for f in folders:
-            src = report.Source(f, len(sources))
+            src = groups.Source(f, len(sources))
             src.rows = lsbresults.read_rows(f)
             sources.append(src)
         paper = lsbresults.read_rows(os.path.join(SCRIPTS, "paper_tables.csv"))
-        return report.Analysis(sources, paper, rate)
+        return analysis.Analysis(sources, paper, rate)
 
     @staticmethod
     def entry(an, scene):
-        return next(e for e in an.t1 if e["scene"] == scene)
+        return next(e for e in an.t1 if e.scene == scene)
 
     def verdict(self, an, key):
-        return next(v for v in report.verdicts(an) if v.key == key)
+        return next(v for v in verdicts.verdicts(an) if v.key == key)
 
 
 class FrameTime(Synthetic):
     def test_a_frame_time_by_hand(self):
         an = self.analysis()
-        t = self.entry(an, "bunny")["ours"]["lean"]["time"]["linespace"]
+        t = self.entry(an, "bunny").ours["lean"].time["linespace"]
         # speed 1.2: view 0 1.125 ms / 1.2, view 1 2.25 ms / 1.2, averaged
         self.assertAlmostEqual(t.seconds, (1.125e-3 / 1.2 + 2.25e-3 / 1.2) / 2)
         self.assertAlmostEqual(t.seconds, 1.40625e-3)
@@ -191,24 +178,24 @@ class FrameTime(Synthetic):
 
     def test_a_ratio_by_hand(self):
         an = self.analysis()
-        r = self.entry(an, "bunny")["ours"]["lean"]["ratio"]["ntree"]  # T_ntree / T_LS
+        r = self.entry(an, "bunny").ours["lean"].ratio["ntree"]  # T_ntree / T_LS
         self.assertAlmostEqual(r.value, 1.2 / 0.9)
         # the N-tree's fastest over the line space's slowest .. its slowest over their fastest
         self.assertAlmostEqual(r.low, (1.2 / 0.9) * 0.98 / 1.02)
         self.assertAlmostEqual(r.high, (1.2 / 0.9) * 1.02 / 0.98)
         self.assertFalse(r.within_noise)
-        self.assertEqual(report.fmt_ratio(r), "1.33")
-        grid = self.entry(an, "bunny")["ours"]["lean"]["ratio"]["grid"]
+        self.assertEqual(tables.fmt_ratio(r), "1.33")
+        grid = self.entry(an, "bunny").ours["lean"].ratio["grid"]
         self.assertAlmostEqual(grid.value, 1.2 / 1.0)
 
     def test_the_rate_column(self):
-        median = self.entry(self.analysis(), "bunny")["ours"]["lean"]["time"]["linespace"].seconds
-        mean = self.entry(self.analysis(rate="mean"), "bunny")["ours"]["lean"]["time"]["linespace"].seconds
+        median = self.entry(self.analysis(), "bunny").ours["lean"].time["linespace"].seconds
+        mean = self.entry(self.analysis(rate="mean"), "bunny").ours["lean"].time["linespace"].seconds
         self.assertAlmostEqual(mean, median / 0.9)  # the synthetic mean is 0.9 x the median
 
     def test_a_ratio_over_the_views_both_have(self):
         an = self.analysis()
-        g = self.entry(an, "bunny")["group"]
+        g = self.entry(an, "bunny").group
         # the N=8 line space has view 0 only: its ratio to the N=9 N-tree is over view 0
         r = g.pair(g.runs["ntree:N=9,d=3"], g.runs["linespace:N=8,d=3"])
         self.assertAlmostEqual(r.value, 1.1 / 0.9)
@@ -217,23 +204,23 @@ class FrameTime(Synthetic):
 class Noise(Synthetic):
     def test_an_overlapping_spread_is_within_noise_and_a_clear_one_is_not(self):
         an = self.analysis(holds=False)
-        close = self.entry(an, "bunny")["ours"]["lean"]["ratio"]["ntree"]  # 0.927 / 0.9 = 1.03
+        close = self.entry(an, "bunny").ours["lean"].ratio["ntree"]  # 0.927 / 0.9 = 1.03
         self.assertAlmostEqual(close.value, 0.927 / 0.9)
         self.assertTrue(close.within_noise)
-        self.assertEqual(report.fmt_ratio(close), "1.03 (within noise)")
-        clear = self.entry(an, "bunny")["ours"]["faithful"]["ratio"]["ntree"]  # 1.1 / 0.85
+        self.assertEqual(tables.fmt_ratio(close), "1.03 (within noise)")
+        clear = self.entry(an, "bunny").ours["faithful"].ratio["ntree"]  # 1.1 / 0.85
         self.assertFalse(clear.within_noise)
-        self.assertEqual(report.fmt_ratio(clear), "1.29")
+        self.assertEqual(tables.fmt_ratio(clear), "1.29")
 
     def test_without_min_and_max_columns_there_is_no_noise_marking(self):
         an = self.analysis(holds=False, columns=OLD_COLUMNS)
-        close = self.entry(an, "bunny")["ours"]["lean"]["ratio"]["ntree"]
+        close = self.entry(an, "bunny").ours["lean"].ratio["ntree"]
         self.assertIsNone(close.low)
         self.assertFalse(close.within_noise)
-        self.assertEqual(report.fmt_ratio(close), "1.03")
+        self.assertEqual(tables.fmt_ratio(close), "1.03")
         self.assertFalse(an.has_spread)
         # the mean (the only rate column) then gives the time: 0.9 x the synthetic median
-        t = self.entry(an, "bunny")["ours"]["lean"]["time"]["linespace"]
+        t = self.entry(an, "bunny").ours["lean"].time["linespace"]
         self.assertAlmostEqual(t.seconds, FRAME_AT_SPEED_1 / (0.9 * 0.927))
         self.assertFalse(t.has_spread)
 
@@ -241,30 +228,30 @@ class Noise(Synthetic):
 class Tables(Synthetic):
     def test_the_table1_group_and_the_table2_group_come_from_their_own_sweeps(self):
         an = self.analysis()
-        self.assertEqual(self.entry(an, "bunny")["group"].source.name, "t1")
-        self.assertEqual(an.t2["group"].source.name, "t2")
+        self.assertEqual(self.entry(an, "bunny").group.source.name, "t1")
+        self.assertEqual(an.t2.group.source.name, "t2")
         self.assertEqual(sorted(g.name for g in an.groups), ["bunny [t1]", "bunny [t2]", "dragon"])
 
     def test_table2_inner_nodes(self):
         an = self.analysis()
-        rows = {(e["N"], e["d"]): e for e in an.t2["rows"]}
-        self.assertEqual(len(an.t2["rows"]), 11)  # every row of the paper's Table 2
+        rows = {(e.N, e.d): e for e in an.t2.rows}
+        self.assertEqual(len(an.t2.rows), 11)  # every row of the paper's Table 2
         # the paper's implied: (LS MB - N-tree MB) x 1e6 x 8 / (15 N^4)
-        self.assertAlmostEqual(rows[(5, 4)]["paper"]["inner"], (60.3 - 57.1) * 1e6 * 8 / (15 * 5 ** 4))
-        self.assertAlmostEqual(rows[(9, 3)]["paper"]["inner"], (106.7 - 82.5) * 1e6 * 8 / (15 * 9 ** 4))
+        self.assertAlmostEqual(rows[(5, 4)].paper.inner, (60.3 - 57.1) * 1e6 * 8 / (15 * 5 ** 4))
+        self.assertAlmostEqual(rows[(9, 3)].paper.inner, (106.7 - 82.5) * 1e6 * 8 / (15 * 9 ** 4))
         for (n, d) in ((5, 4), (8, 3), (9, 3)):
-            self.assertEqual(rows[(n, d)]["lean"]["inner"], INNER[("lean", n, d)])
-            self.assertEqual(rows[(n, d)]["faithful"]["inner"], INNER[("faithful", n, d)])
-        self.assertIsNone(rows[(5, 3)]["lean"]["inner"])  # not measured
-        self.assertAlmostEqual(rows[(8, 3)]["lean"]["ratio"].value, 1.0 / 0.8)
-        md = "\n".join(report.table2_markdown(an))
+            self.assertEqual(rows[(n, d)].ours["lean"].inner, INNER[("lean", n, d)])
+            self.assertEqual(rows[(n, d)].ours["faithful"].inner, INNER[("faithful", n, d)])
+        self.assertIsNone(rows[(5, 3)].ours["lean"].inner)  # not measured
+        self.assertAlmostEqual(rows[(8, 3)].ours["lean"].ratio.value, 1.0 / 0.8)
+        md = "\n".join(paper_sections.table2_markdown(an))
         self.assertIn("| 5, 4 | 2731 | 40 | 2500 | 1.11 | 1.14 | 1.14 | 57.1 | 10.0 | 10.0 | 60.3 | 12.0 | 12.0 |", md)
         self.assertIn("| 9, 3 | 1967 | 25 | 2000 | 1.22 | 1.33 | 1.29 | 82.5 | 30.0 | 30.0 | 106.7 | 36.0 | 36.0 |", md)
         self.assertIn("| 5, 3 | 427 | - | - | 1.03 | - | - |", md)
 
     def test_table1_rows_lean_and_faithful(self):
         an = self.analysis(holds=False)
-        md = "\n".join(report.table1_markdown(an))
+        md = "\n".join(paper_sections.table1_markdown(an))
         self.assertIn("| bunny | paper (grid 128³, octree d 7, N 9, d 3) | 1.22 | 1.10 | 1.36 | 1.29 | 0.101 | 0.123 |"
                       " 0.111 | 0.137 | - | 106.7 | 82.5 |", md)
         # lean: T_ntree/T_LS 0.927/0.9 within noise; T_grid/T_LS 0.927/1.0; memory 18.8 / 2 MB; Embree 1.6875 / 5 ms
@@ -280,30 +267,30 @@ class Tables(Synthetic):
 
     def test_the_search_names_the_best_parameters(self):
         an = self.analysis()
-        (bunny,) = [s for s in an.search if s["scene"] == "bunny"]
-        per = bunny["structures"]
-        self.assertEqual(report.search_params(per["grid"]["best"]), "res=128")
-        self.assertEqual(per["grid"]["match"], "yes")
-        self.assertEqual(report.search_params(per["octree"]["best"]), "depth=7")
-        self.assertEqual(report.search_params(per["ntree"]["best"]), "N=9,d=3")
+        (bunny,) = [s for s in an.search if s.scene == "bunny"]
+        per = bunny.structures
+        self.assertEqual(paper_sections.search_params(per["grid"].best), "res=128")
+        self.assertEqual(per["grid"].match, "yes")
+        self.assertEqual(paper_sections.search_params(per["octree"].best), "depth=7")
+        self.assertEqual(paper_sections.search_params(per["ntree"].best), "N=9,d=3")
         an = self.analysis(holds=False)
-        per = [s for s in an.search if s["scene"] == "bunny"][0]["structures"]
-        self.assertEqual(report.search_params(per["linespace"]["best"]), "N=8,d=3")
-        self.assertEqual(per["linespace"]["match"], "no")
-        self.assertEqual(report.search_params(per["octree"]["best"]), "depth=7")
+        per = [s for s in an.search if s.scene == "bunny"][0].structures
+        self.assertEqual(paper_sections.search_params(per["linespace"].best), "N=8,d=3")
+        self.assertEqual(per["linespace"].match, "no")
+        self.assertEqual(paper_sections.search_params(per["octree"].best), "depth=7")
 
     def test_equal_resolution(self):
         an = self.analysis()
         (e,) = an.eqres
-        self.assertEqual(e["scene"], "bunny")
-        self.assertAlmostEqual(e["time"]["grid 512³"].seconds, 1.125e-3 / 0.5)  # view 0 only
-        self.assertAlmostEqual(e["mem"]["N-tree N 8, d 3"], 10.0)
+        self.assertEqual(e.scene, "bunny")
+        self.assertAlmostEqual(e.time["grid 512³"].seconds, 1.125e-3 / 0.5)  # view 0 only
+        self.assertAlmostEqual(e.mem["N-tree N 8, d 3"], 10.0)
 
 
 class Verdicts(Synthetic):
     def assertVerdict(self, an, key, status, *phrases):
         v = self.verdict(an, key)
-        line = report.verdict_line(v)
+        line = verdicts.verdict_line(v)
         self.assertEqual(v.status, status, line)
         self.assertIn("**%s**" % status, line)
         for p in phrases:
@@ -311,10 +298,10 @@ class Verdicts(Synthetic):
         return line
 
     def test_combine(self):
-        c = report.combine
-        self.assertEqual(c(True, True), report.HOLDS)
-        self.assertEqual(c(True, None), report.HOLDS)
-        self.assertEqual(c(None, True), report.HOLDS)
+        c = verdicts.combine
+        self.assertEqual(c(True, True), verdicts.HOLDS)
+        self.assertEqual(c(True, None), verdicts.HOLDS)
+        self.assertEqual(c(None, True), verdicts.HOLDS)
         self.assertEqual(c(False, True), "holds only for the paper-faithful tree")
         self.assertEqual(c(True, False), "does not hold")
         self.assertEqual(c(False, None), "does not hold")
@@ -372,15 +359,15 @@ class Verdicts(Synthetic):
     def test_without_table2_rows_the_table2_parts_are_not_measured(self):
         an = self.analysis(table2=False)
         # Table 2 then comes from the Table 1 sweep's bunny, which has N=9,d=3 and N=8,d=3 (lean)
-        rows = {(e["N"], e["d"]): e for e in an.t2["rows"]}
-        self.assertIsNotNone(rows[(9, 3)]["lean"]["ratio"])
-        self.assertIsNone(rows[(5, 4)]["lean"]["ratio"])
+        rows = {(e.N, e.d): e for e in an.t2.rows}
+        self.assertIsNotNone(rows[(9, 3)].ours["lean"].ratio)
+        self.assertIsNone(rows[(5, 4)].ours["lean"].ratio)
         self.assertVerdict(an, "a", "holds", "lean faster beyond noise on 4 of 4 measured (of 16) rows",
                            "faithful faster beyond noise on 3 of 3 measured (of 16) rows")
 
 
 class Readme(Synthetic):
-    README = ("# project\n\nSome text.\r\n\n## Reproduction\n\n" + report.BEGIN + "\n(not yet measured)\n" + report.END
+    README = ("# project\n\nSome text.\r\n\n## Reproduction\n\n" + readme.BEGIN + "\n(not yet measured)\n" + readme.END
               + "\n\n## After\n\ntrailing text without a final newline")
 
     def run_report(self, *args):
@@ -390,19 +377,19 @@ class Readme(Synthetic):
         path = self.path("README.md")
         with open(path, "w", newline="") as f:
             f.write(self.README)
-        self.assertIsNone(report.replace_readme(path, "- one\n- two"))
+        self.assertIsNone(readme.replace_readme(path, "- one\n- two"))
         with open(path, newline="") as f:
             text = f.read()
-        head, tail = self.README.split(report.BEGIN)[0], self.README.split(report.END)[1]
-        self.assertTrue(text.startswith(head + report.BEGIN + "\n- one\n- two\n" + report.END))
-        self.assertTrue(text.endswith(report.END + tail))
-        self.assertEqual(text, head + report.BEGIN + "\n- one\n- two\n" + report.END + tail)
+        head, tail = self.README.split(readme.BEGIN)[0], self.README.split(readme.END)[1]
+        self.assertTrue(text.startswith(head + readme.BEGIN + "\n- one\n- two\n" + readme.END))
+        self.assertTrue(text.endswith(readme.END + tail))
+        self.assertEqual(text, head + readme.BEGIN + "\n- one\n- two\n" + readme.END + tail)
 
     def test_replace_readme_refuses_without_markers(self):
         path = self.path("README.md")
         with open(path, "w") as f:
             f.write("# no markers\n")
-        self.assertIn("lacks the markers", report.replace_readme(path, "x"))
+        self.assertIn("lacks the markers", readme.replace_readme(path, "x"))
         with open(path) as f:
             self.assertEqual(f.read(), "# no markers\n")
 
@@ -417,10 +404,10 @@ class Readme(Synthetic):
         self.assertEqual(p.returncode, 0, p.stdout + p.stderr)
         with open(path, newline="") as f:
             text = f.read()
-        before, rest = text.split(report.BEGIN)
-        block, after = rest.split(report.END)
-        self.assertEqual(before, self.README.split(report.BEGIN)[0])
-        self.assertEqual(after, self.README.split(report.END)[1])
+        before, rest = text.split(readme.BEGIN)
+        block, after = rest.split(readme.END)
+        self.assertEqual(before, self.README.split(readme.BEGIN)[0])
+        self.assertEqual(after, self.README.split(readme.END)[1])
         self.assertIn("From `results/t1/` (commit t1sha) and `results/t2/` (commit t2sha)", block)
         lines = [line for line in block.splitlines() if line.startswith("- (")]
         self.assertEqual([line[3] for line in lines], list("abcdefghij"))  # (i), (j): the paper's future work
