@@ -43,14 +43,15 @@ def analyse_table1(groups, paper):
     return out
 
 
+def measured_scenes(t1):
+    """(Table1Entry, its group, the group's first view) of the Table 1 scenes measured."""
+    return [(e, e.group, e.group.first_view()) for e in t1 if e.group is not None]
+
+
 def analyse_equal_resolution(groups, t1):
     """[EqualResolutionEntry] of the Table 1 groups that hold at least three of its structures."""
     out = []
-    for e in t1:
-        g = e.group
-        if g is None:
-            continue
-        view = g.first_view()
+    for e, g, view in measured_scenes(t1):
         runs = {key: find_run(g, s, p, v) for s, p, v, key in EQUAL_RESOLUTION}
         if sum(1 for r in runs.values() if r) < 3:  # Table 1's parameters alone give one or two of them
             continue
@@ -90,11 +91,7 @@ def analyse_search(groups, t1):
     """[SearchScene]: per scene and structure (lean), the lowest frame time on the first view
     (view 0) among the parameters the Table 1 group has, and the paper's choice."""
     out = []
-    for e in t1:
-        g = e.group
-        if g is None:
-            continue
-        view = g.first_view()
+    for e, g, view in measured_scenes(t1):
         per = {}
         for s in STRUCTURES:
             candidates = runs_of(g, s)

@@ -158,45 +158,43 @@ def future_work_section(an, out):
     return md + update_markdown(an)
 
 
+def subsection(heading, missing, intro, header, rows):
+    """A future-work subsection: its heading, then its intro and table; `missing` without rows."""
+    if not rows:
+        return [heading, missing]
+    return [heading, intro, table(header, rows)]
+
+
 def approx_markdown(an):
-    md = ["### Approximate shadows\n"]
-    if not an.approx:
-        return md + ["(not in these results: sweep `linespace:...,approx=A` on shadow or ao batches)\n"]
-    md.append("Per scene, approximate line space (`approx=A`) and any-hit batch, over its views: false occlusions and "
-              "false visibilities against Embree in %% of the traced rays (rays - untraceable), and the speed-up, "
-              "the time on the batch (traced rays / `%s`) of the exact line space with the same parameters, and of "
-              "Embree, over the approximation's (> 1 when the approximation is faster; over the views both have). "
-              "\"—\": no such row.\n" % an.rate_column)
-    md.append(table(["scene", "structure", "batch", "traced rays", "false occlusions", "false visibilities",
-                     "speed-up over the exact line space", "speed-up over Embree"],
-                    [[e.group.name, e.run.label, e.batch, "%.0f" % e.traced, dash(e.occlusions, "%.2f %%"),
-                      dash(e.visibilities, "%.2f %%"), dash(e.exact), dash(e.embree)] for e in an.approx]))
-    return md
+    return subsection(
+        "### Approximate shadows\n", "(not in these results: sweep `linespace:...,approx=A` on shadow or ao batches)\n",
+        "Per scene, approximate line space (`approx=A`) and any-hit batch, over its views: false occlusions and "
+        "false visibilities against Embree in %% of the traced rays (rays - untraceable), and the speed-up, "
+        "the time on the batch (traced rays / `%s`) of the exact line space with the same parameters, and of "
+        "Embree, over the approximation's (> 1 when the approximation is faster; over the views both have). "
+        "\"—\": no such row.\n" % an.rate_column,
+        ["scene", "structure", "batch", "traced rays", "false occlusions", "false visibilities",
+         "speed-up over the exact line space", "speed-up over Embree"],
+        [[e.group.name, e.run.label, e.batch, "%.0f" % e.traced, dash(e.occlusions, "%.2f %%"),
+          dash(e.visibilities, "%.2f %%"), dash(e.exact), dash(e.embree)] for e in an.approx])
 
 
 def update_markdown(an):
-    md = ["### Counting line space updated in place\n"]
-    if not an.updates:
-        return md + ["(no update CSVs: `lsbench update --csv FILE`, then `scripts/report ... --update FILE`)\n"]
-    md.append("From %s. Per scene, structure and moved fraction (`lsbench update`; `embree:refit=1` is Embree's refit): "
-              "medians over the steps of the update in place, of a rebuild of the same structure and of Embree's "
-              "rebuild (ms), and the update of the first step alone (it grows the capacity); mismatches against "
-              "Embree and rays answered otherwise than the rebuild, summed over the steps; memory after the last step "
-              "(MiB, 2^20 bytes); the throughput of the updated structure over the rebuilt one after the last step "
-              "(geometric mean over the batches).\n"
-              % names_list(["`%s` (commit %s)" % (src.path, ", ".join(c[:12] for c in src.commits()) or "unknown")
-                            for src in an.update_sources]))
-    rows = []
-    for e in an.updates:
-        r = e.run
-        rows.append([r.name, r.label, fmt_fraction(r.fraction), r.moved, e.steps,
-                     ms(e.update), ms(e.first), ms(e.rebuild), dash(e.rebuild_ratio), ms(e.embree),
-                     dash(e.embree_ratio),
-                     dash(e.mismatches, "%d"), dash(e.differences, "%d"), dash(e.memory_mib),
-                     dash(e.rebuilt_mib), dash(e.throughput), dash(e.after, "%d")])
-    md.append(table(["scene", "structure", "moved", "moved prims", "steps", "update ms", "first step ms", "rebuild ms",
-                     "rebuild/update", "Embree rebuild ms", "Embree rebuild/update", "mismatches",
-                     "rebuild differences", "memory MiB", "rebuilt MiB", "throughput updated/rebuilt", "after step"],
-                    rows))
-    return md
-
+    sources = names_list(["`%s` (commit %s)" % (src.path, ", ".join(c[:12] for c in src.commits()) or "unknown")
+                          for src in an.update_sources])
+    return subsection(
+        "### Counting line space updated in place\n",
+        "(no update CSVs: `lsbench update --csv FILE`, then `scripts/report ... --update FILE`)\n",
+        "From %s. Per scene, structure and moved fraction (`lsbench update`; `embree:refit=1` is Embree's refit): "
+        "medians over the steps of the update in place, of a rebuild of the same structure and of Embree's "
+        "rebuild (ms), and the update of the first step alone (it grows the capacity); mismatches against "
+        "Embree and rays answered otherwise than the rebuild, summed over the steps; memory after the last step "
+        "(MiB, 2^20 bytes); the throughput of the updated structure over the rebuilt one after the last step "
+        "(geometric mean over the batches).\n" % sources,
+        ["scene", "structure", "moved", "moved prims", "steps", "update ms", "first step ms", "rebuild ms",
+         "rebuild/update", "Embree rebuild ms", "Embree rebuild/update", "mismatches", "rebuild differences",
+         "memory MiB", "rebuilt MiB", "throughput updated/rebuilt", "after step"],
+        [[e.run.name, e.run.label, fmt_fraction(e.run.fraction), e.run.moved, e.steps, ms(e.update), ms(e.first),
+          ms(e.rebuild), dash(e.rebuild_ratio), ms(e.embree), dash(e.embree_ratio), dash(e.mismatches, "%d"),
+          dash(e.differences, "%d"), dash(e.memory_mib), dash(e.rebuilt_mib), dash(e.throughput), dash(e.after, "%d")]
+         for e in an.updates])
