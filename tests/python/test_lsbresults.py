@@ -1,6 +1,5 @@
 """scripts/lsb/results.py: reading results CSVs, the row key, batch kinds and ray-weighted rates;
 and the scripts built on it (compare, ci-gate, perf-table, report) on small synthetic runs."""
-import csv
 import os
 import shutil
 import stat
@@ -13,13 +12,12 @@ ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__)
 SCRIPTS = os.path.join(ROOT, "scripts")
 sys.path.insert(0, SCRIPTS)
 from lsb import results as lsbresults  # noqa: E402
+from fixtures import COHERENCE_COLUMNS, OLD_COLUMNS, write_csv  # noqa: E402
 
-# The columns `lsbench sweep` writes (harness/results_csv.cpp).
-COLUMNS = ("scene,prims,structure,params,batch,rays,threads,build_s,memory_bytes,mrays_per_s,node_visits_per_ray,"
-           "prim_tests_per_ray,ls_lookups_per_ray,ls_skips_per_ray,mismatches,ties,git_sha,cpu,date,view,"
-           "mrays_per_s_stddev,repetitions,peak_rss_bytes,untraceable,status").split(",")
-# The columns after status, since the incoherent workloads (HARNESS.md, "Comparison CSV").
-NEW_COLUMNS = COLUMNS + ["mrays_per_s_median", "mrays_per_s_min", "mrays_per_s_max", "coherence"]
+# row()'s columns: results from before the repetitions' median, min and max.
+COLUMNS = OLD_COLUMNS
+# With the columns after status, since the incoherent workloads (HARNESS.md, "Comparison CSV").
+NEW_COLUMNS = COHERENCE_COLUMNS
 
 
 def row(**cells):
@@ -38,16 +36,6 @@ def new_row(**cells):
     r = dict({c: "" for c in NEW_COLUMNS}, **row())
     r.update({k: str(v) for k, v in cells.items()})
     return r
-
-
-def write_csv(path, rows, comment=None, columns=COLUMNS):
-    with open(path, "w", newline="") as f:
-        if comment:
-            f.write("# %s\n" % comment)
-        w = csv.DictWriter(f, fieldnames=columns, lineterminator="\n")
-        w.writeheader()
-        w.writerows(rows)
-    return path
 
 
 def run_script(*args, python=sys.executable):

@@ -1,7 +1,6 @@
 """scripts/perf-table on a small synthetic perf run with hand-computed ratios: the targets over
 Embree and over the N-tree, memory, build, the incoherent kinds, scaling, the --rate column, and
 results from before the new columns (mrays_per_s_median/_min/_max, coherence)."""
-import csv
 import os
 import shutil
 import subprocess
@@ -9,14 +8,14 @@ import sys
 import tempfile
 import unittest
 
+from fixtures import COHERENCE_COLUMNS, OLD_COLUMNS, write_csv
+
 ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
 PERF_TABLE = os.path.join(ROOT, "scripts", "perf-table")
 
-OLD_COLUMNS = ("scene,prims,structure,params,batch,rays,threads,build_s,memory_bytes,mrays_per_s,node_visits_per_ray,"
-               "prim_tests_per_ray,ls_lookups_per_ray,ls_skips_per_ray,mismatches,ties,git_sha,cpu,date,view,"
-               "mrays_per_s_stddev,repetitions,peak_rss_bytes,untraceable,status").split(",")
-# The columns lsbench writes since the incoherent workloads (HARNESS.md, "Comparison CSV").
-COLUMNS = OLD_COLUMNS + ["mrays_per_s_median", "mrays_per_s_min", "mrays_per_s_max", "coherence"]
+# Results from before the repetitions' median, min and max, and those since the incoherent
+# workloads (HARNESS.md, "Comparison CSV").
+COLUMNS = COHERENCE_COLUMNS
 
 BATCHES = ("primary", "bounce1", "bounce2", "shadow", "diffuse1", "ao", "random")
 COHERENCE = {"primary": 0.95, "bounce1": 0.4, "bounce2": 0.3, "shadow": 0.5, "diffuse1": 0.2, "ao": 0.25,
@@ -88,13 +87,6 @@ def perf_rows(columns=COLUMNS):
         rows += [row(columns, scene=scene, structure="octree", params="depth=5,leaf=8", batch=b, status="failed",
                      build_s="", memory_bytes="", mrays_per_s="") for b in ("primary", "shadow")]
     return rows
-
-
-def write_csv(path, rows, columns):
-    with open(path, "w", newline="") as fh:
-        w = csv.DictWriter(fh, fieldnames=columns, lineterminator="\n")
-        w.writeheader()
-        w.writerows(rows)
 
 
 class PerfTable(unittest.TestCase):

@@ -2,7 +2,6 @@
 speed-ups over the exact line space and Embree), the update table of `lsbench update --csv`
 files (--update), their verdicts in the Reproduction block and --readme, on small synthetic
 CSVs with hand-chosen numbers."""
-import csv
 import os
 import re
 import shutil
@@ -12,13 +11,9 @@ import unittest
 
 from test_report_paper import REPORT, ROOT, SCRIPTS, have_matplotlib, lsbresults
 
+from fixtures import COLUMNS, write_csv
 from lsb import analysis, groups, paper_sections, readme, verdicts
 
-# The results columns with the approximate structures' error columns (HARNESS.md, "Comparison CSV").
-COLUMNS = ("scene,prims,structure,params,batch,rays,threads,build_s,memory_bytes,mrays_per_s,node_visits_per_ray,"
-           "prim_tests_per_ray,ls_lookups_per_ray,ls_skips_per_ray,mismatches,ties,git_sha,cpu,date,view,"
-           "mrays_per_s_stddev,repetitions,peak_rss_bytes,untraceable,status,mrays_per_s_median,mrays_per_s_min,"
-           "mrays_per_s_max,coherence,shape,accel_settings,false_occlusions,false_visibilities,order").split(",")
 SPREAD = 0.02  # min and max rates 2 % below and above the median
 
 # (scene, label, batch, rays, untraceable, median Mrays/s, false occlusions, false visibilities).
@@ -50,15 +45,6 @@ def approx_row(scene, label, batch, rays, untraceable, rate, occlusions, visibil
                  false_occlusions="" if exact else occlusions, false_visibilities="" if exact else visibilities,
                  order="recorded")
     return {c: str(cells.get(c, "")) for c in COLUMNS}
-
-
-def write_csv(path, columns, rows):
-    os.makedirs(os.path.dirname(path), exist_ok=True)
-    with open(path, "w", newline="") as f:
-        w = csv.DictWriter(f, fieldnames=columns, lineterminator="\n")
-        w.writeheader()
-        w.writerows(rows)
-    return path
 
 
 def update_rows(label, fraction, moved, steps, throughput):
@@ -100,8 +86,8 @@ UPDATES = (
 class FutureWork(unittest.TestCase):
     def setUp(self):
         self.dir = tempfile.mkdtemp(prefix="lsb_future_")
-        self.results = write_csv(self.path("approx", "results.csv"), COLUMNS, [approx_row(*r) for r in APPROX_ROWS])
-        self.update = write_csv(self.path("update.csv"), lsbresults.UPDATE_COLUMNS, UPDATES)
+        self.results = write_csv(self.path("approx", "results.csv"), [approx_row(*r) for r in APPROX_ROWS], COLUMNS)
+        self.update = write_csv(self.path("update.csv"), UPDATES, lsbresults.UPDATE_COLUMNS)
 
     def tearDown(self):
         shutil.rmtree(self.dir)
@@ -110,7 +96,7 @@ class FutureWork(unittest.TestCase):
         return os.path.join(self.dir, *names)
 
     def analysis(self, rows=APPROX_ROWS, updates=True):
-        write_csv(self.path("approx", "results.csv"), COLUMNS, [approx_row(*r) for r in rows])
+        write_csv(self.path("approx", "results.csv"), [approx_row(*r) for r in rows], COLUMNS)
         src = groups.Source(self.path("approx"), 0)
         src.rows = lsbresults.read_rows(src.path)
         ups = []

@@ -2,7 +2,6 @@
 verdicts of the Reproduction section and --readme, on small synthetic results with hand-chosen
 rates (a tiny Table 1: bunny and dragon, views 0 and 1, lean and faithful trees; a tiny Table 2:
 three (N, d) rows on the bunny)."""
-import csv
 import os
 import shutil
 import subprocess
@@ -16,13 +15,7 @@ REPORT = os.path.join(SCRIPTS, "report")
 sys.path.insert(0, SCRIPTS)
 from lsb import analysis, groups, paper_sections, readme, tables, verdicts  # noqa: E402
 from lsb import results as lsbresults  # noqa: E402
-
-# The columns lsbench writes (harness/results_csv.cpp, HARNESS.md "Comparison CSV").
-COLUMNS = ("scene,prims,structure,params,batch,rays,threads,build_s,memory_bytes,mrays_per_s,node_visits_per_ray,"
-           "prim_tests_per_ray,ls_lookups_per_ray,ls_skips_per_ray,mismatches,ties,git_sha,cpu,date,view,"
-           "mrays_per_s_stddev,repetitions,peak_rss_bytes,untraceable,status,mrays_per_s_median,mrays_per_s_min,"
-           "mrays_per_s_max,coherence,shape,accel_settings,order").split(",")
-OLD_COLUMNS = COLUMNS[:COLUMNS.index("status") + 1]
+from fixtures import COLUMNS, OLD_COLUMNS, write_csv  # noqa: E402
 
 # Every structure traces the same three batches per view; its rate on a batch is
 # base x speed x view factor (Mrays/s). Traced rays: primary 1000, bounce1 600 - 100 untraceable
@@ -63,10 +56,7 @@ def write_results(folder, spec, sha="abc123", columns=COLUMNS, spread=SPREAD):
             views = args[2] if len(args) > 2 else ("0", "1")
             shape = args[3] if len(args) > 3 else ""
             rows += structure_rows(scene, label, speed, memory, views, shape, sha, spread, columns)
-    with open(os.path.join(folder, "results.csv"), "w", newline="") as f:
-        w = csv.DictWriter(f, fieldnames=columns, lineterminator="\n")
-        w.writeheader()
-        w.writerows(rows)
+    write_csv(os.path.join(folder, "results.csv"), rows, columns)
     return folder
 
 
