@@ -55,6 +55,9 @@ class Group:
 
 
 class Source:
+    """One results folder (FOLDER/results.csv) or CSV given to the report, `index` its place among
+    them; `rows` are filled in by the caller."""
+
     def __init__(self, path, index):
         self.path = results_path(path)
         self.arg = path

@@ -1,10 +1,9 @@
 """The analysis of scripts/report as named records: the one place their shape is written down.
-Built by lsb.analysis and lsb.future_work, read by the verdicts, the sections and the figures.
-
-Keys used throughout: a *variant* is "lean" or "faithful" (lsb.groups.VARIANTS); a *structure*
-is "grid", "octree", "ntree" or "linespace" (lsb.paper.STRUCTURES); times are FrameTime, ratios
-TimeRatio (T_X / T_LS, > 1 when the line space is faster), memory MB (10^6 bytes); None where
-not measured."""
+Built by lsb.analysis and lsb.future_work, read by the verdicts, the sections and the figures."""
+# Keys used throughout: a *variant* is "lean" or "faithful" (lsb.groups.VARIANTS); a *structure*
+# is "grid", "octree", "ntree" or "linespace" (lsb.paper.STRUCTURES); times are FrameTime, ratios
+# TimeRatio (T_X / T_LS, > 1 when the line space is faster), memory MB (10^6 bytes); None where
+# not measured.
 from dataclasses import dataclass, field
 from typing import Optional
 

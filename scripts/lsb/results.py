@@ -1,7 +1,6 @@
 """The results CSVs of lsbench (HARNESS.md, "Comparison CSV"), read the same way by every script:
-the rows, the row key, batch kinds, ray-weighted rates, the time per frame with its spread over
-the repetitions (FrameTime, TimeRatio) and the `shape` column; and the columns of the update CSV
-(HARNESS.md, "Update CSV"). Python 3 standard library only."""
+rows, row key, batch kinds, ray-weighted rates, the time per frame with its spread (FrameTime,
+TimeRatio), the `shape` column and the update CSV's columns. Python 3 standard library only."""
 import csv
 import math
 import os
