@@ -267,7 +267,7 @@ class StructureRun:
             return None
         seconds = fastest = slowest = 0.0
         spread = True
-        for name in names:
+        for name in sorted(names):  # a fixed order: float sums must not depend on the hash seed
             key = (name, view)
             if key not in self.batches:
                 return None

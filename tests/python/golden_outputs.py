@@ -35,9 +35,9 @@ def produce(work):
     with open(os.path.join(work, "README.md"), "wb") as f:
         f.write(readme)
     os.makedirs(os.path.join(work, "out", "perf-table"))
-    # A fixed hash seed: a frame time sums its batches in the order of a set of their names, so
-    # the last bits of the floats, and a figure's pixels, follow the seed.
-    env = dict(os.environ, PYTHONHASHSEED="0")
+    # Python's random hash seed, unless LSB_GOLDEN_HASH_SEED fixes one: no output may follow the
+    # order of a set (a frame time once summed its batches in it; lsb/results.py sorts them).
+    env = dict(os.environ, PYTHONHASHSEED=os.environ.get("LSB_GOLDEN_HASH_SEED", "random"))
     for _, args in invocations():
         cmd = [sys.executable, os.path.join(ROOT, args[0])] + args[1:]
         done = subprocess.run(cmd, cwd=work, capture_output=True, text=True, env=env)
