@@ -37,4 +37,31 @@ void check_batch_headers(const std::string& dir, const std::vector<BatchKind>& k
     for (BatchKind k : kinds) read_batch_header(batch_path(dir, k), scene_hash);
 }
 
+LoadedBatch loaded_batch(RayBatch batch) {
+    LoadedBatch b;
+    b.traceable = select_traceable(batch.rays);
+    b.coherence = batch_coherence(batch.rays);
+    b.batch = std::move(batch);
+    return b;
+}
+
+std::vector<LoadedBatch> load_batches(const std::string& dir, const std::vector<BatchKind>& kinds,
+                                      std::uint64_t scene_hash) {
+    std::vector<LoadedBatch> out;
+    for (BatchKind kind : kinds) {
+        out.push_back(loaded_batch(read_batch(batch_path(dir, kind), scene_hash)));
+    }
+    return out;
+}
+
+void put_in_order(LoadedBatch& batch, RayOrder order, const Aabb& bounds) {
+    if (order == batch.order) return;
+    if (order == RayOrder::sorted) {
+        batch.traceable = sorted_by_octant_and_origin(batch.traceable, bounds);
+    } else {
+        batch.traceable = select_traceable(batch.batch.rays);
+    }
+    batch.order = order;
+}
+
 }  // namespace lsb

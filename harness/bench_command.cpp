@@ -5,14 +5,47 @@
 #include <memory>
 
 #include "harness/batch_set.h"
-#include "harness/bench.h"
 #include "harness/commands.h"
+#include "harness/result_rows.h"
+#include "harness/trace.h"
+#include "harness/trace_timer.h"
+#include "harness/verify_batch.h"
 #include "core/error.h"
 #include "core/units.h"
 #include "io/scene_loader.h"
 #include "harness/results_csv.h"
 
 namespace lsb {
+namespace {
+
+/// Times `built` on every batch (one Google Benchmark each), counts in a separate pass and
+/// measures the peak RSS: one row per batch, without verification (mismatches, ties empty).
+std::vector<ResultRow> bench_structure(const Scene& scene, const BuiltAccel& built,
+                                       const std::vector<const LoadedBatch*>& batches, TraceTimer& timer,
+                                       int threads, const RunContext& context) {
+    for (const LoadedBatch* b : batches) check_answerable(*built.accel, built.spec.canonical(), b->batch.kind);
+    std::vector<TimedTrace> traces;
+    for (const LoadedBatch* b : batches)
+        traces.push_back(
+            {benchmark_name(scene.name, built.spec, b->batch.kind, b->order), built.accel.get(), b, threads});
+    const std::vector<std::optional<Throughput>> times = timer.time(traces);
+    const CounterSupport support = built.accel->counter_support();
+    std::vector<ResultRow> rows;
+    for (std::size_t i = 0; i < batches.size(); ++i) {
+        const LoadedBatch& b = *batches[i];
+        ResultRow row = batch_row(scene, built, b, threads, context);
+        set_throughput(row, times[i]);
+        set_counters(row, support, count_trace(*built.accel, b.traceable.rays, b.batch.kind, threads),
+                     b.traceable.rays.size());
+        row.peak_rss_bytes = double(peak_rss_bytes());
+        row.mismatches.reset();  // bench does not verify; 'lsbench verify' and 'sweep' do
+        row.ties.reset();
+        rows.push_back(std::move(row));
+    }
+    return rows;
+}
+
+}  // namespace
 
 int run_bench(const BenchOptions& o) {
     // Every argument is checked before any work.

@@ -10,7 +10,6 @@
 #include <chrono>
 #include <cmath>
 
-#include "harness/bench.h"
 #include "harness/built_accel.h"
 #include "harness/commands.h"
 #include "core/error.h"

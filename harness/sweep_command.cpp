@@ -12,7 +12,9 @@
 #include <memory>
 #include <set>
 
-#include "harness/bench.h"
+#include "harness/batch_set.h"
+#include "harness/result_rows.h"
+#include "harness/trace_timer.h"
 #include "harness/commands.h"
 #include "core/error.h"
 #include "io/scene_loader.h"

@@ -98,4 +98,17 @@ void build_accel(Accel& accel, const Scene& scene, const BuildOptions& options) 
     arena.execute([&] { accel.build(scene, options); });
 }
 
+TraceCounters count_trace(const Accel& accel, std::span<const Ray> rays, BatchKind kind, int threads) {
+    TraceCounters counters;
+    const Coherence coherence = coherence_of(kind);
+    if (is_any_hit(kind)) {
+        std::vector<std::uint8_t> occluded(rays.size());
+        trace_occluded_compact(accel, rays, threads, occluded, &counters, coherence);
+    } else {
+        std::vector<Hit> hits(rays.size());
+        trace_closest_compact(accel, rays, threads, hits, &counters, coherence);
+    }
+    return counters;
+}
+
 }  // namespace lsb

@@ -43,6 +43,10 @@ void trace_occluded_compact(const Accel& accel, std::span<const Ray> rays, int t
                             std::span<std::uint8_t> occluded, TraceCounters* counters,
                             Coherence coherence = Coherence::incoherent);
 
+/// The counting pass: one untimed trace of the traceable `rays` of a batch of `kind`, with
+/// counters (closest hits or occlusion, as the kind asks), for the rows' cost per ray.
+TraceCounters count_trace(const Accel& accel, std::span<const Ray> rays, BatchKind kind, int threads);
+
 /// The thread count a request of `threads` means (0: all hardware threads).
 int resolve_threads(int threads);
 

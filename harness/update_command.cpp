@@ -12,7 +12,7 @@
 #include "core/error.h"
 #include "core/units.h"
 #include "harness/batch_set.h"
-#include "harness/bench.h"
+#include "harness/trace_timer.h"
 #include "harness/built_accel.h"
 #include "harness/commands.h"
 #include "harness/exactness.h"

@@ -5,7 +5,7 @@
 #include <memory>
 
 #include "harness/batch_set.h"
-#include "harness/bench.h"
+#include "harness/result_rows.h"
 #include "harness/built_accel.h"
 #include "harness/commands.h"
 #include "core/error.h"

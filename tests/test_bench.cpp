@@ -8,7 +8,7 @@
 #include <string>
 #include <vector>
 
-#include "harness/bench.h"
+#include "harness/result_rows.h"
 #include "harness/commands.h"
 #include "core/error.h"
 #include "harness/results_csv.h"

@@ -9,7 +9,7 @@
 #include <vector>
 
 #include "core/error.h"
-#include "harness/bench.h"
+#include "harness/batch_set.h"
 #include "harness/ray_order.h"
 #include "harness/registry.h"
 #include "harness/trace.h"

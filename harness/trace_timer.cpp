@@ -1,4 +1,4 @@
-#include "harness/bench.h"
+#include "harness/trace_timer.h"
 
 #include <benchmark/benchmark.h>
 #include <fmt/format.h>
@@ -8,12 +8,14 @@
 #include <fstream>
 #include <iostream>
 #include <map>
+#include <stdexcept>
 
 #include "core/error.h"
-#include "harness/verify_batch.h"
+#include "harness/trace.h"
 
 namespace lsb {
 namespace {
+
 
 constexpr const char* kRateCounter = "rays";
 
@@ -81,16 +83,19 @@ std::optional<Throughput> throughput_of(const std::vector<double>& rates) {
     return t;
 }
 
-std::optional<double> per_ray(bool supported, std::uint64_t value, std::size_t rays) {
-    if (!supported || rays == 0) return std::nullopt;
-    return double(value) / double(rays);
-}
-
-std::string cell(const std::optional<double>& v, const char* format_spec = "{:.2f}") {
-    return v ? fmt::format(fmt::runtime(format_spec), *v) : std::string("-");
-}
-
 }  // namespace
+
+void check_timing_settings(const TimingSettings& s) {
+    if (s.repetitions < 1 || s.repetitions > 1000)
+        throw InputError(fmt::format("--repetitions {} is out of range (1..1000)", s.repetitions));
+    if (!(s.min_time_s > 0) || !std::isfinite(s.min_time_s))
+        throw InputError(fmt::format("--min-time {} must be a positive number of seconds", s.min_time_s));
+    if (s.threads < 0) throw InputError(fmt::format("--threads {} must be >= 0 (0: all)", s.threads));
+}
+
+std::string benchmark_name(const std::string& scene, const AccelSpec& spec, BatchKind kind, RayOrder order) {
+    return scene + "/" + spec.canonical() + "/" + batch_name(kind) + (order == RayOrder::sorted ? "/sorted" : "");
+}
 
 struct TraceTimer::State {
     TimingSettings settings;
@@ -166,140 +171,6 @@ std::vector<std::optional<Throughput>> TraceTimer::time(const std::vector<TimedT
     benchmark::ClearRegisteredBenchmarks();
     for (const auto& [name, i] : index) out[i] = throughput_of(reporter.rates(i));
     return out;
-}
-
-std::vector<LoadedBatch> load_batches(const std::string& dir, const std::vector<BatchKind>& kinds,
-                                      std::uint64_t scene_hash) {
-    std::vector<LoadedBatch> out;
-    for (BatchKind kind : kinds) {
-        out.push_back(loaded_batch(read_batch(batch_path(dir, kind), scene_hash)));
-    }
-    return out;
-}
-
-LoadedBatch loaded_batch(RayBatch batch) {
-    LoadedBatch b;
-    b.traceable = select_traceable(batch.rays);
-    b.coherence = batch_coherence(batch.rays);
-    b.batch = std::move(batch);
-    return b;
-}
-
-void check_timing_settings(const TimingSettings& s) {
-    if (s.repetitions < 1 || s.repetitions > 1000)
-        throw InputError(fmt::format("--repetitions {} is out of range (1..1000)", s.repetitions));
-    if (!(s.min_time_s > 0) || !std::isfinite(s.min_time_s))
-        throw InputError(fmt::format("--min-time {} must be a positive number of seconds", s.min_time_s));
-    if (s.threads < 0) throw InputError(fmt::format("--threads {} must be >= 0 (0: all)", s.threads));
-}
-
-void put_in_order(LoadedBatch& batch, RayOrder order, const Aabb& bounds) {
-    if (order == batch.order) return;
-    if (order == RayOrder::sorted) {
-        batch.traceable = sorted_by_octant_and_origin(batch.traceable, bounds);
-    } else {
-        batch.traceable = select_traceable(batch.batch.rays);
-    }
-    batch.order = order;
-}
-
-std::string benchmark_name(const std::string& scene, const AccelSpec& spec, BatchKind kind, RayOrder order) {
-    return scene + "/" + spec.canonical() + "/" + batch_name(kind) + (order == RayOrder::sorted ? "/sorted" : "");
-}
-
-TraceCounters count_trace(const Accel& accel, const LoadedBatch& batch, int threads) {
-    TraceCounters counters;
-    const std::vector<Ray>& rays = batch.traceable.rays;
-    const Coherence coherence = coherence_of(batch.batch.kind);
-    if (is_any_hit(batch.batch.kind)) {
-        std::vector<std::uint8_t> occluded(rays.size());
-        trace_occluded_compact(accel, rays, threads, occluded, &counters, coherence);
-    } else {
-        std::vector<Hit> hits(rays.size());
-        trace_closest_compact(accel, rays, threads, hits, &counters, coherence);
-    }
-    return counters;
-}
-
-ResultRow batch_row(const Scene& scene, const BuiltAccel& built, const LoadedBatch& batch, int threads,
-                    const RunContext& context) {
-    ResultRow row;
-    row.scene = scene.name;
-    row.prims = scene.prim_count();
-    row.structure = built.spec.name;
-    row.params = params_of(built.spec);
-    row.batch = batch_name(batch.batch.kind);
-    row.rays = batch.batch.rays.size();
-    row.threads = resolve_threads(threads);
-    row.build_s = built.build_s;
-    row.memory_bytes = double(built.accel->memory().total());
-    row.context = context;
-    row.view = int(batch.batch.view);
-    row.untraceable = batch.traceable.untraceable();
-    row.coherence = batch.coherence;
-    row.accel_settings = built.accel->settings();
-    row.order = ray_order_name(batch.order);
-    for (const auto& [what, count] : built.accel->shape())
-        row.shape += fmt::format("{}{}={}", row.shape.empty() ? "" : ";", what, count);
-    return row;
-}
-
-void set_counters(ResultRow& row, const CounterSupport& support, const TraceCounters& counters, std::size_t traced) {
-    row.node_visits_per_ray = per_ray(support.node_visits, counters.node_visits, traced);
-    row.prim_tests_per_ray = per_ray(support.prim_tests, counters.prim_tests, traced);
-    row.ls_lookups_per_ray = per_ray(support.linespace, counters.ls_lookups, traced);
-    row.ls_skips_per_ray = per_ray(support.linespace, counters.ls_skips, traced);
-}
-
-void set_throughput(ResultRow& row, const std::optional<Throughput>& t) {
-    if (!t) return;
-    row.mrays_per_s = t->mrays_per_s;
-    row.mrays_per_s_stddev = t->stddev;
-    row.repetitions = t->repetitions;
-    row.mrays_per_s_median = t->median;
-    row.mrays_per_s_min = t->min;
-    row.mrays_per_s_max = t->max;
-}
-
-std::vector<ResultRow> bench_structure(const Scene& scene, const BuiltAccel& built,
-                                       const std::vector<const LoadedBatch*>& batches, TraceTimer& timer,
-                                       int threads, const RunContext& context) {
-    for (const LoadedBatch* b : batches) check_answerable(*built.accel, built.spec.canonical(), b->batch.kind);
-    std::vector<TimedTrace> traces;
-    for (const LoadedBatch* b : batches)
-        traces.push_back(
-            {benchmark_name(scene.name, built.spec, b->batch.kind, b->order), built.accel.get(), b, threads});
-    const std::vector<std::optional<Throughput>> times = timer.time(traces);
-    const CounterSupport support = built.accel->counter_support();
-    std::vector<ResultRow> rows;
-    for (std::size_t i = 0; i < batches.size(); ++i) {
-        ResultRow row = batch_row(scene, built, *batches[i], threads, context);
-        set_throughput(row, times[i]);
-        set_counters(row, support, count_trace(*built.accel, *batches[i], threads), batches[i]->traceable.rays.size());
-        row.peak_rss_bytes = double(peak_rss_bytes());
-        row.mismatches.reset();  // bench does not verify; 'lsbench verify' and 'sweep' do
-        row.ties.reset();
-        rows.push_back(std::move(row));
-    }
-    return rows;
-}
-
-void print_bench_table(std::FILE* out, const std::vector<ResultRow>& rows) {
-    fmt::print(out, "{:<28} {:<9} {:>9} {:>20} {:>8} {:>9} {:>9} {:>9} {:>9} {:>9} {:>9}\n", "structure", "batch",
-               "rays", "Mrays/s", "build s", "MiB", "nodes/ray", "prims/ray", "ls look", "ls skip", "peak MiB");
-    for (const ResultRow& r : rows) {
-        const std::string spec = r.params.empty() ? r.structure : r.structure + ":" + r.params;
-        std::string rate = cell(r.mrays_per_s, "{:.3f}");
-        if (r.mrays_per_s_stddev) rate += fmt::format(" ± {:.3f}", *r.mrays_per_s_stddev);
-        const auto mib = [](const std::optional<double>& b) {
-            return b ? std::optional<double>(*b / double(1u << 20)) : std::nullopt;
-        };
-        fmt::print(out, "{:<28} {:<9} {:>9} {:>20} {:>8} {:>9} {:>9} {:>9} {:>9} {:>9} {:>9}\n", spec, r.batch, r.rays,
-                   rate, cell(r.build_s, "{:.3f}"), cell(mib(r.memory_bytes), "{:.1f}"), cell(r.node_visits_per_ray),
-                   cell(r.prim_tests_per_ray), cell(r.ls_lookups_per_ray), cell(r.ls_skips_per_ray),
-                   cell(mib(r.peak_rss_bytes), "{:.0f}"));
-    }
-    std::fflush(out);
 }
 
 }  // namespace lsb
