@@ -87,8 +87,6 @@ struct UpdateOptions {
 /// Moves a band of the scene step by step, updates the structures in place, checks them
 /// against Embree and their own rebuild, and times update against rebuild (scene_motion.h).
 int run_update(const UpdateOptions& o);
-/// The columns of the update CSV (HARNESS.md, "Update CSV").
-std::string update_csv_header();
 
 struct RenderOptions {
     std::string scene, accel = "embree", out, heatmap;  ///< heatmap: "", "nodes" or "prims"

@@ -9,6 +9,7 @@
 #include <cstring>
 #include <ctime>
 #include <fstream>
+#include <iterator>
 #include <memory>
 
 #include "core/error.h"
@@ -50,6 +51,19 @@ std::string opt(const std::optional<T>& v) {
     else return fmt::format("{}", *v);
 }
 
+/// The update CSV's columns (HARNESS.md, "Update CSV"; tests/python reads this list).
+const char* const kUpdateColumns[] = {
+    "scene", "prims", "structure", "params", "accel_settings", "threads", "step", "move_fraction",
+    "moved_prims", "batch", "rays", "remove_s", "insert_s", "update_s", "rebuild_s", "embree_rebuild_s",
+    "mismatches", "ties", "rebuild_differences", "memory_bytes", "rebuilt_memory_bytes", "mrays_per_s",
+    "rebuilt_mrays_per_s", "status", "git_sha", "cpu", "date"};
+
+std::string header_of(const std::vector<std::string>& columns) {
+    std::string out;
+    for (const auto& c : columns) out += (out.empty() ? "" : ",") + c;
+    return out;
+}
+
 }  // namespace
 
 RunContext RunContext::current() {
@@ -77,11 +91,7 @@ const std::vector<std::string>& result_columns() {
     return cols;
 }
 
-std::string csv_header() {
-    std::string out;
-    for (const auto& c : result_columns()) out += (out.empty() ? "" : ",") + c;
-    return out;
-}
+std::string csv_header() { return header_of(result_columns()); }
 
 std::string csv_line(const ResultRow& r) {
     const std::vector<std::string> f = {
@@ -159,5 +169,25 @@ void CsvAppender::append(const std::vector<std::string>& fields) {
 ResultsCsvWriter::ResultsCsvWriter(const std::string& path) : file_(path, csv_header()) {}
 
 void ResultsCsvWriter::write(const ResultRow& row) { file_.append({csv_line(row)}); }
+
+const std::vector<std::string>& update_columns() {
+    static const std::vector<std::string> cols(std::begin(kUpdateColumns), std::end(kUpdateColumns));
+    return cols;
+}
+
+std::string update_csv_header() { return header_of(update_columns()); }
+
+UpdateCsvWriter::UpdateCsvWriter(const std::string& path) : file_(path, update_csv_header()) {}
+
+void UpdateCsvWriter::write(const UpdateRow& r) {
+    const std::string update_s = r.remove_s && r.insert_s ? opt(std::optional<double>(*r.remove_s + *r.insert_s)) : "";
+    file_.append({quote(r.scene), fmt::format("{}", r.prims), quote(r.structure), quote(r.params),
+                  quote(r.accel_settings), fmt::format("{}", r.threads), fmt::format("{}", r.step),
+                  fmt::format("{:.6g}", r.move_fraction), fmt::format("{}", r.moved_prims), quote(r.batch),
+                  fmt::format("{}", r.rays), opt(r.remove_s), opt(r.insert_s), update_s, opt(r.rebuild_s),
+                  opt(r.embree_rebuild_s), opt(r.mismatches), opt(r.ties), opt(r.rebuild_differences),
+                  opt(r.memory_bytes), opt(r.rebuilt_memory_bytes), opt(r.mrays_per_s), opt(r.rebuilt_mrays_per_s),
+                  quote(r.status), quote(r.context.git_sha), quote(r.context.cpu), quote(r.context.date)});
+}
 
 }  // namespace lsb

@@ -1,6 +1,7 @@
 #pragma once
-/// The comparison CSV of HARNESS.md: one row per scene x structure x parameters x batch.
-/// Rows are appended and flushed one by one, so an interrupted run loses no finished row.
+/// The CSVs lsbench writes (HARNESS.md): the comparison CSV, one row per scene x structure x
+/// parameters x batch, and the update CSV of 'lsbench update'. Rows are appended and flushed
+/// one by one, so an interrupted run loses no finished row.
 #include <cstdint>
 #include <cstdio>
 #include <optional>
@@ -71,6 +72,40 @@ class ResultsCsvWriter {
 public:
     explicit ResultsCsvWriter(const std::string& path);  ///< throws InputError if unwritable
     void write(const ResultRow& row);
+
+private:
+    CsvAppender file_;
+};
+
+/// One row of the update CSV (HARNESS.md, "Update CSV"): a step of one structure (batch empty:
+/// every batch verified), or after the last step the throughput of one batch (timings empty).
+struct UpdateRow {
+    std::string scene;
+    std::uint64_t prims = 0;
+    std::string structure, params, accel_settings;
+    int threads = 0;
+    int step = 0;
+    double move_fraction = 0;
+    std::uint64_t moved_prims = 0;
+    std::string batch;
+    std::uint64_t rays = 0;
+    std::optional<double> remove_s, insert_s;  ///< the update_s column is their sum
+    std::optional<double> rebuild_s, embree_rebuild_s;
+    std::optional<std::uint64_t> mismatches, ties, rebuild_differences;
+    std::optional<double> memory_bytes, rebuilt_memory_bytes, mrays_per_s, rebuilt_mrays_per_s;
+    std::string status = "ok";  ///< ok, mismatch
+    RunContext context;
+};
+
+/// The columns of the update CSV, in order, and its header line.
+const std::vector<std::string>& update_columns();
+std::string update_csv_header();
+
+/// Appends update rows to a CSV file (see CsvAppender).
+class UpdateCsvWriter {
+public:
+    explicit UpdateCsvWriter(const std::string& path);  ///< throws InputError if unwritable
+    void write(const UpdateRow& row);
 
 private:
     CsvAppender file_;

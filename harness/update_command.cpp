@@ -25,27 +25,6 @@
 namespace lsb {
 namespace {
 
-const char* const kUpdateColumns[] = {
-    "scene",        "prims",         "structure",        "params",       "accel_settings", "threads",
-    "step",         "move_fraction", "moved_prims",      "batch",        "rays",           "remove_s",
-    "insert_s",     "update_s",      "rebuild_s",        "embree_rebuild_s", "mismatches", "ties",
-    "rebuild_differences", "memory_bytes", "rebuilt_memory_bytes", "mrays_per_s", "rebuilt_mrays_per_s",
-    "status",       "git_sha",       "cpu",              "date"};
-
-
-/// One row of the update CSV: a step of one structure (batch empty: every batch verified), or
-/// after the last step the throughput of one batch (timings empty).
-struct UpdateRow {
-    std::string structure, params, settings, batch, status = "ok";
-    int step = 0;
-    std::uint64_t rays = 0;
-    std::optional<double> remove_s, insert_s, rebuild_s, embree_rebuild_s, memory, rebuilt_memory, mrays, rebuilt_mrays;
-    std::optional<std::uint64_t> mismatches, ties, differences;
-};
-
-std::string field(const std::optional<double>& v) { return v ? fmt::format("{:.6g}", *v) : std::string(); }
-std::string field(const std::optional<std::uint64_t>& v) { return v ? fmt::format("{}", *v) : std::string(); }
-
 double seconds_since(std::chrono::steady_clock::time_point start) {
     return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 }
@@ -74,12 +53,6 @@ bool is_in_house(const AccelSpec& spec) { return spec.name != "embree"; }
 
 }  // namespace
 
-std::string update_csv_header() {
-    std::string h;
-    for (const char* c : kUpdateColumns) h += (h.empty() ? "" : ",") + std::string(c);
-    return h;
-}
-
 int run_update(const UpdateOptions& o) {
     if (o.accels.empty()) throw InputError("update needs at least one --accel");
     if (o.steps < 1 || o.steps > 1000) throw InputError(fmt::format("--steps {} is out of range (1..1000)", o.steps));
@@ -90,8 +63,8 @@ int run_update(const UpdateOptions& o) {
     const TimingSettings timing{o.threads, o.repetitions, o.min_time_s, true};
     check_timing_settings(timing);
     const std::vector<BatchKind> kinds = select_batches(o.rays, o.batches);
-    std::unique_ptr<CsvAppender> csv;
-    if (!o.csv.empty()) csv = std::make_unique<CsvAppender>(o.csv, update_csv_header());
+    std::unique_ptr<UpdateCsvWriter> csv;
+    if (!o.csv.empty()) csv = std::make_unique<UpdateCsvWriter>(o.csv);
 
     Scene scene = load_scene(o.scene);
     const SceneMotion motion = select_motion(scene, o.move_fraction);
@@ -117,24 +90,20 @@ int run_update(const UpdateOptions& o) {
     std::fflush(stdout);
 
     auto write = [&](const UpdateRow& r) {
-        if (!csv) return;
-        csv->append({csv_quote(scene.name), fmt::format("{}", scene.prim_count()), csv_quote(r.structure),
-                     csv_quote(r.params), csv_quote(r.settings), fmt::format("{}", resolve_threads(o.threads)),
-                     fmt::format("{}", r.step), fmt::format("{:.6g}", o.move_fraction),
-                     fmt::format("{}", motion.prims.size()), csv_quote(r.batch), fmt::format("{}", r.rays),
-                     field(r.remove_s), field(r.insert_s),
-                     r.remove_s ? field(std::optional<double>(*r.remove_s + *r.insert_s)) : std::string(),
-                     field(r.rebuild_s), field(r.embree_rebuild_s), field(r.mismatches), field(r.ties),
-                     field(r.differences), field(r.memory), field(r.rebuilt_memory), field(r.mrays),
-                     field(r.rebuilt_mrays), r.status, csv_quote(context.git_sha), csv_quote(context.cpu),
-                     csv_quote(context.date)});
+        if (csv) csv->write(r);
     };
     auto row_of = [&](const BuiltAccel& b, int step) {
         UpdateRow r;
+        r.scene = scene.name;
+        r.prims = scene.prim_count();
         r.structure = b.spec.name;
         r.params = params_of(b.spec);
-        r.settings = b.accel->settings();
+        r.accel_settings = b.accel->settings();
+        r.threads = threads;
         r.step = step;
+        r.move_fraction = o.move_fraction;
+        r.moved_prims = motion.prims.size();
+        r.context = context;
         return r;
     };
 
@@ -164,21 +133,21 @@ int run_update(const UpdateOptions& o) {
             UpdateRow r = row_of(u, step);
             r.remove_s = remove_s[i], r.insert_s = insert_s[i], r.rebuild_s = rebuilt.build_s;
             r.embree_rebuild_s = reference.build_s;
-            r.memory = double(u.accel->memory().total());
-            r.rebuilt_memory = double(rebuilt.accel->memory().total());
-            r.mismatches = r.ties = r.differences = 0;
+            r.memory_bytes = double(u.accel->memory().total());
+            r.rebuilt_memory_bytes = double(rebuilt.accel->memory().total());
+            r.mismatches = r.ties = r.rebuild_differences = 0;
             for (std::size_t k = 0; k < batches.size(); ++k) {
                 const LoadedBatch& b = batches[k];
                 TraceCounters counters;
                 const Tally t = verify_batch(scene, rule, b.batch, b.traceable, *u.accel, *reference.accel,
                                              answers[k], o.threads, counters, u.spec.canonical());
                 *r.mismatches += t.mismatches, *r.ties += t.ties;
-                *r.differences += differences(*rebuilt.accel, *u.accel, b, o.threads);
+                *r.rebuild_differences += differences(*rebuilt.accel, *u.accel, b, o.threads);
                 r.rays += b.batch.rays.size();
             }
             // In-house structures must answer as their rebuild does; Embree's refitted BVH may
             // break ties otherwise.
-            const bool bad = *r.mismatches > 0 || (is_in_house(u.spec) && *r.differences > 0);
+            const bool bad = *r.mismatches > 0 || (is_in_house(u.spec) && *r.rebuild_differences > 0);
             if (bad) r.status = "mismatch";
             failed |= bad;
             const double update = *r.remove_s + *r.insert_s;
@@ -187,8 +156,8 @@ int run_update(const UpdateOptions& o) {
                        "memory {} (rebuilt {})\n",
                        step, u.spec.canonical(), 1e3 * update, 1e3 * *r.remove_s, 1e3 * *r.insert_s,
                        1e3 * *r.rebuild_s, update > 0 ? *r.rebuild_s / update : 0.0, 1e3 * reference.build_s, r.rays,
-                       *r.mismatches, *r.ties, *r.differences, format_bytes(std::uint64_t(*r.memory)),
-                       format_bytes(std::uint64_t(*r.rebuilt_memory)));
+                       *r.mismatches, *r.ties, *r.rebuild_differences, format_bytes(std::uint64_t(*r.memory_bytes)),
+                       format_bytes(std::uint64_t(*r.rebuilt_memory_bytes)));
             std::fflush(stdout);
             write(r);
         }
@@ -209,10 +178,10 @@ int run_update(const UpdateOptions& o) {
             UpdateRow r = row_of(u, o.steps);
             r.batch = batch_name(batches[k].batch.kind);
             r.rays = batches[k].batch.rays.size();
-            if (rates[2 * k]) r.mrays = rates[2 * k]->median;
-            if (rates[2 * k + 1]) r.rebuilt_mrays = rates[2 * k + 1]->median;
+            if (rates[2 * k]) r.mrays_per_s = rates[2 * k]->median;
+            if (rates[2 * k + 1]) r.rebuilt_mrays_per_s = rates[2 * k + 1]->median;
             fmt::print("after {} steps {} {}: {:.2f} Mrays/s updated, {:.2f} rebuilt (medians of {} rounds)\n",
-                       o.steps, u.spec.canonical(), r.batch, r.mrays.value_or(0), r.rebuilt_mrays.value_or(0),
+                       o.steps, u.spec.canonical(), r.batch, r.mrays_per_s.value_or(0), r.rebuilt_mrays_per_s.value_or(0),
                        o.repetitions);
             std::fflush(stdout);
             write(r);

@@ -13,6 +13,7 @@
 #include "core/error.h"
 #include "harness/commands.h"
 #include "harness/registry.h"
+#include "harness/results_csv.h"
 #include "harness/scene_motion.h"
 #include "linespace/linespace_builder.h"
 #include "linespace/mask_atlas.h"

@@ -228,7 +228,7 @@ class FutureWork(unittest.TestCase):
             harness = f.read().split("## Update CSV")[1]
         listed = re.search(r"`(scene,prims,structure,[^`]*)`", harness).group(1)
         self.assertEqual(tuple(listed.replace("\n", "").split(",")), lsbresults.UPDATE_COLUMNS)
-        with open(os.path.join(ROOT, "harness", "update_command.cpp")) as f:
+        with open(os.path.join(ROOT, "harness", "results_csv.cpp")) as f:
             cpp = f.read().split("kUpdateColumns[] = {")[1].split("};")[0]
         self.assertEqual(tuple(re.findall(r'"([a-z_]+)"', cpp)), lsbresults.UPDATE_COLUMNS)
 
