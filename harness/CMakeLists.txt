@@ -1,5 +1,7 @@
-# lsbench: the subcommands (record, verify, bench, sweep, render) over the Accel interface.
-file(GLOB LSB_HARNESS_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
+# lsbench: the subcommands (record, verify, bench, sweep, render, stats, update) over the Accel interface.
+# The library files here, the subcommands in commands/ (only cli.cpp and tests include them).
+file(GLOB LSB_HARNESS_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp
+     ${CMAKE_CURRENT_SOURCE_DIR}/commands/*.cpp)
 list(REMOVE_ITEM LSB_HARNESS_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/main.cpp)
 add_library(lsb_harness STATIC ${LSB_HARNESS_SOURCES})
 target_compile_definitions(lsb_harness PRIVATE LSB_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -7,7 +7,7 @@
 #include <cstdio>
 #include <exception>
 
-#include "harness/commands.h"
+#include "harness/commands/commands.h"
 #include "core/error.h"
 #include "harness/registry.h"
 

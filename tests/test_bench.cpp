@@ -9,7 +9,7 @@
 #include <vector>
 
 #include "harness/result_rows.h"
-#include "harness/commands.h"
+#include "harness/commands/commands.h"
 #include "core/error.h"
 #include "harness/results_csv.h"
 #include "tests/support/results_rows.h"

@@ -10,7 +10,7 @@
 #include <vector>
 
 #include "baselines/embree_accel.h"
-#include "harness/commands.h"
+#include "harness/commands/commands.h"
 #include "harness/registry.h"
 #include "harness/trace.h"
 #include "io/scene_loader.h"

@@ -6,7 +6,7 @@
 #include <string>
 #include <vector>
 
-#include "harness/commands.h"
+#include "harness/commands/commands.h"
 #include "core/error.h"
 #include "harness/png_writer.h"
 #include "tests/support/temp_files.h"

@@ -15,7 +15,7 @@
 #include <vector>
 
 #include "core/error.h"
-#include "harness/commands.h"
+#include "harness/commands/commands.h"
 #include "harness/results_csv.h"
 #include "harness/sweep_plan.h"
 #include "tests/support/lsbench_process.h"

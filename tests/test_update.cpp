@@ -11,7 +11,7 @@
 
 #include "baselines/bruteforce_accel.h"
 #include "core/error.h"
-#include "harness/commands.h"
+#include "harness/commands/commands.h"
 #include "harness/registry.h"
 #include "harness/results_csv.h"
 #include "harness/scene_motion.h"

@@ -19,7 +19,8 @@ class CheckLayers(unittest.TestCase):
     def setUp(self):
         self.root = tempfile.mkdtemp(prefix="lsb_layers_")
         for f in ("core/ray.h", "io/obj_reader.h", "rays/batch_file.h", "baselines/grid.h",
-                  "linespace/shaft.h", "harness/registry.cpp", "harness/bench.cpp"):
+                  "linespace/shaft.h", "harness/registry.cpp", "harness/bench.cpp",
+                  "harness/commands/commands.h"):
             self.write(f, "#pragma once\n")
 
     def tearDown(self):
@@ -45,6 +46,9 @@ class CheckLayers(unittest.TestCase):
     def test_a_clean_tree_passes(self):
         self.write("linespace/ntree.cpp", '#include "core/ray.h"\n#include "io/obj_reader.h"\n')
         self.write("harness/registry.cpp", '#include "baselines/grid.h"\n#include "linespace/shaft.h"\n')
+        self.write("harness/cli.cpp", '#include "harness/commands/commands.h"\n')
+        self.write("harness/commands/bench_command.cpp", '#include "harness/commands/commands.h"\n')
+        self.write("tests/test_bench.cpp", '#include "harness/commands/commands.h"\n')
         self.assertEqual(run(self.root)[0], 0)
 
     def test_core_includes_nothing_above_it(self):
@@ -60,6 +64,9 @@ class CheckLayers(unittest.TestCase):
 
     def test_only_the_registry_includes_the_structures(self):
         self.assert_breach("harness/bench.cpp", "linespace/shaft.h", "only harness/registry.cpp")
+
+    def test_only_the_dispatcher_includes_the_commands(self):
+        self.assert_breach("harness/bench.cpp", "harness/commands/commands.h", "only harness/cli.cpp")
 
     def test_includes_are_written_from_the_root(self):
         self.assert_breach("core/aabb.h", "ray.h", "from the repository root")

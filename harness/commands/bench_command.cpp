@@ -5,7 +5,7 @@
 #include <memory>
 
 #include "harness/batch_set.h"
-#include "harness/commands.h"
+#include "harness/commands/commands.h"
 #include "harness/result_rows.h"
 #include "harness/trace.h"
 #include "harness/trace_timer.h"

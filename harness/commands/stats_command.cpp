@@ -5,7 +5,7 @@
 #include "core/error.h"
 #include "core/units.h"
 #include "harness/built_accel.h"
-#include "harness/commands.h"
+#include "harness/commands/commands.h"
 #include "io/scene_loader.h"
 
 namespace lsb {

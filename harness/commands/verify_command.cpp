@@ -7,7 +7,7 @@
 #include "harness/batch_set.h"
 #include "harness/result_rows.h"
 #include "harness/built_accel.h"
-#include "harness/commands.h"
+#include "harness/commands/commands.h"
 #include "core/error.h"
 #include "core/units.h"
 #include "harness/exactness.h"

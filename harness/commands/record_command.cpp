@@ -6,7 +6,7 @@
 #include <filesystem>
 
 #include "harness/built_accel.h"
-#include "harness/commands.h"
+#include "harness/commands/commands.h"
 #include "core/error.h"
 #include "io/scene_loader.h"
 #include "harness/registry.h"

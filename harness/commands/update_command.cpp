@@ -14,7 +14,7 @@
 #include "harness/batch_set.h"
 #include "harness/trace_timer.h"
 #include "harness/built_accel.h"
-#include "harness/commands.h"
+#include "harness/commands/commands.h"
 #include "harness/exactness.h"
 #include "harness/results_csv.h"
 #include "harness/scene_motion.h"

@@ -11,7 +11,7 @@
 #include <cmath>
 
 #include "harness/built_accel.h"
-#include "harness/commands.h"
+#include "harness/commands/commands.h"
 #include "core/error.h"
 #include "core/primitive.h"
 #include "io/scene_loader.h"

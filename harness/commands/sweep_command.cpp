@@ -15,7 +15,7 @@
 #include "harness/batch_set.h"
 #include "harness/result_rows.h"
 #include "harness/trace_timer.h"
-#include "harness/commands.h"
+#include "harness/commands/commands.h"
 #include "core/error.h"
 #include "io/scene_loader.h"
 #include "harness/results_csv.h"
