@@ -51,143 +51,219 @@ std::uint64_t differences(const Accel& want, const Accel& got, const LoadedBatch
 
 bool is_in_house(const AccelSpec& spec) { return spec.name != "embree"; }
 
-}  // namespace
+/// The arguments, checked before any work starts.
+struct CheckedUpdate {
+    std::vector<AccelSpec> specs;
+    TimingSettings timing;
+    std::vector<BatchKind> kinds;
+};
 
-int run_update(const UpdateOptions& o) {
+CheckedUpdate check_update_options(const UpdateOptions& o) {
     if (o.accels.empty()) throw InputError("update needs at least one --accel");
     if (o.steps < 1 || o.steps > 1000) throw InputError(fmt::format("--steps {} is out of range (1..1000)", o.steps));
     if (!(o.relative_tolerance >= 0) || !std::isfinite(o.relative_tolerance))
         throw InputError(fmt::format("--tolerance {} must be a number >= 0", o.relative_tolerance));
-    std::vector<AccelSpec> specs;
-    for (const auto& a : o.accels) specs.push_back(parse_accel_spec(a));
-    const TimingSettings timing{o.threads, o.repetitions, o.min_time_s, true};
-    check_timing_settings(timing);
-    const std::vector<BatchKind> kinds = select_batches(o.rays, o.batches);
-    std::unique_ptr<UpdateCsvWriter> csv;
-    if (!o.csv.empty()) csv = std::make_unique<UpdateCsvWriter>(o.csv);
+    CheckedUpdate c;
+    for (const auto& a : o.accels) c.specs.push_back(parse_accel_spec(a));
+    c.timing = {o.threads, o.repetitions, o.min_time_s, true};
+    check_timing_settings(c.timing);
+    c.kinds = select_batches(o.rays, o.batches);
+    return c;
+}
 
-    Scene scene = load_scene(o.scene);
-    const SceneMotion motion = select_motion(scene, o.move_fraction);
-    // Recorded on the scene as loaded; traced on it as it moves.
-    const std::vector<LoadedBatch> batches = load_batches(o.rays, kinds, scene.hash);
-    const BuildOptions options{o.threads, o.memory_budget_bytes, motion_room(scene, motion)};
-    const RunContext context = RunContext::current();
-    std::vector<BuiltAccel> updated;
-    for (const AccelSpec& s : specs) {
-        updated.push_back(build_structure(s, scene, options));
-        const Accel& a = *updated.back().accel;
-        if (!a.updatable())
-            throw InputError("structure '" + s.canonical() +
-                             "' does not update in place (updatable: linespace:...,count=1, ntree:...,dense=1, "
-                             "embree:refit=1)");
-        for (BatchKind kind : kinds) check_answerable(a, s.canonical(), kind);
+/// The wall clock of each structure's remove and insert in one step.
+struct StepTimes {
+    std::vector<double> remove_s, insert_s;
+};
+
+/// Embree rebuilt over the moved scene, and its answers for every batch: a step's reference.
+struct StepReference {
+    BuiltAccel embree;
+    std::vector<ReferenceAnswers> answers;
+};
+
+/// One run of 'lsbench update': the scene and its moving band, the batches (recorded on the
+/// scene as loaded, traced on it as it moves) and the structures that follow it.
+class Update {
+public:
+    Update(const UpdateOptions& o, const CheckedUpdate& checked)
+        : o_(o), csv_(o.csv.empty() ? nullptr : std::make_unique<UpdateCsvWriter>(o.csv)),
+          scene_(load_scene(o.scene)), motion_(select_motion(scene_, o.move_fraction)),
+          batches_(load_batches(o.rays, checked.kinds, scene_.hash)),
+          options_{o.threads, o.memory_budget_bytes, motion_room(scene_, motion_)},
+          context_(RunContext::current()), threads_(resolve_threads(o.threads)) {
+        for (const AccelSpec& s : checked.specs) {
+            updated_.push_back(build_structure(s, scene_, options_));
+            const Accel& a = *updated_.back().accel;
+            if (!a.updatable())
+                throw InputError("structure '" + s.canonical() +
+                                 "' does not update in place (updatable: linespace:...,count=1, ntree:...,dense=1, "
+                                 "embree:refit=1)");
+            for (BatchKind kind : checked.kinds) check_answerable(a, s.canonical(), kind);
+        }
     }
-    const double moved = double(motion.prims.size()) / scene.prim_count();
-    const int threads = resolve_threads(o.threads);
-    fmt::print("update {}: {} of {} primitives ({:.2f} %) move by {:.4g} along {} and back, {} steps, {} thread{}\n",
-               scene.name, motion.prims.size(), scene.prim_count(), 100.0 * moved, motion.offset, "xyz"[motion.axis],
-               o.steps, threads, threads == 1 ? "" : "s");
-    std::fflush(stdout);
 
-    auto write = [&](const UpdateRow& r) {
-        if (csv) csv->write(r);
-    };
-    auto row_of = [&](const BuiltAccel& b, int step) {
-        UpdateRow r;
-        r.scene = scene.name;
-        r.prims = scene.prim_count();
-        r.structure = b.spec.name;
-        r.params = params_of(b.spec);
-        r.accel_settings = b.accel->settings();
-        r.threads = threads;
-        r.step = step;
-        r.move_fraction = o.move_fraction;
-        r.moved_prims = motion.prims.size();
-        r.context = context;
+    void print_plan() const {
+        const double moved = double(motion_.prims.size()) / scene_.prim_count();
+        fmt::print("update {}: {} of {} primitives ({:.2f} %) move by {:.4g} along {} and back, {} steps, {} thread{}\n",
+                   scene_.name, motion_.prims.size(), scene_.prim_count(), 100.0 * moved, motion_.offset,
+                   "xyz"[motion_.axis], o_.steps, threads_, threads_ == 1 ? "" : "s");
+        std::fflush(stdout);
+    }
+
+    /// Step `step`: moves the band, updates every structure in place and checks it against
+    /// Embree and against its own rebuild; one row per structure.
+    void run_step(int step) {
+        const StepTimes times = move(step);
+        const StepReference reference = reference_of_moved_scene();
+        for (std::size_t i = 0; i < updated_.size(); ++i) check_structure(step, i, times, reference);
+    }
+
+    /// Throughput after the last step: each updated structure and its rebuild, in rounds.
+    void time_after_steps(const TimingSettings& timing) {
+        TraceTimer timer(timing);
+        for (const BuiltAccel& u : updated_) time_structure(timer, u);
+    }
+
+    bool failed() const { return failed_; }
+
+private:
+    /// Removes the band from every structure, moves it, inserts it again, timing both.
+    StepTimes move(int step) {
+        StepTimes t;
+        for (BuiltAccel& b : updated_) {
+            const auto start = std::chrono::steady_clock::now();
+            b.accel->remove(motion_.prims);
+            t.remove_s.push_back(seconds_since(start));
+        }
+        apply_motion(scene_, motion_, step);
+        for (BuiltAccel& b : updated_) {
+            const auto start = std::chrono::steady_clock::now();
+            b.accel->insert(motion_.prims);
+            t.insert_s.push_back(seconds_since(start));
+        }
+        return t;
+    }
+
+    StepReference reference_of_moved_scene() const {
+        StepReference r{build_structure(parse_accel_spec("embree"), scene_, {o_.threads, 0}), {}};
+        for (const LoadedBatch& b : batches_)
+            r.answers.push_back(trace_reference(*r.embree.accel, b.batch, b.traceable, o_.threads));
         return r;
-    };
+    }
 
-    bool failed = false;
-    for (int step = 1; step <= o.steps; ++step) {
-        std::vector<double> remove_s, insert_s;
-        for (BuiltAccel& b : updated) {
-            const auto start = std::chrono::steady_clock::now();
-            b.accel->remove(motion.prims);
-            remove_s.push_back(seconds_since(start));
-        }
-        apply_motion(scene, motion, step);
-        for (BuiltAccel& b : updated) {
-            const auto start = std::chrono::steady_clock::now();
-            b.accel->insert(motion.prims);
-            insert_s.push_back(seconds_since(start));
-        }
-        const BuiltAccel reference = build_structure(parse_accel_spec("embree"), scene, {o.threads, 0});
-        const ExactnessRule rule = ExactnessRule::for_scene(scene, o.relative_tolerance);
-        std::vector<ReferenceAnswers> answers;
-        for (const LoadedBatch& b : batches)
-            answers.push_back(trace_reference(*reference.accel, b.batch, b.traceable, o.threads));
+    /// The step's row of updated structure `i`: its times, memory, and every batch verified.
+    void check_structure(int step, std::size_t i, const StepTimes& times, const StepReference& reference) {
+        const BuiltAccel& u = updated_[i];
+        const BuiltAccel rebuilt = build_structure(u.spec, scene_, options_);
+        UpdateRow r = row_of(u, step);
+        r.remove_s = times.remove_s[i], r.insert_s = times.insert_s[i], r.rebuild_s = rebuilt.build_s;
+        r.embree_rebuild_s = reference.embree.build_s;
+        r.memory_bytes = double(u.accel->memory().total());
+        r.rebuilt_memory_bytes = double(rebuilt.accel->memory().total());
+        verify_batches(r, u, *rebuilt.accel, reference);
+        // In-house structures must answer as their rebuild does; Embree's refitted BVH may
+        // break ties otherwise.
+        const bool bad = *r.mismatches > 0 || (is_in_house(u.spec) && *r.rebuild_differences > 0);
+        if (bad) r.status = "mismatch";
+        failed_ |= bad;
+        print_step(r, u.spec.canonical());
+        write(r);
+    }
 
-        for (std::size_t i = 0; i < updated.size(); ++i) {
-            const BuiltAccel& u = updated[i];
-            const BuiltAccel rebuilt = build_structure(u.spec, scene, options);
-            UpdateRow r = row_of(u, step);
-            r.remove_s = remove_s[i], r.insert_s = insert_s[i], r.rebuild_s = rebuilt.build_s;
-            r.embree_rebuild_s = reference.build_s;
-            r.memory_bytes = double(u.accel->memory().total());
-            r.rebuilt_memory_bytes = double(rebuilt.accel->memory().total());
-            r.mismatches = r.ties = r.rebuild_differences = 0;
-            for (std::size_t k = 0; k < batches.size(); ++k) {
-                const LoadedBatch& b = batches[k];
-                TraceCounters counters;
-                const Tally t = verify_batch(scene, rule, b.batch, b.traceable, *u.accel, *reference.accel,
-                                             answers[k], o.threads, counters, u.spec.canonical());
-                *r.mismatches += t.mismatches, *r.ties += t.ties;
-                *r.rebuild_differences += differences(*rebuilt.accel, *u.accel, b, o.threads);
-                r.rays += b.batch.rays.size();
-            }
-            // In-house structures must answer as their rebuild does; Embree's refitted BVH may
-            // break ties otherwise.
-            const bool bad = *r.mismatches > 0 || (is_in_house(u.spec) && *r.rebuild_differences > 0);
-            if (bad) r.status = "mismatch";
-            failed |= bad;
-            const double update = *r.remove_s + *r.insert_s;
-            fmt::print("step {} {}: update {:.3f} ms (remove {:.3f}, insert {:.3f}), rebuild {:.3f} ms ({:.1f}x), "
-                       "Embree rebuild {:.3f} ms; {} rays, {} mismatches, {} ties, {} differ from the rebuild; "
-                       "memory {} (rebuilt {})\n",
-                       step, u.spec.canonical(), 1e3 * update, 1e3 * *r.remove_s, 1e3 * *r.insert_s,
-                       1e3 * *r.rebuild_s, update > 0 ? *r.rebuild_s / update : 0.0, 1e3 * reference.build_s, r.rays,
-                       *r.mismatches, *r.ties, *r.rebuild_differences, format_bytes(std::uint64_t(*r.memory_bytes)),
-                       format_bytes(std::uint64_t(*r.rebuilt_memory_bytes)));
-            std::fflush(stdout);
-            write(r);
+    /// Sums over every batch the mismatches and ties against Embree (the exactness rule) and
+    /// the rays answered otherwise than by the rebuild.
+    void verify_batches(UpdateRow& r, const BuiltAccel& u, const Accel& rebuilt, const StepReference& reference) const {
+        const ExactnessRule rule = ExactnessRule::for_scene(scene_, o_.relative_tolerance);
+        r.mismatches = r.ties = r.rebuild_differences = 0;
+        for (std::size_t k = 0; k < batches_.size(); ++k) {
+            const LoadedBatch& b = batches_[k];
+            TraceCounters counters;
+            const Tally t = verify_batch(scene_, rule, b.batch, b.traceable, *u.accel, *reference.embree.accel,
+                                         reference.answers[k], o_.threads, counters, u.spec.canonical());
+            *r.mismatches += t.mismatches, *r.ties += t.ties;
+            *r.rebuild_differences += differences(rebuilt, *u.accel, b, o_.threads);
+            r.rays += b.batch.rays.size();
         }
     }
 
-    // Throughput after the last step: each updated structure and its rebuild, in rounds.
-    TraceTimer timer(timing);
-    for (const BuiltAccel& u : updated) {
-        const BuiltAccel rebuilt = build_structure(u.spec, scene, options);
+    void print_step(const UpdateRow& r, const std::string& structure) const {
+        const double update = *r.remove_s + *r.insert_s;
+        fmt::print("step {} {}: update {:.3f} ms (remove {:.3f}, insert {:.3f}), rebuild {:.3f} ms ({:.1f}x), "
+                   "Embree rebuild {:.3f} ms; {} rays, {} mismatches, {} ties, {} differ from the rebuild; "
+                   "memory {} (rebuilt {})\n",
+                   r.step, structure, 1e3 * update, 1e3 * *r.remove_s, 1e3 * *r.insert_s, 1e3 * *r.rebuild_s,
+                   update > 0 ? *r.rebuild_s / update : 0.0, 1e3 * *r.embree_rebuild_s, r.rays, *r.mismatches,
+                   *r.ties, *r.rebuild_differences, format_bytes(std::uint64_t(*r.memory_bytes)),
+                   format_bytes(std::uint64_t(*r.rebuilt_memory_bytes)));
+        std::fflush(stdout);
+    }
+
+    /// Times updated structure `u` against its rebuild on every batch, in rounds: one row per batch.
+    void time_structure(TraceTimer& timer, const BuiltAccel& u) {
+        const BuiltAccel rebuilt = build_structure(u.spec, scene_, options_);
         std::vector<TimedTrace> traces;
-        for (const LoadedBatch& b : batches) {
-            const std::string name = benchmark_name(scene.name, u.spec, b.batch.kind);
+        for (const LoadedBatch& b : batches_) {
+            const std::string name = benchmark_name(scene_.name, u.spec, b.batch.kind);
             traces.push_back({name + "/updated", u.accel.get(), &b, {}});
             traces.push_back({name + "/rebuilt", rebuilt.accel.get(), &b, {}});
         }
         const std::vector<std::optional<Throughput>> rates = timer.time(traces);
-        for (std::size_t k = 0; k < batches.size(); ++k) {
-            UpdateRow r = row_of(u, o.steps);
-            r.batch = batch_name(batches[k].batch.kind);
-            r.rays = batches[k].batch.rays.size();
+        for (std::size_t k = 0; k < batches_.size(); ++k) {
+            UpdateRow r = row_of(u, o_.steps);
+            r.batch = batch_name(batches_[k].batch.kind);
+            r.rays = batches_[k].batch.rays.size();
             if (rates[2 * k]) r.mrays_per_s = rates[2 * k]->median;
             if (rates[2 * k + 1]) r.rebuilt_mrays_per_s = rates[2 * k + 1]->median;
             fmt::print("after {} steps {} {}: {:.2f} Mrays/s updated, {:.2f} rebuilt (medians of {} rounds)\n",
-                       o.steps, u.spec.canonical(), r.batch, r.mrays_per_s.value_or(0), r.rebuilt_mrays_per_s.value_or(0),
-                       o.repetitions);
+                       o_.steps, u.spec.canonical(), r.batch, r.mrays_per_s.value_or(0),
+                       r.rebuilt_mrays_per_s.value_or(0), o_.repetitions);
             std::fflush(stdout);
             write(r);
         }
     }
-    return failed ? 1 : 0;
+
+    /// A row of structure `b` at `step` with the fields every row of the run shares.
+    UpdateRow row_of(const BuiltAccel& b, int step) const {
+        UpdateRow r;
+        r.scene = scene_.name;
+        r.prims = scene_.prim_count();
+        r.structure = b.spec.name;
+        r.params = params_of(b.spec);
+        r.accel_settings = b.accel->settings();
+        r.threads = threads_;
+        r.step = step;
+        r.move_fraction = o_.move_fraction;
+        r.moved_prims = motion_.prims.size();
+        r.context = context_;
+        return r;
+    }
+
+    void write(const UpdateRow& r) {
+        if (csv_) csv_->write(r);
+    }
+
+    const UpdateOptions& o_;
+    std::unique_ptr<UpdateCsvWriter> csv_;
+    Scene scene_;
+    const SceneMotion motion_;
+    const std::vector<LoadedBatch> batches_;
+    const BuildOptions options_;
+    const RunContext context_;
+    const int threads_;
+    std::vector<BuiltAccel> updated_;
+    bool failed_ = false;
+};
+
+}  // namespace
+
+int run_update(const UpdateOptions& o) {
+    const CheckedUpdate checked = check_update_options(o);
+    Update update(o, checked);
+    update.print_plan();
+    for (int step = 1; step <= o.steps; ++step) update.run_step(step);
+    update.time_after_steps(checked.timing);
+    return update.failed() ? 1 : 0;
 }
 
 }  // namespace lsb
