@@ -85,80 +85,83 @@ std::optional<SurfaceHit> surface_hit(const Scene& scene, const Ray& in, const H
 /// Batch streams of the generator, one per kind of random choice.
 constexpr std::uint32_t kStreamDiffuse = 1, kStreamAo = 2, kStreamRandomOrigin = 3, kStreamRandomDir = 4;
 
-}  // namespace
+/// A batch of `kind` without rays: its header as the recording configures it.
+RayBatch empty_batch(const Scene& scene, const RecordConfig& config, BatchKind kind) {
+    RayBatch b;
+    b.kind = kind;
+    b.scene_hash = scene.hash;
+    b.view = std::uint32_t(config.view);
+    b.resolution = std::uint32_t(config.resolution);
+    b.params.seed = config.seed;
+    if (is_paper_kind(kind)) b.params.bounces = std::uint32_t(config.bounces);
+    else b.params.bounces = std::uint32_t(config.diffuse_bounces);
+    if (kind == BatchKind::ao) {
+        b.params.ao_rays = std::uint32_t(config.ao_rays);
+        b.params.ao_distance = config.ao_distance;
+    }
+    return b;
+}
 
-std::vector<RayBatch> record_workload(const Scene& scene, const ClosestTracer& trace, const RecordConfig& config) {
+/// One camera ray per pixel of the view, row by row.
+RayBatch primary_batch(const Scene& scene, const RecordConfig& config) {
     const Camera& cam = scene.views.at(std::size_t(config.view));
     const int res = config.resolution;
-    const std::size_t lights = std::min<std::size_t>(std::size_t(config.lights), scene.lights.size());
-    const bool paper = config.workload != Workload::diffuse, diffuse = config.workload != Workload::paper;
-    auto make_batch = [&](BatchKind kind) {
-        RayBatch b;
-        b.kind = kind;
-        b.scene_hash = scene.hash;
-        b.view = std::uint32_t(config.view);
-        b.resolution = std::uint32_t(res);
-        b.params.seed = config.seed;
-        if (is_paper_kind(kind)) b.params.bounces = std::uint32_t(config.bounces);
-        else b.params.bounces = std::uint32_t(config.diffuse_bounces);
-        if (kind == BatchKind::ao) {
-            b.params.ao_rays = std::uint32_t(config.ao_rays);
-            b.params.ao_distance = config.ao_distance;
-        }
-        return b;
-    };
-
-    RayBatch primary = make_batch(BatchKind::primary);
+    RayBatch primary = empty_batch(scene, config, BatchKind::primary);
     primary.rays.reserve(std::size_t(res) * std::size_t(res));
     for (int y = 0; y < res; ++y)
         for (int x = 0; x < res; ++x) primary.rays.push_back(cam.primary_ray(x, y, res));
-    std::vector<Hit> primary_hits(primary.rays.size());
-    trace(primary.rays, primary_hits);
+    return primary;
+}
 
+/// The paper's workload: the primary rays, then their mirror bounces bounce1..B, and one
+/// shadow batch from every hit of them towards each light.
+std::vector<RayBatch> record_paper(const Scene& scene, const ClosestTracer& trace, const RecordConfig& config,
+                                   const RayBatch& primary, const std::vector<Hit>& primary_hits) {
+    const std::size_t lights = std::min<std::size_t>(std::size_t(config.lights), scene.lights.size());
     std::vector<RayBatch> out;
-    if (paper) {
-        RayBatch shadow = make_batch(BatchKind::shadow);
-        RayBatch current = primary;
-        std::vector<Hit> hits = primary_hits;
-        for (int bounce = 0;; ++bounce) {
-            const bool reflect = bounce < config.bounces;
-            RayBatch next = make_batch(bounce_kind(bounce + 1 <= kMaxBounces ? bounce + 1 : kMaxBounces));
-            for (std::size_t i = 0; i < hits.size(); ++i) {
-                const Ray& in = current.rays[i];
-                const auto s = surface_hit(scene, in, hits[i]);
-                if (!s) continue;
-                for (std::size_t l = 0; l < lights; ++l) {
-                    const Vec3 to_light = scene.lights[l] - s->org;
-                    if (dot(to_light, s->n) <= 0.0f) continue;
-                    const float dist = length(to_light);
-                    shadow.rays.push_back({s->org, 0.0f, to_light / dist, dist});
-                }
-                if (reflect) {
-                    const Vec3 d = normalize(in.dir);
-                    next.rays.push_back({s->org, 0.0f, normalize(d - s->n * (2.0f * dot(d, s->n))),
-                                         std::numeric_limits<float>::infinity()});
-                }
+    RayBatch shadow = empty_batch(scene, config, BatchKind::shadow);
+    RayBatch current = primary;
+    std::vector<Hit> hits = primary_hits;
+    for (int bounce = 0;; ++bounce) {
+        const bool reflect = bounce < config.bounces;
+        RayBatch next = empty_batch(scene, config, bounce_kind(bounce + 1 <= kMaxBounces ? bounce + 1 : kMaxBounces));
+        for (std::size_t i = 0; i < hits.size(); ++i) {
+            const Ray& in = current.rays[i];
+            const auto s = surface_hit(scene, in, hits[i]);
+            if (!s) continue;
+            for (std::size_t l = 0; l < lights; ++l) {
+                const Vec3 to_light = scene.lights[l] - s->org;
+                if (dot(to_light, s->n) <= 0.0f) continue;
+                const float dist = length(to_light);
+                shadow.rays.push_back({s->org, 0.0f, to_light / dist, dist});
             }
-            out.push_back(std::move(current));
-            if (!reflect) break;
-            current = std::move(next);
-            hits.assign(current.rays.size(), Hit{});
-            trace(current.rays, hits);
+            if (reflect) {
+                const Vec3 d = normalize(in.dir);
+                next.rays.push_back({s->org, 0.0f, normalize(d - s->n * (2.0f * dot(d, s->n))),
+                                     std::numeric_limits<float>::infinity()});
+            }
         }
-        out.push_back(std::move(shadow));
-    } else {
-        out.push_back(primary);
+        out.push_back(std::move(current));
+        if (!reflect) break;
+        current = std::move(next);
+        hits.assign(current.rays.size(), Hit{});
+        trace(current.rays, hits);
     }
-    if (!diffuse) return out;
+    out.push_back(std::move(shadow));
+    return out;
+}
 
-    // Diffuse paths: every ray remembers its pixel, the key of its random numbers.
+/// Diffuse paths diffuse1..D from the primary hits: every ray remembers its pixel, the key of
+/// its random numbers.
+std::vector<RayBatch> record_diffuse_paths(const Scene& scene, const ClosestTracer& trace, const RecordConfig& config,
+                                           const RayBatch& primary, const std::vector<Hit>& primary_hits) {
     std::vector<std::uint32_t> pixel(primary.rays.size());
     for (std::uint32_t i = 0; i < pixel.size(); ++i) pixel[i] = i;
     const RayBatch* from = &primary;
     std::vector<Hit> hits = primary_hits;
     std::vector<RayBatch> paths;
     for (int bounce = 1; bounce <= config.diffuse_bounces; ++bounce) {
-        RayBatch next = make_batch(diffuse_kind(bounce));
+        RayBatch next = empty_batch(scene, config, diffuse_kind(bounce));
         std::vector<std::uint32_t> next_pixel;
         for (std::size_t i = 0; i < hits.size(); ++i) {
             const auto s = surface_hit(scene, from->rays[i], hits[i]);
@@ -175,7 +178,14 @@ std::vector<RayBatch> record_workload(const Scene& scene, const ClosestTracer& t
             trace(from->rays, hits);
         }
     }
-    RayBatch ao = make_batch(BatchKind::ao);
+    return paths;
+}
+
+/// Ambient-occlusion rays: ao_rays cosine-distributed rays per primary hit, of a length
+/// relative to the scene's diagonal.
+RayBatch record_ao(const Scene& scene, const RecordConfig& config, const RayBatch& primary,
+                   const std::vector<Hit>& primary_hits) {
+    RayBatch ao = empty_batch(scene, config, BatchKind::ao);
     const float ao_tfar = config.ao_distance * std::max(scene.bounds.diagonal(), 1e-30f);
     for (std::size_t i = 0; i < primary_hits.size(); ++i) {
         const auto s = surface_hit(scene, primary.rays[i], primary_hits[i]);
@@ -185,7 +195,13 @@ std::vector<RayBatch> record_workload(const Scene& scene, const ClosestTracer& t
             ao.rays.push_back({s->org, 0.0f, cosine_direction(s->n, u1, u2), ao_tfar});
         }
     }
-    RayBatch random = make_batch(BatchKind::random);
+    return ao;
+}
+
+/// One ray per pixel from a uniform point of the scene's box in a uniform direction.
+RayBatch record_random(const Scene& scene, const RecordConfig& config) {
+    const int res = config.resolution;
+    RayBatch random = empty_batch(scene, config, BatchKind::random);
     const Aabb box = scene.bounds.is_empty() ? Aabb{Vec3(-1.0f), Vec3(1.0f)} : scene.bounds;
     for (std::uint64_t i = 0; i < std::uint64_t(res) * std::uint64_t(res); ++i) {
         const auto [a, b] = random_pair(config.seed, kStreamRandomOrigin, i, 0);
@@ -197,9 +213,24 @@ std::vector<RayBatch> record_workload(const Scene& scene, const ClosestTracer& t
         const float z = 1.0f - 2.0f * e, r = std::sqrt(std::max(0.0f, 1.0f - z * z)), phi = 6.28318530717958647692f * f;
         random.rays.push_back({org, 0.0f, Vec3(r * std::cos(phi), r * std::sin(phi), z), std::numeric_limits<float>::infinity()});
     }
-    for (RayBatch& p : paths) out.push_back(std::move(p));
-    out.push_back(std::move(ao));
-    out.push_back(std::move(random));
+    return random;
+}
+
+}  // namespace
+
+std::vector<RayBatch> record_workload(const Scene& scene, const ClosestTracer& trace, const RecordConfig& config) {
+    const bool paper = config.workload != Workload::diffuse, diffuse = config.workload != Workload::paper;
+    const RayBatch primary = primary_batch(scene, config);
+    std::vector<Hit> primary_hits(primary.rays.size());
+    trace(primary.rays, primary_hits);
+
+    std::vector<RayBatch> out;
+    if (paper) out = record_paper(scene, trace, config, primary, primary_hits);
+    else out.push_back(primary);
+    if (!diffuse) return out;
+    for (RayBatch& p : record_diffuse_paths(scene, trace, config, primary, primary_hits)) out.push_back(std::move(p));
+    out.push_back(record_ao(scene, config, primary, primary_hits));
+    out.push_back(record_random(scene, config));
     return out;
 }
 
