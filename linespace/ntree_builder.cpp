@@ -245,98 +245,141 @@ Aabb ntree_root_box(const Aabb& bounds) {
     return enlarged(box, margin);
 }
 
-NTree build_ntree(const Scene& scene, const NTreeBuildConfig& config) {
+namespace {
+
+/// The root's primitives: all but the degenerate triangles, which no ray ever hits.
+PendingNode root_pending(const Scene& scene) {
+    PendingNode root;
+    for (std::uint32_t p = 0; p < scene.prim_count(); ++p)
+        if (p >= scene.triangle_count() || !scene.degenerate[p]) root.prims.push_back(p);
+    return root;
+}
+
+/// Bins every node of the level into its children (in parallel); stops early, and refuses,
+/// once the references alone exceed the budget. Every pending reference ends in at least one
+/// slot, and a node's binned references replace its pending ones: the level's growth is what
+/// binning adds beyond them. Reserves room for the level's slots and references at once.
+std::vector<ChildBins> bin_level(const Scene& scene, NTree& tree, const NTreeBuildConfig& config,
+                                 const BudgetLedger& ledger, const std::vector<PendingNode>& level) {
+    std::uint64_t pending_refs = 0;
+    for (const PendingNode& p : level) pending_refs += p.prims.size();
+    const std::uint64_t refs_so_far = tree.prim_ids.size() + pending_refs;
+    std::vector<ChildBins> bins(level.size());
+    std::atomic<std::uint64_t> binned_refs{0}, growth{0};
+    std::atomic<bool> over{false};
+    tbb::parallel_for(std::size_t(0), level.size(), [&](std::size_t i) {
+        if (over.load(std::memory_order_relaxed)) return;
+        bins[i] = bin_into_children(scene, tree.nodes[level[i].node], config.n, tree.margin, level[i].prims);
+        const std::uint64_t binned = bins[i].prims.size(), pending = level[i].prims.size();
+        binned_refs += binned;
+        const std::uint64_t grown = growth += binned > pending ? binned - pending : 0;
+        if (ledger.refuses(tree.nodes.size(), tree.children.size(), refs_so_far + grown)) over = true;
+    });
+    if (over) ledger.check(tree.nodes.size(), tree.children.size(), refs_so_far + growth);
+    // Room for the level at once: its slots, and its references should all become leaves.
+    std::size_t slots = 0;
+    for (const ChildBins& b : bins) slots += config.dense ? tree.cells_per_node() : b.cells.size();
+    tree.children.reserve(tree.children.size() + slots);
+    tree.prim_ids.reserve(tree.prim_ids.size() + binned_refs);
+    return bins;
+}
+
+/// The child of `node` in `cell` with primitives `ids`: a node of the next level when it is
+/// worth subdividing (depth, primitive count, box wide enough for the margin), else a leaf.
+void add_child(NTree& tree, const NTreeBuildConfig& config, const NTreeNode& node, std::uint32_t cell,
+               std::span<const std::uint32_t> ids, std::vector<PendingNode>& next) {
     const int n = config.n;
+    const std::uint32_t count = std::uint32_t(ids.size());
+    const Aabb box = child_box(node, n, int(cell % n), int(cell / n % n), int(cell / (n * n)));
+    const bool split = int(node.depth) + 1 < config.max_depth && count > config.max_leaf_prims &&
+                       min_component(box.extent()) / float(n) >= 2.0f * tree.margin;
+    if (split) {
+        tree.children.push_back({std::uint32_t(tree.nodes.size()), kInnerChild});
+        tree.nodes.push_back(make_node(box, n, node.depth + 1));
+        next.push_back({tree.children.back().first, {ids.begin(), ids.end()}});
+    } else {
+        const std::uint64_t first = append_leaf(tree.prim_ids, ids.data(), ids.data() + count);
+        tree.children.push_back({std::uint32_t(first), count});
+    }
+}
+
+/// Flattens one binned node: its non-empty children get consecutive slots in cell order (a
+/// dense tree also gets a record for every empty cell), its occupancy bits and their ranks.
+void flatten_node(NTree& tree, const NTreeBuildConfig& config, std::uint32_t parent, const ChildBins& bins,
+                  std::vector<PendingNode>& next) {
+    const NTreeNode node = tree.nodes[parent];  // a copy: nodes grows below
+    const std::uint32_t first_child = std::uint32_t(tree.children.size());
+    tree.nodes[parent].first_child = first_child;
+    OccupancyWord* occ = tree.occupancy.data() + std::size_t(parent) * tree.occupancy_words;
+    for (std::size_t k = 0; k < bins.cells.size(); ++k) {
+        const std::uint32_t c = bins.cells[k];
+        if (config.dense)  // a record for every empty cell before this one
+            while (tree.children.size() < first_child + c) tree.children.push_back({0, 0});
+        const std::uint32_t begin = bins.offsets[k], count = bins.offsets[k + 1] - begin;
+        occ[c >> 6].bits |= std::uint64_t(1) << (c & 63u);
+        add_child(tree, config, node, c, std::span<const std::uint32_t>(bins.prims).subspan(begin, count), next);
+    }
+    if (config.dense)
+        while (tree.children.size() < first_child + tree.cells_per_node()) tree.children.push_back({0, 0});
+    std::uint32_t rank = 0;  // occupied cells before each word
+    for (std::uint32_t w = 0; w < tree.occupancy_words; ++w) {
+        occ[w].rank = rank;
+        rank += std::uint32_t(std::popcount(occ[w].bits));
+    }
+    if (tree.children.size() > 0xffffffffull || tree.prim_ids.size() > 0xffffffffull)
+        throw InputError("N-tree: more child slots or primitive ids than 32-bit indices address");
+}
+
+/// The root node over the scene's bounds and the room its moving primitives need
+/// (ntree_root_box), and the binning margin of those bounds.
+void add_root(const Scene& scene, const NTreeBuildConfig& config, NTree& tree) {
+    Aabb covered = scene.bounds;
+    covered.extend(config.room);
+    tree.margin = binning_margin(covered);
+    tree.root_box = ntree_root_box(covered);
+    tree.root_max_abs = max_component(max(abs(tree.root_box.lo), abs(tree.root_box.hi)));
+    tree.nodes.push_back(make_node(tree.root_box, config.n, 0));
+}
+
+/// The leaf blocks over the finished primitive ids, and every array at its final size.
+void finish_tree(const Scene& scene, NTree& tree) {
+    pad_to_blocks(tree.prim_ids);
+    tree.leaf_blocks = LeafBlocks(scene, tree.prim_ids);
+    tree.nodes.shrink_to_fit();
+    tree.children.shrink_to_fit();
+    tree.occupancy.shrink_to_fit();
+    tree.prim_ids.shrink_to_fit();
+}
+
+}  // namespace
+
+NTree build_ntree(const Scene& scene, const NTreeBuildConfig& config) {
     NTree tree;
-    tree.n = n;
+    tree.n = config.n;
     tree.dense = config.dense;
     tree.max_depth = config.max_depth;
     tree.max_leaf_prims = config.max_leaf_prims;
     tree.occupancy_words = (tree.cells_per_node() + 63) / 64;
     const BudgetLedger ledger{config};
 
-    PendingNode root;
-    for (std::uint32_t p = 0; p < scene.prim_count(); ++p)
-        if (p >= scene.triangle_count() || !scene.degenerate[p]) root.prims.push_back(p);  // never hit otherwise
+    PendingNode root = root_pending(scene);
     // Even an empty tree is refused when the rest of the structure alone is over the budget.
     ledger.check(root.prims.empty() ? 0 : 1, 0, root.prims.size());
     if (root.prims.empty()) return tree;
 
-    Aabb covered = scene.bounds;
-    covered.extend(config.room);
-    const float margin = binning_margin(covered);
-    tree.margin = margin;
-    tree.root_box = ntree_root_box(covered);
-    tree.root_max_abs = max_component(max(abs(tree.root_box.lo), abs(tree.root_box.hi)));
-    tree.nodes.push_back(make_node(tree.root_box, n, 0));
+    add_root(scene, config, tree);
     std::vector<PendingNode> level;
     level.push_back(std::move(root));
 
+    // Level by level: bin the level's nodes, then flatten them; leaves append their ids,
+    // subdivided children become nodes of the next level.
     while (!level.empty()) {
         tree.occupancy.resize(tree.nodes.size() * std::size_t(tree.occupancy_words));
-        std::uint64_t pending_refs = 0;
-        for (const PendingNode& p : level) pending_refs += p.prims.size();
-        const std::uint64_t refs_so_far = tree.prim_ids.size() + pending_refs;
-
-        // Bin every node of the level; stop early once the references alone exceed the budget.
-        // Every pending reference ends in at least one slot, and a node's binned references
-        // replace its pending ones: the level's growth is what binning adds beyond them.
-        std::vector<ChildBins> bins(level.size());
-        std::atomic<std::uint64_t> binned_refs{0}, growth{0};
-        std::atomic<bool> over{false};
-        tbb::parallel_for(std::size_t(0), level.size(), [&](std::size_t i) {
-            if (over.load(std::memory_order_relaxed)) return;
-            bins[i] = bin_into_children(scene, tree.nodes[level[i].node], n, margin, level[i].prims);
-            const std::uint64_t binned = bins[i].prims.size(), pending = level[i].prims.size();
-            binned_refs += binned;
-            const std::uint64_t grown = growth += binned > pending ? binned - pending : 0;
-            if (ledger.refuses(tree.nodes.size(), tree.children.size(), refs_so_far + grown)) over = true;
-        });
-        if (over) ledger.check(tree.nodes.size(), tree.children.size(), refs_so_far + growth);
-        // Room for the level at once: its slots, and its references should all become leaves.
-        std::size_t slots = 0;
-        for (const ChildBins& b : bins) slots += config.dense ? tree.cells_per_node() : b.cells.size();
-        tree.children.reserve(tree.children.size() + slots);
-        tree.prim_ids.reserve(tree.prim_ids.size() + binned_refs);
-
-        // Flatten: each node's non-empty children get consecutive slots in cell order; leaves
-        // append their ids, subdivided children become nodes of the next level.
+        std::vector<ChildBins> bins = bin_level(scene, tree, config, ledger, level);
         std::vector<PendingNode> next;
         for (std::size_t i = 0; i < level.size(); ++i) {
-            const std::uint32_t parent = level[i].node;
             level[i].prims = {};
-            const NTreeNode node = tree.nodes[parent];  // a copy: nodes grows below
-            tree.nodes[parent].first_child = std::uint32_t(tree.children.size());
-            OccupancyWord* occ = tree.occupancy.data() + std::size_t(parent) * tree.occupancy_words;
-            for (std::size_t k = 0; k < bins[i].cells.size(); ++k) {
-                const std::uint32_t c = bins[i].cells[k];
-                if (config.dense)  // a record for every empty cell before this one
-                    while (tree.children.size() < tree.nodes[parent].first_child + c) tree.children.push_back({0, 0});
-                const std::uint32_t begin = bins[i].offsets[k], count = bins[i].offsets[k + 1] - begin;
-                occ[c >> 6].bits |= std::uint64_t(1) << (c & 63u);
-                const Aabb box = child_box(node, n, int(c % n), int(c / n % n), int(c / (n * n)));
-                const bool split = int(node.depth) + 1 < config.max_depth && count > config.max_leaf_prims &&
-                                   min_component(box.extent()) / float(n) >= 2.0f * margin;
-                const auto ids = bins[i].prims.begin() + begin;
-                if (split) {
-                    tree.children.push_back({std::uint32_t(tree.nodes.size()), kInnerChild});
-                    tree.nodes.push_back(make_node(box, n, node.depth + 1));
-                    next.push_back({tree.children.back().first, {ids, ids + count}});
-                } else {
-                    const std::uint64_t first = append_leaf(tree.prim_ids, &*ids, &*ids + count);
-                    tree.children.push_back({std::uint32_t(first), count});
-                }
-            }
-            if (config.dense)
-                while (tree.children.size() < tree.nodes[parent].first_child + tree.cells_per_node())
-                    tree.children.push_back({0, 0});
-            std::uint32_t rank = 0;  // occupied cells before each word
-            for (std::uint32_t w = 0; w < tree.occupancy_words; ++w) {
-                occ[w].rank = rank;
-                rank += std::uint32_t(std::popcount(occ[w].bits));
-            }
-            if (tree.children.size() > 0xffffffffull || tree.prim_ids.size() > 0xffffffffull)
-                throw InputError("N-tree: more child slots or primitive ids than 32-bit indices address");
+            flatten_node(tree, config, level[i].node, bins[i], next);
             bins[i] = {};
         }
         level = std::move(next);
@@ -344,12 +387,7 @@ NTree build_ntree(const Scene& scene, const NTreeBuildConfig& config) {
         for (const PendingNode& p : level) refs += p.prims.size();
         ledger.check(tree.nodes.size(), tree.children.size(), refs);
     }
-    pad_to_blocks(tree.prim_ids);
-    tree.leaf_blocks = LeafBlocks(scene, tree.prim_ids);
-    tree.nodes.shrink_to_fit();
-    tree.children.shrink_to_fit();
-    tree.occupancy.shrink_to_fit();
-    tree.prim_ids.shrink_to_fit();
+    finish_tree(scene, tree);
     return tree;
 }
 
