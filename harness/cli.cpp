@@ -134,37 +134,62 @@ void add_render(CLI::App& app, lsb::RenderOptions& o) {
     c->add_option("--threads", o.threads, "threads (0: all)")->capture_default_str();
 }
 
+/// The options of every subcommand; parsing fills those of the one argv names.
+struct CommandOptions {
+    lsb::RecordOptions record;
+    lsb::VerifyOptions verify;
+    lsb::BenchOptions bench;
+    lsb::SweepOptions sweep;
+    lsb::RenderOptions render;
+    lsb::StatsOptions stats;
+    lsb::UpdateOptions update;
+};
+
+void add_commands(CLI::App& app, CommandOptions& o) {
+    app.footer("Structures (--accel / --tracer):\n" + lsb::accel_help() +
+               "Exit status: 0 success, 1 a mismatch against Embree, 2 bad input.");
+    app.require_subcommand(1);
+    add_record(app, o.record);
+    add_verify(app, o.verify);
+    add_bench(app, o.bench);
+    add_sweep(app, o.sweep);
+    add_render(app, o.render);
+    add_stats(app, o.stats);
+    add_update(app, o.update);
+}
+
+/// False (with the error printed) when argv[1] is neither an option nor a subcommand.
+bool command_is_known(CLI::App& app, int argc, char** argv) {
+    bool known = argc < 2 || argv[1][0] == '-';
+    for (const CLI::App* sub : app.get_subcommands([](const CLI::App*) { return true; }))
+        known |= argc > 1 && sub->get_name() == argv[1];
+    if (!known)
+        fmt::print(stderr, "lsbench: error: unknown command '{}' (accepted: record, verify, bench, sweep, render, stats, update)\n",
+                   argv[1]);
+    return known;
+}
+
+/// Runs the parsed subcommand.
+int run_command(const CLI::App& app, const CommandOptions& o) {
+    if (app.got_subcommand("record")) return lsb::run_record(o.record);
+    if (app.got_subcommand("verify")) return lsb::run_verify(o.verify);
+    if (app.got_subcommand("bench")) return lsb::run_bench(o.bench);
+    if (app.got_subcommand("sweep")) return lsb::run_sweep(o.sweep);
+    if (app.got_subcommand("render")) return lsb::run_render(o.render);
+    if (app.got_subcommand("stats")) return lsb::run_stats(o.stats);
+    if (app.got_subcommand("update")) return lsb::run_update(o.update);
+    return 2;
+}
+
 }  // namespace
 
 namespace lsb {
 
 int lsbench_main(int argc, char** argv) {
     CLI::App app{"lsbench: the line-space N-tree benchmark (WSCG 2016) against Embree, a grid and an octree"};
-    app.footer("Structures (--accel / --tracer):\n" + accel_help() +
-               "Exit status: 0 success, 1 a mismatch against Embree, 2 bad input.");
-    app.require_subcommand(1);
-    RecordOptions record;
-    VerifyOptions verify;
-    BenchOptions bench;
-    SweepOptions sweep;
-    RenderOptions render;
-    StatsOptions stats;
-    UpdateOptions update;
-    add_record(app, record);
-    add_verify(app, verify);
-    add_bench(app, bench);
-    add_sweep(app, sweep);
-    add_render(app, render);
-    add_stats(app, stats);
-    add_update(app, update);
-    bool known = argc < 2 || argv[1][0] == '-';
-    for (const CLI::App* sub : app.get_subcommands([](const CLI::App*) { return true; }))
-        known |= argc > 1 && sub->get_name() == argv[1];
-    if (!known) {
-        fmt::print(stderr, "lsbench: error: unknown command '{}' (accepted: record, verify, bench, sweep, render, stats, update)\n",
-                   argv[1]);
-        return 2;
-    }
+    CommandOptions options;
+    add_commands(app, options);
+    if (!command_is_known(app, argc, argv)) return 2;
     try {
         app.parse(argc, argv);
     } catch (const CLI::CallForHelp& e) {
@@ -175,14 +200,9 @@ int lsbench_main(int argc, char** argv) {
         fmt::print(stderr, "lsbench: error: {} (see 'lsbench --help')\n", e.what());
         return 2;
     }
+    // A subcommand's errors become one line on stderr and the exit status.
     try {
-        if (app.got_subcommand("record")) return run_record(record);
-        if (app.got_subcommand("verify")) return run_verify(verify);
-        if (app.got_subcommand("bench")) return run_bench(bench);
-        if (app.got_subcommand("sweep")) return run_sweep(sweep);
-        if (app.got_subcommand("render")) return run_render(render);
-        if (app.got_subcommand("stats")) return run_stats(stats);
-        if (app.got_subcommand("update")) return run_update(update);
+        return run_command(app, options);
     } catch (const InputError& e) {
         fmt::print(stderr, "lsbench: error: {}\n", e.what());
         return 2;
@@ -193,7 +213,6 @@ int lsbench_main(int argc, char** argv) {
         fmt::print(stderr, "lsbench: internal error: {}\n", e.what());
         return 3;
     }
-    return 2;
 }
 
 }  // namespace lsb

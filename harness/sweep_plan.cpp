@@ -103,13 +103,10 @@ std::vector<BatchKind> parse_batches(const PlanReader& r, const std::string& tex
     return kinds;
 }
 
-}  // namespace
-
-std::vector<PlanRow> parse_plan(std::istream& in, const std::string& name) {
-    PlanReader reader(in, name);
-    std::vector<std::string> header, fields;
-    if (!reader.next(header)) throw InputError(fmt::format("plan {} is empty (it needs a header line)", name));
-    std::map<std::string, std::size_t> column;
+/// Column name -> position, from the header; fails on an unknown, repeated or missing column.
+using PlanColumns = std::map<std::string, std::size_t>;
+PlanColumns plan_columns(const PlanReader& reader, const std::vector<std::string>& header) {
+    PlanColumns column;
     for (std::size_t i = 0; i < header.size(); ++i) {
         const std::string& c = header[i];
         const bool known = std::find(kRequired.begin(), kRequired.end(), c) != kRequired.end() ||
@@ -121,47 +118,68 @@ std::vector<PlanRow> parse_plan(std::istream& in, const std::string& name) {
     }
     for (const auto& c : kRequired)
         if (!column.count(c)) reader.fail(fmt::format("missing column '{}' (columns: {})", c, joined(kRequired)));
+    return column;
+}
 
+/// The plan row of the reader's current line, every field checked.
+PlanRow plan_row(const PlanReader& reader, const PlanColumns& column, const std::vector<std::string>& fields) {
+    const auto field = [&](const std::string& c) {
+        const auto it = column.find(c);
+        return it == column.end() ? std::string() : fields[it->second];
+    };
+    PlanRow row;
+    row.line = reader.line();
+    row.scene = field("scene");
+    if (row.scene.empty()) reader.fail("empty scene");
+    try {
+        row.accel = parse_accel_spec(field("accel"));
+    } catch (const InputError& e) {
+        reader.fail(e.what());
+    }
+    row.resolution = reader.integer("res", field("res"), 1, 8192);
+    row.bounces = reader.integer("bounces", field("bounces"), 0, kMaxBounces);
+    row.view = reader.integer("view", field("view"), 0, 1000);
+    if (column.count("lights") && !field("lights").empty())
+        row.lights = reader.integer("lights", field("lights"), 0, 1000);
+    row.memory_budget_bytes = reader.bytes(field("memory_budget"));
+    if (column.count("threads") && !field("threads").empty())
+        row.threads = reader.integer("threads", field("threads"), 1, 1024);
+    row.batches = parse_batches(reader, field("batches"), row.bounces);
+    return row;
+}
+
+/// Fails when a batch of `row` repeats an earlier row's results.csv key (scene, structure,
+/// batch, view, threads); `first_line` remembers the line of every key so far.
+void check_new_keys(const PlanReader& reader, const PlanRow& row, std::map<std::string, int>& first_line) {
+    for (BatchKind kind : row.batches) {
+        const std::string key = fmt::format("{} {} {} {} {}", row.scene, row.accel.canonical(), batch_name(kind),
+                                            row.view, row.threads);
+        const auto [it, fresh] = first_line.emplace(key, row.line);
+        if (!fresh)
+            reader.fail(fmt::format("{} {} batch {} view {}{} is already on line {} (results are keyed by scene, "
+                                    "structure, batch, view and threads: use another --out for another "
+                                    "resolution)",
+                                    row.scene, row.accel.canonical(), batch_name(kind), row.view,
+                                    row.threads ? fmt::format(" threads {}", row.threads) : std::string(),
+                                    it->second));
+    }
+}
+
+}  // namespace
+
+std::vector<PlanRow> parse_plan(std::istream& in, const std::string& name) {
+    PlanReader reader(in, name);
+    std::vector<std::string> header, fields;
+    if (!reader.next(header)) throw InputError(fmt::format("plan {} is empty (it needs a header line)", name));
+    const PlanColumns column = plan_columns(reader, header);
     std::vector<PlanRow> rows;
-    std::map<std::string, int> first_line;  // results.csv keys rows by scene, structure, batch, view, threads
+    std::map<std::string, int> first_line;
     while (reader.next(fields)) {
         if (fields.size() != header.size())
             reader.fail(fmt::format("{} fields, the header has {} (quote a structure with commas: "
                                     "\"linespace:N=9,d=3\")", fields.size(), header.size()));
-        const auto field = [&](const std::string& c) {
-            const auto it = column.find(c);
-            return it == column.end() ? std::string() : fields[it->second];
-        };
-        PlanRow row;
-        row.line = reader.line();
-        row.scene = field("scene");
-        if (row.scene.empty()) reader.fail("empty scene");
-        try {
-            row.accel = parse_accel_spec(field("accel"));
-        } catch (const InputError& e) {
-            reader.fail(e.what());
-        }
-        row.resolution = reader.integer("res", field("res"), 1, 8192);
-        row.bounces = reader.integer("bounces", field("bounces"), 0, kMaxBounces);
-        row.view = reader.integer("view", field("view"), 0, 1000);
-        if (column.count("lights") && !field("lights").empty())
-            row.lights = reader.integer("lights", field("lights"), 0, 1000);
-        row.memory_budget_bytes = reader.bytes(field("memory_budget"));
-        if (column.count("threads") && !field("threads").empty())
-            row.threads = reader.integer("threads", field("threads"), 1, 1024);
-        row.batches = parse_batches(reader, field("batches"), row.bounces);
-        for (BatchKind kind : row.batches) {
-            const std::string key = fmt::format("{} {} {} {} {}", row.scene, row.accel.canonical(), batch_name(kind),
-                                                row.view, row.threads);
-            const auto [it, fresh] = first_line.emplace(key, row.line);
-            if (!fresh)
-                reader.fail(fmt::format("{} {} batch {} view {}{} is already on line {} (results are keyed by scene, "
-                                        "structure, batch, view and threads: use another --out for another "
-                                        "resolution)",
-                                        row.scene, row.accel.canonical(), batch_name(kind), row.view,
-                                        row.threads ? fmt::format(" threads {}", row.threads) : std::string(),
-                                        it->second));
-        }
+        PlanRow row = plan_row(reader, column, fields);
+        check_new_keys(reader, row, first_line);
         rows.push_back(std::move(row));
     }
     if (rows.empty()) throw InputError(fmt::format("plan {} has a header but no rows", name));
