@@ -1,6 +1,6 @@
 #pragma once
 /// Filling result rows (results_csv.h) from a built structure, a batch and its measurements,
-/// and 'lsbench bench''s readable table of them.
+/// and the readable table of them that 'lsbench bench' prints.
 #include <cstddef>
 #include <cstdio>
 #include <optional>

@@ -58,9 +58,10 @@ const char* const kUpdateColumns[] = {
     "mismatches", "ties", "rebuild_differences", "memory_bytes", "rebuilt_memory_bytes", "mrays_per_s",
     "rebuilt_mrays_per_s", "status", "git_sha", "cpu", "date"};
 
-std::string header_of(const std::vector<std::string>& columns) {
+/// Fields (or column names) joined into one CSV line.
+std::string joined_fields(const std::vector<std::string>& fields) {
     std::string out;
-    for (const auto& c : columns) out += (out.empty() ? "" : ",") + c;
+    for (std::size_t i = 0; i < fields.size(); ++i) out += (i ? "," : "") + fields[i];
     return out;
 }
 
@@ -91,7 +92,7 @@ const std::vector<std::string>& result_columns() {
     return cols;
 }
 
-std::string csv_header() { return header_of(result_columns()); }
+std::string csv_header() { return joined_fields(result_columns()); }
 
 std::string csv_line(const ResultRow& r) {
     const std::vector<std::string> f = {
@@ -103,9 +104,7 @@ std::string csv_line(const ResultRow& r) {
         opt(r.peak_rss_bytes), fmt::format("{}", r.untraceable), quote(r.status), opt(r.mrays_per_s_median),
         opt(r.mrays_per_s_min), opt(r.mrays_per_s_max), opt(r.coherence), quote(r.shape),
         quote(r.accel_settings), quote(r.order), opt(r.false_occlusions), opt(r.false_visibilities)};
-    std::string out;
-    for (std::size_t i = 0; i < f.size(); ++i) out += (i ? "," : "") + f[i];
-    return out;
+    return joined_fields(f);
 }
 
 std::vector<std::string> split_csv_line(const std::string& line) {
@@ -158,30 +157,22 @@ CsvAppender::~CsvAppender() {
 }
 
 void CsvAppender::append(const std::vector<std::string>& fields) {
-    std::string line;
-    for (std::size_t i = 0; i < fields.size(); ++i) line += (i ? "," : "") + fields[i];
-    line += "\n";
+    const std::string line = joined_fields(fields) + "\n";
     if (std::fputs(line.c_str(), file_) < 0 || std::fflush(file_) != 0)
         throw InputError(fmt::format("cannot write CSV '{}': {}", path_, std::strerror(errno)));
     ::fsync(fileno(file_));
 }
-
-ResultsCsvWriter::ResultsCsvWriter(const std::string& path) : file_(path, csv_header()) {}
-
-void ResultsCsvWriter::write(const ResultRow& row) { file_.append({csv_line(row)}); }
 
 const std::vector<std::string>& update_columns() {
     static const std::vector<std::string> cols(std::begin(kUpdateColumns), std::end(kUpdateColumns));
     return cols;
 }
 
-std::string update_csv_header() { return header_of(update_columns()); }
+std::string update_csv_header() { return joined_fields(update_columns()); }
 
-UpdateCsvWriter::UpdateCsvWriter(const std::string& path) : file_(path, update_csv_header()) {}
-
-void UpdateCsvWriter::write(const UpdateRow& r) {
+std::string csv_line(const UpdateRow& r) {
     const std::string update_s = r.remove_s && r.insert_s ? opt(std::optional<double>(*r.remove_s + *r.insert_s)) : "";
-    file_.append({quote(r.scene), fmt::format("{}", r.prims), quote(r.structure), quote(r.params),
+    return joined_fields({quote(r.scene), fmt::format("{}", r.prims), quote(r.structure), quote(r.params),
                   quote(r.accel_settings), fmt::format("{}", r.threads), fmt::format("{}", r.step),
                   fmt::format("{:.6g}", r.move_fraction), fmt::format("{}", r.moved_prims), quote(r.batch),
                   fmt::format("{}", r.rays), opt(r.remove_s), opt(r.insert_s), update_s, opt(r.rebuild_s),

@@ -67,16 +67,6 @@ private:
     std::string path_;
 };
 
-/// Appends result rows to a CSV file (see CsvAppender).
-class ResultsCsvWriter {
-public:
-    explicit ResultsCsvWriter(const std::string& path);  ///< throws InputError if unwritable
-    void write(const ResultRow& row);
-
-private:
-    CsvAppender file_;
-};
-
 /// One row of the update CSV (HARNESS.md, "Update CSV"): a step of one structure (batch empty:
 /// every batch verified), or after the last step the throughput of one batch (timings empty).
 struct UpdateRow {
@@ -97,18 +87,28 @@ struct UpdateRow {
     RunContext context;
 };
 
-/// The columns of the update CSV, in order, and its header line.
+/// The columns of the update CSV, in order, its header line and a row's line.
 const std::vector<std::string>& update_columns();
 std::string update_csv_header();
+std::string csv_line(const UpdateRow& row);
 
-/// Appends update rows to a CSV file (see CsvAppender).
-class UpdateCsvWriter {
+/// Appends rows of one CSV to a file (see CsvAppender), each as its csv_line().
+template <class Row>
+class CsvWriter {
 public:
-    explicit UpdateCsvWriter(const std::string& path);  ///< throws InputError if unwritable
-    void write(const UpdateRow& row);
+    CsvWriter(const std::string& path, const std::string& header) : file_(path, header) {}
+    void write(const Row& row) { file_.append({csv_line(row)}); }
 
 private:
     CsvAppender file_;
+};
+
+/// The results CSV and the update CSV; both throw InputError if unwritable.
+struct ResultsCsvWriter : CsvWriter<ResultRow> {
+    explicit ResultsCsvWriter(const std::string& path) : CsvWriter(path, csv_header()) {}
+};
+struct UpdateCsvWriter : CsvWriter<UpdateRow> {
+    explicit UpdateCsvWriter(const std::string& path) : CsvWriter(path, update_csv_header()) {}
 };
 
 }  // namespace lsb
