@@ -7,8 +7,8 @@
 #include <cstdio>
 #include <exception>
 
-#include "harness/commands/commands.h"
 #include "core/error.h"
+#include "harness/commands/commands.h"
 #include "harness/registry.h"
 
 namespace {

@@ -8,9 +8,9 @@
 #include <string>
 #include <vector>
 
-#include "harness/result_rows.h"
-#include "harness/commands/commands.h"
 #include "core/error.h"
+#include "harness/commands/commands.h"
+#include "harness/result_rows.h"
 #include "harness/results_csv.h"
 #include "tests/support/results_rows.h"
 #include "tests/support/temp_files.h"

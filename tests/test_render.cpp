@@ -6,8 +6,8 @@
 #include <string>
 #include <vector>
 
-#include "harness/commands/commands.h"
 #include "core/error.h"
+#include "harness/commands/commands.h"
 #include "harness/png_writer.h"
 #include "tests/support/temp_files.h"
 

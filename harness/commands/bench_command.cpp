@@ -4,16 +4,16 @@
 
 #include <memory>
 
+#include "core/error.h"
+#include "core/units.h"
 #include "harness/batch_set.h"
 #include "harness/commands/commands.h"
 #include "harness/result_rows.h"
+#include "harness/results_csv.h"
 #include "harness/trace.h"
 #include "harness/trace_timer.h"
 #include "harness/verify_batch.h"
-#include "core/error.h"
-#include "core/units.h"
 #include "io/scene_loader.h"
-#include "harness/results_csv.h"
 
 namespace lsb {
 namespace {

@@ -5,12 +5,12 @@
 #include <chrono>
 #include <filesystem>
 
+#include "core/error.h"
 #include "harness/built_accel.h"
 #include "harness/commands/commands.h"
-#include "core/error.h"
-#include "io/scene_loader.h"
 #include "harness/registry.h"
 #include "harness/trace.h"
+#include "io/scene_loader.h"
 #include "rays/recorder.h"
 
 namespace lsb {

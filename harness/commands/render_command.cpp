@@ -10,13 +10,13 @@
 #include <chrono>
 #include <cmath>
 
-#include "harness/built_accel.h"
-#include "harness/commands/commands.h"
 #include "core/error.h"
 #include "core/primitive.h"
-#include "io/scene_loader.h"
+#include "harness/built_accel.h"
+#include "harness/commands/commands.h"
 #include "harness/png_writer.h"
 #include "harness/trace.h"
+#include "io/scene_loader.h"
 #include "rays/recorder.h"
 
 namespace lsb {

@@ -12,15 +12,15 @@
 #include <memory>
 #include <set>
 
-#include "harness/batch_set.h"
-#include "harness/result_rows.h"
-#include "harness/trace_timer.h"
-#include "harness/commands/commands.h"
 #include "core/error.h"
-#include "io/scene_loader.h"
+#include "harness/batch_set.h"
+#include "harness/commands/commands.h"
+#include "harness/result_rows.h"
 #include "harness/results_csv.h"
 #include "harness/sweep_plan.h"
+#include "harness/trace_timer.h"
 #include "harness/verify_batch.h"
+#include "io/scene_loader.h"
 
 namespace lsb {
 namespace {

@@ -4,17 +4,17 @@
 #include <cmath>
 #include <memory>
 
-#include "harness/batch_set.h"
-#include "harness/result_rows.h"
-#include "harness/built_accel.h"
-#include "harness/commands/commands.h"
 #include "core/error.h"
 #include "core/units.h"
+#include "harness/batch_set.h"
+#include "harness/built_accel.h"
+#include "harness/commands/commands.h"
 #include "harness/exactness.h"
-#include "io/scene_loader.h"
+#include "harness/result_rows.h"
 #include "harness/results_csv.h"
 #include "harness/trace.h"
 #include "harness/verify_batch.h"
+#include "io/scene_loader.h"
 
 namespace lsb {
 
