@@ -35,17 +35,6 @@ struct ChildBins {
     std::vector<std::uint32_t> prims;
 };
 
-NTreeNode make_node(const Aabb& box, int n, std::uint32_t depth) {
-    NTreeNode node;
-    node.lo = box.lo;
-    node.hi = box.hi;
-    const Vec3 ext = box.hi - box.lo;
-    node.cell = ext / float(n);
-    node.inv_cell = Vec3(float(n) / ext.x, float(n) / ext.y, float(n) / ext.z);
-    node.depth = depth;
-    return node;
-}
-
 /// The boxes the exact tests see, enlarged(child_box(node, n, x, y, z), margin), coordinate
 /// by coordinate: child x's bounds along an axis are lo[axis][x] and hi[axis][x].
 struct ChildPlanes {
@@ -295,7 +284,7 @@ void add_child(NTree& tree, const NTreeBuildConfig& config, const NTreeNode& nod
                        min_component(box.extent()) / float(n) >= 2.0f * tree.margin;
     if (split) {
         tree.children.push_back({std::uint32_t(tree.nodes.size()), kInnerChild});
-        tree.nodes.push_back(make_node(box, n, node.depth + 1));
+        tree.nodes.push_back(make_ntree_node(box, n, node.depth + 1));
         next.push_back({tree.children.back().first, {ids.begin(), ids.end()}});
     } else {
         const std::uint64_t first = append_leaf(tree.prim_ids, ids.data(), ids.data() + count);
@@ -338,7 +327,7 @@ void add_root(const Scene& scene, const NTreeBuildConfig& config, NTree& tree) {
     tree.margin = binning_margin(covered);
     tree.root_box = ntree_root_box(covered);
     tree.root_max_abs = max_component(max(abs(tree.root_box.lo), abs(tree.root_box.hi)));
-    tree.nodes.push_back(make_node(tree.root_box, config.n, 0));
+    tree.nodes.push_back(make_ntree_node(tree.root_box, config.n, 0));
 }
 
 /// The leaf blocks over the finished primitive ids, and every array at its final size.
