@@ -11,6 +11,7 @@ constexpr Vec3 kUpZ(0, 0, 1);
 
 }  // namespace
 
+// long by design: a data table, the five scenes with three views and lights each.
 std::span<const ManifestScene> scene_manifest() {
     // Views and lights were placed against the bounds of scenes/SOURCES.md and checked by
     // tracing them (tests/test_io.cpp). A function-local static: safe in static initialisers.

@@ -209,6 +209,7 @@ public:
 private:
     /// Clips the ray to an inner node, applies the line-space skip and pushes its walk.
     /// Returns false when the node is not walked (missed or skipped).
+    // long by design: the hot path of every node entry, read top to bottom (STYLE.md).
     bool enter(std::uint32_t index) {
         const NTreeNode& node = tree_.nodes[index];
         float line_in = -kInf, line_out = kInf;
