@@ -158,7 +158,9 @@ TEST(Recorder, IncoherentWorkloadHasTheDocumentedBatchesAndCoherenceOrder) {
     const double primary = batch_coherence(batches[0].rays), random = batch_coherence(batches[4].rays);
     for (std::size_t k = 1; k < batches.size(); ++k) {
         EXPECT_LE(batch_coherence(batches[k].rays), primary) << batch_name(batches[k].kind);
-        if (k < 4) EXPECT_GE(batch_coherence(batches[k].rays), random) << batch_name(batches[k].kind);
+        if (k < 4) {
+            EXPECT_GE(batch_coherence(batches[k].rays), random) << batch_name(batches[k].kind);
+        }
     }
     EXPECT_GT(primary, 0.9);
 }
