@@ -35,3 +35,23 @@ def write_csv(path, rows, columns=None, comment=None):
         w.writeheader()
         w.writerows(rows)
     return path
+
+
+class TempTree:
+    """A temporary folder the tests write files into by relative path (folders made); removed
+    by remove(). For the tests of the repository checks (layers, function lengths)."""
+
+    def __init__(self, prefix):
+        import tempfile
+        self.root = tempfile.mkdtemp(prefix=prefix)
+
+    def write(self, rel, text):
+        path = os.path.join(self.root, rel)
+        os.makedirs(os.path.dirname(path), exist_ok=True)
+        with open(path, "w") as f:
+            f.write(text)
+        return path
+
+    def remove(self):
+        import shutil
+        shutil.rmtree(self.root)

@@ -1,11 +1,11 @@
 """scripts/check-function-length: the real tree keeps its functions short, a long one fails,
 and what only looks like a function body (strings, comments, lambdas, marked hot loops) does not."""
 import os
-import shutil
 import subprocess
 import sys
-import tempfile
 import unittest
+
+from fixtures import TempTree
 
 ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
 CHECK = os.path.join(ROOT, "scripts", "check-function-length")
@@ -23,16 +23,14 @@ def cpp_function(name, body_lines, indent=""):
 
 class CheckFunctionLength(unittest.TestCase):
     def setUp(self):
-        self.root = tempfile.mkdtemp(prefix="lsb_fnlen_")
+        self.tree = TempTree("lsb_fnlen_")
+        self.root = self.tree.root
 
     def tearDown(self):
-        shutil.rmtree(self.root)
+        self.tree.remove()
 
     def write(self, rel, text):
-        path = os.path.join(self.root, rel)
-        os.makedirs(os.path.dirname(path), exist_ok=True)
-        with open(path, "w") as f:
-            f.write(text)
+        self.tree.write(rel, text)
 
     def test_the_repository_keeps_its_functions_short(self):
         status, out = run(ROOT)

@@ -1,10 +1,10 @@
 """scripts/check-layers: the real tree keeps to its layers, and each kind of breach fails."""
 import os
-import shutil
 import subprocess
 import sys
-import tempfile
 import unittest
+
+from fixtures import TempTree
 
 ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
 CHECK = os.path.join(ROOT, "scripts", "check-layers")
@@ -17,20 +17,18 @@ def run(root):
 
 class CheckLayers(unittest.TestCase):
     def setUp(self):
-        self.root = tempfile.mkdtemp(prefix="lsb_layers_")
+        self.tree = TempTree("lsb_layers_")
+        self.root = self.tree.root
         for f in ("core/ray.h", "io/obj_reader.h", "rays/batch_file.h", "baselines/grid.h",
                   "linespace/shaft.h", "harness/registry.cpp", "harness/bench.cpp",
                   "harness/commands/commands.h"):
             self.write(f, "#pragma once\n")
 
     def tearDown(self):
-        shutil.rmtree(self.root)
+        self.tree.remove()
 
     def write(self, rel, text):
-        path = os.path.join(self.root, rel)
-        os.makedirs(os.path.dirname(path), exist_ok=True)
-        with open(path, "w") as f:
-            f.write(text)
+        self.tree.write(rel, text)
 
     def assert_breach(self, rel, include, words):
         self.write(rel, '#include <vector>\n#include "%s"\n' % include)
