@@ -144,6 +144,7 @@ private:
         if (!updatable()) throw std::logic_error(spec() + " does not update");
         TreeUpdate u{tree_, *scene_};
         if (config_.counting) u.spaces = &line_spaces_, u.counts = &counts_, u.atlas = &atlas_;
+        u.pending = &pending_merges_;
         return u;
     }
 
@@ -154,6 +155,7 @@ private:
     NTree tree_;
     LineSpaces line_spaces_;
     ShaftTable table_;
+    PendingMerges pending_merges_;  ///< from a remove() to the insert() after it
 };
 
 }  // namespace

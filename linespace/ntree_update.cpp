@@ -279,19 +279,12 @@ void split(TreeUpdate& u, std::vector<std::uint32_t>& free_nodes, const CellRef&
     const std::uint32_t node = new_inner_node(u, free_nodes, box, at.depth + 1);
     record(t, at.node, at.cell) = {node, kInnerChild};  // still non-empty: the parent's counts stay
 
-    std::vector<std::vector<std::uint32_t>> binned(t.cells_per_node());
-    std::vector<std::uint32_t> cells;
-    for (const std::uint32_t prim : ids) {
-        child_cells_of(u.scene, t.nodes[node], t.n, t.margin, prim, cells);
-        for (const std::uint32_t cell : cells) binned[cell].push_back(prim);
-    }
-    for (std::uint32_t cell = 0; cell < t.cells_per_node(); ++cell) {
-        if (binned[cell].empty()) continue;
-        record(t, node, cell) = append_leaf_slots(u, binned[cell], 0);
+    for_each_cell(bin_by_cell(u, node, ids), [&](std::uint32_t cell, std::span<const std::uint32_t> here) {
+        record(t, node, cell) = append_leaf_slots(u, {here.begin(), here.end()}, 0);
         changed(u, node, cell, true);
         const Aabb child = child_box(t.nodes[node], t.n, int(cell % n), int(cell / n % n), int(cell / (n * n)));
-        if (splits(t, child, at.depth + 1, binned[cell].size())) split(u, free_nodes, {node, cell, at.depth + 1});
-    }
+        if (splits(t, child, at.depth + 1, here.size())) split(u, free_nodes, {node, cell, at.depth + 1});
+    });
 }
 
 void split_if_large(TreeUpdate& u, std::vector<std::uint32_t>& free_nodes, bool& found_free, const CellRef& at) {
@@ -356,6 +349,13 @@ void sort_deepest_first(std::vector<T>& refs) {
     refs.erase(std::unique(refs.begin(), refs.end()), refs.end());
 }
 
+/// Merges the inner children of `candidates` that a build would make leaves, deepest first so
+/// that a merged child can let its parent merge.
+void merge_small_nodes(TreeUpdate& u, std::vector<CellRef>& candidates) {
+    sort_deepest_first(candidates);
+    for (const CellRef& at : candidates) merge_if_small(u, at);
+}
+
 void check(const TreeUpdate& u) {
     if (!u.tree.dense) throw std::logic_error("an N-tree updated in place must be dense");
     if (u.tree.empty()) throw InputError("the structure was built over no primitive: build it again");
@@ -367,8 +367,11 @@ void remove_primitives(TreeUpdate& u, std::span<const std::uint32_t> prims) {
     check(u);
     std::vector<CellRef> inner_touched;
     remove_below(u, 0, prims, inner_touched);
-    sort_deepest_first(inner_touched);  // a merged child can let its parent merge
-    for (const CellRef& at : inner_touched) merge_if_small(u, at);
+    if (u.pending) {  // merged after the insert that follows: what comes back need not split again
+        for (const CellRef& at : inner_touched) u.pending->merge_candidates.push_back({at.node, at.cell, at.depth});
+        return;
+    }
+    merge_small_nodes(u, inner_touched);
     pad_to_blocks(u.tree.prim_ids);
     u.tree.leaf_blocks.assign(u.scene, u.tree.prim_ids.size() - 1, u.tree.prim_ids.back());
 }
@@ -391,6 +394,12 @@ void insert_primitives(TreeUpdate& u, std::span<const std::uint32_t> prims) {
     std::vector<std::uint32_t> free_nodes;
     bool found_free = false;
     for (const CellRef& at : leaves_touched) split_if_large(u, free_nodes, found_free, at);
+    if (u.pending) {
+        std::vector<CellRef> candidates;
+        for (const auto& c : u.pending->merge_candidates) candidates.push_back({c.node, c.cell, c.depth});
+        u.pending->merge_candidates.clear();
+        merge_small_nodes(u, candidates);
+    }
     pad_to_blocks(u.tree.prim_ids);
     u.tree.leaf_blocks.assign(u.scene, u.tree.prim_ids.size() - 1, u.tree.prim_ids.back());
     compact(u);

@@ -8,6 +8,7 @@
 /// exact like a build: the same binning, the same shared leaf test.
 #include <cstdint>
 #include <span>
+#include <vector>
 
 #include "core/scene.h"
 #include "linespace/linespace_builder.h"
@@ -16,12 +17,24 @@
 
 namespace lsb {
 
+/// What a removal leaves for the insertion after it: the inner nodes it passed through, merged
+/// (where a build would make them leaves) once the insertion has put its primitives back.
+struct PendingMerges {
+    struct Candidate {
+        std::uint32_t node, cell, depth;
+    };
+    std::vector<Candidate> merge_candidates;
+};
+
 struct TreeUpdate {
     NTree& tree;
     const Scene& scene;
     LineSpaces* spaces = nullptr;        ///< with counts and atlas: the counting line space
     LineSpaceCounts* counts = nullptr;
     const MaskAtlas* atlas = nullptr;
+    /// Kept from remove_primitives to the next insert_primitives (a move's two halves); empty:
+    /// each removal merges at once.
+    PendingMerges* pending = nullptr;
 };
 
 /// Takes the primitives out of the tree at the geometry the scene holds now.
