@@ -102,8 +102,9 @@ void add_update(CLI::App& app, lsb::UpdateOptions& o) {
     auto* c = app.add_subcommand(
         "update",
         "Move a band of the scene (the vertices nearest the middle of its longest axis) by 1 % of its diagonal and "
-        "back, step by step; update the structures in place and compare with rebuilding them and Embree. Exit 1 "
-        "when a ray mismatches Embree or an in-house structure differs from its rebuild");
+        "back, step by step (or vertices chosen at random, or rotate or scale the band); update the structures in "
+        "place and compare with rebuilding them and Embree. Exit 1 when a ray mismatches Embree or an in-house "
+        "structure differs from its rebuild");
     c->add_option("--scene", o.scene, kSceneHelp)->required();
     c->add_option("--rays", o.rays, "folder written by 'lsbench record' on the unmoved scene")->required();
     c->add_option("--accel", o.accels,
@@ -112,7 +113,12 @@ void add_update(CLI::App& app, lsb::UpdateOptions& o) {
         ->required();
     c->add_option("--batch", o.batches, "batch name; default all present");
     c->add_option("--move", o.move_fraction, "fraction of the primitives that move, (0, 1]")->capture_default_str();
-    c->add_option("--steps", o.steps, "update steps, 1..1000 (odd ones move the band, even ones move it back)")
+    c->add_option("--motion", o.motion,
+                  "band: the band translated by 1 % of the diagonal along the longest axis; random: as many vertices "
+                  "chosen at random, translated; rotate: the band turned by 5 degrees about its centre; scale: the "
+                  "band scaled by 1.1 from its centre")
+        ->capture_default_str();
+    c->add_option("--steps", o.steps, "update steps, 1..1000 (odd ones move, even ones move back)")
         ->capture_default_str();
     c->add_option("--csv", o.csv, "append update rows to this CSV file (HARNESS.md, \"Update CSV\")");
     c->add_option("--threads", o.threads, "threads of rebuilds and traces (0: all); updates run on one")

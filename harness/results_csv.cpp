@@ -54,7 +54,7 @@ std::string opt(const std::optional<T>& v) {
 /// The update CSV's columns (HARNESS.md, "Update CSV"; tests/python reads this list).
 const char* const kUpdateColumns[] = {
     "scene", "prims", "structure", "params", "accel_settings", "threads", "step", "move_fraction",
-    "moved_prims", "batch", "rays", "remove_s", "insert_s", "update_s", "rebuild_s", "embree_rebuild_s",
+    "motion", "moved_prims", "batch", "rays", "remove_s", "insert_s", "update_s", "rebuild_s", "embree_rebuild_s",
     "mismatches", "ties", "rebuild_differences", "memory_bytes", "rebuilt_memory_bytes", "mrays_per_s",
     "rebuilt_mrays_per_s", "status", "git_sha", "cpu", "date"};
 
@@ -174,7 +174,7 @@ std::string csv_line(const UpdateRow& r) {
     const std::string update_s = r.remove_s && r.insert_s ? opt(std::optional<double>(*r.remove_s + *r.insert_s)) : "";
     return joined_fields({quote(r.scene), fmt::format("{}", r.prims), quote(r.structure), quote(r.params),
                   quote(r.accel_settings), fmt::format("{}", r.threads), fmt::format("{}", r.step),
-                  fmt::format("{:.6g}", r.move_fraction), fmt::format("{}", r.moved_prims), quote(r.batch),
+                  fmt::format("{:.6g}", r.move_fraction), quote(r.motion), fmt::format("{}", r.moved_prims), quote(r.batch),
                   fmt::format("{}", r.rays), opt(r.remove_s), opt(r.insert_s), update_s, opt(r.rebuild_s),
                   opt(r.embree_rebuild_s), opt(r.mismatches), opt(r.ties), opt(r.rebuild_differences),
                   opt(r.memory_bytes), opt(r.rebuilt_memory_bytes), opt(r.mrays_per_s), opt(r.rebuilt_mrays_per_s),

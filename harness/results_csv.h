@@ -76,6 +76,7 @@ struct UpdateRow {
     int threads = 0;
     int step = 0;
     double move_fraction = 0;
+    std::string motion = "band";  ///< harness/scene_motion.h
     std::uint64_t moved_prims = 0;
     std::string batch;
     std::uint64_t rays = 0;

@@ -277,6 +277,56 @@ TEST(SceneMotion, MovesTheBandNearestTheMiddleUntilTheFractionIsReached) {
     EXPECT_EQ(s.prims.size(), 10u);
 }
 
+TEST(SceneMotion, EveryKindStaysInItsRoomAndComesBack) {
+    const Scene scene = scenes()[0];  // triangles and spheres
+    const SceneMotion band = select_motion(scene, 0.3);
+    for (const char* name : {"band", "random", "rotate", "scale"}) {
+        Scene s = scene;
+        const SceneMotion m = select_motion(s, 0.3, motion_kind(name));
+        EXPECT_GE(double(m.prims.size()), 0.3 * s.prim_count()) << name;
+        const Aabb room = motion_room(s, m);
+        for (int step = 1; step <= 4; ++step) {
+            apply_motion(s, m, step);
+            EXPECT_TRUE(room.contains(s.bounds.lo) && room.contains(s.bounds.hi)) << name << " step " << step;
+            if (step % 2 == 1) {
+                EXPECT_NE(s.hash, scene.hash) << name << " moved nothing";
+            }
+        }
+        float drift = 0;  // after an even step everything is back, up to rounding
+        for (std::size_t v = 0; v < s.vertices.size(); ++v) drift = std::max(drift, length(s.vertices[v] - scene.vertices[v]));
+        EXPECT_LT(drift, 1e-5f) << name;
+        if (m.kind == MotionKind::random) {
+            EXPECT_NE(m.prims, band.prims) << "random chooses other elements than the band";
+        }
+    }
+    EXPECT_THROW(motion_kind("twist"), InputError);
+}
+
+TEST(Update, EveryMotionAnswersAsTheBruteForce) {
+    // Rotations and scalings deform the tree differently from a translation (cells on every
+    // axis), a random subset touches the whole tree: exact after every step all the same.
+    for (Scene scene : scenes()) {
+        const std::vector<Ray> rays = rays_for(scene);
+        for (const char* kind : {"random", "rotate", "scale"}) {
+            for (const char* text : {"linespace:N=4,d=3,leaf=2,count=1", "ntree:N=3,d=3,leaf=2,dense=1"}) {
+                Scene s = scene;
+                const SceneMotion motion = select_motion(s, 0.3, motion_kind(kind));
+                std::unique_ptr<Accel> accel = make_accel(parse_accel_spec(text));
+                BuildOptions options;
+                options.room = motion_room(s, motion);
+                accel->build(s, options);
+                for (int step = 1; step <= 3; ++step) {
+                    accel->remove(motion.prims);
+                    apply_motion(s, motion, step);
+                    accel->insert(motion.prims);
+                    const std::string what = s.name + " " + text + " " + kind + ", step " + std::to_string(step);
+                    EXPECT_GT(expect_matches_bruteforce(*accel, s, rays, what), 100) << what;
+                }
+            }
+        }
+    }
+}
+
 // ---- the command ---------------------------------------------------------------------------
 
 /// `scene` as an OBJ file: shared vertices stay shared.
@@ -298,7 +348,8 @@ TEST(UpdateCommand, UpdatesChecksEveryStepAndTimesUpdatedAgainstRebuilt) {
     ASSERT_EQ(lsbench("record --scene " + obj + " --out " + rays + " --res 24 --bounces 1").status, 0);
     const CliResult r = lsbench("update --scene " + obj + " --rays " + rays +
                                 " --accel linespace:N=4,d=3,leaf=2,count=1 --accel ntree:N=4,d=2,dense=1 --accel "
-                                "embree:refit=1 --move 0.2 --steps 3 --repetitions 1 --min-time 0.01 --csv " + csv);
+                                "embree:refit=1 --move 0.2 --motion rotate --steps 3 --repetitions 1 --min-time 0.01 "
+                                "--csv " + csv);
     ASSERT_EQ(r.status, 0) << r.out << r.err;
     EXPECT_NE(r.out.find("0 mismatches"), std::string::npos) << r.out;
 
@@ -307,6 +358,7 @@ TEST(UpdateCommand, UpdatesChecksEveryStepAndTimesUpdatedAgainstRebuilt) {
     for (const CsvRow& row : rows) {
         EXPECT_EQ(row.at("status"), "ok");
         EXPECT_EQ(row.at("moved_prims"), rows.front().at("moved_prims"));
+        EXPECT_EQ(row.at("motion"), "rotate");
         if (row.at("batch").empty()) {
             ++steps;
             EXPECT_EQ(row.at("mismatches"), "0") << row.at("structure") << " step " << row.at("step");
@@ -337,6 +389,7 @@ TEST(UpdateCommand, RefusesWhatItCannotUpdate) {
     for (const char* bad : {"0", "-0.5", "1.5", "nan"})
         expect_input_error(lsbench(base + "--accel ntree:dense=1 --move " + std::string(bad)), "--move");
     expect_input_error(lsbench(base + "--accel ntree:dense=1 --steps 0"), "--steps");
+    expect_input_error(lsbench(base + "--accel ntree:dense=1 --motion twist"), "--motion twist");
     expect_input_error(lsbench(base + "--accel linespace:count=1,approx=2"), "do not go together");
     const std::string other = write_file(dir / "other.csv", "scene,something\nx,1\n");
     expect_input_error(lsbench(base + "--accel ntree:dense=1 --csv " + other), "other columns");

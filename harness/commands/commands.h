@@ -77,6 +77,7 @@ struct UpdateOptions {
     std::vector<std::string> accels;
     std::vector<std::string> batches;
     double move_fraction = 0.01;  ///< of the primitives, in (0, 1]
+    std::string motion = "band";  ///< harness/scene_motion.h: band, random, rotate, scale
     int steps = 4;
     int threads = 0;
     int repetitions = 5;

@@ -63,6 +63,7 @@ CheckedUpdate check_update_options(const UpdateOptions& o) {
     if (o.steps < 1 || o.steps > 1000) throw InputError(fmt::format("--steps {} is out of range (1..1000)", o.steps));
     if (!(o.relative_tolerance >= 0) || !std::isfinite(o.relative_tolerance))
         throw InputError(fmt::format("--tolerance {} must be a number >= 0", o.relative_tolerance));
+    motion_kind(o.motion);  // throws for an unknown one
     CheckedUpdate c;
     for (const auto& a : o.accels) c.specs.push_back(parse_accel_spec(a));
     c.timing = {o.threads, o.repetitions, o.min_time_s, true};
@@ -88,7 +89,7 @@ class Update {
 public:
     Update(const UpdateOptions& o, const CheckedUpdate& checked)
         : o_(o), csv_(o.csv.empty() ? nullptr : std::make_unique<UpdateCsvWriter>(o.csv)),
-          scene_(load_scene(o.scene)), motion_(select_motion(scene_, o.move_fraction)),
+          scene_(load_scene(o.scene)), motion_(select_motion(scene_, o.move_fraction, motion_kind(o.motion))),
           batches_(load_batches(o.rays, checked.kinds, scene_.hash)),
           options_{o.threads, o.memory_budget_bytes, motion_room(scene_, motion_)},
           context_(RunContext::current()), threads_(resolve_threads(o.threads)) {
@@ -105,9 +106,9 @@ public:
 
     void print_plan() const {
         const double moved = double(motion_.prims.size()) / scene_.prim_count();
-        fmt::print("update {}: {} of {} primitives ({:.2f} %) move by {:.4g} along {} and back, {} steps, {} thread{}\n",
-                   scene_.name, motion_.prims.size(), scene_.prim_count(), 100.0 * moved, motion_.offset,
-                   "xyz"[motion_.axis], o_.steps, threads_, threads_ == 1 ? "" : "s");
+        fmt::print("update {}: {} of {} primitives ({:.2f} %) move ({}: {}) and back, {} steps, {} thread{}\n",
+                   scene_.name, motion_.prims.size(), scene_.prim_count(), 100.0 * moved, o_.motion, motion_text(),
+                   o_.steps, threads_, threads_ == 1 ? "" : "s");
         std::fflush(stdout);
     }
 
@@ -128,6 +129,14 @@ public:
     bool failed() const { return failed_; }
 
 private:
+    std::string motion_text() const {
+        switch (motion_.kind) {
+            case MotionKind::rotate: return fmt::format("5 degrees about its centre, from {} towards {}", "xyz"[motion_.axis], "xyz"[(motion_.axis + 1) % 3]);
+            case MotionKind::scale: return "by 1.1 from its centre";
+            default: return fmt::format("by {:.4g} along {}", motion_.offset, "xyz"[motion_.axis]);
+        }
+    }
+
     /// Removes the band from every structure, moves it, inserts it again, timing both.
     StepTimes move(int step) {
         StepTimes t;
@@ -234,6 +243,7 @@ private:
         r.threads = threads_;
         r.step = step;
         r.move_fraction = o_.move_fraction;
+        r.motion = o_.motion;
         r.moved_prims = motion_.prims.size();
         r.context = context_;
         return r;

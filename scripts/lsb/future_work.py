@@ -71,6 +71,7 @@ class UpdateRun:
         self.source, self.scene, self.name = source, row["scene"], row["scene"]
         self.label = label_of(row["structure"], row["params"])
         self.fraction, self.moved = row["move_fraction"], row["moved_prims"]
+        self.motion = row.get("motion") or "band"
         self.steps, self.throughput = [], []
 
     def add(self, row):
@@ -118,7 +119,8 @@ def analyse_updates(sources):
     runs = {}
     for src in sources:
         for r in src.rows:
-            key = (src.index, r["scene"], label_of(r["structure"], r["params"]), r["move_fraction"])
+            key = (src.index, r["scene"], label_of(r["structure"], r["params"]), r["move_fraction"],
+                   r.get("motion") or "band")
             if key not in runs:
                 runs[key] = UpdateRun(src, r)
             runs[key].add(r)

@@ -194,7 +194,8 @@ def update_markdown(an):
         ["scene", "structure", "moved", "moved prims", "steps", "update ms", "first step ms", "rebuild ms",
          "rebuild/update", "Embree rebuild ms", "Embree rebuild/update", "mismatches", "rebuild differences",
          "memory MiB", "rebuilt MiB", "throughput updated/rebuilt", "after step"],
-        [[e.run.name, e.run.label, fmt_fraction(e.run.fraction), e.run.moved, e.steps, ms(e.update), ms(e.first),
+        [[e.run.name, e.run.label, fmt_fraction(e.run.fraction) + ("" if e.run.motion == "band" else ", " + e.run.motion),
+          e.run.moved, e.steps, ms(e.update), ms(e.first),
           ms(e.rebuild), dash(e.rebuild_ratio), ms(e.embree), dash(e.embree_ratio), dash(e.mismatches, "%d"),
           dash(e.differences, "%d"), dash(e.memory_mib), dash(e.rebuilt_mib), dash(e.throughput), dash(e.after, "%d")]
          for e in an.updates])

@@ -16,12 +16,14 @@ NUMBERED_BATCH = re.compile(r"(bounce|diffuse)\d+")
 # The throughput columns over the repetitions: mrays_per_s is their mean (HARNESS.md).
 RATE_COLUMNS = {"mean": "mrays_per_s", "median": "mrays_per_s_median", "min": "mrays_per_s_min",
                 "max": "mrays_per_s_max"}
-# The columns `lsbench update --csv` writes (HARNESS.md, "Update CSV"), every one required: step
-# rows have `batch` empty, the throughput rows after the last step have a batch and no timings.
+# The columns `lsbench update --csv` writes (HARNESS.md, "Update CSV"): step rows have `batch`
+# empty, the throughput rows after the last step have a batch and no timings. Every one is
+# required but `motion`, which files from before it lack (their motion was the band).
 UPDATE_COLUMNS = ("scene", "prims", "structure", "params", "accel_settings", "threads", "step", "move_fraction",
-                  "moved_prims", "batch", "rays", "remove_s", "insert_s", "update_s", "rebuild_s", "embree_rebuild_s",
+                  "motion", "moved_prims", "batch", "rays", "remove_s", "insert_s", "update_s", "rebuild_s", "embree_rebuild_s",
                   "mismatches", "ties", "rebuild_differences", "memory_bytes", "rebuilt_memory_bytes", "mrays_per_s",
                   "rebuilt_mrays_per_s", "status", "git_sha", "cpu", "date")
+REQUIRED_UPDATE_COLUMNS = tuple(c for c in UPDATE_COLUMNS if c != "motion")
 
 
 def results_path(path):
