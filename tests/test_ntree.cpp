@@ -437,6 +437,37 @@ TEST(ApproximateShadows, DecideLeavesFromDepthApproxOnAndWalkTheEndsExactly) {
     EXPECT_EQ(occluded(2), std::pair(false, false)) << "approx=2: deeper than every node, exact";
 }
 
+TEST(ApproximateShadows, DecideInnerNodesFromDepthApproxOnByTheirShaft) {
+    // N = 2, d = 3, leaf = 1 over [0,1]^3 (two corner triangles set the bounds): the root's cell
+    // (0,0,0) is an inner node at depth 1, and its only non-empty child is (1,0,0), which two
+    // tiny triangles fill. The segment enters that node through top patch (1,1) and leaves
+    // through bottom patch (0,0); the hull of those patches touches child (1,0,0), so the
+    // shaft's bit is set, but the segment itself crosses only empty children: (1,1,1), then
+    // (0,1,0), then (0,0,0). approx = 1 decides the depth-1 node by its bit: blocked;
+    // approx = 2 walks it and finds nothing: visible, as the brute force says.
+    Scene s;
+    add_triangle(s, Vec3(0.0f, 1.0f, 0.0f), Vec3(0.0f, 0.95f, 0.0f), Vec3(0.05f, 1.0f, 0.0f));
+    add_triangle(s, Vec3(1.0f, 0.0f, 1.0f), Vec3(0.95f, 0.0f, 1.0f), Vec3(1.0f, 0.05f, 1.0f));
+    for (float z : {0.05f, 0.15f})
+        add_triangle(s, Vec3(0.40f, 0.05f, z), Vec3(0.45f, 0.05f, z), Vec3(0.40f, 0.10f, z));
+    s = finalized(s, "shaft");
+    const Vec3 from(0.292f, 0.44f, 0.6f), to(0.208f, 0.16f, -0.1f);  // z = 0.5 at (0.28, 0.40), z = 0 at (0.22, 0.20)
+    const Ray segment{from, 0.0f, normalize(to - from), length(to - from)};
+    auto blocked = [&](int approx) {
+        NTreeAccelConfig config;
+        config.n = 2, config.max_depth = 3, config.max_leaf_prims = 1, config.with_linespace = true;
+        config.approx_depth = approx;
+        auto accel = make_ntree_accel(config);
+        accel->build(s, {});
+        std::uint8_t out = 9;
+        accel->occluded(std::span(&segment, 1), std::span(&out, 1), nullptr);
+        return out != 0;
+    };
+    ASSERT_FALSE(blocked(0)) << "the segment must miss every triangle: the test tests nothing";
+    EXPECT_TRUE(blocked(1)) << "approx=1: the depth-1 node is decided by its shaft's bit";
+    EXPECT_FALSE(blocked(2)) << "approx=2: the depth-1 node is walked; its crossed children are empty";
+}
+
 TEST(LineSpace, FarFromTheOriginTheSkipIsOnlyUsedWhereItIsProvablySafe) {
     // |origin| + |root box| is about 2000 here, so the error bound of a float point is about
     // 2000 * 32 ulp = 0.004: the 1/16-cell atlas margin covers three of them in the root's
