@@ -403,6 +403,19 @@ TEST(ApproximateShadows, NeverMissAnOccluderAndStopAtTheirDepth) {
                  std::logic_error);
 }
 
+/// Which of `rays` a line space with N = 2, depth d, leaf threshold `leaf` and `approx` built
+/// over `scene` calls occluded (1) or not (0); approx = 0 is exact.
+std::vector<std::uint8_t> occluded_at(const Scene& scene, int d, std::uint32_t leaf, int approx, std::span<const Ray> rays) {
+    NTreeAccelConfig config;
+    config.n = 2, config.max_depth = d, config.max_leaf_prims = leaf, config.with_linespace = true;
+    config.approx_depth = approx;
+    auto accel = make_ntree_accel(config);
+    accel->build(scene, {});
+    std::vector<std::uint8_t> out(rays.size(), 9);
+    accel->occluded(rays, out, nullptr);
+    return out;
+}
+
 TEST(ApproximateShadows, DecideLeavesFromDepthApproxOnAndWalkTheEndsExactly) {
     // N = 2, d = 2 and a threshold above the scene: the root's children are leaves at depth 1.
     // A tiny triangle in the corner of cell (0,0,0); a segment crossing that cell from face to
@@ -415,15 +428,9 @@ TEST(ApproximateShadows, DecideLeavesFromDepthApproxOnAndWalkTheEndsExactly) {
     s = finalized(s, "corners");
     const Ray crossing{Vec3(0.3f, 0.3f, 0.75f), 0.0f, Vec3(0.0f, 0.0f, -1.0f), 0.85f};  // to z = -0.1
     const Ray starting_inside{Vec3(0.3f, 0.3f, 0.2f), 0.0f, Vec3(0.0f, 0.0f, -1.0f), 0.3f};
+    const Ray both[] = {crossing, starting_inside};
     auto occluded = [&](int approx) {
-        NTreeAccelConfig config;
-        config.n = 2, config.max_depth = 2, config.max_leaf_prims = 100, config.with_linespace = true;
-        config.approx_depth = approx;
-        auto accel = make_ntree_accel(config);
-        accel->build(s, {});
-        const Ray rays[] = {crossing, starting_inside};
-        std::uint8_t out[2] = {9, 9};
-        accel->occluded(rays, out, nullptr);
+        const std::vector<std::uint8_t> out = occluded_at(s, 2, 100, approx, both);
         return std::pair<bool, bool>(out[0] != 0, out[1] != 0);
     };
     auto exact = make_bruteforce_accel();
@@ -453,16 +460,7 @@ TEST(ApproximateShadows, DecideInnerNodesFromDepthApproxOnByTheirShaft) {
     s = finalized(s, "shaft");
     const Vec3 from(0.292f, 0.44f, 0.6f), to(0.208f, 0.16f, -0.1f);  // z = 0.5 at (0.28, 0.40), z = 0 at (0.22, 0.20)
     const Ray segment{from, 0.0f, normalize(to - from), length(to - from)};
-    auto blocked = [&](int approx) {
-        NTreeAccelConfig config;
-        config.n = 2, config.max_depth = 3, config.max_leaf_prims = 1, config.with_linespace = true;
-        config.approx_depth = approx;
-        auto accel = make_ntree_accel(config);
-        accel->build(s, {});
-        std::uint8_t out = 9;
-        accel->occluded(std::span(&segment, 1), std::span(&out, 1), nullptr);
-        return out != 0;
-    };
+    auto blocked = [&](int approx) { return occluded_at(s, 3, 1, approx, std::span(&segment, 1))[0] != 0; };
     ASSERT_FALSE(blocked(0)) << "the segment must miss every triangle: the test tests nothing";
     EXPECT_TRUE(blocked(1)) << "approx=1: the depth-1 node is decided by its shaft's bit";
     EXPECT_FALSE(blocked(2)) << "approx=2: the depth-1 node is walked; its crossed children are empty";
