@@ -10,6 +10,7 @@
 #include <span>
 #include <vector>
 
+#include "core/budget.h"
 #include "core/scene.h"
 
 namespace lsb {
@@ -63,9 +64,7 @@ public:
     /// structures that update their leaves in place.
     void assign(const Scene& scene, std::uint64_t slot, std::uint32_t id);
     /// Gives back the capacity assign() grew beyond a quarter over the blocks in use.
-    void trim() {
-        if (4 * blocks_.capacity() > 5 * blocks_.size()) blocks_.shrink_to_fit();
-    }
+    void trim() { trim_capacity(blocks_); }
 
 private:
     std::vector<PrimBlock> blocks_;

@@ -213,10 +213,7 @@ void LineSpaceCounts::clear_node(LineSpaces& spaces, std::uint32_t node) {
 }
 
 void LineSpaceCounts::trim(LineSpaces& spaces) {
-    auto trim = [](auto& v) {
-        if (4 * v.capacity() > 5 * v.size()) v.shrink_to_fit();
-    };
-    trim(spaces.bits), trim(spaces.slot_of_node), trim(counts_);
+    trim_capacity(spaces.bits), trim_capacity(spaces.slot_of_node), trim_capacity(counts_);
 }
 
 }  // namespace lsb

@@ -3,19 +3,18 @@
 #include <algorithm>
 #include <bit>
 #include <stdexcept>
+#include <utility>
 #include <vector>
 
+#include "core/budget.h"
 #include "core/error.h"
 #include "linespace/ntree_builder.h"
 
 namespace lsb {
 namespace {
 
-/// A child record of an inner node, by node and cell.
-struct CellRef {
-    std::uint32_t node, cell, depth;  ///< depth of `node`
-    bool operator==(const CellRef& o) const { return node == o.node && cell == o.cell; }
-};
+/// A child record of an inner node, by node and cell, with the depth of the node.
+using CellRef = PendingMerges::Candidate;
 
 NTreeChild& record(NTree& tree, std::uint32_t node, std::uint32_t cell) {
     return tree.children[tree.nodes[node].first_child + cell];
@@ -333,20 +332,18 @@ void compact(TreeUpdate& u) {
         t.prim_ids = std::move(ids);
         t.leaf_blocks = LeafBlocks(u.scene, t.prim_ids);
     }
-    auto trim = [](auto& v) {
-        if (4 * v.capacity() > 5 * v.size()) v.shrink_to_fit();
-    };
-    trim(t.nodes), trim(t.children), trim(t.occupancy), trim(t.prim_ids);
+    trim_capacity(t.nodes), trim_capacity(t.children), trim_capacity(t.occupancy), trim_capacity(t.prim_ids);
     t.leaf_blocks.trim();
     if (u.counts) u.counts->trim(*u.spaces);
 }
 
-template <class T>
-void sort_deepest_first(std::vector<T>& refs) {
+void sort_deepest_first(std::vector<CellRef>& refs) {
     std::sort(refs.begin(), refs.end(), [](const CellRef& a, const CellRef& b) {
         return a.depth != b.depth ? a.depth > b.depth : a.node != b.node ? a.node < b.node : a.cell < b.cell;
     });
-    refs.erase(std::unique(refs.begin(), refs.end()), refs.end());
+    refs.erase(std::unique(refs.begin(), refs.end(),
+                           [](const CellRef& a, const CellRef& b) { return a.node == b.node && a.cell == b.cell; }),
+               refs.end());
 }
 
 /// Merges the inner children of `candidates` that a build would make leaves, deepest first so
@@ -368,7 +365,7 @@ void remove_primitives(TreeUpdate& u, std::span<const std::uint32_t> prims) {
     std::vector<CellRef> inner_touched;
     remove_below(u, 0, prims, inner_touched);
     if (u.pending) {  // merged after the insert that follows: what comes back need not split again
-        for (const CellRef& at : inner_touched) u.pending->merge_candidates.push_back({at.node, at.cell, at.depth});
+        u.pending->merge_candidates.insert(u.pending->merge_candidates.end(), inner_touched.begin(), inner_touched.end());
         return;
     }
     merge_small_nodes(u, inner_touched);
@@ -395,9 +392,7 @@ void insert_primitives(TreeUpdate& u, std::span<const std::uint32_t> prims) {
     bool found_free = false;
     for (const CellRef& at : leaves_touched) split_if_large(u, free_nodes, found_free, at);
     if (u.pending) {
-        std::vector<CellRef> candidates;
-        for (const auto& c : u.pending->merge_candidates) candidates.push_back({c.node, c.cell, c.depth});
-        u.pending->merge_candidates.clear();
+        std::vector<CellRef> candidates = std::exchange(u.pending->merge_candidates, {});
         merge_small_nodes(u, candidates);
     }
     pad_to_blocks(u.tree.prim_ids);

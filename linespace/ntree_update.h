@@ -21,7 +21,7 @@ namespace lsb {
 /// (where a build would make them leaves) once the insertion has put its primitives back.
 struct PendingMerges {
     struct Candidate {
-        std::uint32_t node, cell, depth;
+        std::uint32_t node, cell, depth;  ///< an inner node's child cell, and the node's depth
     };
     std::vector<Candidate> merge_candidates;
 };
