@@ -81,6 +81,11 @@ void add_sweep(CLI::App& app, lsb::SweepOptions& o) {
                   "reference answers)")
         ->capture_default_str();
     c->add_option("--repetitions", o.repetitions, "timed rounds: every structure and batch of a scene once per round")->capture_default_str();
+    c->add_option("--until-ci", o.until_ci,
+                  "W > 0: after --repetitions rounds, add rounds to a group until the 95 % interval of every paired "
+                  "frame ratio of its rows is within +-W of its median (e.g. 0.03), or --max-repetitions")
+        ->capture_default_str();
+    c->add_option("--max-repetitions", o.max_repetitions, "the rounds --until-ci may reach")->capture_default_str();
     c->add_option("--min-time", o.min_time_s, "minimum seconds per repetition")->capture_default_str();
     c->add_option("--tolerance", o.relative_tolerance, "t tolerance relative to the scene diagonal")->capture_default_str();
     c->add_option("--memory-budget", o.memory_budget_bytes,

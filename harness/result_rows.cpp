@@ -56,6 +56,8 @@ void set_throughput(ResultRow& row, const std::optional<Throughput>& t) {
     row.mrays_per_s_median = t->median;
     row.mrays_per_s_min = t->min;
     row.mrays_per_s_max = t->max;
+    row.round_mrays_per_s = t->rounds;
+    row.ci_halfwidth = t->ci_halfwidth;
 }
 
 void print_bench_table(std::FILE* out, const std::vector<ResultRow>& rows) {

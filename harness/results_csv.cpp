@@ -51,6 +51,13 @@ std::string opt(const std::optional<T>& v) {
     else return fmt::format("{}", *v);
 }
 
+/// Numbers joined by ';' (a list in one cell), 6 significant digits each.
+std::string joined_numbers(const std::vector<double>& values) {
+    std::string out;
+    for (std::size_t i = 0; i < values.size(); ++i) out += fmt::format("{}{:.6g}", i ? ";" : "", values[i]);
+    return out;
+}
+
 /// The update CSV's columns (HARNESS.md, "Update CSV"; tests/python reads this list).
 const char* const kUpdateColumns[] = {
     "scene", "prims", "structure", "params", "accel_settings", "threads", "step", "move_fraction",
@@ -88,7 +95,8 @@ const std::vector<std::string>& result_columns() {
         "mrays_per_s", "node_visits_per_ray", "prim_tests_per_ray", "ls_lookups_per_ray", "ls_skips_per_ray",
         "mismatches", "ties", "git_sha", "cpu", "date", "view", "mrays_per_s_stddev", "repetitions",
         "peak_rss_bytes", "untraceable", "status", "mrays_per_s_median", "mrays_per_s_min", "mrays_per_s_max", "coherence", "shape",
-        "accel_settings", "order", "false_occlusions", "false_visibilities"};
+        "accel_settings", "order", "false_occlusions", "false_visibilities", "round_mrays_per_s", "timing_group",
+        "ci_halfwidth"};
     return cols;
 }
 
@@ -103,7 +111,8 @@ std::string csv_line(const ResultRow& r) {
         quote(r.context.date), fmt::format("{}", r.view), opt(r.mrays_per_s_stddev), opt(r.repetitions),
         opt(r.peak_rss_bytes), fmt::format("{}", r.untraceable), quote(r.status), opt(r.mrays_per_s_median),
         opt(r.mrays_per_s_min), opt(r.mrays_per_s_max), opt(r.coherence), quote(r.shape),
-        quote(r.accel_settings), quote(r.order), opt(r.false_occlusions), opt(r.false_visibilities)};
+        quote(r.accel_settings), quote(r.order), opt(r.false_occlusions), opt(r.false_visibilities),
+        joined_numbers(r.round_mrays_per_s), quote(r.timing_group), opt(r.ci_halfwidth)};
     return joined_fields(f);
 }
 

@@ -38,6 +38,11 @@ struct ResultRow {
     std::string accel_settings;       ///< how the structure was built beyond params (Accel::settings)
     std::string order = "recorded";   ///< the ray order traced: recorded or sorted (ray_order.h)
     std::optional<std::uint64_t> false_occlusions, false_visibilities;  ///< an approximate structure's error
+    std::vector<double> round_mrays_per_s;  ///< the rate of each repetition, in the order they ran
+    /// Rows with the same timing_group were timed in the same interleaved rounds (paired
+    /// ratios pair them round by round); empty when not interleaved.
+    std::string timing_group;
+    std::optional<double> ci_halfwidth;  ///< Throughput::ci_halfwidth
 };
 
 /// Column names, in order.

@@ -4,6 +4,7 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <cstdint>
 #include <cmath>
 #include <fstream>
 #include <iostream>
@@ -11,6 +12,7 @@
 #include <stdexcept>
 
 #include "core/error.h"
+#include "harness/paired_ratio.h"
 #include "harness/trace.h"
 
 namespace lsb {
@@ -19,15 +21,14 @@ namespace {
 
 constexpr const char* kRateCounter = "rays";
 
-/// Collects the rate counter of every repetition run, keyed by benchmark name, and tees
-/// every report into Google Benchmark's JSONReporter when there is one.
+/// Appends the rate counter of every repetition run to `rates` (by the benchmark's position
+/// among the traces, keyed by its name), and tees every report into Google Benchmark's
+/// JSONReporter when there is one.
 class CollectingReporter final : public benchmark::BenchmarkReporter {
 public:
-    /// `index`: benchmark name -> position among the `traces` (batches without traceable
-    /// rays have no benchmark, so positions may run past index.size()).
-    CollectingReporter(const std::map<std::string, std::size_t>& index, std::size_t traces,
+    CollectingReporter(const std::map<std::string, std::size_t>& index, std::vector<std::vector<double>>& rates,
                        benchmark::BenchmarkReporter* json, bool& json_started)
-        : index_(index), rates_(traces), json_(json), json_started_(json_started) {}
+        : index_(index), rates_(rates), json_(json), json_started_(json_started) {}
 
     bool ReportContext(const Context& context) override {
         if (json_ && !json_started_) json_started_ = json_->ReportContext(context);
@@ -52,11 +53,9 @@ public:
     }
     // Finalize is not forwarded: the timer closes the JSON once, after its last run.
 
-    const std::vector<double>& rates(std::size_t i) const { return rates_[i]; }
-
 private:
     const std::map<std::string, std::size_t>& index_;
-    std::vector<std::vector<double>> rates_;
+    std::vector<std::vector<double>>& rates_;
     benchmark::BenchmarkReporter* json_;
     bool& json_started_;
 };
@@ -80,7 +79,59 @@ std::optional<Throughput> throughput_of(const std::vector<double>& rates) {
     t.median = (k % 2 ? sorted[k / 2] : 0.5 * (sorted[k / 2 - 1] + sorted[k / 2])) / 1e6;
     t.min = sorted.front() / 1e6;
     t.max = sorted.back() / 1e6;
+    for (double r : rates) t.rounds.push_back(r / 1e6);
     return t;
+}
+
+/// Per frame (TimedTrace::frame; -1 a frame of its own), the traces it sums.
+std::vector<std::vector<std::size_t>> frames_of(const std::vector<TimedTrace>& traces) {
+    std::map<int, std::size_t> slot;
+    std::vector<std::vector<std::size_t>> frames;
+    for (std::size_t i = 0; i < traces.size(); ++i) {
+        if (traces[i].batch->traceable.rays.empty()) continue;  // untimed: weighs nothing
+        if (traces[i].frame < 0) {
+            frames.push_back({i});
+            continue;
+        }
+        const auto [it, fresh] = slot.emplace(traces[i].frame, frames.size());
+        if (fresh) frames.emplace_back();
+        frames[it->second].push_back(i);
+    }
+    return frames;
+}
+
+/// A frame's seconds per round (sum of traceable rays / rate), over the rounds all its traces ran.
+std::vector<double> frame_seconds(const std::vector<TimedTrace>& traces, const std::vector<std::size_t>& frame,
+                                  const std::vector<std::vector<double>>& rates) {
+    std::size_t rounds = SIZE_MAX;
+    for (std::size_t i : frame) rounds = std::min(rounds, rates[i].size());
+    std::vector<double> seconds(rounds == SIZE_MAX ? 0 : rounds, 0.0);
+    for (std::size_t i : frame)
+        for (std::size_t k = 0; k < seconds.size(); ++k)
+            seconds[k] += double(traces[i].batch->traceable.rays.size()) / rates[i][k];
+    return seconds;
+}
+
+/// Per frame, the widest relative half-width of its paired 95 % intervals against every other
+/// frame; empty where one of them has no interval yet (too few rounds) or nothing to pair.
+std::vector<std::optional<double>> widest_half_widths(const std::vector<std::vector<double>>& seconds) {
+    std::vector<std::optional<double>> widest(seconds.size());
+    for (std::size_t f = 0; f < seconds.size(); ++f) {
+        bool open = seconds.size() < 2;
+        double w = 0;
+        for (std::size_t g = 0; g < seconds.size() && !open; ++g) {
+            if (g == f) continue;
+            if (seconds[f].empty() || seconds[g].empty()) {
+                open = true;
+                continue;
+            }
+            const std::optional<double> h = paired_ratio(seconds[f], seconds[g]).half_width();
+            if (h) w = std::max(w, *h);
+            else open = true;
+        }
+        if (!open) widest[f] = w;
+    }
+    return widest;
 }
 
 }  // namespace
@@ -91,6 +142,11 @@ void check_timing_settings(const TimingSettings& s) {
     if (!(s.min_time_s > 0) || !std::isfinite(s.min_time_s))
         throw InputError(fmt::format("--min-time {} must be a positive number of seconds", s.min_time_s));
     if (s.threads < 0) throw InputError(fmt::format("--threads {} must be >= 0 (0: all)", s.threads));
+    if (!(s.until_ci >= 0 && s.until_ci < 1))
+        throw InputError(fmt::format("--until-ci {} must be a relative half-width in [0, 1), e.g. 0.03", s.until_ci));
+    if (s.until_ci > 0 && (s.max_repetitions < s.repetitions || s.max_repetitions > 1000))
+        throw InputError(fmt::format("--max-repetitions {} must be in --repetitions {}..1000", s.max_repetitions,
+                                     s.repetitions));
 }
 
 std::string benchmark_name(const std::string& scene, const AccelSpec& spec, BatchKind kind, RayOrder order) {
@@ -122,22 +178,19 @@ TraceTimer::~TraceTimer() {
     state_->json->Finalize();
 }
 
-std::vector<std::optional<Throughput>> TraceTimer::time(const std::vector<TimedTrace>& traces) {
+void TraceTimer::run_rounds(const std::vector<TimedTrace>& traces, int from, int to, Rates& rates) {
     const TimingSettings& s = state_->settings;
-    // Interleaved: one benchmark per (repetition, trace), registered round by round (Google
-    // Benchmark runs them in registration order); otherwise one per trace with its repetitions.
-    const int rounds = s.interleave ? s.repetitions : 1;
+    // Interleaved: one benchmark per (round, trace), registered round by round (Google Benchmark
+    // runs them in registration order); otherwise one per trace with all its repetitions.
     std::map<std::string, std::size_t> index;
-    std::vector<std::shared_ptr<bool>> warmed(traces.size());
-    for (auto& w : warmed) w = std::make_shared<bool>(false);
-    for (int round = 0; round < rounds; ++round) {
+    for (int round = from; round < to; ++round) {
         for (std::size_t i = 0; i < traces.size(); ++i) {
             const TimedTrace& t = traces[i];
             if (t.batch->traceable.rays.empty()) continue;  // nothing to time
             const std::string name = s.interleave ? fmt::format("{}/round:{}", t.name, round + 1) : t.name;
             if (!index.emplace(name, i).second) throw std::logic_error("duplicate benchmark name " + t.name);
             const int threads = t.threads.value_or(s.threads);
-            benchmark::RegisterBenchmark(name.c_str(), [t, threads, warm = warmed[i]](benchmark::State& state) {
+            benchmark::RegisterBenchmark(name.c_str(), [t, threads, warm = rates.warmed[i]](benchmark::State& state) {
                 const std::vector<Ray>& rays = t.batch->traceable.rays;
                 const bool any_hit = is_any_hit(t.batch->batch.kind);
                 const Coherence coherence = coherence_of(t.batch->batch.kind);
@@ -164,12 +217,44 @@ std::vector<std::optional<Throughput>> TraceTimer::time(const std::vector<TimedT
                 ->Unit(benchmark::kMillisecond);
         }
     }
-    std::vector<std::optional<Throughput>> out(traces.size());
-    if (index.empty()) return out;
-    CollectingReporter reporter(index, traces.size(), state_->json.get(), state_->json_started);
+    if (index.empty()) return;
+    CollectingReporter reporter(index, rates.rates, state_->json.get(), state_->json_started);
     benchmark::RunSpecifiedBenchmarks(&reporter);
     benchmark::ClearRegisteredBenchmarks();
-    for (const auto& [name, i] : index) out[i] = throughput_of(reporter.rates(i));
+}
+
+std::vector<std::optional<Throughput>> TraceTimer::time(const std::vector<TimedTrace>& traces) {
+    const TimingSettings& s = state_->settings;
+    Rates rates{std::vector<std::vector<double>>(traces.size()), {}};
+    for (std::size_t i = 0; i < traces.size(); ++i) rates.warmed.push_back(std::make_shared<bool>(false));
+    const std::vector<std::vector<std::size_t>> frames = frames_of(traces);
+    const auto widths = [&] {
+        std::vector<std::vector<double>> seconds;
+        for (const auto& f : frames) seconds.push_back(frame_seconds(traces, f, rates.rates));
+        return widest_half_widths(seconds);
+    };
+    int rounds = s.interleave ? s.repetitions : 1;
+    run_rounds(traces, 0, rounds, rates);
+    const int cap = s.interleave && s.until_ci > 0 && frames.size() > 1 ? s.max_repetitions : rounds;
+    for (std::vector<std::optional<double>> w = widths(); rounds < cap; w = widths()) {
+        const auto open = std::find_if(w.begin(), w.end(), [&](const auto& h) { return !h || *h > s.until_ci; });
+        if (open == w.end()) break;  // every paired frame interval within ±until_ci
+        const auto worst = std::max_element(w.begin(), w.end(), [](const auto& a, const auto& b) {
+            return (a ? *a : 1e300) < (b ? *b : 1e300);
+        });
+        fmt::print(stderr, "  round {} of at most {}: the widest paired interval is {}, above ±{:.1f} %\n", rounds + 1,
+                   cap, *worst ? fmt::format("±{:.1f} %", 100 * **worst) : std::string("not formed yet (< 6 rounds)"),
+                   100 * s.until_ci);
+        run_rounds(traces, rounds, rounds + 1, rates);
+        ++rounds;
+    }
+    std::vector<std::optional<Throughput>> out(traces.size());
+    for (std::size_t i = 0; i < traces.size(); ++i) out[i] = throughput_of(rates.rates[i]);
+    if (!s.interleave) return out;
+    const std::vector<std::optional<double>> w = widths();
+    for (std::size_t f = 0; f < frames.size(); ++f)
+        for (std::size_t i : frames[f])
+            if (out[i]) out[i]->ci_halfwidth = w[f];
     return out;
 }
 

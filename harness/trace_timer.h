@@ -20,8 +20,14 @@ struct TimingSettings {
     /// one trace's repetitions after another, so that compared traces share the machine's
     /// state over the whole measurement.
     bool interleave = false;
+    /// Interleaved only: after `repetitions` rounds, keep adding rounds, up to max_repetitions,
+    /// until the 95 % interval of every paired frame ratio (TimedTrace::frame) is within
+    /// ±until_ci of its median (0: a fixed number of rounds).
+    double until_ci = 0;
+    int max_repetitions = 0;  ///< the cap of until_ci (>= repetitions)
 };
-/// Throws InputError for repetitions < 1, min_time_s <= 0 or threads < 0.
+/// Throws InputError for repetitions < 1, min_time_s <= 0, threads < 0, until_ci outside
+/// [0, 1) or a cap below the repetitions.
 void check_timing_settings(const TimingSettings& settings);
 
 /// The rate over the timed repetitions: mean and sample standard deviation.
@@ -30,6 +36,10 @@ struct Throughput {
     std::optional<double> stddev;  ///< empty with a single repetition
     double median = 0, min = 0, max = 0;
     int repetitions = 0;
+    std::vector<double> rounds;  ///< Mrays/s of each repetition, in the order they ran
+    /// Interleaved: the widest relative half-width of the 95 % intervals of this trace's frame
+    /// against the other frames of its time() call when timing stopped; empty below 6 rounds.
+    std::optional<double> ci_halfwidth;
 };
 
 /// One Google Benchmark: a structure tracing the traceable rays of one batch.
@@ -38,6 +48,10 @@ struct TimedTrace {
     const Accel* accel = nullptr;
     const LoadedBatch* batch = nullptr;
     std::optional<int> threads;  ///< trace threads (0: all); empty: the timer's settings
+    /// Traces of the same frame (a plan row's batches) sum, per round, into one frame time
+    /// (traceable rays / rate); interleaved timing pairs the frames of a call round by round.
+    /// -1: the trace is a frame of its own.
+    int frame = -1;
 };
 /// scene/structure/batch, and "/sorted" for a batch traced in sorted order.
 std::string benchmark_name(const std::string& scene, const AccelSpec& spec, BatchKind kind,
@@ -55,10 +69,18 @@ public:
 
     /// Registers one benchmark per trace (an untimed warm-up trace, then the timed loop),
     /// runs them and returns their throughput in order: empty for a batch without
-    /// traceable rays. Leaves no benchmark registered.
+    /// traceable rays. Interleaved, the rounds run A B C A B C ..., with until_ci until the
+    /// frames' paired intervals decide. Leaves no benchmark registered.
     std::vector<std::optional<Throughput>> time(const std::vector<TimedTrace>& traces);
 
 private:
+    /// Every trace's rates so far and whether it had its warm-up trace.
+    struct Rates {
+        std::vector<std::vector<double>> rates;
+        std::vector<std::shared_ptr<bool>> warmed;
+    };
+    /// Runs rounds [from, to) of the traces (not interleaved: every repetition of each trace).
+    void run_rounds(const std::vector<TimedTrace>& traces, int from, int to, Rates& rates);
     struct State;
     std::unique_ptr<State> state_;
 };

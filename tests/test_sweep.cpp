@@ -256,6 +256,47 @@ TEST_F(SweepRun, RowsRunWithTheirOwnThreadCountAndResumeByIt) {
     EXPECT_EQ(data_lines(dir_ / "out" / "results.csv"), rows.size()) << "both thread counts count as finished";
 }
 
+TEST_F(SweepRun, UntilCiAddsRoundsUntilEveryPairedFrameIntervalDecides) {
+    lsb::SweepOptions o;
+    o.plan = write_plan(row("embree", "primary;shadow", 0) + row("\"ntree:N=3,d=2\"", "primary;shadow", 0) +
+                        row("bruteforce", "primary;shadow", 1));
+    o.out = (dir_ / "out").string();
+    o.repetitions = 2;
+    o.min_time_s = 0.01;
+    o.until_ci = 0.5;
+    o.max_repetitions = 12;
+    ASSERT_EQ(lsb::run_sweep(o), 0);
+    const std::vector<CsvRow> rows = read_rows(dir_ / "out" / "results.csv");
+    ASSERT_EQ(rows.size(), 6u);
+    std::map<std::string, std::set<std::string>> rounds_of_group;
+    for (std::size_t i = 0; i < 4; ++i) {  // view 0: one group of two frames
+        const int rounds = std::stoi(rows[i].at("repetitions"));
+        EXPECT_GE(rounds, 6) << "no 95 % interval below 6 rounds";
+        EXPECT_LE(rounds, 12);
+        std::size_t listed = 1;
+        for (char c : rows[i].at("round_mrays_per_s")) listed += c == ';';
+        EXPECT_EQ(listed, std::size_t(rounds)) << "every round's rate is in the row";
+        ASSERT_FALSE(rows[i].at("ci_halfwidth").empty());
+        if (rounds < 12) {
+            EXPECT_LE(std::stod(rows[i].at("ci_halfwidth")), 0.5) << "stopped before the cap: decided";
+        }
+        rounds_of_group[rows[i].at("timing_group")].insert(rows[i].at("repetitions"));
+    }
+    ASSERT_EQ(rounds_of_group.size(), 1u) << "one timing group per scene and ray folder";
+    EXPECT_EQ(rounds_of_group.begin()->second.size(), 1u) << "a group's rows share its rounds";
+    // View 1 has one frame: nothing to pair, its --repetitions rounds and no interval.
+    EXPECT_EQ(rows[4].at("repetitions"), "2");
+    EXPECT_TRUE(rows[4].at("ci_halfwidth").empty());
+    EXPECT_NE(rows[4].at("timing_group"), rows[0].at("timing_group"));
+
+    o.until_ci = 1.5;
+    o.resume = true;
+    EXPECT_THROW(lsb::run_sweep(o), lsb::InputError) << "a half-width of 150 %";
+    o.until_ci = 0.1;
+    o.max_repetitions = 1;
+    EXPECT_THROW(lsb::run_sweep(o), lsb::InputError) << "a cap below --repetitions";
+}
+
 TEST_F(SweepRun, BadPlanIsRefusedBeforeAnyWork) {
     lsb::SweepOptions o;
     o.plan = write_plan(row("embree", "all", 0) + row("grid:res=9999", "all", 0));

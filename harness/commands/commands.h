@@ -60,6 +60,8 @@ struct SweepOptions {
     float relative_tolerance = 1e-5f;
     std::uint64_t memory_budget_bytes = 0;  ///< 0: the default budget; a plan row may set its own
     std::string shard;                      ///< "K/N": every N-th plan row from the K-th; empty: all
+    double until_ci = 0;                    ///< TimingSettings::until_ci
+    int max_repetitions = 30;               ///< its cap
 };
 int run_sweep(const SweepOptions& o);
 

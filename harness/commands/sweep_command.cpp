@@ -108,10 +108,17 @@ void write_sweep_note(const SweepOptions& o, const std::string& plan_text) {
     if (!note) throw InputError(fmt::format("cannot write '{}/sweep.txt'", o.out));
 }
 
+TimingSettings timing_settings(const SweepOptions& o) {
+    TimingSettings s{o.threads, o.repetitions, o.min_time_s, true};
+    s.until_ci = o.until_ci;
+    s.max_repetitions = o.max_repetitions;
+    return s;
+}
+
 class Sweep {
 public:
     Sweep(const SweepOptions& o, std::map<RowKey, std::string> finished)
-        : o_(o), finished_(std::move(finished)), timer_({o.threads, o.repetitions, o.min_time_s, true}),
+        : o_(o), finished_(std::move(finished)), timer_(timing_settings(o)),
           csv_(o.out + "/results.csv"), context_(RunContext::current()) {}
 
     /// Runs a group of plan rows on one scene and ray folder: builds each, verifies each of its
@@ -200,16 +207,20 @@ private:
     /// Times the group's verified batches in rounds and writes their rows in plan order.
     void time_and_write(std::vector<Pending>& group) {
         std::vector<TimedTrace> traces;
-        for (const Pending& p : group)
-            for (const LoadedBatch* b : p.timed)
-                traces.push_back({benchmark_name(state_.scene->name, p.built->spec, b->batch.kind) +
-                                      fmt::format("/threads:{}", resolve_threads(threads(*p.row))),
-                                  p.built->accel.get(), b, threads(*p.row)});
+        for (std::size_t f = 0; f < group.size(); ++f)  // a plan row's batches are one frame
+            for (const LoadedBatch* b : group[f].timed)
+                traces.push_back({benchmark_name(state_.scene->name, group[f].built->spec, b->batch.kind) +
+                                      fmt::format("/threads:{}", resolve_threads(threads(*group[f].row))),
+                                  group[f].built->accel.get(), b, threads(*group[f].row), int(f)});
+        if (traces.empty()) return;
+        // Unique over resumed runs too: the run's start and its count of timed groups.
+        const std::string timing_group = fmt::format("{}#{}", context_.date, ++timed_groups_);
         const std::vector<std::optional<Throughput>> times = timer_.time(traces);
         std::size_t k = 0;
         for (Pending& p : group)
             for (ResultRow& r : p.results) {
                 set_throughput(r, times[k++]);
+                r.timing_group = timing_group;
                 write(r);
                 fmt::print("sweep {} {}:{} {} ({} thread{}): {} rays, {}, {}\n", r.scene, r.structure, r.params, r.batch,
                            r.threads, r.threads == 1 ? "" : "s", r.rays,
@@ -337,13 +348,13 @@ private:
     RunContext context_;
     SweepState state_;
     bool mismatch_ = false;
-    int failed_ = 0, written_ = 0;
+    int failed_ = 0, written_ = 0, timed_groups_ = 0;
 };
 
 }  // namespace
 
 int run_sweep(const SweepOptions& o) {
-    check_timing_settings({o.threads, o.repetitions, o.min_time_s});
+    check_timing_settings(timing_settings(o));
     if (!(o.relative_tolerance >= 0) || !std::isfinite(o.relative_tolerance))
         throw InputError(fmt::format("--tolerance {} must be a number >= 0", o.relative_tolerance));
     std::vector<PlanRow> plan = read_plan(o.plan);
