@@ -1,0 +1,70 @@
+"""Paired ratios (HARNESS.md, "Paired ratios"): the median of per-round ratios of rows timed in
+the same rounds, its distribution-free 95 % interval (order statistics k and n + 1 - k), and how
+many rounds an interval of a given width would need at the noise measured. The same rule as
+harness/paired_ratio.h. Python 3 standard library only."""
+import math
+from collections import namedtuple
+
+CONFIDENCE = 0.95
+MIN_ROUNDS = 6  # the fewest rounds with a 95 % interval of the median
+
+
+def median_interval_ranks(n, confidence=CONFIDENCE):
+    """(k, n + 1 - k), 1-based, k the largest with P(Binomial(n, 1/2) < k) <= (1 - confidence) / 2;
+    None when no such k >= 1 exists (n < 6 at 95 %)."""
+    tail, below, k = (1 - confidence) / 2, 0.0, 0
+    for j in range(n):
+        term = math.exp(math.lgamma(n + 1) - math.lgamma(j + 1) - math.lgamma(n - j + 1) - n * math.log(2))
+        if below + term > tail:
+            break
+        below += term
+        k = j + 1
+    return (k, n + 1 - k) if k >= 1 and 2 * k <= n + 1 else None
+
+
+def median(values):
+    v = sorted(values)
+    n = len(v)
+    return v[n // 2] if n % 2 else 0.5 * (v[n // 2 - 1] + v[n // 2])
+
+
+class PairedRatio(namedtuple("PairedRatio", "value low high rounds ratios")):
+    """The median of the per-round ratios `ratios` (value), its 95 % interval (low, high; None
+    below 6 rounds) and the number of rounds."""
+
+    @property
+    def half_width(self):
+        """The interval's larger relative distance from the median (0.05: ±5 %); None without one."""
+        if self.low is None or self.high is None or self.value <= 0:
+            return None
+        return max(self.high / self.value - 1, 1 - self.low / self.value)
+
+    def rounds_needed(self, width):
+        """Rounds for a 95 % interval within ±width at the spread of these ratios: the median's
+        standard error 1.2533 sigma / sqrt(n), sigma from the MAD of the log ratios; None from
+        fewer than 3 rounds."""
+        if len(self.ratios) < 3:
+            return None
+        logs = [math.log(r) for r in self.ratios]
+        mid = median(logs)
+        sigma = 1.4826 * median([abs(x - mid) for x in logs])
+        n = (1.959964 * 1.2533 * sigma / math.log(1 + width)) ** 2
+        return max(MIN_ROUNDS, math.ceil(n))
+
+
+def paired_ratio(a, b, confidence=CONFIDENCE):
+    """PairedRatio of a[k] / b[k] over the rounds both have; None when there is none or a value
+    is not positive."""
+    n = min(len(a), len(b))
+    if n == 0 or any(x <= 0 for x in a[:n]) or any(x <= 0 for x in b[:n]):
+        return None
+    ratios = [a[k] / b[k] for k in range(n)]
+    s = sorted(ratios)
+    ranks = median_interval_ranks(n, confidence)
+    low, high = (s[ranks[0] - 1], s[ranks[1] - 1]) if ranks else (None, None)
+    return PairedRatio(median(ratios), low, high, n, tuple(ratios))
+
+
+def parse_rounds(cell):
+    """The `round_mrays_per_s` cell, "9.37;4.84;10.06" -> [9.37, 4.84, 10.06]; [] when empty."""
+    return [float(x) for x in (cell or "").split(";") if x.strip()]
