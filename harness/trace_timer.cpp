@@ -182,9 +182,17 @@ void TraceTimer::run_rounds(const std::vector<TimedTrace>& traces, int from, int
     const TimingSettings& s = state_->settings;
     // Interleaved: one benchmark per (round, trace), registered round by round (Google Benchmark
     // runs them in registration order); otherwise one per trace with all its repetitions.
+    // Within a round the traces of one batch run next to each other (A1 B1 A2 B2 ...), so that a
+    // neighbour's burst of a second or two hits both sides of a pair, not one structure's frame.
+    std::vector<std::size_t> order(traces.size());
+    for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;
+    std::map<const LoadedBatch*, std::size_t> first_of;
+    for (std::size_t i = 0; i < traces.size(); ++i) first_of.emplace(traces[i].batch, i);
+    std::stable_sort(order.begin(), order.end(),
+                     [&](std::size_t a, std::size_t b) { return first_of[traces[a].batch] < first_of[traces[b].batch]; });
     std::map<std::string, std::size_t> index;
     for (int round = from; round < to; ++round) {
-        for (std::size_t i = 0; i < traces.size(); ++i) {
+        for (const std::size_t i : order) {
             const TimedTrace& t = traces[i];
             if (t.batch->traceable.rays.empty()) continue;  // nothing to time
             const std::string name = s.interleave ? fmt::format("{}/round:{}", t.name, round + 1) : t.name;
