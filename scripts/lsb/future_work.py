@@ -4,7 +4,7 @@ of `lsbench update --csv`), as ApproxEntry and UpdateEntry records (lsb.records)
 from collections import defaultdict
 
 from lsb.records import ApproxEntry, UpdateEntry
-from lsb.results import FrameTime, geomean, label_of, number, params_dict, ratio, time_ratio
+from lsb.results import frame_of, geomean, label_of, number, params_dict, ratio, time_ratio
 
 
 def is_approx(run):
@@ -19,13 +19,10 @@ def exact_partner(group, run):
 
 
 def batch_time(run, batch, views):
-    """One batch's time (FrameTime) summed over `views`, with its spread; None when a view lacks it timed."""
-    per = [run.view_seconds(v, {batch}) for v in views]
-    if not per or any(p is None for p in per):
-        return None
-    spread = all(p[1] is not None for p in per)
-    return FrameTime(sum(p[0] for p in per), sum(p[1] for p in per) if spread else None,
-                     sum(p[2] for p in per) if spread else None, tuple(views))
+    """One batch's time (FrameTime) summed over `views`, with its spread and rounds; None when a
+    view lacks it timed."""
+    return frame_of(list(views), [run.view_seconds(v, {batch}) for v in views],
+                    [run.view_rounds(v, {batch}) for v in views], average=False)
 
 
 def batch_speed_up(partner, run, batch):

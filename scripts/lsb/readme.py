@@ -22,8 +22,9 @@ def sources_line(an, relative_to=None):
 
     views = sorted({v for g in an.groups for v in g.views()}, key=view_order)
     updates = " Updates in place from %s." % names_list(parts(an.update_sources)) if an.update_sources else ""
-    return ("From %s; time per frame at the %s rate over the repetitions, %s; lean = our default N-tree, faithful = "
-            "`leaf=10,dense=1`.%s"
+    return ("From %s; time per frame at the %s rate over the repetitions, %s; ratios are medians of paired "
+            "per-round ratios with their 95 %% intervals in brackets where the rows were timed in the same rounds "
+            "(HARNESS.md, \"Paired ratios\"); lean = our default N-tree, faithful = `leaf=10,dense=1`.%s"
             % (names_list(parts(an.sources)), an.rate, ("averaged over views %s" % names_list(views)) if len(views) > 1
                else "on view %s" % (views[0] if views else "-"), updates))
 

@@ -8,6 +8,8 @@ import re
 import sys
 from collections import defaultdict, namedtuple
 
+from lsb.paired import paired_ratio, parse_rounds
+
 # What identifies a row; `lsbench sweep --resume` keys its finished rows the same way.
 KEY = ("scene", "structure", "params", "batch", "view", "threads")
 COUNTERS = ("node_visits_per_ray", "prim_tests_per_ray", "ls_lookups_per_ray", "ls_skips_per_ray")
@@ -104,24 +106,27 @@ def view_order(view):
     return (0, int(view), "") if str(view).isdigit() else (1, 0, str(view))
 
 
-class FrameTime(namedtuple("FrameTime", "seconds fastest slowest views")):
+class FrameTime(namedtuple("FrameTime", "seconds fastest slowest views rounds groups", defaults=(None, None))):
     """Seconds per frame: for each view, the sum over its batches of traced rays / rate, averaged
     over `views`. `fastest` and `slowest` are the same with every batch at its maximum and at its
     minimum rate over the repetitions (None when a batch lacks them: results from before those
-    columns)."""
+    columns). `rounds`: per view, the frame's seconds in each round (round_mrays_per_s), and
+    `groups`: per view, the timing_group its batches share; None where a batch lacks them."""
 
     @property
     def has_spread(self):
         return self.fastest is not None and self.slowest is not None
 
 
-class TimeRatio(namedtuple("TimeRatio", "value low high")):
-    """T_a / T_b with its noise interval: a's fastest over b's slowest .. a's slowest over b's
-    fastest (low and high None without spreads)."""
+class TimeRatio(namedtuple("TimeRatio", "value low high paired", defaults=(None,))):
+    """T_a / T_b with its interval. Paired (`paired` a lsb.paired.PairedRatio): the median of the
+    per-round ratios and its 95 % interval (None below 6 rounds). Otherwise the old noise
+    interval of rows without rounds: a's fastest over b's slowest .. a's slowest over b's fastest
+    (low and high None without spreads)."""
 
     @property
     def within_noise(self):
-        """The interval contains 1.0: no gain or loss beyond the repetitions' spread."""
+        """The interval contains 1.0: no gain or loss beyond the noise."""
         return self.low is not None and self.high is not None and self.low <= 1.0 <= self.high
 
     @property
@@ -130,15 +135,56 @@ class TimeRatio(namedtuple("TimeRatio", "value low high")):
         without an interval, the value."""
         return self.low > 1.0 if self.low is not None else self.value > 1.0
 
+    @property
+    def decides(self):
+        """A paired 95 % interval: what a verdict may rest on."""
+        return self.paired is not None and self.low is not None
+
+    @property
+    def rounds(self):
+        return self.paired.rounds if self.paired is not None else None
+
+
+def paired_rounds(a, b):
+    """The per-round seconds of FrameTimes a and b summed over their views, paired round by
+    round over the rounds every view has; None unless each view of both was timed in one
+    timing group, the same for a and b."""
+    if a.rounds is None or b.rounds is None or a.views != b.views or a.groups != b.groups:
+        return None
+    if any(g is None for g in a.groups) or any(not r for r in a.rounds + b.rounds):
+        return None
+    n = min(len(r) for r in a.rounds + b.rounds)
+    return ([sum(r[k] for r in a.rounds) for k in range(n)], [sum(r[k] for r in b.rounds) for k in range(n)])
+
 
 def time_ratio(a, b):
-    """T_a / T_b of two FrameTimes, with its noise interval where both have spreads; None when
+    """T_a / T_b of two FrameTimes: paired where both were timed in the same rounds (HARNESS.md,
+    "Paired ratios"), else with the old noise interval where both have spreads; None when
     either is missing."""
     if a is None or b is None or not b.seconds:
         return None
+    rounds = paired_rounds(a, b)
+    if rounds is not None:
+        p = paired_ratio(*rounds)
+        if p is not None:
+            return TimeRatio(p.value, p.low, p.high, p)
     if a.has_spread and b.has_spread and b.slowest > 0 and b.fastest > 0:
         return TimeRatio(a.seconds / b.seconds, a.fastest / b.slowest, a.slowest / b.fastest)
     return TimeRatio(a.seconds / b.seconds, None, None)
+
+
+def frame_of(views, per, rounds, average=True):
+    """A FrameTime from each view's view_seconds() and view_rounds() (averaged over the views, or
+    summed); None when a view has no seconds or no view is given."""
+    if not per or any(p is None for p in per):
+        return None
+    n = len(per) if average else 1
+    spread = all(p[1] is not None for p in per)
+    paired = all(r is not None for r in rounds)
+    return FrameTime(sum(p[0] for p in per) / n, sum(p[1] for p in per) / n if spread else None,
+                     sum(p[2] for p in per) / n if spread else None, tuple(views),
+                     tuple(tuple(r[0]) for r in rounds) if paired else None,
+                     tuple(r[1] for r in rounds) if paired else None)
 
 
 def kind_of(batch):
@@ -186,6 +232,8 @@ class StructureRun:
         self.batch_min = {}                   # (batch, view) -> the slowest repetition's Mrays/s, where the row has it
         self.batch_max = {}                   # (batch, view) -> the fastest repetition's Mrays/s, where the row has it
         self.batch_errors = {}                # (batch, view) -> (false occlusions, false visibilities): approx=A rows
+        self.batch_rounds = {}                # (batch, view) -> Mrays/s of each round, where the row has them
+        self.batch_group = {}                 # (batch, view) -> its timing_group, where the row has one
         self.memory_bytes = self.build_s = self.peak_rss_bytes = None
         self.shape = {}                       # the `shape` column (parse_shape), where the rows have it
         self.settings = ""                    # the `accel_settings` column
@@ -206,6 +254,9 @@ class StructureRun:
         low, high = number(row.get("mrays_per_s_min")), number(row.get("mrays_per_s_max"))
         if low and high:
             self.batch_min[batch], self.batch_max[batch] = low, high
+        if parse_rounds(row.get("round_mrays_per_s")) and row.get("timing_group"):
+            self.batch_rounds[batch] = parse_rounds(row["round_mrays_per_s"])
+            self.batch_group[batch] = row["timing_group"]
         occlusions, visibilities = number(row.get("false_occlusions")), number(row.get("false_visibilities"))
         if occlusions is not None and visibilities is not None:
             self.batch_errors[batch] = (occlusions, visibilities)
@@ -287,6 +338,20 @@ class StructureRun:
                 spread = False
         return seconds, (fastest if spread else None), (slowest if spread else None)
 
+    def view_rounds(self, view, names=None):
+        """One view's time per frame in each round (a list of seconds) and the timing_group its
+        batches share, over `names` as view_seconds; None when a batch lacks rounds, the batches
+        were timed in different groups, or view_seconds is None."""
+        names = {b for b, v in self.batches if v == view} if names is None else names
+        if not names or self.view_seconds(view, names) is None:
+            return None
+        keys = [(n, view) for n in sorted(names) if self.batch_traced[(n, view)] > 0]
+        if not keys or any(k not in self.batch_rounds for k in keys) or len({self.batch_group[k] for k in keys}) != 1:
+            return None
+        n = min(len(self.batch_rounds[k]) for k in keys)
+        seconds = [sum(self.batch_traced[k] / (self.batch_rounds[k][i] * 1e6) for k in keys) for i in range(n)]
+        return seconds, self.batch_group[keys[0]]
+
     def complete_views(self, expected=None):
         """The views whose frame is timed: every batch of `expected[view]` (default: the batches
         added on that view) added and timed."""
@@ -298,13 +363,9 @@ class StructureRun:
         `expected` maps a view to the batches a frame of it has (default: the batches added on it).
         None when a view is not complete or no view is given."""
         views = self.views() if views is None else sorted(views, key=view_order)
-        per = [self.view_seconds(v, None if expected is None else expected.get(v)) for v in views]
-        if not per or any(p is None for p in per):
-            return None
-        n = len(per)
-        spread = all(p[1] is not None for p in per)
-        return FrameTime(sum(p[0] for p in per) / n, sum(p[1] for p in per) / n if spread else None,
-                         sum(p[2] for p in per) / n if spread else None, tuple(views))
+        names = [None if expected is None else expected.get(v) for v in views]
+        return frame_of(views, [self.view_seconds(v, x) for v, x in zip(views, names)],
+                        [self.view_rounds(v, x) for v, x in zip(views, names)])
 
     def counter(self, kind, name):
         """A counter per traced ray of a kind; None when a batch of the kind lacks it."""

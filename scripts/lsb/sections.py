@@ -77,8 +77,10 @@ def heading_section(an, out):
             "Rates are each row's `%s` (`--rate %s`) over the repetitions of Google Benchmark's rate (real time, the "
             "shared trace loop, counters off)%s. A kind (bounce, frame) sums rays and times of its batches. The time "
             "per frame of a structure is, per view, the sum over its batches of traced rays / rate, averaged over "
-            "the views; its spread runs from every batch at its max rate to every batch at its min rate, and a "
-            "ratio whose interval holds 1.0 is marked *within noise*%s. Memory is the structure's own report; peak "
+            "the views; its spread runs from every batch at its max rate to every batch at its min rate. A ratio of "
+            "rows timed in the same rounds (`timing_group`) is the median of the per-round ratios with its 95 %% "
+            "interval in brackets (HARNESS.md, \"Paired ratios\"; 6 rounds at least); other ratios carry the old "
+            "interval from the rows' extremes. A ratio whose interval holds 1.0 is marked *within noise*%s. Memory is the structure's own report; peak "
             "RSS is the process's (scene and rays included). Counters come from a separate counting pass and are "
             "per traced ray.\n"
             % (an.rate_column, an.rate, "; %d rows without it use mrays_per_s, the mean" % fell_back if fell_back else "",

@@ -42,11 +42,14 @@ def fmt_ft(t, spread=False):
 
 
 def fmt_ratio(r, digits=2):
-    """A TimeRatio (or a plain number) to 2 decimals; "1.03 (within noise)" when its interval holds 1."""
+    """A TimeRatio (or a plain number) to 2 decimals: paired, "1.03 [0.99, 1.06]" with its 95 %
+    interval; "(within noise)" after it when its interval (paired or the old one) holds 1."""
     if r is None:
         return "-"
     if isinstance(r, TimeRatio):
         text = "%.*f" % (digits, r.value)
+        if r.decides:
+            text = "%s [%.*f, %.*f]" % (text, digits, r.low, digits, r.high)
         return text + " (within noise)" if r.within_noise else text
     return "%.*f" % (digits, r)
 

@@ -1,16 +1,24 @@
 """One verdict per claim of the paper (a-h) and per future-work idea it names (i, j): holds /
-does not hold / holds only for the paper-faithful tree / not measured (or measured), with our
-number beside the paper's, from an lsb.analysis.Analysis."""
+does not hold / not decided / holds only for the paper-faithful tree / not measured (or
+measured), with our number and its 95 % interval beside the paper's, from an
+lsb.analysis.Analysis. A claim on time holds or fails only by paired intervals that exclude the
+other side (HARNESS.md, "Paired ratios"); otherwise it is not decided, with the rows in the way
+and the rounds they would need at the noise measured."""
 import math
 from collections import defaultdict, namedtuple
 
 from lsb.future_work import batch_order, is_counting
 from lsb.groups import VARIANTS, nd_of
 from lsb.paper import BIG_SCENES, NAME, OPTIMAL_D, OPTIMAL_N, SMALL_SCENES
-from lsb.tables import fmt_fraction, fmt_mb, fmt_nd, fmt_pct, fmt_ratio, fmt_s, names_list
+from lsb.tables import fmt_fraction, fmt_mb, fmt_nd, fmt_pct, fmt_s, names_list
 
 HOLDS, DOES_NOT_HOLD, FAITHFUL_ONLY, NOT_MEASURED = ("holds", "does not hold", "holds only for the paper-faithful tree",
                                                      "not measured")
+NOT_DECIDED = "not decided"
+# An outcome of one tree: True (holds), False (does not), UNDECIDED, or None (not measured).
+UNDECIDED = "undecided"
+# Where the rounds a decision needs would pass any run's cap.
+MAX_ROUNDS = 1000
 # The paper's future work claims nothing numeric: its verdicts are facts we measured, or not.
 MEASURED = "measured"
 
@@ -18,30 +26,69 @@ Verdict = namedtuple("Verdict", "key claim status ours paper why note")
 
 
 def combine(lean, faithful):
-    """A claim's status from its outcome for the lean and the paper-faithful tree (None: not
-    measured for that tree)."""
+    """A claim's status from its outcome for the lean and the paper-faithful tree (True, False,
+    UNDECIDED; None: not measured for that tree)."""
     if lean is None and faithful is None:
         return NOT_MEASURED
     if faithful is False or (faithful is None and lean is False):
         return DOES_NOT_HOLD
-    if lean is False:
+    if lean is False and faithful is True:
         return FAITHFUL_ONLY
+    if UNDECIDED in (lean, faithful) or lean is False:
+        return NOT_DECIDED
     return HOLDS
 
 
 def judge(outcomes):
-    """All measured outcomes true (None when none is measured)."""
+    """False if a measured outcome is False, else UNDECIDED if one is, else True; None when none
+    is measured."""
     measured = [o for o in outcomes if o is not None]
-    return None if not measured else all(measured)
+    if not measured:
+        return None
+    if False in measured:
+        return False
+    return UNDECIDED if UNDECIDED in measured else True
 
 
-def outcome_of(r):
-    """faster / within noise / slower of the line space (or of the structure in the denominator)."""
+def outcome_of(r, threshold=1.0):
+    """Of a ratio T_a / T_b against a threshold: "faster" (b: its whole paired interval above the
+    threshold), "slower" (whole interval below), "within noise" (the interval holds it), "not
+    decided" (no paired interval: too few rounds, or rows not timed in the same rounds)."""
     if r is None:
         return None
-    if r.within_noise:
-        return "within noise"
-    return "faster" if r.above_one else "slower"
+    if not r.decides:
+        return "not decided"
+    if r.low > threshold:
+        return "faster"
+    return "slower" if r.high < threshold else "within noise"
+
+
+def as_outcome(outcome):
+    """True for "faster", False for "slower", UNDECIDED otherwise (None stays None)."""
+    return None if outcome is None else {"faster": True, "slower": False}.get(outcome, UNDECIDED)
+
+
+def rounds_to_decide(r, threshold=1.0):
+    """"~N rounds" that would make the paired interval of r exclude the threshold at the noise
+    its rounds show (lsb.paired.PairedRatio.rounds_needed); why not where it cannot be said."""
+    if r is None or r.paired is None:
+        return "no rounds to pair"
+    width = abs(1 - threshold / r.value)
+    needed = r.paired.rounds_needed(width) if width > 0 else None
+    if needed is None and len(r.paired.ratios) < 3:
+        return "%d rounds: a 95 %% interval needs 6" % r.rounds
+    if needed is None or needed > MAX_ROUNDS:
+        return "more than %d rounds: the ratio is too close to %.2f" % (MAX_ROUNDS, threshold)
+    return "~%d rounds at this noise (%d run)" % (needed, r.rounds)
+
+
+def interval_text(r):
+    """"0.98 [0.95, 1.01]" (paired), "0.98 (4 rounds, no interval)" or "0.98 (no interval)"."""
+    if r.decides:
+        return "%.2f [%.2f, %.2f]" % (r.value, r.low, r.high)
+    if r.paired is not None:
+        return "%.2f (%d rounds, no interval)" % (r.value, r.rounds)
+    return "%.2f (no interval)" % r.value
 
 
 def ls_rows(an, variant):
@@ -51,15 +98,32 @@ def ls_rows(an, variant):
     return rows
 
 
-def row_values(items):
-    """"bunny 1.03, dragon 0.90, Table 2 N=5,d=3 0.97, N=6,d=3 0.89" from [(name, TimeRatio)]."""
+def row_values(items, threshold=None):
+    """"bunny 1.03 [1.01, 1.05], dragon 0.90 [...], Table 2 N=5,d=3 ..., N=6,d=3 ..." from [(name,
+    TimeRatio)]; with a threshold, each with the rounds that would decide it."""
     out, said_table2 = [], False
     for name, r in items:
         if name.startswith("Table 2 "):
             name = name if not said_table2 else name[len("Table 2 "):]
             said_table2 = True
-        out.append("%s %.2f" % (name, r.value))
+        if r.paired is None:  # nothing to pair: the value alone (the verdict's note says why)
+            out.append("%s %.2f" % (name, r.value))
+            continue
+        out.append("%s %s%s" % (name, interval_text(r), "" if threshold is None else
+                                " (%s)" % rounds_to_decide(r, threshold)))
     return ", ".join(out)
+
+
+def counter_ratio(a, b):
+    """T_a / T_b as the counters predict it, at a unit cost per node visit, primitive test and
+    line-space lookup (the explain work will measure the costs); None without counters."""
+    def work(run):
+        if run is None:
+            return None
+        values = [run.counter("frame", c) for c in ("node_visits_per_ray", "prim_tests_per_ray")]
+        return None if None in values else sum(values) + (run.counter("frame", "ls_lookups_per_ray") or 0)
+    wa, wb = work(a), work(b)
+    return None if not wa or not wb else wa / wb
 
 
 def verdict_a(an):
@@ -73,17 +137,21 @@ def verdict_a(an):
         by = defaultdict(list)
         for n, r in rows:
             by[outcome_of(r)].append((n, r))
-        oks[v] = len(by["faster"]) == len(rows)
+        oks[v] = judge([as_outcome(outcome_of(r)) for _, r in rows])
         values = [r.value for _, r in rows]
-        parts.append("%s faster beyond noise on %d of %d%s rows (T_ntree/T_LS %.2f-%.2f)"
-                     % (v, len(by["faster"]), len(rows), "" if len(rows) == total else " measured (of %d)" % total,
-                        min(values), max(values)))
+        parts.append("%s faster beyond its interval on %d, slower beyond it on %d, undecided on %d of %d%s rows "
+                     "(T_ntree/T_LS %.2f-%.2f)"
+                     % (v, len(by["faster"]), len(by["slower"]), len(by["within noise"]) + len(by["not decided"]),
+                        len(rows), "" if len(rows) == total else " measured (of %d)" % total, min(values), max(values)))
         bits = []
-        if by["within noise"]:
-            bits.append("within noise on %d of %d (%s)" % (len(by["within noise"]), len(rows),
-                                                            row_values(by["within noise"])))
         if by["slower"]:
             bits.append("slower on %d of %d (%s)" % (len(by["slower"]), len(rows), row_values(by["slower"])))
+        if by["within noise"]:
+            bits.append("interval holds 1.00 on %d of %d (%s)" % (len(by["within noise"]), len(rows),
+                                                                 row_values(by["within noise"], 1.0)))
+        if by["not decided"]:
+            bits.append("no paired interval on %d of %d (%s)" % (len(by["not decided"]), len(rows),
+                                                          row_values(by["not decided"], 1.0)))
         if bits:
             why.append("%s: %s" % (v, "; ".join(bits)))
     paper = [e.paper.ratio["ntree"] for e in an.t1] + [e.paper.ratio for e in an.t2.rows] or [math.nan]
@@ -91,7 +159,9 @@ def verdict_a(an):
                    combine(oks["lean"], oks["faithful"]), "; ".join(parts) or "no Table 1 or 2 row measured",
                    "faster on all %d rows (T_ntree/T_LS %.2f-%.2f)" % (len(an.t1) + len(an.t2.rows), min(paper),
                                                                       max(paper)),
-                   "; ".join(why), "")
+                   "; ".join(why), "refuted only by a row slower beyond its 95 % interval; holds only if every row "
+                   "is faster beyond it; no rounds to pair: rows from before round_mrays_per_s, or not timed in the "
+                   "same rounds")
 
 
 def verdict_b(an):
@@ -99,20 +169,29 @@ def verdict_b(an):
     lo, hi = round(min(paper.values(), default=1.17), 2), round(max(paper.values(), default=1.39), 2)
     parts, why, oks = [], [], {}
     for v in VARIANTS:
-        rows = [(e.scene, e.ours[v].ratio["ntree"]) for e in an.t1 if e.ours[v].ratio["ntree"]]
+        rows = [(e.scene, e.ours[v].ratio["ntree"], e.ours[v].runs) for e in an.t1 if e.ours[v].ratio["ntree"]]
         if not rows:
             oks[v] = None
             continue
-        short = [(n, r) for n, r in rows if not (r.value >= lo or (r.high is not None and r.high >= lo))]
-        oks[v] = not short
-        parts.append("%s %s" % (v, ", ".join("%s %s" % (n, fmt_ratio(r)) for n, r in rows)))
+        outcomes = {n: outcome_of(r, lo) for n, r, _ in rows}
+        oks[v] = judge([as_outcome(o) for o in outcomes.values()])
+        cells = []
+        for n, r, runs in rows:
+            predicted = counter_ratio(runs.get("ntree"), runs.get("linespace"))
+            cells.append("%s %s%s" % (n, interval_text(r), "" if predicted is None else ", counters %.2f" % predicted))
+        parts.append("%s %s" % (v, "; ".join(cells)))
+        short = [(n, r) for n, r, _ in rows if outcomes[n] == "slower"]
+        open_ = [(n, r) for n, r, _ in rows if outcomes[n] in ("within noise", "not decided")]
         if short:
-            why.append("%s below %.2f on %s" % (v, lo, ", ".join("%s (%.2f)" % (n, r.value) for n, r in short)))
+            why.append("%s below %.2f beyond its interval on %s" % (v, lo, row_values(short)))
+        if open_:
+            why.append("%s not decided against %.2f on %s" % (v, lo, row_values(open_, lo)))
     return Verdict("b", "The line space is %.2f-%.2fx faster than the N-tree at Table 1's parameters" % (lo, hi),
                    combine(oks["lean"], oks["faithful"]), "; ".join(parts) or "no Table 1 row measured",
                    ", ".join("%s %.2f" % kv for kv in paper.items()), "; ".join(why),
-                   "counted as holding where our T_ntree/T_LS reaches the paper's smallest, %.2f, within noise, on "
-                   "every scene" % lo)
+                   "T_ntree/T_LS [95 %% interval]; holds where the interval lies above the paper's smallest, %.2f, on "
+                   "every scene, does not hold where one lies below it; \"counters\": the ratio node visits + "
+                   "primitive tests + lookups per ray predict at unit costs, a second opinion free of noise" % lo)
 
 
 def optimum_items(an, variant):
@@ -160,6 +239,10 @@ def verdict_c(an):
                    "N between 6 and 10, d mostly 3 or 4 (Table 1: N 7-10, d 3-4)", "; ".join(why), note)
 
 
+# How the structure in a ratio's denominator compares, by outcome_of, in the verdicts' words.
+RELATION = {"slower": "slower than", "within noise": "within its interval of"}
+
+
 def verdict_d(an):
     by_scene = {e.scene: e for e in an.t1}
     oks, parts, why = {}, [], []
@@ -174,12 +257,12 @@ def verdict_d(an):
         if r is None:
             big_ok.append(None)
             continue
-        big_ok.append(outcome_of(r) == "faster")
+        big_ok.append(as_outcome(outcome_of(r)))
         big_parts.append("%s octree %s s, grid %s s" % (scene, fmt_s(o.time["octree"] and o.time["octree"].seconds),
                                                         fmt_s(o.time["grid"] and o.time["grid"].seconds)))
         if outcome_of(r) != "faster":
-            big_why.append("the octree is %s the grid on %s (T_grid/T_octree %s)"
-                           % ("not faster than" if outcome_of(r) == "slower" else "within noise of", scene, fmt_ratio(r)))
+            big_why.append("the octree is %s the grid on %s (T_grid/T_octree %s)" % (RELATION.get(
+                outcome_of(r), "not decided against"), scene, interval_text(r)))
     for v in VARIANTS:
         small_ok, small_parts = [], []
         for scene in SMALL_SCENES:
@@ -192,15 +275,16 @@ def verdict_d(an):
             if any(r is None for r in rs.values()):
                 small_ok.append(None)
                 continue
-            fine = all(outcome_of(r) == "faster" for r in rs.values())
+            fine = judge([as_outcome(outcome_of(r)) for r in rs.values()])
             small_ok.append(fine)
             small_parts.append("%s grid %s s, octree %s s, N-tree %s s" % (
                 scene, fmt_s(o.time["grid"].seconds), fmt_s(o.time["octree"].seconds),
                 fmt_s(o.time["ntree"].seconds)))
-            if not fine:
-                beaten = ["the %s (T_%s/T_grid %s)" % (NAME[x], x, fmt_ratio(r)) for x, r in rs.items()
+            if fine is not True:
+                beaten = ["the %s (T_%s/T_grid %s)" % (NAME[x], x, interval_text(r)) for x, r in rs.items()
                           if outcome_of(r) != "faster"]
-                why.append("%s on %s: the grid is not faster than %s" % (v, scene, names_list(beaten)))
+                why.append("%s on %s: the grid is %s %s" % (v, scene, "not faster than" if fine is False else
+                                                             "not decided against", names_list(beaten)))
         if v == "lean":
             parts.extend(small_parts + big_parts)
         elif small_parts:
@@ -282,13 +366,14 @@ def verdict_g(an):
         rs = {k: g.pair(e.runs[k], e.runs[nt], [e.view]) for k in ("grid 512³", "octree d 9")}
         slower = [k for k, r in rs.items() if outcome_of(r) != "faster"]
         bigger = [k for k in rs if m[k] is not None and m[nt] is not None and m[nt] >= m[k]]
-        ok.append(not slower and not bigger)
+        ok.append(False if bigger else judge([as_outcome(outcome_of(r)) for r in rs.values()]))
         parts.append("%s N-tree %s s / %s MB, grid %s s / %s MB, octree %s s / %s MB" % (
             e.scene, fmt_s(t[nt].seconds), fmt_mb(m[nt]), fmt_s(t["grid 512³"].seconds), fmt_mb(m["grid 512³"]),
             fmt_s(t["octree d 9"].seconds), fmt_mb(m["octree d 9"])))
         for k in slower:
-            why.append("%s: the %s is %s (T_%s/T_ntree %s)" % (e.scene, k, "as fast" if outcome_of(rs[k]) ==
-                                                                 "within noise" else "faster", k.split()[0], fmt_ratio(rs[k])))
+            why.append("%s: the %s is %s (T_%s/T_ntree %s)" % (
+                e.scene, k, {"slower": "faster", "within noise": "as fast within the interval"}.get(
+                    outcome_of(rs[k]), "not decided against it"), k.split()[0], interval_text(rs[k])))
         for k in bigger:
             why.append("%s: the %s is smaller (%s against %s MB)" % (e.scene, k, fmt_mb(m[k]), fmt_mb(m[nt])))
     lean = judge(ok)
@@ -318,14 +403,19 @@ def verdict_h(an):
             same = next((r for r, _ in ls_entry.ranked if nd_of(r) == nt_best), None)
             views = None if place.startswith("Table 2") else [g.first_view()]
             r = g.pair(same, ls_entry.best, views) if same else None
-            noise = bool(r and r.within_noise)
-            rows.append((place, noise, "N-tree %s, line space %s%s" % (fmt_nd(nt_best), fmt_nd(ls_best),
-                                                                       " (within noise)" if noise else "")))
-            if not noise:
+            o = outcome_of(r)
+            noise = o == "within noise"
+            same_ok = True if noise else (UNDECIDED if o == "not decided" else False)
+            rows.append((place, same_ok, "N-tree %s, line space %s%s" % (
+                fmt_nd(nt_best), fmt_nd(ls_best), (" (%s)" % interval_text(r)) if r else "")))
+            if same_ok is UNDECIDED:
+                why.append("%s on %s: N-tree best %s, line space best %s, not decided (%s)"
+                           % (v, place, fmt_nd(nt_best), fmt_nd(ls_best), rounds_to_decide(r)))
+            elif not noise:
                 why.append("%s on %s: N-tree best %s, line space best %s" % (v, place, fmt_nd(nt_best), fmt_nd(ls_best)))
         oks[v] = judge([ok for _, ok, _ in rows])
         if rows:
-            parts.append("%s: the same on %d of %d (%s)" % (v, sum(1 for _, ok, _ in rows if ok), len(rows),
+            parts.append("%s: the same on %d of %d (%s)" % (v, sum(1 for _, ok, _ in rows if ok is True), len(rows),
                                                             "; ".join("%s %s" % (p, t) for p, _, t in rows)))
     return Verdict("h", "The line space's optimal parameters are the N-tree's", combine(oks["lean"], oks["faithful"]),
                    "; ".join(parts) or "no parameter search measured", "the same in all test scenes", "; ".join(why), "")

@@ -17,6 +17,10 @@ from lsb import analysis, groups, paper_sections, readme, tables, verdicts  # no
 from lsb import results as lsbresults  # noqa: E402
 from fixtures import COLUMNS, OLD_COLUMNS, write_csv  # noqa: E402
 
+# Rows without the rounds (results from before round_mrays_per_s): ratios carry the old interval
+# from the rows' extremes and verdicts on time are not decided.
+UNPAIRED = tuple(c for c in COLUMNS if c not in ("round_mrays_per_s", "timing_group", "ci_halfwidth"))
+
 # Every structure traces the same three batches per view; its rate on a batch is
 # base x speed x view factor (Mrays/s). Traced rays: primary 1000, bounce1 600 - 100 untraceable
 # = 500, shadow 500. At speed 1: view 0 = 1000/2 + 500/1 + 500/4 us = 1.125 ms, view 1 = 2.25 ms;
@@ -27,6 +31,17 @@ FRAME_AT_SPEED_1 = (1.125e-3 + 2.25e-3) / 2
 SPREAD = 0.02  # min and max rates are 2 % below and above the median; the mean is 0.9 x the median
 V0 = ("0",)
 LEAN9, FAITHFUL9 = "N=9,d=3", "N=9,d=3,leaf=10,dense=1"
+
+
+# Each round's rate: the median's times 1 + spread x these, shifted by a structure's own offset,
+# so that paired per-round ratios spread about as much as the old extremes interval.
+ROUND_PATTERN = (0, 1, -1, 0.5, -0.5, 0)
+
+
+def round_rates(rate, label, spread):
+    shift = sum(map(ord, label)) % len(ROUND_PATTERN)
+    n = len(ROUND_PATTERN)
+    return ";".join("%.6g" % (rate * (1 + spread * ROUND_PATTERN[(k + shift) % n])) for k in range(n))
 
 
 def structure_rows(scene, label, speed, memory, views=("0", "1"), shape="", sha="abc123", spread=SPREAD,
@@ -41,7 +56,8 @@ def structure_rows(scene, label, speed, memory, views=("0", "1"), shape="", sha=
                          ties="0", git_sha=sha, cpu="test", date="2026-01-01T00:00:00Z", view=view, repetitions="5",
                          peak_rss_bytes="1e8", untraceable=untraceable, status="ok", mrays_per_s_median=rate,
                          mrays_per_s_min=rate * (1 - spread), mrays_per_s_max=rate * (1 + spread), coherence="0.5",
-                         shape=shape, order="recorded")
+                         shape=shape, order="recorded", round_mrays_per_s=round_rates(rate, label, spread),
+                         timing_group="%s-%s-%s" % (sha, scene, view))
             rows.append({c: str(cells.get(c, "")) for c in columns})
     return rows
 
@@ -167,7 +183,7 @@ class FrameTime(Synthetic):
         self.assertAlmostEqual(run.frame_time().seconds, 1000 / 2e6 + 500 / 1e6 + 500 / 4e6)
 
     def test_a_ratio_by_hand(self):
-        an = self.analysis()
+        an = self.analysis(columns=UNPAIRED)
         r = self.entry(an, "bunny").ours["lean"].ratio["ntree"]  # T_ntree / T_LS
         self.assertAlmostEqual(r.value, 1.2 / 0.9)
         # the N-tree's fastest over the line space's slowest .. its slowest over their fastest
@@ -188,12 +204,23 @@ class FrameTime(Synthetic):
         g = self.entry(an, "bunny").group
         # the N=8 line space has view 0 only: its ratio to the N=9 N-tree is over view 0
         r = g.pair(g.runs["ntree:N=9,d=3"], g.runs["linespace:N=8,d=3"])
-        self.assertAlmostEqual(r.value, 1.1 / 0.9)
+        self.assertAlmostEqual(r.value, 1.1 / 0.9, places=3)  # the median of 6 paired rounds
+        self.assertTrue(r.decides)
+
+    def test_a_paired_ratio_by_hand(self):
+        r = self.entry(self.analysis(), "bunny").ours["lean"].ratio["ntree"]  # T_ntree / T_LS
+        self.assertTrue(r.decides)
+        self.assertEqual(r.rounds, 6)
+        self.assertAlmostEqual(r.value, 1.2 / 0.9, places=3)
+        # 6 rounds: the interval runs from the smallest to the largest per-round ratio
+        self.assertAlmostEqual(r.low, min(r.paired.ratios))
+        self.assertAlmostEqual(r.high, max(r.paired.ratios))
+        self.assertEqual(tables.fmt_ratio(r), "1.33 [%.2f, %.2f]" % (r.low, r.high))
 
 
 class Noise(Synthetic):
     def test_an_overlapping_spread_is_within_noise_and_a_clear_one_is_not(self):
-        an = self.analysis(holds=False)
+        an = self.analysis(holds=False, columns=UNPAIRED)
         close = self.entry(an, "bunny").ours["lean"].ratio["ntree"]  # 0.927 / 0.9 = 1.03
         self.assertAlmostEqual(close.value, 0.927 / 0.9)
         self.assertTrue(close.within_noise)
@@ -223,7 +250,7 @@ class Tables(Synthetic):
         self.assertEqual(sorted(g.name for g in an.groups), ["bunny [t1]", "bunny [t2]", "dragon"])
 
     def test_table2_inner_nodes(self):
-        an = self.analysis()
+        an = self.analysis(columns=UNPAIRED)
         rows = {(e.N, e.d): e for e in an.t2.rows}
         self.assertEqual(len(an.t2.rows), 11)  # every row of the paper's Table 2
         # the paper's implied: (LS MB - N-tree MB) x 1e6 x 8 / (15 N^4)
@@ -240,7 +267,7 @@ class Tables(Synthetic):
         self.assertIn("| 5, 3 | 427 | - | - | 1.03 | - | - |", md)
 
     def test_table1_rows_lean_and_faithful(self):
-        an = self.analysis(holds=False)
+        an = self.analysis(holds=False, columns=UNPAIRED)
         md = "\n".join(paper_sections.table1_markdown(an))
         self.assertIn("| bunny | paper (grid 128³, octree d 7, N 9, d 3) | 1.22 | 1.10 | 1.36 | 1.29 | 0.101 | 0.123 |"
                       " 0.111 | 0.137 | - | 106.7 | 82.5 |", md)
@@ -298,17 +325,25 @@ class Verdicts(Synthetic):
         self.assertEqual(c(None, None), "not measured")
 
     def test_a_beneficial_in_all_cases(self):
-        self.assertVerdict(self.analysis(), "a", "holds", "lean faster beyond noise on 5 of 5 measured (of 16) rows",
-                           "Paper: faster on all 16 rows (T_ntree/T_LS 1.03-1.48)")
+        self.assertVerdict(self.analysis(), "a", "holds", "lean faster beyond its interval on 5, slower beyond it on 0, "
+                           "undecided on 0 of 5 measured (of 16) rows", "Paper: faster on all 16 rows (T_ntree/T_LS 1.03-1.48)")
         line = self.assertVerdict(self.analysis(holds=False), "a", "holds only for the paper-faithful tree",
-                                  "faithful faster beyond noise on 5 of 5")
-        self.assertIn("lean: within noise on 1 of 5 (bunny 1.03); slower on 1 of 5 (dragon 0.90)", line)
+                                  "faithful faster beyond its interval on 5")
+        self.assertIn("lean: slower on 1 of 5 (dragon 0.90 [", line)
+        # Rounds 5 % apart: the bunny's 1.03 is inside its interval, with the rounds that would decide it
+        line = self.assertVerdict(self.analysis(holds=False, spread=0.05), "a", "holds only for the paper-faithful tree")
+        self.assertRegex(line, r"interval holds 1\.00 on 1 of 5 \(bunny 1\.03 \[0\.\d\d, 1\.\d\d\] \(~\d+ rounds")
+        # Without rounds to pair, nothing on time is decided, and the verdict says why
+        line = self.assertVerdict(self.analysis(columns=UNPAIRED), "a", "not decided", "undecided on 5 of 5")
+        self.assertIn("no paired interval on 5 of 5 (bunny 1.33, dragon 1.25", line)
 
     def test_b_speed_up_over_the_ntree(self):
         self.assertVerdict(self.analysis(), "b", "holds", "The line space is 1.17-1.39x faster",
-                           "lean bunny 1.33, dragon 1.25", "Paper: bunny 1.22, dragon 1.17")
+                           "lean bunny 1.33 [1.31, 1.36]; dragon 1.25 [1.23, 1.28]", "Paper: bunny 1.22, dragon 1.17")
         line = self.assertVerdict(self.analysis(holds=False), "b", "does not hold")
-        self.assertIn("lean below 1.17 on bunny (1.03), dragon (0.90); faithful below 1.17 on dragon (1.10)", line)
+        self.assertIn("lean below 1.17 beyond its interval on bunny 1.03 [", line)
+        self.assertIn("faithful below 1.17 beyond its interval on dragon 1.10 [", line)
+        self.assertVerdict(self.analysis(columns=UNPAIRED), "b", "not decided", "bunny 1.33 (no interval)")
 
     def test_c_optimal_n_and_d(self):
         line = self.assertVerdict(self.analysis(), "c", "holds", "bunny: N-tree N=9,d=3, line space N=9,d=3")
@@ -321,7 +356,7 @@ class Verdicts(Synthetic):
         line = self.assertVerdict(self.analysis(), "d", "holds", "dragon octree 0.00169 s, grid 0.00211 s")
         self.assertIn("the paper's own Table 1 has the grid ahead of the octree on dragon (0.327 against 0.332 s)", line)
         line = self.assertVerdict(self.analysis(holds=False), "d", "does not hold")
-        self.assertIn("lean on bunny: the grid is not faster than the octree (T_octree/T_grid 0.91)", line)
+        self.assertIn("lean on bunny: the grid is not faster than the octree (T_octree/T_grid 0.91 [0.89, 0.93])", line)
 
     def test_e_memory_over_the_ntree(self):
         self.assertVerdict(self.analysis(), "e", "holds", "+6-34 % memory", "lean bunny +25 %, dragon +12 %",
@@ -338,7 +373,7 @@ class Verdicts(Synthetic):
     def test_g_equal_resolution(self):
         self.assertVerdict(self.analysis(), "g", "holds", "bunny N-tree 0.00132 s / 10.0 MB, grid 0.00225 s / 600.0 MB")
         line = self.assertVerdict(self.analysis(holds=False), "g", "does not hold")
-        self.assertIn("bunny: the grid 512³ is faster (T_grid/T_ntree 0.85)", line)
+        self.assertIn("bunny: the grid 512³ is faster (T_grid/T_ntree 0.85 [0.83, 0.87])", line)
 
     def test_h_same_optimum(self):
         self.assertVerdict(self.analysis(), "h", "holds", "lean: the same on 2 of 2")
@@ -352,8 +387,8 @@ class Verdicts(Synthetic):
         rows = {(e.N, e.d): e for e in an.t2.rows}
         self.assertIsNotNone(rows[(9, 3)].ours["lean"].ratio)
         self.assertIsNone(rows[(5, 4)].ours["lean"].ratio)
-        self.assertVerdict(an, "a", "holds", "lean faster beyond noise on 4 of 4 measured (of 16) rows",
-                           "faithful faster beyond noise on 3 of 3 measured (of 16) rows")
+        self.assertVerdict(an, "a", "holds", "lean faster beyond its interval on 4, slower beyond it on 0, undecided on 0 "
+                           "of 4 measured (of 16) rows", "faithful faster beyond its interval on 3")
 
 
 class Readme(Synthetic):
@@ -385,8 +420,8 @@ class Readme(Synthetic):
 
     @unittest.skipUnless(have_matplotlib(), "scripts/report needs matplotlib for /usr/bin/python3")
     def test_readme_from_the_command_line(self):
-        write_results(self.path("results", "t1"), table1_spec(False), "t1sha")
-        write_results(self.path("results", "t2"), table2_spec(False), "t2sha")
+        write_results(self.path("results", "t1"), table1_spec(False), "t1sha", spread=0.05)
+        write_results(self.path("results", "t2"), table2_spec(False), "t2sha", spread=0.05)
         path = self.path("README.md")
         with open(path, "w", newline="") as f:
             f.write(self.README)
@@ -406,7 +441,7 @@ class Readme(Synthetic):
         with open(self.path("out", "report.md")) as f:
             md = f.read()
         self.assertIn("## Reproduction of the paper's claims", md)
-        self.assertIn("1.03 (within noise)", md)
+        self.assertRegex(md, r"1\.03 \[0\.\d\d, 1\.\d\d\] \(within noise\)")
         for png in ("paper_table1.png", "paper_table2.png", "frame_time.png", "table2_gain.png"):
             self.assertTrue(os.path.getsize(self.path("out", png)) > 0, png)
 
