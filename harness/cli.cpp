@@ -86,6 +86,10 @@ void add_sweep(CLI::App& app, lsb::SweepOptions& o) {
                   "frame ratio of its rows is within +-W of its median (e.g. 0.03), or --max-repetitions")
         ->capture_default_str();
     c->add_option("--max-repetitions", o.max_repetitions, "the rounds --until-ci may reach")->capture_default_str();
+    c->add_option("--ci-pairs", o.ci_pairs,
+                  "the rows --until-ci and ci_halfwidth pair: params (rows of the same parameters, e.g. a line "
+                  "space and its N-tree; a row without such a partner is not waited for) or all")
+        ->capture_default_str();
     c->add_option("--min-time", o.min_time_s, "minimum seconds per repetition")->capture_default_str();
     c->add_option("--tolerance", o.relative_tolerance, "t tolerance relative to the scene diagonal")->capture_default_str();
     c->add_option("--memory-budget", o.memory_budget_bytes,

@@ -113,25 +113,31 @@ std::vector<double> frame_seconds(const std::vector<TimedTrace>& traces, const s
 }
 
 /// Per frame, the widest relative half-width of its paired 95 % intervals against every other
-/// frame; empty where one of them has no interval yet (too few rounds) or nothing to pair.
-std::vector<std::optional<double>> widest_half_widths(const std::vector<std::vector<double>>& seconds) {
+/// frame of its compare key (keys[f]; an empty key pairs with all); empty where one of them has
+/// no interval yet (too few rounds) or there is nothing to pair.
+std::vector<std::optional<double>> widest_half_widths(const std::vector<std::vector<double>>& seconds,
+                                                      const std::vector<std::string>& keys) {
     std::vector<std::optional<double>> widest(seconds.size());
     for (std::size_t f = 0; f < seconds.size(); ++f) {
-        bool open = seconds.size() < 2;
+        bool open = false, paired = false;
         double w = 0;
         for (std::size_t g = 0; g < seconds.size() && !open; ++g) {
-            if (g == f) continue;
-            if (seconds[f].empty() || seconds[g].empty()) {
-                open = true;
-                continue;
-            }
-            const std::optional<double> h = paired_ratio(seconds[f], seconds[g]).half_width();
+            if (g == f || (!keys[f].empty() && !keys[g].empty() && keys[f] != keys[g])) continue;
+            paired = true;
+            const std::optional<double> h = seconds[f].empty() || seconds[g].empty()
+                                                ? std::nullopt
+                                                : paired_ratio(seconds[f], seconds[g]).half_width();
             if (h) w = std::max(w, *h);
             else open = true;
         }
-        if (!open) widest[f] = w;
+        if (paired && !open) widest[f] = w;
     }
     return widest;
+}
+
+/// Whether a frame still needs rounds: it has a partner of its key and no interval within ±w.
+bool undecided(const std::optional<double>& half_width, bool has_partner, double w) {
+    return has_partner && (!half_width || *half_width > w);
 }
 
 }  // namespace
@@ -236,22 +242,32 @@ std::vector<std::optional<Throughput>> TraceTimer::time(const std::vector<TimedT
     Rates rates{std::vector<std::vector<double>>(traces.size()), {}};
     for (std::size_t i = 0; i < traces.size(); ++i) rates.warmed.push_back(std::make_shared<bool>(false));
     const std::vector<std::vector<std::size_t>> frames = frames_of(traces);
+    std::vector<std::string> keys;
+    for (const auto& f : frames) keys.push_back(traces[f.front()].compare_key);
+    std::vector<bool> partnered(frames.size(), false);
+    for (std::size_t f = 0; f < frames.size(); ++f)
+        for (std::size_t g = 0; g < frames.size(); ++g)
+            partnered[f] = partnered[f] || (g != f && (keys[f].empty() || keys[g].empty() || keys[f] == keys[g]));
     const auto widths = [&] {
         std::vector<std::vector<double>> seconds;
         for (const auto& f : frames) seconds.push_back(frame_seconds(traces, f, rates.rates));
-        return widest_half_widths(seconds);
+        return widest_half_widths(seconds, keys);
     };
     int rounds = s.interleave ? s.repetitions : 1;
     run_rounds(traces, 0, rounds, rates);
-    const int cap = s.interleave && s.until_ci > 0 && frames.size() > 1 ? s.max_repetitions : rounds;
+    const int cap = s.interleave && s.until_ci > 0 ? s.max_repetitions : rounds;
     for (std::vector<std::optional<double>> w = widths(); rounds < cap; w = widths()) {
-        const auto open = std::find_if(w.begin(), w.end(), [&](const auto& h) { return !h || *h > s.until_ci; });
-        if (open == w.end()) break;  // every paired frame interval within ±until_ci
-        const auto worst = std::max_element(w.begin(), w.end(), [](const auto& a, const auto& b) {
-            return (a ? *a : 1e300) < (b ? *b : 1e300);
-        });
+        double worst = 0;
+        bool open = false, formed = true;
+        for (std::size_t f = 0; f < w.size(); ++f) {
+            if (!undecided(w[f], partnered[f], s.until_ci)) continue;
+            open = true;
+            if (w[f]) worst = std::max(worst, *w[f]);
+            else formed = false;
+        }
+        if (!open) break;  // every paired frame interval within ±until_ci
         fmt::print(stderr, "  round {} of at most {}: the widest paired interval is {}, above ±{:.1f} %\n", rounds + 1,
-                   cap, *worst ? fmt::format("±{:.1f} %", 100 * **worst) : std::string("not formed yet (< 6 rounds)"),
+                   cap, formed ? fmt::format("±{:.1f} %", 100 * worst) : std::string("not formed yet (< 6 rounds)"),
                    100 * s.until_ci);
         run_rounds(traces, rounds, rounds + 1, rates);
         ++rounds;

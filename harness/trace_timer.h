@@ -21,8 +21,8 @@ struct TimingSettings {
     /// state over the whole measurement.
     bool interleave = false;
     /// Interleaved only: after `repetitions` rounds, keep adding rounds, up to max_repetitions,
-    /// until the 95 % interval of every paired frame ratio (TimedTrace::frame) is within
-    /// ±until_ci of its median (0: a fixed number of rounds).
+    /// until the 95 % interval of every paired frame ratio (TimedTrace::frame, between frames of
+    /// one compare key) is within ±until_ci of its median (0: a fixed number of rounds).
     double until_ci = 0;
     int max_repetitions = 0;  ///< the cap of until_ci (>= repetitions)
 };
@@ -38,7 +38,8 @@ struct Throughput {
     int repetitions = 0;
     std::vector<double> rounds;  ///< Mrays/s of each repetition, in the order they ran
     /// Interleaved: the widest relative half-width of the 95 % intervals of this trace's frame
-    /// against the other frames of its time() call when timing stopped; empty below 6 rounds.
+    /// against the other frames of its time() call with its compare key when timing stopped;
+    /// empty below 6 rounds or without such a frame.
     std::optional<double> ci_halfwidth;
 };
 
@@ -52,6 +53,9 @@ struct TimedTrace {
     /// (traceable rays / rate); interleaved timing pairs the frames of a call round by round.
     /// -1: the trace is a frame of its own.
     int frame = -1;
+    /// until_ci and ci_halfwidth pair a frame only with the frames of the same compare key
+    /// (e.g. the parameters, to pair a line space with its N-tree); empty keys pair with all.
+    std::string compare_key;
 };
 /// scene/structure/batch, and "/sorted" for a batch traced in sorted order.
 std::string benchmark_name(const std::string& scene, const AccelSpec& spec, BatchKind kind,

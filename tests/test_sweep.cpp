@@ -265,6 +265,7 @@ TEST_F(SweepRun, UntilCiAddsRoundsUntilEveryPairedFrameIntervalDecides) {
     o.min_time_s = 0.01;
     o.until_ci = 0.5;
     o.max_repetitions = 12;
+    o.ci_pairs = "all";
     ASSERT_EQ(lsb::run_sweep(o), 0);
     const std::vector<CsvRow> rows = read_rows(dir_ / "out" / "results.csv");
     ASSERT_EQ(rows.size(), 6u);
@@ -295,6 +296,31 @@ TEST_F(SweepRun, UntilCiAddsRoundsUntilEveryPairedFrameIntervalDecides) {
     o.until_ci = 0.1;
     o.max_repetitions = 1;
     EXPECT_THROW(lsb::run_sweep(o), lsb::InputError) << "a cap below --repetitions";
+    o.max_repetitions = 12;
+    o.ci_pairs = "some";
+    EXPECT_THROW(lsb::run_sweep(o), lsb::InputError) << "--ci-pairs is params or all";
+}
+
+TEST_F(SweepRun, UntilCiByParamsPairsALineSpaceWithItsNtreeOnly) {
+    lsb::SweepOptions o;
+    o.plan = write_plan(row("embree", "primary;shadow", 0) + row("\"ntree:N=3,d=2\"", "primary;shadow", 0) +
+                        row("\"linespace:N=3,d=2\"", "primary;shadow", 0));
+    o.out = (dir_ / "out").string();
+    o.repetitions = 2;
+    o.min_time_s = 0.01;
+    o.until_ci = 0.5;
+    o.max_repetitions = 12;
+    ASSERT_EQ(lsb::run_sweep(o), 0);
+    const std::vector<CsvRow> rows = read_rows(dir_ / "out" / "results.csv");
+    ASSERT_EQ(rows.size(), 6u);
+    EXPECT_TRUE(rows[0].at("ci_halfwidth").empty()) << "Embree has no partner of its parameters";
+    for (std::size_t i = 2; i < 6; ++i) {
+        ASSERT_FALSE(rows[i].at("ci_halfwidth").empty()) << rows[i].at("structure");
+        EXPECT_GE(std::stoi(rows[i].at("repetitions")), 6);
+        if (std::stoi(rows[i].at("repetitions")) < 12) {
+            EXPECT_LE(std::stod(rows[i].at("ci_halfwidth")), 0.5);
+        }
+    }
 }
 
 TEST_F(SweepRun, BadPlanIsRefusedBeforeAnyWork) {

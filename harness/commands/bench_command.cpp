@@ -27,7 +27,7 @@ std::vector<ResultRow> bench_structure(const Scene& scene, const BuiltAccel& bui
     std::vector<TimedTrace> traces;
     for (const LoadedBatch* b : batches)
         traces.push_back(
-            {benchmark_name(scene.name, built.spec, b->batch.kind, b->order), built.accel.get(), b, threads});
+            {benchmark_name(scene.name, built.spec, b->batch.kind, b->order), built.accel.get(), b, threads, -1, {}});
     const std::vector<std::optional<Throughput>> times = timer.time(traces);
     const CounterSupport support = built.accel->counter_support();
     std::vector<ResultRow> rows;

@@ -55,13 +55,16 @@ struct SweepOptions {
     std::string plan, out;
     bool resume = false;
     int threads = 0;
-    int repetitions = 5;
-    double min_time_s = 0.5;
+    /// 9 rounds of >= 0.1 s: on a noisy 2-core VM short rounds, many of them, give narrower paired
+    /// intervals per second than long ones (scripts/noise-study, results/noise/).
+    int repetitions = 9;
+    double min_time_s = 0.1;
     float relative_tolerance = 1e-5f;
     std::uint64_t memory_budget_bytes = 0;  ///< 0: the default budget; a plan row may set its own
     std::string shard;                      ///< "K/N": every N-th plan row from the K-th; empty: all
     double until_ci = 0;                    ///< TimingSettings::until_ci
     int max_repetitions = 30;               ///< its cap
+    std::string ci_pairs = "params";        ///< which rows until_ci pairs: "params" (same params) or "all"
 };
 int run_sweep(const SweepOptions& o);
 

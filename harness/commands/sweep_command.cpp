@@ -211,7 +211,8 @@ private:
             for (const LoadedBatch* b : group[f].timed)
                 traces.push_back({benchmark_name(state_.scene->name, group[f].built->spec, b->batch.kind) +
                                       fmt::format("/threads:{}", resolve_threads(threads(*group[f].row))),
-                                  group[f].built->accel.get(), b, threads(*group[f].row), int(f)});
+                                  group[f].built->accel.get(), b, threads(*group[f].row), int(f),
+                                  o_.ci_pairs == "all" ? std::string() : "params:" + params_of(group[f].row->accel)});
         if (traces.empty()) return;
         // Unique over resumed runs too: the run's start and its count of timed groups.
         const std::string timing_group = fmt::format("{}#{}", context_.date, ++timed_groups_);
@@ -355,6 +356,8 @@ private:
 
 int run_sweep(const SweepOptions& o) {
     check_timing_settings(timing_settings(o));
+    if (o.ci_pairs != "params" && o.ci_pairs != "all")
+        throw InputError(fmt::format("--ci-pairs '{}' is neither params nor all", o.ci_pairs));
     if (!(o.relative_tolerance >= 0) || !std::isfinite(o.relative_tolerance))
         throw InputError(fmt::format("--tolerance {} must be a number >= 0", o.relative_tolerance));
     std::vector<PlanRow> plan = read_plan(o.plan);

@@ -214,8 +214,8 @@ private:
         std::vector<TimedTrace> traces;
         for (const LoadedBatch& b : batches_) {
             const std::string name = benchmark_name(scene_.name, u.spec, b.batch.kind);
-            traces.push_back({name + "/updated", u.accel.get(), &b, {}});
-            traces.push_back({name + "/rebuilt", rebuilt.accel.get(), &b, {}});
+            traces.push_back({name + "/updated", u.accel.get(), &b, {}, -1, {}});
+            traces.push_back({name + "/rebuilt", rebuilt.accel.get(), &b, {}, -1, {}});
         }
         const std::vector<std::optional<Throughput>> rates = timer.time(traces);
         for (std::size_t k = 0; k < batches_.size(); ++k) {
