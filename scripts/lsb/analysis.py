@@ -43,15 +43,24 @@ def analyse_table1(groups, paper):
     return out
 
 
-def measured_scenes(t1):
-    """(Table1Entry, its group, the group's first view) of the Table 1 scenes measured."""
-    return [(e, e.group, e.group.first_view()) for e in t1 if e.group is not None]
+def measured_scenes(groups, t1):
+    """(Table1Entry, its search group, that group's first view) of the Table 1 scenes measured. The
+    search group is the scene's with the most equal-resolution rows (the Table 1 plan's view 0
+    has them and the parameter search), else the Table 1 comparison's group: a sweep of Table
+    1's parameters alone may give the comparison without giving the search."""
+    out = []
+    lookups = [(s, p, v) for s, p, v, _ in EQUAL_RESOLUTION]
+    for e in t1:
+        g = best_group(groups, e.scene, lookups) or e.group
+        if g is not None and e.group is not None:
+            out.append((e, g, g.first_view()))
+    return out
 
 
 def analyse_equal_resolution(groups, t1):
     """[EqualResolutionEntry] of the Table 1 groups that hold at least three of its structures."""
     out = []
-    for e, g, view in measured_scenes(t1):
+    for e, g, view in measured_scenes(groups, t1):
         runs = {key: find_run(g, s, p, v) for s, p, v, key in EQUAL_RESOLUTION}
         if sum(1 for r in runs.values() if r) < 3:  # Table 1's parameters alone give one or two of them
             continue
@@ -91,7 +100,7 @@ def analyse_search(groups, t1):
     """[SearchScene]: per scene and structure (lean), the lowest frame time on the first view
     (view 0) among the parameters the Table 1 group has, and the paper's choice."""
     out = []
-    for e, g, view in measured_scenes(t1):
+    for e, g, view in measured_scenes(groups, t1):
         per = {}
         for s in STRUCTURES:
             candidates = runs_of(g, s)

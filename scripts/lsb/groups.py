@@ -49,6 +49,10 @@ class Group:
             return None
         return time_ratio(a.frame_time(common, self.expected), b.frame_time(common, self.expected))
 
+    def paired(self):
+        """Whether its rows carry rounds to pair (round_mrays_per_s and timing_group)."""
+        return any(run.batch_rounds for run in self.runs.values())
+
     def first_view(self):
         views = self.views()
         return "0" if "0" in views else (views[0] if views else None)
@@ -160,13 +164,14 @@ def runs_of(group, structure, variant="lean"):
 
 
 def best_group(groups, scene, lookups):
-    """The group of a scene with the most of `lookups` ((structure, params, variant)) present."""
-    best, most = None, 0
+    """The group of a scene with the most of `lookups` ((structure, params, variant)) present; of
+    equals, the first timed in paired rounds (its ratios have intervals), else the first."""
+    best, key = None, (0, False)
     for g in groups:
         if g.scene != scene:
             continue
-        n = sum(1 for s, p, v in lookups if find_run(g, s, p, v))
-        if n > most:
-            best, most = g, n
+        k = (sum(1 for s, p, v in lookups if find_run(g, s, p, v)), g.paired())
+        if k[0] > 0 and k > key:
+            best, key = g, k
     return best
 

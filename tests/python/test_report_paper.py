@@ -249,6 +249,25 @@ class Tables(Synthetic):
         self.assertEqual(an.t2.group.source.name, "t2")
         self.assertEqual(sorted(g.name for g in an.groups), ["bunny [t1]", "bunny [t2]", "dragon"])
 
+    def test_a_paired_sweep_of_table1_parameters_wins_the_comparison_not_the_search(self):
+        # An old full Table 1 sweep without rounds, and a new one of Table 1's parameters (every
+        # view) with them: the comparison comes from the new one, the search from the old one.
+        write_results(self.path("t1"), table1_spec(), "oldsha", columns=UNPAIRED)
+        params = {scene: {label: args for label, args in per.items() if len(args) < 3}
+                  for scene, per in table1_spec().items()}
+        write_results(self.path("t1p"), params, "newsha")
+        sources = []
+        for f in (self.path("t1"), self.path("t1p")):
+            src = groups.Source(f, len(sources))
+            src.rows = lsbresults.read_rows(f)
+            sources.append(src)
+        an = analysis.Analysis(sources, lsbresults.read_rows(os.path.join(SCRIPTS, "paper_tables.csv")), "median")
+        bunny = self.entry(an, "bunny")
+        self.assertEqual(bunny.group.source.name, "t1p")
+        self.assertTrue(bunny.ours["lean"].ratio["ntree"].decides)
+        self.assertEqual(next(e for e in an.eqres if e.scene == "bunny").group.source.name, "t1")
+        self.assertEqual(next(s for s in an.search if s.scene == "bunny").group.source.name, "t1")
+
     def test_table2_inner_nodes(self):
         an = self.analysis(columns=UNPAIRED)
         rows = {(e.N, e.d): e for e in an.t2.rows}
