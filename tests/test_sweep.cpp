@@ -7,6 +7,7 @@
 #include <chrono>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <map>
 #include <set>
 #include <sstream>
@@ -134,9 +135,19 @@ TEST(SweepPlan, RayFoldersNameSceneResolutionBouncesAndView) {
     EXPECT_NE(path_name.find("-r8-b0-v0"), std::string::npos) << path_name;
 }
 
-TEST(SweepPlan, ShippedPlansParse) {
-    for (const char* plan : {"paper-table1.csv", "paper-table2.csv", "ci.csv", "perf.csv", "future-approx.csv"})
-        EXPECT_NO_THROW(lsb::read_plan(std::string(LSB_SOURCE_DIR) + "/harness/plans/" + plan)) << plan;
+TEST(SweepPlan, ShippedPlansParseAndTheirReadmeNamesThem) {
+    const fs::path dir = fs::path(LSB_SOURCE_DIR) / "harness" / "plans";
+    std::ifstream in(dir / "README.md");
+    const std::string readme((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    int plans = 0;
+    for (const auto& entry : fs::directory_iterator(dir)) {
+        if (entry.path().extension() != ".csv") continue;
+        ++plans;
+        const std::string name = entry.path().filename().string();
+        EXPECT_NO_THROW(lsb::read_plan(entry.path().string())) << name;
+        EXPECT_NE(readme.find("`" + name + "`"), std::string::npos) << "harness/plans/README.md lacks " << name;
+    }
+    EXPECT_GE(plans, 6);
 }
 
 // ---- running sweeps ----
