@@ -25,7 +25,7 @@ std::optional<std::pair<int, int>> median_interval_ranks(int n, double confidenc
 
 std::optional<double> RatioInterval::half_width() const {
     if (!low || !high || !(median > 0)) return std::nullopt;
-    return std::max(*high / median - 1, 1 - *low / median);
+    return std::max(*high / median, median / *low) - 1;
 }
 
 RatioInterval paired_ratio(const std::vector<double>& a, const std::vector<double>& b, double confidence) {

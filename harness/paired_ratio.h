@@ -22,8 +22,8 @@ struct RatioInterval {
     double median = 0;
     std::optional<double> low, high;
     int rounds = 0;
-    /// The interval's larger distance from the median relative to it (0.03: within ±3 %); empty
-    /// without an interval.
+    /// The interval's larger distance from the median as a factor, max(high / median, median /
+    /// low) - 1 (0.03: within ±3 %), the same for a / b and b / a; empty without an interval.
     std::optional<double> half_width() const;
 };
 

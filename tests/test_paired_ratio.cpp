@@ -30,6 +30,12 @@ TEST(PairedRatio, MedianAndIntervalOfTheRoundRatios) {
     EXPECT_DOUBLE_EQ(s.median, 2.5);
     EXPECT_FALSE(s.low) << "4 rounds: no interval";
     EXPECT_FALSE(s.half_width());
+    // The half-width is the same whichever side is on top: 0.83..1.006 around 0.959 is ±15.5 %.
+    const std::vector<double> a = {0.83, 0.95, 0.959, 0.959, 0.98, 1.006},  // 6 rounds: min..max
+                              one(a.size(), 1.0);
+    const lsb::RatioInterval up = lsb::paired_ratio(a, one), down = lsb::paired_ratio(one, a);
+    EXPECT_NEAR(*up.half_width(), 0.959 / 0.83 - 1, 1e-12);
+    EXPECT_NEAR(*down.half_width(), *up.half_width(), 1e-12);
     EXPECT_THROW(lsb::paired_ratio({}, {}), std::invalid_argument);
     EXPECT_THROW(lsb::paired_ratio({1, 0}, {1, 1}), std::invalid_argument);
 }

@@ -34,10 +34,11 @@ class PairedRatio(namedtuple("PairedRatio", "value low high rounds ratios")):
 
     @property
     def half_width(self):
-        """The interval's larger relative distance from the median (0.05: ±5 %); None without one."""
+        """The interval's larger distance from the median as a factor, max(high / value, value / low)
+        - 1 (0.05: ±5 %), the same for a / b and b / a; None without one."""
         if self.low is None or self.high is None or self.value <= 0:
             return None
-        return max(self.high / self.value - 1, 1 - self.low / self.value)
+        return max(self.high / self.value, self.value / self.low) - 1
 
     def rounds_needed(self, width):
         """Rounds for a 95 % interval within ±width at the spread of these ratios: the median's

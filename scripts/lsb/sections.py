@@ -163,6 +163,34 @@ def line_space_section(an, out):
                        + ["/embree %s" % k for k in kinds], rows)]
 
 
+def rounds_section(an, out):
+    """Per results folder, scene and view: the timing groups, the rounds they ran and the widest
+    paired interval their rows reached (`ci_halfwidth`)."""
+    per = defaultdict(list)
+    for src in an.sources:
+        for r in src.rows:
+            if r["status"] == "ok" and r.get("timing_group"):
+                per[(src.name, r["scene"], r.get("view", ""))].append(r)
+    md = ["## Paired rounds
+"]
+    if not per:
+        return md + ["No rows with rounds to pair (results from before `round_mrays_per_s`): ratios carry the old "
+                     "extremes interval, and the verdicts on time are not decided.
+"]
+    rows = []
+    for (name, scene, view), rs in per.items():
+        rounds = sorted({int(r["repetitions"]) for r in rs if r.get("repetitions")})
+        widths = [number(r.get("ci_halfwidth")) for r in rs if number(r.get("ci_halfwidth")) is not None]
+        rows.append([name, scene, view, str(len({r["timing_group"] for r in rs})),
+                     "-".join(map(str, (rounds[0], rounds[-1]) if len(rounds) > 1 else rounds)) or "-",
+                     "±%.1f %%" % (100 * max(widths)) if widths else "-",
+                     "±%.1f %%" % (100 * sorted(widths)[len(widths) // 2]) if widths else "-"])
+    return md + ["Rows timed in the same rounds (`timing_group`) pair round by round. The rounds each group ran and "
+                 "the widest and median half-width of its rows' 95 % paired frame intervals (`ci_halfwidth`, against "
+                 "the rows `--ci-pairs` pairs them with) when timing stopped.\n",
+                 table(["results", "scene", "view", "timing groups", "rounds", "widest ±", "median ±"], rows)]
+
+
 def memory_section(an, out):
     md = ["## Memory and build time\n",
           table(["scene", "structure", "memory MB", "build s", "peak RSS MB"],
@@ -181,8 +209,8 @@ def counters_section(an, out):
                    for g in an.groups for s in g.runs.values()])]
 
 
-SECTIONS = (heading_section, not_ok_section, reproduction_section, throughput_section, frame_time_section,
-            coherence_section, line_space_section, memory_section, counters_section, table1_section,
+SECTIONS = (heading_section, not_ok_section, reproduction_section, rounds_section, throughput_section,
+            frame_time_section, coherence_section, line_space_section, memory_section, counters_section, table1_section,
             equal_resolution_section, search_section, table2_section, future_work_section)
 
 

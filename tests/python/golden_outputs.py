@@ -18,7 +18,8 @@ def invocations():
     `results` is the committed results/ (so the Markdown names them as README.md does)."""
     updates = sorted(os.path.relpath(p, ROOT) for p in glob.glob(os.path.join(ROOT, "results", "future", "update", "*.csv")))
     return [
-        ("readme", ["scripts/report", "results/paper-table1-512", "results/paper-table2-512", "results/future",
+        ("readme", ["scripts/report", "results/paper-table1-512", "results/paper-table1-params-512",
+                    "results/paper-table2-512", "results/future",
                     "--update"] + updates + ["--readme", "README.md", "--out", "out/readme"]),
         ("perf-report", ["scripts/report", "results/perf-256", "--out", "out/perf-report"]),
         ("perf-table", ["scripts/perf-table", "results/perf-256", "--out", "out/perf-table/perf.md"]),

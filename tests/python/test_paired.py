@@ -51,6 +51,10 @@ class Ranks(unittest.TestCase):
         self.assertIsNone(q.half_width)
         self.assertGreater(q.rounds_needed(0.01), q.rounds_needed(0.1))
         self.assertIsNone(paired_ratio([], []))
+        a = [0.83, 0.95, 0.959, 0.959, 0.98, 1.006]  # the C++ twin's case: 6 rounds, the interval is min..max
+        up, down = paired_ratio(a, [1.0] * 6), paired_ratio([1.0] * 6, a)
+        self.assertAlmostEqual(up.half_width, 0.959 / 0.83 - 1)
+        self.assertAlmostEqual(down.half_width, up.half_width, "the same whichever side is on top")
         self.assertEqual(parse_rounds("9.37;4.84;10.06"), [9.37, 4.84, 10.06])
         self.assertEqual(parse_rounds(""), [])
 
@@ -142,7 +146,7 @@ class RowsPairRoundByRound(unittest.TestCase):
         r = time_ratio(nt.frame_time(), ls.frame_time())
         self.assertTrue(r.decides)
         self.assertAlmostEqual(r.value, 2.0)  # every round: the line space twice as fast
-        self.assertAlmostEqual(r.half_width if hasattr(r, "half_width") else r.paired.half_width, 0.0)
+        self.assertAlmostEqual(r.paired.half_width, 0.0)
         other = run("linespace", {"primary": [2] * 6, "shadow": [4] * 6}, group="another#2")
         self.assertFalse(time_ratio(nt.frame_time(), other.frame_time()).decides)
 
