@@ -171,12 +171,10 @@ def rounds_section(an, out):
         for r in src.rows:
             if r["status"] == "ok" and r.get("timing_group"):
                 per[(src.name, r["scene"], r.get("view", ""))].append(r)
-    md = ["## Paired rounds
-"]
+    md = ["## Paired rounds\n"]
     if not per:
         return md + ["No rows with rounds to pair (results from before `round_mrays_per_s`): ratios carry the old "
-                     "extremes interval, and the verdicts on time are not decided.
-"]
+                     "extremes interval, and the verdicts on time are not decided.\n"]
     rows = []
     for (name, scene, view), rs in per.items():
         rounds = sorted({int(r["repetitions"]) for r in rs if r.get("repetitions")})
