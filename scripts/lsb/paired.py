@@ -4,6 +4,7 @@ many rounds an interval of a given width would need at the noise measured. The s
 harness/paired_ratio.h. Python 3 standard library only."""
 import math
 from collections import namedtuple
+from statistics import NormalDist
 
 CONFIDENCE = 0.95
 MIN_ROUNDS = 6  # the fewest rounds with a 95 % interval of the median
@@ -40,17 +41,32 @@ class PairedRatio(namedtuple("PairedRatio", "value low high rounds ratios")):
             return None
         return max(self.high / self.value, self.value / self.low) - 1
 
-    def rounds_needed(self, width):
-        """Rounds for a 95 % interval within ±width at the spread of these ratios: the median's
-        standard error 1.2533 sigma / sqrt(n), sigma from the MAD of the log ratios; None from
-        fewer than 3 rounds."""
+    def rounds_needed(self, width, most=1000):
+        """The fewest rounds (>= 6) whose 95 % interval would be within ±width at the spread of
+        these ratios: the order statistics k and n + 1 - k of log ratios of spread sigma lie about
+        sigma z(k / (n + 1)) from the median, z the normal quantile; sigma is the MAD's, or what
+        the interval seen implies where that is wider. None from fewer than 3 rounds, or when
+        not even `most` rounds would do."""
         if len(self.ratios) < 3:
             return None
         logs = [math.log(r) for r in self.ratios]
         mid = median(logs)
         sigma = 1.4826 * median([abs(x - mid) for x in logs])
-        n = (1.959964 * 1.2533 * sigma / math.log(1 + width)) ** 2
-        return max(MIN_ROUNDS, math.ceil(n))
+        if self.half_width is not None:  # the interval seen: outliers widen it beyond the MAD's sigma
+            k = median_interval_ranks(self.rounds)[0]
+            sigma = max(sigma, math.log(1 + self.half_width) / NormalDist().inv_cdf(1 - k / (self.rounds + 1)))
+
+        def fits(n):
+            k = median_interval_ranks(n)[0]
+            return sigma * NormalDist().inv_cdf(1 - k / (n + 1)) <= math.log(1 + width)
+
+        if not fits(most):
+            return None
+        lo, hi = MIN_ROUNDS, most  # fits(hi); the width shrinks with n (nearly monotone)
+        while lo < hi:
+            mid_n = (lo + hi) // 2
+            lo, hi = (lo, mid_n) if fits(mid_n) else (mid_n + 1, hi)
+        return lo
 
 
 def paired_ratio(a, b, confidence=CONFIDENCE):

@@ -74,10 +74,10 @@ def rounds_to_decide(r, threshold=1.0):
     if r is None or r.paired is None:
         return "no rounds to pair"
     width = abs(1 - threshold / r.value)
-    needed = r.paired.rounds_needed(width) if width > 0 else None
-    if needed is None and len(r.paired.ratios) < 3:
+    if len(r.paired.ratios) < 3:
         return "%d rounds: a 95 %% interval needs 6" % r.rounds
-    if needed is None or needed > MAX_ROUNDS:
+    needed = r.paired.rounds_needed(width, MAX_ROUNDS) if width > 0 else None
+    if needed is None:
         return "more than %d rounds: the ratio is too close to %.2f" % (MAX_ROUNDS, threshold)
     return "~%d rounds at this noise (%d run)" % (needed, r.rounds)
 

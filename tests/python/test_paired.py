@@ -49,7 +49,10 @@ class Ranks(unittest.TestCase):
         q = paired_ratio([1, 2, 3, 4], [1, 1, 1, 1, 1])
         self.assertEqual((q.value, q.low, q.rounds), (2.5, None, 4))
         self.assertIsNone(q.half_width)
-        self.assertGreater(q.rounds_needed(0.01), q.rounds_needed(0.1))
+        self.assertIsNone(q.rounds_needed(0.01), "1..4 apart: no number of rounds gives ±1 %")
+        j = paired_ratio([1.0, 1.05, 0.95, 1.02, 0.98, 1.01, 0.99], [1.0] * 7)
+        self.assertGreater(j.rounds_needed(0.01), j.rounds_needed(0.03))
+        self.assertGreater(j.rounds_needed(0.03), j.rounds, "±5 % seen: ±3 % takes more rounds than these")
         self.assertIsNone(paired_ratio([], []))
         a = [0.83, 0.95, 0.959, 0.959, 0.98, 1.006]  # the C++ twin's case: 6 rounds, the interval is min..max
         up, down = paired_ratio(a, [1.0] * 6), paired_ratio([1.0] * 6, a)
