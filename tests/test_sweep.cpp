@@ -199,6 +199,18 @@ protected:
         return "\"" + scene_ + "\"," + accel + "," + batches + ",24,2," + std::to_string(view) + "," + budget + "\n";
     }
 
+    /// A sweep of `plan_rows` into DIR/out that starts at 2 rounds and adds up to 12 until ±50 %.
+    lsb::SweepOptions until_ci_options(const std::string& plan_rows) const {
+        lsb::SweepOptions o;
+        o.plan = write_plan(plan_rows);
+        o.out = (dir_ / "out").string();
+        o.repetitions = 2;
+        o.min_time_s = 0.01;
+        o.until_ci = 0.5;
+        o.max_repetitions = 12;
+        return o;
+    }
+
     lsb::testing::TempDir dir_{"lsb_test_sweep"};
     std::string scene_;
 };
@@ -268,14 +280,9 @@ TEST_F(SweepRun, RowsRunWithTheirOwnThreadCountAndResumeByIt) {
 }
 
 TEST_F(SweepRun, UntilCiAddsRoundsUntilEveryPairedFrameIntervalDecides) {
-    lsb::SweepOptions o;
-    o.plan = write_plan(row("embree", "primary;shadow", 0) + row("\"ntree:N=3,d=2\"", "primary;shadow", 0) +
-                        row("bruteforce", "primary;shadow", 1));
-    o.out = (dir_ / "out").string();
-    o.repetitions = 2;
-    o.min_time_s = 0.01;
-    o.until_ci = 0.5;
-    o.max_repetitions = 12;
+    lsb::SweepOptions o = until_ci_options(row("embree", "primary;shadow", 0) +
+                                           row("\"ntree:N=3,d=2\"", "primary;shadow", 0) +
+                                           row("bruteforce", "primary;shadow", 1));
     o.ci_pairs = "all";
     ASSERT_EQ(lsb::run_sweep(o), 0);
     const std::vector<CsvRow> rows = read_rows(dir_ / "out" / "results.csv");
@@ -313,14 +320,9 @@ TEST_F(SweepRun, UntilCiAddsRoundsUntilEveryPairedFrameIntervalDecides) {
 }
 
 TEST_F(SweepRun, UntilCiByParamsPairsALineSpaceWithItsNtreeOnly) {
-    lsb::SweepOptions o;
-    o.plan = write_plan(row("embree", "primary;shadow", 0) + row("\"ntree:N=3,d=2\"", "primary;shadow", 0) +
-                        row("\"linespace:N=3,d=2\"", "primary;shadow", 0));
-    o.out = (dir_ / "out").string();
-    o.repetitions = 2;
-    o.min_time_s = 0.01;
-    o.until_ci = 0.5;
-    o.max_repetitions = 12;
+    const lsb::SweepOptions o = until_ci_options(row("embree", "primary;shadow", 0) +
+                                                 row("\"ntree:N=3,d=2\"", "primary;shadow", 0) +
+                                                 row("\"linespace:N=3,d=2\"", "primary;shadow", 0));
     ASSERT_EQ(lsb::run_sweep(o), 0);
     const std::vector<CsvRow> rows = read_rows(dir_ / "out" / "results.csv");
     ASSERT_EQ(rows.size(), 6u);
