@@ -43,7 +43,7 @@ public:
                  {"header", sizeof(UniformGrid)}}};
     }
 
-    CounterSupport counter_support() const override { return {true, true, false}; }
+    CounterSupport counter_support() const override { return {true, true, false, true, true}; }
 
     /// The cells it was built with (res=0 picks them from the primitive count).
     std::string settings() const override {

@@ -16,9 +16,9 @@ constexpr float kInf = std::numeric_limits<float>::infinity();
 /// to the domain, so rays starting inside or on the boundary, and tnear/tfar, need no special
 /// case. Each plane crossing is computed from the plane itself, not accumulated, so the
 /// error stays a few ulps (far below the binning margin) however long the walk.
-/// Returns the number of cells entered (when kCount).
+/// Returns the number of cells entered (when kCount); the counting pass adds the walk's parts to `sum`.
 template <bool kCount, class Visit>
-std::uint64_t walk_cells(const UniformGrid& g, const Ray& r, Visit& visit) {
+std::uint64_t walk_cells(const UniformGrid& g, const Ray& r, Visit& visit, TraceCounters& sum) {
     const Vec3 inv{1.0f / r.dir.x, 1.0f / r.dir.y, 1.0f / r.dir.z};
     float t_enter, t_leave;
     if (!clip_to_box(g.domain, r.org, inv, r.tnear, r.tfar, t_enter, t_leave)) return 0;
@@ -51,11 +51,14 @@ std::uint64_t walk_cells(const UniformGrid& g, const Ray& r, Visit& visit) {
     float nx = t_next[0], ny = t_next[1], nz = t_next[2];
     const int far[3] = {step[0] > 0 ? 1 : 0, step[1] > 0 ? 1 : 0, step[2] > 0 ? 1 : 0};
     std::uint64_t visits = 0;
+    WalkTally tally;  // counting pass: the grid is one walk
+    if constexpr (kCount) sum.enter_node(0);
     for (;;) {
         const float t_exit = std::min(std::min(nx, ny), std::min(nz, t_leave));
-        if constexpr (kCount) ++visits;
         const std::uint32_t c = g.cell_index(cx, cy, cz);
-        if (visit(g.cell_begin[c], g.cell_begin[c + 1] - g.cell_begin[c], t_exit)) break;
+        const std::uint32_t count = g.cell_begin[c + 1] - g.cell_begin[c];
+        if constexpr (kCount) ++visits, tally.step(count != 0), visit.touch(&g.cell_begin[c], 2 * sizeof g.cell_begin[c]);
+        if (visit(g.cell_begin[c], count, t_exit)) return visits;
         if (t_exit >= t_leave) break;
         const int x = cx + step[0], y = cy + step[1], z = cz + step[2];
         const float after_x = (g.plane(0, x + far[0]) - r.org[0]) * inv[0];
@@ -71,6 +74,7 @@ std::uint64_t walk_cells(const UniformGrid& g, const Ray& r, Visit& visit) {
         ny = ay ? after_y : ny;
         nz = az ? after_z : nz;
     }
+    if constexpr (kCount) tally.end(sum);
     return visits;
 }
 
@@ -78,7 +82,7 @@ std::uint64_t walk_cells(const UniformGrid& g, const Ray& r, Visit& visit) {
 template <class Leaves>
 void walk(const UniformGrid& grid, const Ray& r, Leaves& leaves, TraceCounters& sum) {
     if (grid.is_empty()) return;
-    const std::uint64_t visits = walk_cells<Leaves::kCounting>(grid, r, leaves);
+    const std::uint64_t visits = walk_cells<Leaves::kCounting>(grid, r, leaves, sum);
     if constexpr (Leaves::kCounting) sum.node_visits += visits;
 }
 

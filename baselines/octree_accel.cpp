@@ -40,7 +40,7 @@ public:
                  {"header", sizeof(Octree)}}};
     }
 
-    CounterSupport counter_support() const override { return {true, true, false}; }
+    CounterSupport counter_support() const override { return {true, true, false, true, false}; }
 
 private:
     OctreeConfig config_;

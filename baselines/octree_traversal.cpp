@@ -118,13 +118,15 @@ bool root_span(const Octree& tree, const Ray& ray, OctreeRay& r, NodeSpan& s) {
 
 /// Front-to-back walk over the non-empty leaves the ray's segment passes, with an explicit
 /// stack (one frame per level) instead of Revelles' recursion. `visit` gets each leaf's ids
-/// and its exit t and answers whether to stop. Returns the nodes entered (when kCount).
+/// and its exit t and answers whether to stop. Returns the nodes entered (when kCount); the
+/// counting pass adds the walk's parts to `sum` (inner nodes entered by depth, empty leaves met).
 template <bool kCount, class Visit>
-std::uint64_t walk_octree(const Octree& tree, const Ray& ray, Visit& visit) {
+std::uint64_t walk_octree(const Octree& tree, const Ray& ray, Visit& visit, TraceCounters& sum) {
     OctreeRay r;
     NodeSpan root;
     if (!root_span(tree, ray, r, root)) return 0;
     const OctreeNode& root_node = tree.nodes[0];
+    if constexpr (kCount) visit.touch(&root_node, sizeof root_node);
     if (!root_node.is_inner()) {
         if (root_node.is_empty_leaf()) return 0;
         visit(root_node.first, root_node.count, min3(root.t1));
@@ -138,6 +140,7 @@ std::uint64_t walk_octree(const Octree& tree, const Ray& ray, Visit& visit) {
     stack[0].first_child = root_node.first;
     stack[0].next = first_child(stack[0].span);
     std::uint64_t visits = 1;
+    if constexpr (kCount) sum.enter_node(0);
     while (top >= 0) {
         Frame& f = stack[top];
         if (f.next == 8) {
@@ -150,8 +153,12 @@ std::uint64_t walk_octree(const Octree& tree, const Ray& ray, Visit& visit) {
         const float t_exit = min3(span.t1);
         if (t_exit < ray.tnear || max3(span.t0) > ray.tfar) continue;
         const OctreeNode& node = tree.nodes[f.first_child + std::uint32_t(c ^ r.a)];
+        if constexpr (kCount) visit.touch(&node, sizeof node), sum.empty_cells += node.is_empty_leaf();
         if (node.is_empty_leaf()) continue;  // never entered
-        if constexpr (kCount) ++visits;
+        if constexpr (kCount) {
+            ++visits;
+            if (node.is_inner()) sum.enter_node(top + 1);
+        }
         if (!node.is_inner()) {
             if (visit(node.first, node.count, t_exit)) break;
             continue;
@@ -169,7 +176,7 @@ std::uint64_t walk_octree(const Octree& tree, const Ray& ray, Visit& visit) {
 template <class Leaves>
 void walk(const Octree& tree, const Ray& r, Leaves& leaves, TraceCounters& sum) {
     if (tree.is_empty()) return;
-    const std::uint64_t visits = walk_octree<Leaves::kCounting>(tree, r, leaves);
+    const std::uint64_t visits = walk_octree<Leaves::kCounting>(tree, r, leaves, sum);
     if constexpr (Leaves::kCounting) sum.node_visits += visits;
 }
 

@@ -14,21 +14,53 @@
 
 namespace lsb {
 
+/// Depths node_entries tells apart; deeper entries count in the last slot.
+inline constexpr int kEntryDepths = 8;
+
 /// Machine-independent cost counters, summed over the rays of a chunk. The timed pass
-/// passes nullptr; the counting pass passes a zeroed struct.
+/// passes nullptr; the counting pass passes a zeroed struct. HARNESS.md, "Counters", defines
+/// each; the walk's parts (from empty_cells on) are what `lsbench explain` prices.
 struct TraceCounters {
     std::uint64_t node_visits = 0;  ///< nodes (grid: cells) entered
     std::uint64_t prim_tests = 0;   ///< primitive intersection tests
     std::uint64_t ls_lookups = 0;   ///< line-space shaft lookups
     std::uint64_t ls_skips = 0;     ///< lookups that found an empty shaft
+    std::uint64_t empty_cells = 0;  ///< cells stepped that hold nothing
+    std::uint64_t leaf_visits = 0;  ///< non-empty leaves (cells) handed to the leaf loop
+    std::uint64_t blocks = 0;       ///< 8-slot leaf blocks pre-tested with SIMD
+    std::uint64_t lanes_kept = 0;   ///< lanes of those blocks the pre-test cannot reject
+    std::uint64_t exact_tests = 0;  ///< scalar intersector calls (kept lanes not met before)
+    std::uint64_t sphere_blocks = 0, sphere_exact_tests = 0;  ///< of those, blocks of spheres only, tests of spheres
+    std::uint64_t cache_lines = 0;  ///< distinct 64-byte lines of the structure a ray reads, summed
+    /// Of those, the ones a simulated 512 KiB and 16 MiB cache would miss (core/cache_sim.h).
+    std::uint64_t misses_512k = 0, misses_16m = 0;
+    /// What a free and perfect skip would save: the cells of walks that met no non-empty cell
+    /// (and those walks), and the empty cells after a walk's last non-empty one.
+    std::uint64_t skippable_cells = 0, skippable_walks = 0, tail_cells = 0;
+    std::uint64_t node_entries[kEntryDepths] = {};  ///< walks of inner nodes begun, by depth
 
     TraceCounters& operator+=(const TraceCounters& o) {
         node_visits += o.node_visits;
         prim_tests += o.prim_tests;
         ls_lookups += o.ls_lookups;
         ls_skips += o.ls_skips;
+        empty_cells += o.empty_cells;
+        leaf_visits += o.leaf_visits;
+        blocks += o.blocks;
+        lanes_kept += o.lanes_kept;
+        exact_tests += o.exact_tests;
+        sphere_blocks += o.sphere_blocks;
+        sphere_exact_tests += o.sphere_exact_tests;
+        cache_lines += o.cache_lines;
+        misses_512k += o.misses_512k;
+        misses_16m += o.misses_16m;
+        skippable_cells += o.skippable_cells;
+        skippable_walks += o.skippable_walks;
+        tail_cells += o.tail_cells;
+        for (int d = 0; d < kEntryDepths; ++d) node_entries[d] += o.node_entries[d];
         return *this;
     }
+    void enter_node(int depth) { ++node_entries[depth < kEntryDepths ? depth : kEntryDepths - 1]; }
 };
 
 /// Which counters a structure fills; the others are reported empty, not zero.
@@ -36,6 +68,8 @@ struct CounterSupport {
     bool node_visits = false;
     bool prim_tests = false;
     bool linespace = false;
+    bool parts = false;       ///< empty_cells .. misses_16m and node_entries
+    bool skip_bound = false;  ///< skippable_cells, skippable_walks, tail_cells
 };
 
 /// Bytes the structure itself holds (not the scene), by part.

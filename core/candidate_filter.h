@@ -126,19 +126,27 @@ private:
 #endif
 };
 
+/// What first_possible_hit tells the counting pass: a block was pre-tested, and with how
+/// many lanes kept. The timed pass passes NoBlockTally, which the compiler removes.
+struct NoBlockTally {
+    void block(const PrimBlock& /*b*/, std::uint32_t /*kept*/) {}
+};
+
 /// Calls test(block, lane) for the slots [first, first + count) of a leaf that the pre-test
 /// cannot reject, in slot order, until it returns true; returns the slot where it did, or
 /// first + count. Slots holding kNoHit are skipped.
-template <class Test>
+template <class Test, class Tally = NoBlockTally>
 std::uint64_t first_possible_hit(const CandidateFilter& filter, const LeafData& leaf, std::uint64_t first,
-                                 std::uint64_t count, Test&& test) {
+                                 std::uint64_t count, Test&& test, Tally&& tally = {}) {
     const std::uint64_t end = first + count;
     for (std::uint64_t slot = first; slot < end;) {
         const std::uint64_t block = slot / kBlockLanes, lane0 = slot % kBlockLanes;
         const std::uint64_t lanes = std::min<std::uint64_t>(kBlockLanes - lane0, end - slot);
         const std::uint32_t mask = ((1u << lanes) - 1u) << lane0;
         const PrimBlock& b = leaf.blocks[block];
-        for (std::uint32_t keep = filter.maybe_hit(b, mask); keep != 0; keep &= keep - 1) {
+        std::uint32_t keep = filter.maybe_hit(b, mask);
+        tally.block(b, keep);
+        for (; keep != 0; keep &= keep - 1) {
             const std::uint32_t k = std::uint32_t(std::countr_zero(keep));
             if (test(b, k)) return block * kBlockLanes + k;
         }

@@ -3,11 +3,15 @@
 /// walk does with the slots of a cell or leaf it reaches (core/leaf_blocks.h), and the per-ray
 /// loop around the walk. The structures know cells and nodes only; this is where a candidate becomes a
 /// primitive test, so a primitive test (and its counter) means the same for all of them.
+#include <algorithm>
+#include <bit>
 #include <cstdint>
 #include <limits>
 #include <span>
+#include <vector>
 
 #include "core/accel.h"
+#include "core/cache_sim.h"
 #include "core/candidate_filter.h"
 #include "core/near_walk.h"
 #include "core/primitive.h"
@@ -48,23 +52,140 @@ inline std::uint64_t count_first_meetings(Mailbox& counted, const LeafData& leaf
     return tests;
 }
 
+/// The counting pass's record of one ray: the leaf loop's parts and the distinct 64-byte lines
+/// of the structure the walk and the leaves read (TraceCounters). Walks report their reads
+/// with touch(); lines are collected per ray and counted once at its end.
+class PartTally {
+public:
+    PartTally(const Scene& scene, std::vector<std::uintptr_t>& lines)
+        : triangle_count_(scene.triangle_count()), lines_(lines) {}
+
+    void begin_ray() {
+        counts = {};
+        lines_.clear();
+    }
+    void touch(const void* p, std::size_t bytes) {
+        const auto a = reinterpret_cast<std::uintptr_t>(p);
+        for (std::uintptr_t line = a / 64; line <= (a + bytes - 1) / 64; ++line) lines_.push_back(line);
+    }
+    /// A pre-tested block: its ids and the rows the pre-test loads (9 for triangles, 4 for spheres).
+    void block(const PrimBlock& b, std::uint32_t kept) {
+        ++counts.blocks;
+        counts.lanes_kept += std::uint64_t(std::popcount(kept));
+        bool triangles = false;
+        for (std::uint32_t id : b.id) triangles |= id != kNoHit && id < triangle_count_;
+        counts.sphere_blocks += !triangles;
+        touch(&b, sizeof b.id + (triangles ? 9 : 4) * sizeof b.row[0]);
+    }
+    /// Adds the ray's counts, with its distinct lines and their simulated misses, to `sum`.
+    void end_ray(TraceCounters& sum) {
+        std::sort(lines_.begin(), lines_.end());
+        lines_.erase(std::unique(lines_.begin(), lines_.end()), lines_.end());
+        counts.cache_lines = lines_.size();
+        SimulatedCaches& caches = SimulatedCaches::of_pass(counting_pass());
+        for (std::uintptr_t line : lines_) {
+            counts.misses_512k += caches.small.miss(line);
+            counts.misses_16m += caches.large.miss(line);
+        }
+        sum += counts;
+    }
+
+    TraceCounters counts;
+
+private:
+    std::uint64_t triangle_count_;
+    std::vector<std::uintptr_t>& lines_;
+};
+
+/// The counting pass's record of one walk through a grid of cells (a grid, an N-tree node):
+/// at its end, what a free and perfect skip would have saved of it (TraceCounters).
+struct WalkTally {
+    std::uint32_t cells = 0;           ///< cells stepped
+    std::uint32_t since_occupied = 0;  ///< empty cells stepped since the last non-empty one
+    bool met_occupied = false;         ///< a non-empty cell was stepped
+
+    void step(bool occupied) {
+        ++cells;
+        met_occupied |= occupied;
+        since_occupied = occupied ? 0 : since_occupied + 1;
+    }
+    /// The walk left its node: all of it was skippable when it met nothing, else its tail.
+    void end(TraceCounters& sum) const {
+        if (!met_occupied) sum.skippable_cells += cells, ++sum.skippable_walks;
+        else sum.tail_cells += since_occupied;
+    }
+};
+
+/// What the closest-hit and any-hit leaves share: the ray, its pre-test, the mailboxes, and in
+/// the counting pass the ray's tally.
+template <bool kCount>
+class LeafLoop {
+public:
+    static constexpr bool kCounting = kCount;
+
+    LeafLoop(const Scene& scene, const LeafData& leaf, const PreparedRay& ray, PartTally* tally)
+        : scene_(scene), leaf_(leaf), ray_(ray), filter_(scene, ray), tally_(tally) {}
+
+    /// A walk read `bytes` of its structure at `p` (counting pass only).
+    void touch(const void* p, std::size_t bytes) {
+        if constexpr (kCount) tally_->touch(p, bytes);
+    }
+    std::uint64_t prim_tests() const { return prim_tests_; }
+
+protected:
+    /// first_possible_hit on slots [first, first + count), tallied in the counting pass;
+    /// `test` is called on kept lanes not met before and counts as an exact test.
+    template <class Test>
+    std::uint64_t test_slots(std::uint64_t first, std::uint64_t count, Test&& test) {
+        auto unmet = [&](const PrimBlock& block, std::uint32_t lane) {
+            if (mailbox_.seen(block.id[lane])) return false;
+            if constexpr (kCount) {
+                ++tally_->counts.exact_tests;
+                tally_->counts.sphere_exact_tests += scene_.is_sphere(block.id[lane]);
+            }
+            return test(block, lane);
+        };
+        if constexpr (kCount) {
+            if (count == 0) ++tally_->counts.empty_cells;
+            else ++tally_->counts.leaf_visits;
+            return first_possible_hit(filter_, leaf_, first, count, unmet, *tally_);
+        } else {
+            return first_possible_hit(filter_, leaf_, first, count, unmet);
+        }
+    }
+    /// prim_tests: the first meetings among `count` slots from `first`.
+    void count_prim_tests(std::uint64_t first, std::uint64_t count) {
+        if constexpr (kCount) prim_tests_ += count_first_meetings(counted_, leaf_, first, count);
+    }
+
+    const Scene& scene_;
+    const LeafData& leaf_;
+    const PreparedRay& ray_;
+
+private:
+    const CandidateFilter filter_;
+    PartTally* tally_;
+    Mailbox mailbox_;
+    Mailbox counted_;  ///< the counting pass's own: prim_tests counts first meetings
+    std::uint64_t prim_tests_ = 0;
+};
+
 /// Closest hit through the shared update_closest (tie rule of ray.h). A leaf answers "stop
 /// the walk?": yes once the best t is <= the t at which the ray leaves the cell, since every
 /// primitive hit before that point was binned, with the margin, into a cell already visited.
 template <bool kCount>
-class ClosestHitLeaves {
+class ClosestHitLeaves : public LeafLoop<kCount> {
 public:
     static constexpr bool kAnyHit = false;
-    static constexpr bool kCounting = kCount;
 
-    ClosestHitLeaves(const Scene& scene, const LeafData& leaf, const PreparedRay& ray)
-        : scene_(scene), leaf_(leaf), ray_(ray), filter_(scene, ray) {}
+    ClosestHitLeaves(const Scene& scene, const LeafData& leaf, const PreparedRay& ray, PartTally* tally = nullptr)
+        : LeafLoop<kCount>(scene, leaf, ray, tally) {}
 
     /// Tests the primitives of slots [first, first + count); true: stop the walk.
     bool operator()(std::uint64_t first, std::uint64_t count, float t_exit) {
-        if constexpr (kCount) prim_tests_ += count_first_meetings(counted_, leaf_, first, count);
-        first_possible_hit(filter_, leaf_, first, count, [&](const PrimBlock& block, std::uint32_t lane) {
-            if (!mailbox_.seen(block.id[lane])) update_closest(scene_, block, lane, ray_, hit_);
+        this->count_prim_tests(first, count);
+        this->test_slots(first, count, [&](const PrimBlock& block, std::uint32_t lane) {
+            update_closest(this->scene_, block, lane, this->ray_, hit_);
             return false;
         });
         return hit_.t <= t_exit;
@@ -73,39 +194,29 @@ public:
     /// The walk may stop before a cell entered at t >= best_t(): nothing there is closer.
     float best_t() const { return hit_.t; }
     const Hit& hit() const { return hit_; }
-    std::uint64_t prim_tests() const { return prim_tests_; }
 
 private:
-    const Scene& scene_;
-    const LeafData& leaf_;
-    const PreparedRay& ray_;
-    const CandidateFilter filter_;
     Hit hit_;
-    Mailbox mailbox_;
-    Mailbox counted_;  ///< the counting pass's own: prim_tests counts first meetings
-    std::uint64_t prim_tests_ = 0;
 };
 
 /// Any hit in [tnear, tfar]: a leaf stops the walk at the first hit.
 template <bool kCount>
-class AnyHitLeaves {
+class AnyHitLeaves : public LeafLoop<kCount> {
 public:
     static constexpr bool kAnyHit = true;
-    static constexpr bool kCounting = kCount;
 
-    AnyHitLeaves(const Scene& scene, const LeafData& leaf, const PreparedRay& ray)
-        : scene_(scene), leaf_(leaf), ray_(ray), filter_(scene, ray) {}
+    AnyHitLeaves(const Scene& scene, const LeafData& leaf, const PreparedRay& ray, PartTally* tally = nullptr)
+        : LeafLoop<kCount>(scene, leaf, ray, tally) {}
 
     /// Tests the primitives of slots [first, first + count); true: hit, stop the walk.
     bool operator()(std::uint64_t first, std::uint64_t count, float /*t_exit*/) {
-        const std::uint64_t hit_at = first_possible_hit(filter_, leaf_, first, count, [&](const PrimBlock& block, std::uint32_t lane) {
+        const Ray& r = this->ray_.ray;
+        const std::uint64_t hit_at = this->test_slots(first, count, [&](const PrimBlock& block, std::uint32_t lane) {
             float t;
-            return !mailbox_.seen(block.id[lane]) &&
-                   intersect_block_lane(scene_, block, lane, ray_, ray_.ray.tnear, ray_.ray.tfar, t);
+            return intersect_block_lane(this->scene_, block, lane, this->ray_, r.tnear, r.tfar, t);
         });
         occluded_ = hit_at < first + count;
-        if constexpr (kCount)  // the candidates up to the hit
-            prim_tests_ += count_first_meetings(counted_, leaf_, first, occluded_ ? hit_at - first + 1 : count);
+        this->count_prim_tests(first, occluded_ ? hit_at - first + 1 : count);  // the candidates up to the hit
         return occluded_;
     }
 
@@ -113,17 +224,9 @@ public:
     bool occluded() const { return occluded_; }
     /// For an approximate walk that decides without a primitive test.
     void mark_occluded() { occluded_ = true; }
-    std::uint64_t prim_tests() const { return prim_tests_; }
 
 private:
-    const Scene& scene_;
-    const LeafData& leaf_;
-    const PreparedRay& ray_;
-    const CandidateFilter filter_;
     bool occluded_ = false;
-    Mailbox mailbox_;
-    Mailbox counted_;
-    std::uint64_t prim_tests_ = 0;
 };
 
 /// The per-ray loops. `walk(ray, leaves, counters)` visits the cells or nodes along the ray,
@@ -133,12 +236,15 @@ template <bool kCount, class Walk>
 void closest_hits(const Scene& scene, const LeafData& leaf, std::span<const Ray> rays, std::span<Hit> hits,
                   TraceCounters* counters, Walk&& walk) {
     TraceCounters sum;
+    std::vector<std::uintptr_t> lines;
+    PartTally tally(scene, lines);
     for (std::size_t i = 0; i < rays.size(); ++i) {
         const PreparedRay pr(scene, rays[i]);
-        ClosestHitLeaves<kCount> leaves(scene, leaf, pr);
+        if constexpr (kCount) tally.begin_ray();
+        ClosestHitLeaves<kCount> leaves(scene, leaf, pr, &tally);
         walk_ray(pr, leaves, sum, walk);  // far rays: DESIGN.md, "Far rays"
         hits[i] = leaves.hit();
-        if constexpr (kCount) sum.prim_tests += leaves.prim_tests();
+        if constexpr (kCount) sum.prim_tests += leaves.prim_tests(), tally.end_ray(sum);
     }
     if constexpr (kCount) *counters += sum;
 }
@@ -147,12 +253,15 @@ template <bool kCount, class Walk>
 void any_hits(const Scene& scene, const LeafData& leaf, std::span<const Ray> rays, std::span<std::uint8_t> occluded,
               TraceCounters* counters, Walk&& walk) {
     TraceCounters sum;
+    std::vector<std::uintptr_t> lines;
+    PartTally tally(scene, lines);
     for (std::size_t i = 0; i < rays.size(); ++i) {
         const PreparedRay pr(scene, rays[i]);
-        AnyHitLeaves<kCount> leaves(scene, leaf, pr);
+        if constexpr (kCount) tally.begin_ray();
+        AnyHitLeaves<kCount> leaves(scene, leaf, pr, &tally);
         walk_ray(pr, leaves, sum, walk);  // far rays: DESIGN.md, "Far rays"
         occluded[i] = leaves.occluded() ? 1 : 0;
-        if constexpr (kCount) sum.prim_tests += leaves.prim_tests();
+        if constexpr (kCount) sum.prim_tests += leaves.prim_tests(), tally.end_ray(sum);
     }
     if constexpr (kCount) *counters += sum;
 }

@@ -32,6 +32,7 @@ public:
 
     /// An approximate any-hit walk's decision (linespace:...,approx=L).
     void mark_occluded() { leaves_.mark_occluded(); }
+    void touch(const void* p, std::size_t bytes) { leaves_.touch(p, bytes); }
 
     /// A walk may stop before a cell entered at t_in >= best_t(): then above_best() <= shift + t_in.
     float best_t() const {

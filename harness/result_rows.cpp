@@ -46,6 +46,25 @@ void set_counters(ResultRow& row, const CounterSupport& support, const TraceCoun
     row.prim_tests_per_ray = per_ray(support.prim_tests, counters.prim_tests, traced);
     row.ls_lookups_per_ray = per_ray(support.linespace, counters.ls_lookups, traced);
     row.ls_skips_per_ray = per_ray(support.linespace, counters.ls_skips, traced);
+    row.empty_cells_per_ray = per_ray(support.parts, counters.empty_cells, traced);
+    row.leaf_visits_per_ray = per_ray(support.parts, counters.leaf_visits, traced);
+    row.blocks_per_ray = per_ray(support.parts, counters.blocks, traced);
+    row.lanes_kept_per_ray = per_ray(support.parts, counters.lanes_kept, traced);
+    row.exact_tests_per_ray = per_ray(support.parts, counters.exact_tests, traced);
+    row.sphere_blocks_per_ray = per_ray(support.parts, counters.sphere_blocks, traced);
+    row.sphere_exact_tests_per_ray = per_ray(support.parts, counters.sphere_exact_tests, traced);
+    row.cache_lines_per_ray = per_ray(support.parts, counters.cache_lines, traced);
+    row.misses_512k_per_ray = per_ray(support.parts, counters.misses_512k, traced);
+    row.misses_16m_per_ray = per_ray(support.parts, counters.misses_16m, traced);
+    row.skippable_cells_per_ray = per_ray(support.skip_bound, counters.skippable_cells, traced);
+    row.skippable_walks_per_ray = per_ray(support.skip_bound, counters.skippable_walks, traced);
+    row.tail_cells_per_ray = per_ray(support.skip_bound, counters.tail_cells, traced);
+    row.node_entries_per_ray.clear();
+    int deepest = -1;
+    for (int d = 0; d < kEntryDepths; ++d)
+        if (counters.node_entries[d]) deepest = d;
+    if (support.parts && traced > 0)
+        for (int d = 0; d <= deepest; ++d) row.node_entries_per_ray.push_back(double(counters.node_entries[d]) / double(traced));
 }
 
 void set_throughput(ResultRow& row, const std::optional<Throughput>& t) {

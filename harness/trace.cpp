@@ -9,6 +9,8 @@
 #include <mutex>
 #include <thread>
 
+#include "core/cache_sim.h"
+
 namespace lsb {
 int resolve_threads(int threads) { return threads > 0 ? threads : int(std::thread::hardware_concurrency()); }
 
@@ -101,6 +103,7 @@ void build_accel(Accel& accel, const Scene& scene, const BuildOptions& options) 
 TraceCounters count_trace(const Accel& accel, std::span<const Ray> rays, BatchKind kind, int threads) {
     TraceCounters counters;
     const Coherence coherence = coherence_of(kind);
+    begin_counting_pass();  // the simulated caches start empty (core/cache_sim.h)
     if (is_any_hit(kind)) {
         std::vector<std::uint8_t> occluded(rays.size());
         trace_occluded_compact(accel, rays, threads, occluded, &counters, coherence);

@@ -103,7 +103,7 @@ public:
         return report;
     }
 
-    CounterSupport counter_support() const override { return {true, true, config_.with_linespace}; }
+    CounterSupport counter_support() const override { return {true, true, config_.with_linespace, true, true}; }
     bool approximate() const override { return config_.approx_depth > 0; }
 
     bool updatable() const override { return config_.counting || (!config_.with_linespace && config_.dense); }

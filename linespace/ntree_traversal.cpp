@@ -34,6 +34,7 @@ struct Walk {
     float line_in, line_out;           ///< t of the line's entry and exit
     std::uint32_t node;
     const std::uint64_t* shaft_cells;  ///< the table row of the walk's shaft; nullptr until needed
+    WalkTally tally;  ///< the counting pass's (core/leaf_loop.h)
 };
 
 /// Which line space a traversal asks: none (the plain N-tree), the paper's per-node bits, or
@@ -165,12 +166,13 @@ public:
                 NTreeChild record{0, 0};
                 if constexpr (kDense) record = tree_.children[w.first_child + cell];
                 const bool occupied = kDense ? record.count != 0 : NTree::is_occupied(w.occupancy, cell);
+                if constexpr (kCount) count_cell(w, cell, occupied);
                 if constexpr (kMode == Mode::kTable) {
                     // Leaving a non-empty cell: ask the table about the rest of this walk.
                     if (w.passed_occupied && !occupied) {
                         w.passed_occupied = false;
                         if (rest_is_empty(w, c.c0, c.c1, c.c2)) {
-                            --depth_;
+                            end_walk(w);
                             break;
                         }
                     }
@@ -181,7 +183,7 @@ public:
                 // Step the walk first, so that an entered child resumes it at the next cell.
                 const float t_out = c.step(w, ray_);
                 const bool walking = c.inside(tree_.n) && t_out <= w.t_end;
-                if (!walking) --depth_;
+                if (!walking) end_walk(w);
                 if (!occupied) {  // Algorithm 1, line 8: empty children are never entered
                     if (walking) continue;
                     break;
@@ -207,11 +209,30 @@ public:
     }
 
 private:
+    /// Counting pass: a cell of walk w is stepped; the lines that say whether it is empty, and
+    /// where a non-empty one's record is, are read.
+    void count_cell(Walk& w, std::uint32_t cell, bool occupied) {
+        w.tally.step(occupied);
+        counters_.empty_cells += !occupied;
+        if constexpr (kDense) leaves_.touch(&tree_.children[w.first_child + cell], sizeof(NTreeChild));
+        else leaves_.touch(&w.occupancy[cell >> 6], sizeof(OccupancyWord));
+        if (!kDense && occupied)
+            leaves_.touch(&tree_.children[w.first_child + NTree::rank_of(w.occupancy, cell)], sizeof(NTreeChild));
+    }
+
+    /// Pops the walk on top, w; the counting pass tallies what a perfect skip would have saved
+    /// of it: all of it when it met nothing, else the empty cells after its last non-empty one.
+    void end_walk(const Walk& w) {
+        if constexpr (kCount) w.tally.end(counters_);
+        --depth_;
+    }
+
     /// Clips the ray to an inner node, applies the line-space skip and pushes its walk.
     /// Returns false when the node is not walked (missed or skipped).
     // long by design: the hot path of every node entry, read top to bottom (STYLE.md).
     bool enter(std::uint32_t index) {
         const NTreeNode& node = tree_.nodes[index];
+        if constexpr (kCount) leaves_.touch(&node, sizeof node);
         float line_in = -kInf, line_out = kInf;
         int axis_in = 0, axis_out = 0;
         if (!ray_.any_parallel) {
@@ -265,6 +286,8 @@ private:
             w.t_next[a] = w.t_base[a] + float(ray_.far_plane(a, w.cell[a])) * w.t_delta[a];
         }
         w.index = cell_index(tree_.n, w.cell[0], w.cell[1], w.cell[2]);
+        w.tally = {};
+        if constexpr (kCount) leaves_.touch(&w.occupancy[w.index >> 6], sizeof(OccupancyWord));
         // When the first cell is non-empty the shaft touches it, so the lookup cannot skip:
         // save it (a ray leaving a surface starts in such a cell at every level).
         const bool first_cell_empty = !NTree::is_occupied(w.occupancy, w.index);
@@ -296,6 +319,7 @@ private:
             w.shaft_cells = nullptr;
             if (first_cell_empty && w.lookups && rest_is_empty(w, w.cell[0], w.cell[1], w.cell[2])) return false;
         }
+        if constexpr (kCount) counters_.enter_node(int(node.depth));
         ++depth_;
         return true;
     }
@@ -309,7 +333,7 @@ private:
         const int n = tree_.n;
         const std::uint32_t shaft = shaft_of_segment(n, face_in, line_in, face_out, line_out, ray_.org, ray_.dir,
                                                      node.lo, node.inv_cell);
-        if constexpr (kCount) ++counters_.ls_lookups;
+        if constexpr (kCount) ++counters_.ls_lookups, leaves_.touch(&bits[shaft >> 6], sizeof *bits);
         if (shaft_bit(bits, shaft)) return false;
         if constexpr (kCount) ++counters_.ls_skips;
         return true;
@@ -330,11 +354,15 @@ private:
             const std::uint32_t out = ray_.coarse_patch_at(node, tree_.n, face_out, w.line_out, table_->coarse.data(), m);
             w.shaft_cells = table_->rows.row(shaft_of_faces(m, face_in, in, face_out, out));
         }
-        if constexpr (kCount) ++counters_.ls_lookups;
         const std::uint32_t words = table_->rows.words_per_row();
         const std::uint64_t* ax = ahead_[0] + std::size_t(x) * words;
         const std::uint64_t* ay = ahead_[1] + std::size_t(y) * words;
         const std::uint64_t* az = ahead_[2] + std::size_t(z) * words;
+        if constexpr (kCount) {
+            ++counters_.ls_lookups;
+            for (const void* row : {(const void*)w.shaft_cells, (const void*)ax, (const void*)ay, (const void*)az})
+                leaves_.touch(row, words * sizeof(std::uint64_t));
+        }
         std::uint64_t any = 0;
         for (std::uint32_t k = 0; k < words; ++k) any |= w.occupancy[k].bits & w.shaft_cells[k] & ax[k] & ay[k] & az[k];
         if (any) return false;

@@ -9,6 +9,8 @@
 ///
 /// Counters: node_visits counts the root and every child cell a walk steps through, empty
 /// ones included (as a grid counts its cells); a skip saves the cells of the skipped node.
+/// The walk's parts (HARNESS.md, "Counters"): node_entries counts the walks begun by depth,
+/// empty_cells the empty cells stepped, and the skip bound what a perfect skip would save.
 ///
 /// Line-space skip (section 3.4): when an inner node is entered, the shaft between the
 /// patches where the ray's line enters and leaves the node is looked up, and an empty shaft

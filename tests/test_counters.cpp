@@ -1,0 +1,207 @@
+// The walk's counters (HARNESS.md, "Counters") against walks counted by hand on tiny scenes:
+// [0,1]^3 set by two corner triangles, rays along an axis through known cells.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cstdint>
+#include <memory>
+#include <set>
+#include <vector>
+
+#include "baselines/grid_accel.h"
+#include "core/accel.h"
+#include "linespace/linespace_accel.h"
+#include "linespace/ntree_builder.h"
+#include "linespace/ntree_traversal.h"
+#include "tests/support/test_scenes.h"
+
+namespace lsb {
+namespace {
+
+using namespace lsb::testing;
+
+/// Two corner triangles: cell (0,0,0) holds one in the plane z = 0 near the origin (plus
+/// `extra` copies just above it), the far corner the other; everything else is empty.
+Scene corners(int extra = 0) {
+    Scene s;
+    add_triangle(s, Vec3(0.0f), Vec3(0.05f, 0.0f, 0.0f), Vec3(0.0f, 0.05f, 0.0f));
+    for (int k = 1; k <= extra; ++k) {
+        const float z = 0.01f * float(k);
+        add_triangle(s, Vec3(0.0f, 0.0f, z), Vec3(0.05f, 0.0f, z), Vec3(0.0f, 0.05f, z));
+    }
+    add_triangle(s, Vec3(1.0f), Vec3(0.95f, 1.0f, 1.0f), Vec3(1.0f, 0.95f, 1.0f));
+    return finalized(s, "corners");
+}
+
+/// Up the z axis through x = y = `xy`, from below the box to above it.
+Ray up_at(float xy) { return {Vec3(xy, xy, -1.0f), 0.0f, Vec3(0.0f, 0.0f, 1.0f), 3.0f}; }
+/// Along +x through y = z = 0.6: the cells (x, 2, 2) of a 4^3 grid, all empty.
+const Ray kAcross{Vec3(-1.0f, 0.6f, 0.6f), 0.0f, Vec3(1.0f, 0.0f, 0.0f), 3.0f};
+
+TraceCounters closest(const Accel& accel, const Ray& ray, Hit* hit = nullptr) {
+    TraceCounters c;
+    Hit h;
+    accel.intersect(std::span(&ray, 1), std::span(&h, 1), &c);
+    if (hit) *hit = h;
+    return c;
+}
+
+std::unique_ptr<Accel> built(std::unique_ptr<Accel> accel, const Scene& s) {
+    accel->build(s, {});
+    return accel;
+}
+
+std::unique_ptr<Accel> ntree(const Scene& s, int n, int d, std::uint32_t leaf, bool linespace = false) {
+    NTreeAccelConfig config;
+    config.n = n, config.max_depth = d, config.max_leaf_prims = leaf, config.with_linespace = linespace;
+    return built(make_ntree_accel(config), s);
+}
+
+std::vector<std::uint64_t> entries(const TraceCounters& c) {
+    std::vector<std::uint64_t> out(std::begin(c.node_entries), std::end(c.node_entries));
+    while (!out.empty() && out.back() == 0) out.pop_back();
+    return out;
+}
+
+TEST(Counters, AWalkThroughEmptyCellsIsAllSkippable) {
+    const Scene s = corners();
+    const TraceCounters c = closest(*ntree(s, 4, 1, 8), kAcross);
+    EXPECT_EQ(c.node_visits, 5u) << "the root and its 4 cells";
+    EXPECT_EQ(c.empty_cells, 4u);
+    EXPECT_EQ(c.leaf_visits, 0u);
+    EXPECT_EQ(c.blocks, 0u);
+    EXPECT_EQ(c.exact_tests, 0u);
+    EXPECT_EQ(entries(c), std::vector<std::uint64_t>({1}));
+    EXPECT_EQ(c.skippable_cells, 4u) << "a perfect skip saves the whole walk";
+    EXPECT_EQ(c.skippable_walks, 1u);
+    EXPECT_EQ(c.tail_cells, 0u);
+}
+
+TEST(Counters, ALeafWhosePrimitiveIsMissedIsPreTestedAndRejected) {
+    // Up through (0.1, 0.1): cell (0,0,0) holds the triangle x + y <= 0.05 at z = 0, which the
+    // line misses, so the pre-test rejects its lane; then 3 empty cells, after the leaf.
+    const Scene s = corners();
+    const TraceCounters c = closest(*ntree(s, 4, 1, 8), up_at(0.1f));
+    EXPECT_EQ(c.node_visits, 5u);
+    EXPECT_EQ(c.leaf_visits, 1u);
+    EXPECT_EQ(c.blocks, 1u);
+    EXPECT_EQ(c.lanes_kept, 0u);
+    EXPECT_EQ(c.exact_tests, 0u);
+    EXPECT_EQ(c.prim_tests, 1u) << "a candidate met, whatever the pre-test says";
+    EXPECT_EQ(c.empty_cells, 3u);
+    EXPECT_EQ(c.skippable_cells, 0u);
+    EXPECT_EQ(c.tail_cells, 3u) << "the empty cells after the walk's last non-empty one";
+}
+
+TEST(Counters, AHitIsOneKeptLaneAndOneExactTest) {
+    const Scene s = corners();
+    Hit hit;
+    const TraceCounters c = closest(*ntree(s, 4, 1, 8), up_at(0.01f), &hit);
+    ASSERT_TRUE(hit.found());
+    EXPECT_EQ(c.node_visits, 2u) << "the root and the cell of the hit";
+    EXPECT_EQ(c.blocks, 1u);
+    EXPECT_EQ(c.lanes_kept, 1u);
+    EXPECT_EQ(c.exact_tests, 1u);
+    EXPECT_EQ(c.empty_cells, 0u);
+    EXPECT_EQ(c.tail_cells, 0u);
+}
+
+TEST(Counters, NodeEntriesAndTailsCountPerDepth) {
+    // N = 2, d = 2, leaf = 1: the corner cell (0,0,0) of the root holds 2 triangles and is an
+    // inner node. Up through (0.1, 0.1): root cells (0,0,0) [inner] and (0,0,1) [empty]; in the
+    // inner node, its cell (0,0,0) [the leaf of both triangles, one block] and (0,0,1) [empty].
+    const Scene s = corners(1);
+    const TraceCounters c = closest(*ntree(s, 2, 2, 1), up_at(0.1f));
+    EXPECT_EQ(entries(c), std::vector<std::uint64_t>({1, 1}));
+    EXPECT_EQ(c.node_visits, 5u);
+    EXPECT_EQ(c.empty_cells, 2u);
+    EXPECT_EQ(c.leaf_visits, 1u);
+    EXPECT_EQ(c.blocks, 1u);
+    EXPECT_EQ(c.prim_tests, 2u);
+    EXPECT_EQ(c.tail_cells, 2u) << "one empty cell after the last non-empty one in each walk";
+    EXPECT_EQ(c.skippable_walks, 0u);
+}
+
+TEST(Counters, ALineSpaceSkipBeginsNoWalk) {
+    // N = 8: the root's shaft from x- to x+ at (0.45, 0.45) runs through the cells (x, 3, 3),
+    // far from both corners even with the atlas's margin of a cell: empty.
+    const Scene s = corners();
+    const Ray across{Vec3(-1.0f, 0.45f, 0.45f), 0.0f, Vec3(1.0f, 0.0f, 0.0f), 3.0f};
+    const TraceCounters plain = closest(*ntree(s, 8, 1, 8), across);
+    EXPECT_EQ(plain.skippable_cells, 8u);
+    const TraceCounters c = closest(*ntree(s, 8, 1, 8, true), across);
+    EXPECT_EQ(c.ls_lookups, 1u);
+    EXPECT_EQ(c.ls_skips, 1u);
+    EXPECT_EQ(c.node_visits, 1u) << "the root only";
+    EXPECT_TRUE(entries(c).empty());
+    EXPECT_EQ(c.empty_cells, 0u);
+    EXPECT_EQ(c.skippable_cells, 0u) << "nothing was walked, so nothing was left to skip";
+}
+
+TEST(Counters, TheGridIsOneWalk) {
+    const Scene s = corners();
+    const auto grid = built(make_grid_accel(4), s);
+    const TraceCounters c = closest(*grid, up_at(0.1f));
+    EXPECT_EQ(c.node_visits, 4u);
+    EXPECT_EQ(entries(c), std::vector<std::uint64_t>({1}));
+    EXPECT_EQ(c.leaf_visits, 1u);
+    EXPECT_EQ(c.empty_cells, 3u);
+    EXPECT_EQ(c.tail_cells, 3u);
+    const TraceCounters across = closest(*grid, kAcross);
+    EXPECT_EQ(across.skippable_cells, 4u);
+    EXPECT_EQ(across.skippable_walks, 1u);
+}
+
+/// The distinct 64-byte lines of the given byte ranges.
+std::uint64_t lines_of(std::initializer_list<std::pair<const void*, std::size_t>> ranges) {
+    std::set<std::uintptr_t> lines;
+    for (const auto& [p, bytes] : ranges) {
+        const auto a = reinterpret_cast<std::uintptr_t>(p);
+        for (std::uintptr_t l = a / 64; l <= (a + bytes - 1) / 64; ++l) lines.insert(l);
+    }
+    return lines.size();
+}
+
+TEST(Counters, CacheLinesAreTheDistinctLinesTheWalkReads) {
+    const Scene s = corners();
+    NTreeBuildConfig config;
+    config.n = 4, config.max_depth = 1, config.max_leaf_prims = 8;
+    const NTree tree = build_ntree(s, config);
+    const NTreeView view{&tree, &s};
+    TraceCounters across;
+    Hit hit;
+    ntree_intersect(view, std::span(&kAcross, 1), std::span(&hit, 1), &across);
+    // 64 cells: one occupancy word; the walk reads the root's record and that word only.
+    EXPECT_EQ(across.cache_lines, lines_of({{&tree.nodes[0], sizeof(NTreeNode)}, {&tree.occupancy[0], 16}}));
+    TraceCounters up;
+    const Ray ray = up_at(0.1f);
+    ntree_intersect(view, std::span(&ray, 1), std::span(&hit, 1), &up);
+    const NTreeChild& leaf = tree.children[0];  // the only non-empty cell on the way: the first slot
+    const PrimBlock& block = tree.leaf_data().blocks[leaf.first / kBlockLanes];
+    EXPECT_EQ(up.cache_lines, lines_of({{&tree.nodes[0], sizeof(NTreeNode)},
+                                        {&tree.occupancy[0], 16},
+                                        {&leaf, sizeof leaf},
+                                        {&block, 32 + 9 * 32}}));
+}
+
+TEST(Counters, CountingNeverChangesAnAnswerAndTheTimedPassCountsNothing) {
+    const Scene s = triangle_soup(3, 400, 0.2f);
+    const auto tree = ntree(s, 4, 3, 4, true);
+    std::vector<Ray> rays;
+    for (int i = 0; i < 64; ++i) rays.push_back({Vec3(-2.0f, -1.0f + 0.03f * float(i), 0.1f), 0.0f, Vec3(1.0f, 0.01f, 0.02f), 10.0f});
+    std::vector<Hit> counted(rays.size()), timed(rays.size());
+    TraceCounters c;
+    tree->intersect(rays, counted, &c);
+    tree->intersect(rays, timed, nullptr);
+    for (std::size_t i = 0; i < rays.size(); ++i) {
+        EXPECT_EQ(counted[i].prim, timed[i].prim);
+        EXPECT_EQ(counted[i].t, timed[i].t);
+    }
+    EXPECT_GT(c.cache_lines, 0u);
+    EXPECT_LE(c.exact_tests, c.lanes_kept) << "an exact test is a kept lane met for the first time";
+    EXPECT_LE(c.lanes_kept, c.blocks * kBlockLanes);
+    EXPECT_LE(c.empty_cells + c.leaf_visits, c.node_visits);
+}
+
+}  // namespace
+}  // namespace lsb
