@@ -149,6 +149,29 @@ void add_render(CLI::App& app, lsb::RenderOptions& o) {
     c->add_option("--threads", o.threads, "threads (0: all)")->capture_default_str();
 }
 
+void add_calibrate(CLI::App& app, lsb::CalibrateOptions& o) {
+    auto* c = app.add_subcommand(
+        "calibrate",
+        "Measure the unit cost of each part of a walk on this machine (a ray, a cell step, a node walk, a leaf, a "
+        "pre-tested block, an exact test, a line-space lookup, a line missed by a 512 KiB and by a 16 MiB cache): "
+        "generated workloads, each checked against the brute force, counted and timed on one thread in "
+        "interleaved rounds, then fitted (non-negative least squares on relative error)");
+    c->add_option("--out", o.out, "the calibration file to write (read by 'lsbench explain')")->required();
+    c->add_option("--repetitions", o.repetitions, "timed rounds")->capture_default_str();
+    c->add_option("--min-time", o.min_time_s, "minimum seconds per workload and round")->capture_default_str();
+}
+
+void add_explain(CLI::App& app, lsb::ExplainOptions& o) {
+    auto* c = app.add_subcommand(
+        "explain",
+        "Price every 1-thread row of a comparison CSV with the cost model (counts per ray x unit costs of a "
+        "calibration) beside its measured time, with the time a free and perfect node skip would save, and each "
+        "line space's ratio over its N-tree, predicted and measured");
+    c->add_option("--results", o.results, "comparison CSV (lsbench bench or sweep) with the walk's counters")->required();
+    c->add_option("--calibration", o.calibration, "file written by 'lsbench calibrate'")->required();
+    c->add_option("--csv", o.csv, "append the priced rows to this CSV file (HARNESS.md, \"Cost model\")");
+}
+
 /// The options of every subcommand; parsing fills those of the one argv names.
 struct CommandOptions {
     lsb::RecordOptions record;
@@ -158,6 +181,8 @@ struct CommandOptions {
     lsb::RenderOptions render;
     lsb::StatsOptions stats;
     lsb::UpdateOptions update;
+    lsb::CalibrateOptions calibrate;
+    lsb::ExplainOptions explain;
 };
 
 void add_commands(CLI::App& app, CommandOptions& o) {
@@ -171,6 +196,8 @@ void add_commands(CLI::App& app, CommandOptions& o) {
     add_render(app, o.render);
     add_stats(app, o.stats);
     add_update(app, o.update);
+    add_calibrate(app, o.calibrate);
+    add_explain(app, o.explain);
 }
 
 /// False (with the error printed) when argv[1] is neither an option nor a subcommand.
@@ -179,7 +206,7 @@ bool command_is_known(CLI::App& app, int argc, char** argv) {
     for (const CLI::App* sub : app.get_subcommands([](const CLI::App*) { return true; }))
         known |= argc > 1 && sub->get_name() == argv[1];
     if (!known)
-        fmt::print(stderr, "lsbench: error: unknown command '{}' (accepted: record, verify, bench, sweep, render, stats, update)\n",
+        fmt::print(stderr, "lsbench: error: unknown command '{}' (accepted: record, verify, bench, sweep, render, stats, update, calibrate, explain)\n",
                    argv[1]);
     return known;
 }
@@ -193,6 +220,8 @@ int run_command(const CLI::App& app, const CommandOptions& o) {
     if (app.got_subcommand("render")) return lsb::run_render(o.render);
     if (app.got_subcommand("stats")) return lsb::run_stats(o.stats);
     if (app.got_subcommand("update")) return lsb::run_update(o.update);
+    if (app.got_subcommand("calibrate")) return lsb::run_calibrate(o.calibrate);
+    if (app.got_subcommand("explain")) return lsb::run_explain(o.explain);
     return 2;
 }
 

@@ -94,6 +94,21 @@ struct UpdateOptions {
 /// against Embree and their own rebuild, and times update against rebuild (scene_motion.h).
 int run_update(const UpdateOptions& o);
 
+struct CalibrateOptions {
+    std::string out;
+    int repetitions = 9;
+    double min_time_s = 0.1;
+};
+/// Times the generated workloads of harness/calibration_workloads.h on one thread and writes
+/// the unit cost of each part of a walk (harness/cost_model.h) to `out`.
+int run_calibrate(const CalibrateOptions& o);
+
+struct ExplainOptions {
+    std::string results, calibration, csv;
+};
+/// Prices every 1-thread row of a comparison CSV with a calibration, beside its measured time.
+int run_explain(const ExplainOptions& o);
+
 struct RenderOptions {
     std::string scene, accel = "embree", out, heatmap;  ///< heatmap: "", "nodes" or "prims"
     int resolution = 512, view = 0, threads = 0;
