@@ -14,7 +14,7 @@
 namespace {
 
 constexpr const char* kSceneHelp =
-    "scene: bunny, dragon, sphereflake, sponza, conference, sphereflake:L, or a .obj/.ply[.gz] path";
+    "scene: bunny, dragon, sphereflake, sponza, conference, sphereflake:L, sparse:F, or a .obj/.ply[.gz] path";
 
 void add_record(CLI::App& app, lsb::RecordOptions& o) {
     auto* c = app.add_subcommand("record", "Record the ray batches of a scene view into a folder");

@@ -10,6 +10,7 @@
 #include "core/error.h"
 #include "core/scene.h"
 #include "harness/results_csv.h"
+#include "io/scene_loader.h"
 
 namespace lsb {
 namespace {
@@ -194,7 +195,8 @@ std::vector<PlanRow> read_plan(const std::string& path) {
 
 std::string ray_folder_name(const PlanRow& row) {
     std::string tag;
-    if (row.scene.find_first_of("/.") != std::string::npos) {  // a path: stem plus a hash of the path
+    // A path: stem plus a hash of the path. A generated scene's dots (sparse:0.25) are no path's.
+    if (row.scene.find_first_of("/.") != std::string::npos && !is_generated_scene(row.scene)) {
         const auto slash = row.scene.find_last_of('/');
         const std::string file = slash == std::string::npos ? row.scene : row.scene.substr(slash + 1);
         tag = fmt::format("{}-{:08x}", file.substr(0, file.find('.')),

@@ -30,7 +30,8 @@ std::vector<PlanRow> read_plan(const std::string& path);
 
 /// Folder (below DIR/rays) of the batches a row replays: <scene>-r<res>-b<bounces>-v<view>,
 /// plus -l<lights> when not 3 and -d<diffuse bounces> when it needs the incoherent batches.
-/// A path scene is named by its file stem and a hash of the path.
+/// A path scene is named by its file stem and a hash of the path, any other scene by its
+/// argument with each character but letters, digits, - and _ as _ (sparse:0.25: sparse_0_25).
 std::string ray_folder_name(const PlanRow& row);
 
 /// What to record for a row: the paper's workload, or all of it with as many diffuse bounces

@@ -10,6 +10,7 @@
 #include "io/obj_reader.h"
 #include "io/ply_reader.h"
 #include "io/scene_manifest.h"
+#include "io/sparse_scene.h"
 #include "io/sphereflake.h"
 
 namespace lsb {
@@ -17,6 +18,7 @@ namespace lsb {
 namespace {
 
 constexpr std::string_view kSphereflakePrefix = "sphereflake:";
+constexpr std::string_view kSparsePrefix = "sparse:";
 
 enum class MeshFormat { none, obj, ply };
 
@@ -39,7 +41,7 @@ std::string accepted_forms() {
     std::string names;
     for (const ManifestScene& s : scene_manifest()) names += (names.empty() ? "" : ", ") + std::string(s.name);
     return "a manifest scene (" + names + "), sphereflake:L with L = 0.." + std::to_string(kMaxSphereflakeLevel) +
-           ", or a path to a .obj, .ply, .obj.gz or .ply.gz file";
+           ", sparse:F with F in (0, 1], or a path to a .obj, .ply, .obj.gz or .ply.gz file";
 }
 
 /// Finalize's std::runtime_error becomes the user's InputError, with the file named.
@@ -78,7 +80,29 @@ int parse_sphereflake_level(const std::string& arg) {
     return level;
 }
 
+Scene load_sparse(double fill, const std::string& name) {
+    Scene scene = make_sparse_scene(fill, kSparseSceneSeed);  // with its views and lights
+    scene.name = name;
+    finalize_or_throw(scene, name);
+    return scene;
+}
+
+/// A decimal in (0, 1], nothing before or after it: "0.25", "1", ".5"; not "1e-2", "nan", "+0.5".
+double parse_sparse_fill(const std::string& arg) {
+    const std::string_view digits = std::string_view(arg).substr(kSparsePrefix.size());
+    double fill = 0.0;
+    const auto [end, ec] = std::from_chars(digits.data(), digits.data() + digits.size(), fill, std::chars_format::fixed);
+    if (digits.empty() || ec != std::errc() || end != digits.data() + digits.size() || !(fill > 0.0 && fill <= 1.0))
+        throw InputError("scene '" + arg + "': the sparse fill must be a decimal in (0, 1], the fraction of the " +
+                         std::to_string(kSparseBlockCount) + " blocks of the unit box that hold triangles");
+    return fill;
+}
+
 }  // namespace
+
+bool is_generated_scene(std::string_view arg) {
+    return arg.starts_with(kSphereflakePrefix) || arg.starts_with(kSparsePrefix);
+}
 
 std::string scene_dir() {
     const char* env = std::getenv("LSB_SCENE_DIR");
@@ -112,6 +136,7 @@ Scene load_scene(const std::string& arg) {
         return scene;
     }
     if (arg.starts_with(kSphereflakePrefix)) return load_sphereflake(parse_sphereflake_level(arg), arg);
+    if (arg.starts_with(kSparsePrefix)) return load_sparse(parse_sparse_fill(arg), arg);
     if (format_of(arg) == MeshFormat::none)
         throw InputError("unknown scene '" + arg + "': expected " + accepted_forms());
     Scene scene = load_mesh_file(arg);

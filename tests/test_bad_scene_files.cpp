@@ -272,10 +272,13 @@ TEST(BadSceneArguments, MissingUnreadableAndUnknownFormsAreRefused) {
     expect_scene_refused(dir.file("folder.obj"), {"directory"}, dir / "out");
     expect_scene_refused(write_file(dir / "mesh.stl", "solid"), {".obj.gz"}, dir / "out");
     expect_scene_refused("bunnyy", {".ply.gz"}, dir / "out");
-    expect_scene_refused("", {"sphereflake:L"}, dir / "out");
+    expect_scene_refused("", {"sphereflake:L", "sparse:F"}, dir / "out");
     for (const char* bad : {"sphereflake:8", "sphereflake:-1", "sphereflake:", "sphereflake:x", "sphereflake:6x",
                             "sphereflake:+3", "sphereflake:99999999999"})
         expect_scene_refused(bad, {"0 to 7"}, dir / "out");
+    for (const char* bad : {"sparse:0", "sparse:1.5", "sparse:abc", "sparse:", "sparse:nan", "sparse:0.5x", "sparse:-0.5",
+                            "sparse:+0.5", "sparse:1e-2", "sparse:inf", "sparse:1.0000001", "sparse: 0.5", "sparse:0x0.8"})
+        expect_scene_refused(bad, {"(0, 1]"}, dir / "out");
 }
 
 TEST(BadSceneArguments, FileWithoutReadPermission) {

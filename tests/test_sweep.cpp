@@ -128,8 +128,10 @@ TEST(SweepPlan, MalformedPlansNameTheLine) {
 }
 
 TEST(SweepPlan, RayFoldersNameSceneResolutionBouncesAndView) {
-    auto rows = parse(std::string(kHeader) + "sphereflake:3,embree,all,64,3,2\n/data/a.b/mesh.obj.gz,embree,all,8,0,0\n");
+    auto rows = parse(std::string(kHeader) +
+                      "sphereflake:3,embree,all,64,3,2\n/data/a.b/mesh.obj.gz,embree,all,8,0,0\nsparse:0.25,embree,all,8,0,1\n");
     EXPECT_EQ(lsb::ray_folder_name(rows[0]), "sphereflake_3-r64-b3-v2");
+    EXPECT_EQ(lsb::ray_folder_name(rows[2]), "sparse_0_25-r8-b0-v1");  // a generated scene's dot is no path's
     const std::string path_name = lsb::ray_folder_name(rows[1]);
     EXPECT_EQ(path_name.rfind("mesh-", 0), 0u) << path_name;
     EXPECT_NE(path_name.find("-r8-b0-v0"), std::string::npos) << path_name;
