@@ -32,8 +32,8 @@ struct TraceCounters {
     std::uint64_t exact_tests = 0;  ///< scalar intersector calls (kept lanes not met before)
     std::uint64_t sphere_blocks = 0, sphere_exact_tests = 0;  ///< of those, blocks of spheres only, tests of spheres
     std::uint64_t cache_lines = 0;  ///< distinct 64-byte lines of the structure a ray reads, summed
-    /// Of those, the ones a simulated 512 KiB and 16 MiB cache would miss (core/cache_sim.h).
-    std::uint64_t misses_512k = 0, misses_16m = 0;
+    /// Of those, the ones a simulated 32 KiB, 512 KiB and 16 MiB cache would miss (core/cache_sim.h).
+    std::uint64_t misses_32k = 0, misses_512k = 0, misses_16m = 0;
     /// What a free and perfect skip would save: the cells of walks that met no non-empty cell
     /// (and those walks), and the empty cells after a walk's last non-empty one.
     std::uint64_t skippable_cells = 0, skippable_walks = 0, tail_cells = 0;
@@ -52,6 +52,7 @@ struct TraceCounters {
         sphere_blocks += o.sphere_blocks;
         sphere_exact_tests += o.sphere_exact_tests;
         cache_lines += o.cache_lines;
+        misses_32k += o.misses_32k;
         misses_512k += o.misses_512k;
         misses_16m += o.misses_16m;
         skippable_cells += o.skippable_cells;

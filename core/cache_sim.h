@@ -1,9 +1,10 @@
 #pragma once
 /// A simulated cache for the counting pass (HARNESS.md, "Counters"): which of the structure's
-/// lines a ray reads would have missed in a 512 KiB and a 16 MiB cache (16-way, LRU, 64-byte
-/// lines) that saw every earlier ray of the same counting pass on this thread. Fixed sizes,
-/// not the machine's, so that the counts stay machine-independent; `lsbench calibrate`
-/// prices a miss on the machine.
+/// lines a ray reads would have missed in a 32 KiB, a 512 KiB and a 16 MiB cache (16-way, LRU,
+/// 64-byte lines) that saw every earlier ray of the same counting pass on this thread. Fixed
+/// sizes, not the machine's, so that the counts stay machine-independent; `lsbench calibrate`
+/// prices a miss on the machine. A line right after another line the ray reads is taken as
+/// prefetched: it enters the caches but its miss is not counted (a block's 5 lines cost one).
 #include <cstdint>
 #include <vector>
 
@@ -47,8 +48,8 @@ private:
 
 /// The two simulated levels of one thread, fresh for every counting pass (counting_pass()).
 struct SimulatedCaches {
-    static constexpr std::uint32_t kSmallBytes = 512u << 10, kLargeBytes = 16u << 20;
-    SetAssociativeLru small{kSmallBytes}, large{kLargeBytes};
+    static constexpr std::uint32_t kTinyBytes = 32u << 10, kSmallBytes = 512u << 10, kLargeBytes = 16u << 20;
+    SetAssociativeLru tiny{kTinyBytes}, small{kSmallBytes}, large{kLargeBytes};
     std::uint64_t pass = 0;
 
     /// This thread's caches for counting pass `pass`, emptied when a new pass begins.

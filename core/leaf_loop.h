@@ -83,9 +83,13 @@ public:
         lines_.erase(std::unique(lines_.begin(), lines_.end()), lines_.end());
         counts.cache_lines = lines_.size();
         SimulatedCaches& caches = SimulatedCaches::of_pass(counting_pass());
-        for (std::uintptr_t line : lines_) {
-            counts.misses_512k += caches.small.miss(line);
-            counts.misses_16m += caches.large.miss(line);
+        for (std::size_t i = 0; i < lines_.size(); ++i) {
+            const bool counted = i == 0 || lines_[i - 1] + 1 != lines_[i];  // else prefetched with the one before
+            const bool tiny = caches.tiny.miss(lines_[i]), small = caches.small.miss(lines_[i]);
+            const bool large = caches.large.miss(lines_[i]);
+            counts.misses_32k += counted && tiny;
+            counts.misses_512k += counted && small;
+            counts.misses_16m += counted && large;
         }
         sum += counts;
     }

@@ -3,6 +3,8 @@
 #include <fmt/format.h>
 
 #include <cmath>
+#include <tuple>
+#include <utility>
 
 namespace lsb {
 namespace {
@@ -110,6 +112,24 @@ std::vector<Ray> up_rays(std::uint64_t seed, int count) {
     return rays;
 }
 
+/// A camera's rays from outside the box through a 128 x 64 grid over it, in scanline order
+/// (neighbours read the same lines) or, `shuffled`, in a fixed random order (each ray reads
+/// lines the previous ones did not): the same walks, only the caches differ.
+std::vector<Ray> camera_rays(bool shuffled) {
+    std::vector<Ray> rays;
+    const Vec3 eye(0.5f, 0.5f, -1.5f);
+    for (int y = 0; y < 64; ++y)
+        for (int x = 0; x < 128; ++x) {
+            const Vec3 target(0.05f + 0.9f * (float(x) + 0.5f) / 128.0f, 0.05f + 0.9f * (float(y) + 0.5f) / 64.0f, 1.0f);
+            rays.push_back({eye, 0.0f, normalize(target - eye), 10.0f});
+        }
+    if (shuffled) {
+        Random rng(99);
+        for (std::size_t i = rays.size() - 1; i > 0; --i) std::swap(rays[i], rays[std::size_t(rng.next() % (i + 1))]);
+    }
+    return rays;
+}
+
 /// Rays from random points of the box in random directions: every ray reads other lines.
 std::vector<Ray> random_rays(std::uint64_t seed, int count) {
     Random rng(seed);
@@ -160,6 +180,12 @@ std::vector<CalibrationWorkload> calibration_workloads() {
     w.push_back({"32 spheres hit", 10, tree(4, 1, 64), up_rays(15, rays)});
     w.push_back({"random rays, 3 MiB tree", 11, tree(16, 2, 8), random_rays(16, rays)});
     w.push_back({"random rays, 150 MiB tree", 12, tree(16, 3, 8), random_rays(17, rays)});
+    // The same camera rays in scanline and in shuffled order: the difference is the caches'.
+    for (const auto& [name, scene, spec] : {std::tuple{"300 KiB", 1, tree(8, 2, 8)}, std::tuple{"3 MiB", 11, tree(16, 2, 8)},
+                                            std::tuple{"150 MiB", 12, tree(16, 3, 8)}})
+        for (bool shuffled : {false, true})
+            w.push_back({std::string("camera rays ") + (shuffled ? "shuffled, " : "in order, ") + name + " tree", scene, spec,
+                         camera_rays(shuffled)});
     return w;
 }
 

@@ -1,8 +1,8 @@
 #pragma once
 /// The workloads `lsbench calibrate` times to price the parts of a walk (harness/cost_model.h):
 /// small generated scenes and rays, each made so that one or two parts dominate (empty cells,
-/// node walks, leaves and blocks, exact tests, lookups, lines missed by a 512 KiB or a 16 MiB
-/// cache), traced by the real N-tree and line space. Deterministic: the same on every machine.
+/// node walks, leaves and blocks, exact tests, lookups, lines missed by a 32 KiB, a 512 KiB or
+/// a 16 MiB cache), traced by the real N-tree and line space. Deterministic: the same on every machine.
 #include <cstdint>
 #include <string>
 #include <vector>

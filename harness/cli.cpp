@@ -153,7 +153,7 @@ void add_calibrate(CLI::App& app, lsb::CalibrateOptions& o) {
     auto* c = app.add_subcommand(
         "calibrate",
         "Measure the unit cost of each part of a walk on this machine (a ray, a cell step, a node walk, a leaf, a "
-        "pre-tested block, an exact test, a line-space lookup, a line missed by a 512 KiB and by a 16 MiB cache): "
+        "pre-tested block, an exact test, a line-space lookup, a line missed by a 32 KiB, a 512 KiB and a 16 MiB cache): "
         "generated workloads, each checked against the brute force, counted and timed on one thread in "
         "interleaved rounds, then fitted (non-negative least squares on relative error)");
     c->add_option("--out", o.out, "the calibration file to write (read by 'lsbench explain')")->required();

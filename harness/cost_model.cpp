@@ -2,6 +2,7 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdlib>
 #include <fstream>
@@ -12,18 +13,22 @@
 
 namespace lsb {
 
-PartCounts part_counts(const TraceCounters& c, double rays) {
+PartCounts part_counts(const TraceCounters& c, double rays, double coherence) {
     double walks = 0;
     for (std::uint64_t e : c.node_entries) walks += double(e);
+    const double incoherence = 1.0 - std::clamp(coherence, 0.0, 1.0);
     const PartCounts total = {rays,
                               double(c.node_visits),
+                              double(c.node_visits) * incoherence,
                               walks,
+                              walks * incoherence,
                               double(c.leaf_visits),
                               double(c.blocks - c.sphere_blocks),
                               double(c.sphere_blocks),
                               double(c.exact_tests - c.sphere_exact_tests),
                               double(c.sphere_exact_tests),
                               double(c.ls_lookups),
+                              double(c.misses_32k - c.misses_512k),
                               double(c.misses_512k - c.misses_16m),
                               double(c.misses_16m)};
     PartCounts per_ray{};
@@ -47,9 +52,9 @@ std::optional<double> number(const CsvRecord& row, const std::string& column) {
 std::optional<PartCounts> part_counts(const CsvRecord& row) {
     const char* const columns[] = {"node_visits_per_ray", "leaf_visits_per_ray", "blocks_per_ray",
                                    "sphere_blocks_per_ray", "exact_tests_per_ray", "sphere_exact_tests_per_ray",
-                                   "misses_512k_per_ray", "misses_16m_per_ray"};
-    double v[8];
-    for (int i = 0; i < 8; ++i) {
+                                   "misses_32k_per_ray", "misses_512k_per_ray", "misses_16m_per_ray"};
+    double v[9];
+    for (int i = 0; i < 9; ++i) {
         const std::optional<double> x = number(row, columns[i]);
         if (!x) return std::nullopt;
         v[i] = *x;
@@ -59,8 +64,12 @@ std::optional<PartCounts> part_counts(const CsvRecord& row) {
     double walks = 0;
     std::stringstream in(entries->second);
     for (std::string depth; std::getline(in, depth, ';');) walks += std::strtod(depth.c_str(), nullptr);
-    return PartCounts{1.0,         v[0], walks, v[1], v[2] - v[3], v[3], v[4] - v[5], v[5],
-                      number(row, "ls_lookups_per_ray").value_or(0.0), v[6] - v[7], v[7]};
+    const std::optional<double> coherence = number(row, "coherence");
+    if (!coherence) return std::nullopt;
+    const double incoherence = 1.0 - std::clamp(*coherence, 0.0, 1.0);
+    return PartCounts{1.0,         v[0],        v[0] * incoherence, walks, walks * incoherence, v[1], v[2] - v[3], v[3],
+                      v[4] - v[5], v[5],        number(row, "ls_lookups_per_ray").value_or(0.0), v[6] - v[7],
+                      v[7] - v[8], v[8]};
 }
 
 PartCounts predicted_terms(const Calibration& cal, const PartCounts& counts) {

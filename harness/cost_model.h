@@ -13,22 +13,29 @@
 namespace lsb {
 
 /// The priced parts, in file order.
-enum class Part { ray, cell, walk, leaf, block, sphere_block, exact, sphere_exact, lookup, miss_512k, miss_16m };
-inline constexpr int kParts = 11;
+enum class Part {
+    ray, cell, incoherent_cell, walk, incoherent_walk, leaf, block, sphere_block, exact, sphere_exact, lookup,
+    miss_32k, miss_512k, miss_16m
+};
+inline constexpr int kParts = 14;
 /// Their names in the calibration file and explain's columns.
-inline constexpr const char* kPartNames[kParts] = {"ray",    "cell",         "walk",   "leaf",      "block",   "sphere_block",
-                                                   "exact", "sphere_exact", "lookup", "miss_512k", "miss_16m"};
+inline constexpr const char* kPartNames[kParts] = {
+    "ray",          "cell",  "incoherent_cell", "walk",   "incoherent_walk", "leaf",      "block",
+    "sphere_block", "exact", "sphere_exact",    "lookup", "miss_32k",        "miss_512k", "miss_16m"};
 /// What each part is, for --help and the files.
 inline constexpr const char* kPartMeanings[kParts] = {
     "a ray traced: set-up, root clip, answer",
     "a cell stepped (empty or not)",
+    "a cell stepped, times 1 - the batch's coherence (what mispredicted branches add)",
     "an inner node's walk begun (clip, first cell)",
+    "a walk begun, times 1 - the batch's coherence",
     "a non-empty leaf handed to the leaf loop",
     "an 8-slot block of triangles pre-tested with SIMD",
     "an 8-slot block of spheres pre-tested with SIMD",
     "a scalar exact test of a triangle",
     "a scalar exact test of a sphere",
     "a line-space lookup",
+    "a line missed by a 32 KiB cache, held by 512 KiB",
     "a line missed by a 512 KiB cache, held by 16 MiB",
     "a line missed by a 16 MiB cache",
 };
@@ -36,8 +43,9 @@ inline constexpr const char* kPartMeanings[kParts] = {
 /// Counts per ray of each part.
 using PartCounts = std::array<double, kParts>;
 
-/// The parts of `rays` rays' counters (counters of a structure that fills `parts`).
-PartCounts part_counts(const TraceCounters& c, double rays);
+/// The parts of `rays` rays' counters (counters of a structure that fills `parts`) from a batch
+/// of coherence `coherence` (rays/batch_file.h).
+PartCounts part_counts(const TraceCounters& c, double rays, double coherence);
 /// One row of a comparison CSV, by column name.
 using CsvRecord = std::map<std::string, std::string>;
 /// The parts of a comparison CSV row; empty when the row lacks a counter the model needs.

@@ -54,6 +54,7 @@ void set_counters(ResultRow& row, const CounterSupport& support, const TraceCoun
     row.sphere_blocks_per_ray = per_ray(support.parts, counters.sphere_blocks, traced);
     row.sphere_exact_tests_per_ray = per_ray(support.parts, counters.sphere_exact_tests, traced);
     row.cache_lines_per_ray = per_ray(support.parts, counters.cache_lines, traced);
+    row.misses_32k_per_ray = per_ray(support.parts, counters.misses_32k, traced);
     row.misses_512k_per_ray = per_ray(support.parts, counters.misses_512k, traced);
     row.misses_16m_per_ray = per_ray(support.parts, counters.misses_16m, traced);
     row.skippable_cells_per_ray = per_ray(support.skip_bound, counters.skippable_cells, traced);

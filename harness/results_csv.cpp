@@ -97,7 +97,7 @@ const std::vector<std::string>& result_columns() {
         "peak_rss_bytes", "untraceable", "status", "mrays_per_s_median", "mrays_per_s_min", "mrays_per_s_max", "coherence", "shape",
         "accel_settings", "order", "false_occlusions", "false_visibilities", "round_mrays_per_s", "timing_group",
         "ci_halfwidth", "empty_cells_per_ray", "leaf_visits_per_ray", "blocks_per_ray", "lanes_kept_per_ray",
-        "exact_tests_per_ray", "sphere_blocks_per_ray", "sphere_exact_tests_per_ray", "cache_lines_per_ray", "misses_512k_per_ray", "misses_16m_per_ray", "node_entries_per_ray", "skippable_cells_per_ray",
+        "exact_tests_per_ray", "sphere_blocks_per_ray", "sphere_exact_tests_per_ray", "cache_lines_per_ray", "misses_32k_per_ray", "misses_512k_per_ray", "misses_16m_per_ray", "node_entries_per_ray", "skippable_cells_per_ray",
         "skippable_walks_per_ray", "tail_cells_per_ray"};
     return cols;
 }
@@ -117,7 +117,7 @@ std::string csv_line(const ResultRow& r) {
         joined_numbers(r.round_mrays_per_s), quote(r.timing_group), opt(r.ci_halfwidth),
         opt(r.empty_cells_per_ray), opt(r.leaf_visits_per_ray), opt(r.blocks_per_ray), opt(r.lanes_kept_per_ray),
         opt(r.exact_tests_per_ray), opt(r.sphere_blocks_per_ray),
-        opt(r.sphere_exact_tests_per_ray), opt(r.cache_lines_per_ray), opt(r.misses_512k_per_ray), opt(r.misses_16m_per_ray),
+        opt(r.sphere_exact_tests_per_ray), opt(r.cache_lines_per_ray), opt(r.misses_32k_per_ray), opt(r.misses_512k_per_ray), opt(r.misses_16m_per_ray),
         joined_numbers(r.node_entries_per_ray),
         opt(r.skippable_cells_per_ray), opt(r.skippable_walks_per_ray), opt(r.tail_cells_per_ray)};
     return joined_fields(f);

@@ -45,7 +45,7 @@ struct ResultRow {
     std::optional<double> ci_halfwidth;  ///< Throughput::ci_halfwidth
     /// The walk's parts per ray (TraceCounters; empty where the structure does not count them).
     std::optional<double> empty_cells_per_ray, leaf_visits_per_ray, blocks_per_ray, lanes_kept_per_ray,
-        exact_tests_per_ray, sphere_blocks_per_ray, sphere_exact_tests_per_ray, cache_lines_per_ray, misses_512k_per_ray, misses_16m_per_ray, skippable_cells_per_ray,
+        exact_tests_per_ray, sphere_blocks_per_ray, sphere_exact_tests_per_ray, cache_lines_per_ray, misses_32k_per_ray, misses_512k_per_ray, misses_16m_per_ray, skippable_cells_per_ray,
         skippable_walks_per_ray, tail_cells_per_ray;
     std::vector<double> node_entries_per_ray;  ///< by depth, root first, up to the deepest entered
 };

@@ -16,6 +16,7 @@
 #include "harness/registry.h"
 #include "harness/trace.h"
 #include "harness/results_csv.h"
+#include "rays/batch_file.h"
 #include "tests/support/lsbench_process.h"
 #include "tests/support/results_rows.h"
 #include "tests/support/temp_files.h"
@@ -26,7 +27,7 @@ namespace {
 using lsb::testing::CsvRow;
 using lsb::testing::read_rows;
 
-PartCounts known_costs() { return {20, 3, 40, 8, 12, 10, 30, 25, 60, 4, 90}; }
+PartCounts known_costs() { return {20, 3, 2, 40, 10, 8, 12, 10, 30, 25, 60, 2, 12, 90}; }
 
 std::vector<PartCounts> random_counts(int rows) {
     std::mt19937 rng(5);
@@ -69,7 +70,7 @@ TEST(CostModel, PredictionIsTheSumOfCountsTimesUnitCosts) {
     Calibration cal;
     cal.ns = known_costs();
     PartCounts c{};
-    c[0] = 1, c[1] = 10, c[10] = 2;
+    c[0] = 1, c[1] = 10, c[13] = 2;
     EXPECT_DOUBLE_EQ(predicted_ns(cal, c), 20 + 30 + 180);
     EXPECT_DOUBLE_EQ(predicted_terms(cal, c)[1], 30);
 }
@@ -77,18 +78,19 @@ TEST(CostModel, PredictionIsTheSumOfCountsTimesUnitCosts) {
 TEST(CostModel, PartsOfACsvRowAreThoseOfItsCounters) {
     TraceCounters t;
     t.node_visits = 40, t.leaf_visits = 8, t.blocks = 12, t.sphere_blocks = 2, t.exact_tests = 6;
-    t.sphere_exact_tests = 1, t.ls_lookups = 4, t.misses_512k = 10, t.misses_16m = 3;
+    t.sphere_exact_tests = 1, t.ls_lookups = 4, t.misses_32k = 16, t.misses_512k = 10, t.misses_16m = 3;
     t.node_entries[0] = 2, t.node_entries[1] = 6;
     ResultRow row;
     row.node_visits_per_ray = 20, row.leaf_visits_per_ray = 4, row.blocks_per_ray = 6, row.sphere_blocks_per_ray = 1;
     row.exact_tests_per_ray = 3, row.sphere_exact_tests_per_ray = 0.5, row.ls_lookups_per_ray = 2;
-    row.misses_512k_per_ray = 5, row.misses_16m_per_ray = 1.5, row.node_entries_per_ray = {1, 3};
+    row.misses_32k_per_ray = 8, row.misses_512k_per_ray = 5, row.misses_16m_per_ray = 1.5, row.node_entries_per_ray = {1, 3};
     const std::vector<std::string> fields = split_csv_line(csv_line(row));
     CsvRecord record;
     for (std::size_t i = 0; i < fields.size(); ++i) record[result_columns()[i]] = fields[i];
+    record["coherence"] = "0.25";
     const std::optional<PartCounts> from_row = part_counts(record);
     ASSERT_TRUE(from_row);
-    const PartCounts from_counters = part_counts(t, 2.0);
+    const PartCounts from_counters = part_counts(t, 2.0, 0.25);
     for (int p = 0; p < kParts; ++p) EXPECT_DOUBLE_EQ((*from_row)[p], from_counters[p]) << kPartNames[p];
     record["exact_tests_per_ray"] = "";
     EXPECT_FALSE(part_counts(record)) << "a row without a counter the model needs is not priced";
@@ -161,7 +163,7 @@ PartCounts counts_of(const std::vector<Scene>& scenes, const CalibrationWorkload
     auto accel = make_accel(parse_accel_spec(w.accel));
     accel->build(scenes[std::size_t(w.scene)], {});
     return part_counts(count_trace(*accel, w.rays, w.any_hit ? BatchKind::shadow : BatchKind::primary, 1),
-                       double(w.rays.size()));
+                       double(w.rays.size()), batch_coherence(w.rays));
 }
 
 TEST(CalibrationWorkloads, EachIsolatesThePartsItIsNamedFor) {
@@ -186,6 +188,11 @@ TEST(CalibrationWorkloads, EachIsolatesThePartsItIsNamedFor) {
     EXPECT_GT(c.at("leaves of 24 triangles")[part(Part::block)], 2.5 * c.at("leaves of 24 triangles")[part(Part::leaf)]);
     EXPECT_LT(c.at("leaves of 24 triangles")[part(Part::exact)], 1.0) << "the pre-test rejects almost every lane";
     EXPECT_GT(c.at("leaves of 16 spheres")[part(Part::sphere_block)], 1.5 * c.at("leaves of 16 spheres")[part(Part::leaf)]);
+    const PartCounts& in_order = c.at("camera rays in order, 300 KiB tree");
+    const PartCounts& shuffled = c.at("camera rays shuffled, 300 KiB tree");
+    for (Part p : {Part::cell, Part::walk, Part::leaf, Part::block, Part::exact})
+        EXPECT_DOUBLE_EQ(in_order[part(p)], shuffled[part(p)]) << kPartNames[part(p)] << ": the same walks";
+    EXPECT_GT(shuffled[part(Part::miss_32k)], in_order[part(Part::miss_32k)] + 3.0) << "only the caches differ";
 }
 
 TEST(CalibrateCommand, RefusesBadArgumentsBeforeAnyWork) {

@@ -10,6 +10,7 @@
 
 #include "baselines/grid_accel.h"
 #include "core/accel.h"
+#include "core/cache_sim.h"
 #include "linespace/linespace_accel.h"
 #include "linespace/ntree_builder.h"
 #include "linespace/ntree_traversal.h"
@@ -182,6 +183,36 @@ TEST(Counters, CacheLinesAreTheDistinctLinesTheWalkReads) {
                                         {&tree.occupancy[0], 16},
                                         {&leaf, sizeof leaf},
                                         {&block, 32 + 9 * 32}}));
+}
+
+TEST(Counters, TheSimulatedCacheHoldsWhatFitsAndForgetsTheLeastRecent) {
+    SetAssociativeLru lru(32u << 10);  // 512 lines
+    EXPECT_TRUE(lru.miss(7));
+    EXPECT_FALSE(lru.miss(7)) << "held";
+    for (std::uint64_t l = 1000; l < 1000 + 256; ++l) lru.miss(l);
+    EXPECT_FALSE(lru.miss(7)) << "half the capacity later, still held";
+    for (std::uint64_t l = 5000; l < 5000 + 100000; ++l) lru.miss(l);
+    EXPECT_TRUE(lru.miss(7)) << "evicted by a stream far beyond the capacity";
+}
+
+TEST(Counters, ABlocksLinesMissOnceAndARereadHits) {
+    // One ray through a leaf: its block's 5 lines are one run, so they miss once per level;
+    // the same ray again, in the same counting pass, finds them held.
+    const Scene s = corners();
+    const auto tree = ntree(s, 4, 1, 8);
+    const Ray ray = up_at(0.1f);
+    const Ray twice[] = {ray, ray};
+    std::vector<Hit> hits(2);
+    TraceCounters one, two;
+    begin_counting_pass();
+    tree->intersect(std::span(&ray, 1), std::span(hits.data(), 1), &one);
+    begin_counting_pass();
+    tree->intersect(twice, hits, &two);
+    EXPECT_LT(one.misses_32k, one.cache_lines) << "adjacent lines are counted as prefetched";
+    EXPECT_EQ(one.misses_32k, one.misses_512k);
+    EXPECT_EQ(one.misses_512k, one.misses_16m);
+    EXPECT_EQ(two.misses_32k, one.misses_32k) << "the second ray hits every line";
+    EXPECT_EQ(two.cache_lines, 2 * one.cache_lines);
 }
 
 TEST(Counters, CountingNeverChangesAnAnswerAndTheTimedPassCountsNothing) {

@@ -56,7 +56,7 @@ std::vector<ReadyWorkload> prepare(const std::vector<Scene>& scenes, const std::
         r.batch = loaded_batch(std::move(batch));
         check_against_bruteforce(scenes[std::size_t(w.scene)], r);
         r.counts = part_counts(count_trace(*r.accel, r.batch.traceable.rays, r.batch.batch.kind, 1),
-                               double(r.batch.traceable.rays.size()));
+                               double(r.batch.traceable.rays.size()), r.batch.coherence);
         fmt::print(stderr, "calibrate: {} ready ({}, {} rays)\n", w.name, r.accel->spec(), r.batch.traceable.rays.size());
         ready.push_back(std::move(r));
     }

@@ -59,8 +59,14 @@ std::optional<Explained> explain_row(const CsvRecord& row, const Calibration& ca
     Explained e{row, 1000.0 / rate, predicted_ns(cal, *counts), predicted_terms(cal, *counts), {}, {}, {}};
     const double skippable = field_number(row, "skippable_cells_per_ray");
     if (std::isfinite(skippable)) {
-        e.skip_bound = skippable * cal.ns[int(Part::cell)] + field_number(row, "skippable_walks_per_ray") * cal.ns[int(Part::walk)];
-        e.rest_bound = *e.skip_bound + field_number(row, "tail_cells_per_ray") * cal.ns[int(Part::cell)];
+        // A skipped cell or walk start costs what the row's cells and walks cost on average.
+        const PartCounts& c = *counts;
+        const double per_cell = (e.terms[int(Part::cell)] + e.terms[int(Part::incoherent_cell)]) / c[int(Part::cell)];
+        const double per_walk = c[int(Part::walk)] > 0
+                                    ? (e.terms[int(Part::walk)] + e.terms[int(Part::incoherent_walk)]) / c[int(Part::walk)]
+                                    : 0.0;
+        e.skip_bound = skippable * per_cell + field_number(row, "skippable_walks_per_ray") * per_walk;
+        e.rest_bound = *e.skip_bound + field_number(row, "tail_cells_per_ray") * per_cell;
     }
     const auto rounds = row.find("round_mrays_per_s");
     if (rounds != row.end() && !rounds->second.empty()) {

@@ -5,6 +5,7 @@ import os
 from collections import defaultdict
 from dataclasses import dataclass
 
+from lsb.explain import explain_section
 from lsb.paper_sections import (equal_resolution_section, future_work_section, search_section, table1_section,
                                 table2_section)
 from lsb.readme import reproduction_block
@@ -208,7 +209,8 @@ def counters_section(an, out):
 
 
 SECTIONS = (heading_section, not_ok_section, reproduction_section, rounds_section, throughput_section,
-            frame_time_section, coherence_section, line_space_section, memory_section, counters_section, table1_section,
+            frame_time_section, coherence_section, line_space_section, memory_section, counters_section,
+            explain_section, table1_section,
             equal_resolution_section, search_section, table2_section, future_work_section)
 
 
