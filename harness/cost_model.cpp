@@ -59,6 +59,10 @@ std::optional<PartCounts> part_counts(const CsvRecord& row) {
         if (!x) return std::nullopt;
         v[i] = *x;
     }
+    // The octree's node_visits are the non-empty nodes entered; the empty leaves it steps over
+    // cost a step too (HARNESS.md, "Counters").
+    const auto structure = row.find("structure");
+    if (structure != row.end() && structure->second == "octree") v[0] += number(row, "empty_cells_per_ray").value_or(0.0);
     const auto entries = row.find("node_entries_per_ray");
     if (entries == row.end() || entries->second.empty()) return std::nullopt;
     double walks = 0;

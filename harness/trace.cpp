@@ -101,15 +101,20 @@ void build_accel(Accel& accel, const Scene& scene, const BuildOptions& options) 
 }
 
 TraceCounters count_trace(const Accel& accel, std::span<const Ray> rays, BatchKind kind, int threads) {
-    TraceCounters counters;
     const Coherence coherence = coherence_of(kind);
-    begin_counting_pass();  // the simulated caches start empty (core/cache_sim.h)
-    if (is_any_hit(kind)) {
-        std::vector<std::uint8_t> occluded(rays.size());
-        trace_occluded_compact(accel, rays, threads, occluded, &counters, coherence);
-    } else {
-        std::vector<Hit> hits(rays.size());
-        trace_closest_compact(accel, rays, threads, hits, &counters, coherence);
+    // The simulated caches (core/cache_sim.h) start empty, are warmed by one pass over the batch
+    // and counted in a second: the steady state the timed pass, which traces the batch over and
+    // over after a warm-up trace, runs in. Every other counter is the same in both passes.
+    begin_counting_pass();
+    TraceCounters warm, counters;
+    for (TraceCounters* c : {&warm, &counters}) {
+        if (is_any_hit(kind)) {
+            std::vector<std::uint8_t> occluded(rays.size());
+            trace_occluded_compact(accel, rays, threads, occluded, c, coherence);
+        } else {
+            std::vector<Hit> hits(rays.size());
+            trace_closest_compact(accel, rays, threads, hits, c, coherence);
+        }
     }
     return counters;
 }

@@ -11,6 +11,7 @@
 #include "baselines/grid_accel.h"
 #include "core/accel.h"
 #include "core/cache_sim.h"
+#include "harness/trace.h"
 #include "linespace/linespace_accel.h"
 #include "linespace/ntree_builder.h"
 #include "linespace/ntree_traversal.h"
@@ -213,6 +214,18 @@ TEST(Counters, ABlocksLinesMissOnceAndARereadHits) {
     EXPECT_EQ(one.misses_512k, one.misses_16m);
     EXPECT_EQ(two.misses_32k, one.misses_32k) << "the second ray hits every line";
     EXPECT_EQ(two.cache_lines, 2 * one.cache_lines);
+}
+
+TEST(Counters, TheCountingPassCountsMissesInSteadyState) {
+    // A batch that fits in 32 KiB misses nothing once the simulated caches have seen it: the
+    // timed pass traces it over and over, so cold misses are not what it pays.
+    const Scene s = corners();
+    const auto tree = ntree(s, 4, 1, 8);
+    const Ray rays[] = {up_at(0.1f), up_at(0.01f), kAcross};
+    const TraceCounters c = count_trace(*tree, rays, BatchKind::primary, 1);
+    EXPECT_GT(c.cache_lines, 0u);
+    EXPECT_EQ(c.misses_32k, 0u);
+    EXPECT_EQ(c.leaf_visits, 2u) << "the other counters are those of one pass";
 }
 
 TEST(Counters, CountingNeverChangesAnAnswerAndTheTimedPassCountsNothing) {

@@ -78,7 +78,7 @@ void time_workloads(std::vector<ReadyWorkload>& ready, const CalibrateOptions& o
 /// Prints each workload's measured time beside the fit's, and beside a fit made without it
 /// (leave one out: how well the model predicts a walk it was not fitted on).
 void print_fit(const std::vector<ReadyWorkload>& ready, const Calibration& cal) {
-    fmt::print("{:<30} {:>10} {:>10} {:>8} {:>13}", "workload", "ns/ray", "fitted", "error", "left out err");
+    fmt::print("{:<36} {:>10} {:>10} {:>8} {:>13}", "workload", "ns/ray", "fitted", "error", "left out err");
     for (int p = 1; p < kParts; ++p) fmt::print(" {:>8.8}", kPartNames[p]);
     fmt::print("   (counts per ray)\n");
     for (std::size_t i = 0; i < ready.size(); ++i) {
@@ -89,7 +89,7 @@ void print_fit(const std::vector<ReadyWorkload>& ready, const Calibration& cal) 
         Calibration loo;
         loo.ns = fit_unit_costs(counts, ns);
         const double fitted = predicted_ns(cal, ready[i].counts), left_out = predicted_ns(loo, ready[i].counts);
-        fmt::print("{:<30} {:>10.1f} {:>10.1f} {:>+7.1f}% {:>+12.1f}%", ready[i].workload->name, ready[i].ns, fitted,
+        fmt::print("{:<36} {:>10.1f} {:>10.1f} {:>+7.1f}% {:>+12.1f}%", ready[i].workload->name, ready[i].ns, fitted,
                    100.0 * (fitted / ready[i].ns - 1.0), 100.0 * (left_out / ready[i].ns - 1.0));
         for (int p = 1; p < kParts; ++p) fmt::print(" {:>8.2f}", ready[i].counts[p]);
         fmt::print("\n");
