@@ -19,14 +19,18 @@ SHARES = (("walk", WALK), ("lookups", ("lookup",)),
 KIND_ORDER = ("primary", "bounce", "shadow", "diffuse", "ao", "random")
 
 
-def read_explained(sources):
-    """The rows of every source folder's explain.csv, with the folder's name; [] without one."""
+def explain_folders(an):
+    """The folders whose explain.csv the report reads: its sources' and those of --explain."""
+    folders = [s.folder for s in an.sources] + list(getattr(an, "explain_folders", []))
+    return [f for i, f in enumerate(folders) if f not in folders[:i] and os.path.exists(os.path.join(f, "explain.csv"))]
+
+
+def read_explained(an):
+    """The rows of every explain.csv the report reads, with their folder; [] without one."""
     rows = []
-    for src in sources:
-        path = os.path.join(src.folder, "explain.csv")
-        if os.path.exists(path):
-            with open(path, newline="") as f:
-                rows.extend(dict(r, source=src.name) for r in csv.DictReader(f))
+    for folder in explain_folders(an):
+        with open(os.path.join(folder, "explain.csv"), newline="") as f:
+            rows.extend(dict(r, folder=folder) for r in csv.DictReader(f))
     return rows
 
 
@@ -63,13 +67,19 @@ def cells(rows):
     return out
 
 
+def family(structure):
+    """The calibration's walk is the N-tree's: its rows and the line space's are one family, the
+    grid and the octree (priced with the same unit costs) each their own."""
+    return "ntree, linespace" if structure in ("ntree", "linespace") else structure
+
+
 def model_errors(rows):
-    """Per scene: rows, median and largest |error| of the prediction, rows within ±15 %."""
+    """Per (scene, family): rows, median and largest |error| of the prediction, rows within ±15 %."""
     per = defaultdict(list)
     for r in rows:
         m, p = number(r["measured_ns"]), number(r["predicted_ns"])
         if m and p:
-            per[r["scene"]].append(p / m - 1.0)
+            per[(r["scene"], family(r["structure"]))].append(p / m - 1.0)
     return {s: (len(e), statistics.median(abs(x) for x in e), max(e, key=abs), sum(abs(x) <= 0.15 for x in e))
             for s, e in per.items()}
 
@@ -101,11 +111,27 @@ def bound(c, key):
     return t / (t - saved) if t and saved is not None and t > saved else None
 
 
+def ratio_agreement(rows):
+    """(within ±0.05, pairs): each line-space row against the N-tree row of its scene, N-tree
+    parameters, batch and view, the modelled T_ntree / T_LS against the measured (median ns)."""
+    trees = {(r["scene"], r["params"], r["batch"], r["view"]): r for r in rows if r["structure"] == "ntree"}
+    within = pairs = 0
+    for r in rows:
+        t = trees.get((r["scene"], tree_params(r["params"]), r["batch"], r["view"])) if r["structure"] == "linespace" else None
+        if not t:
+            continue
+        model = number(t["predicted_ns"]) / number(r["predicted_ns"])
+        measured = number(t["measured_ns"]) / number(r["measured_ns"])
+        pairs += 1
+        within += abs(model - measured) <= 0.05
+    return within, pairs
+
+
 def accuracy_table(rows):
     errors = model_errors(rows)
-    return table(["scene", "rows", "median |error|", "largest error", "within ±15 %"],
-                 [[s, str(n), "%.1f %%" % (100 * med), "%+.1f %%" % (100 * worst), "%d of %d" % (ok, n)]
-                  for s, (n, med, worst, ok) in sorted(errors.items())])
+    return table(["scene", "structures", "rows", "median |error|", "largest error", "within ±15 %"],
+                 [[s, f, str(n), "%.1f %%" % (100 * med), "%+.1f %%" % (100 * worst), "%d of %d" % (ok, n)]
+                  for (s, f), (n, med, worst, ok) in sorted(errors.items())])
 
 
 def paper_space(spaces):
@@ -139,13 +165,15 @@ def gain_rows(cs, frame_only=False):
 def explain_section(an, out):
     """## Where the paper's gain went: the model's accuracy per scene, then per scene and kind the
     N-tree's time by part, the bound of a perfect skip, and what the paper's lookup costs and saves."""
-    rows = read_explained(an.sources)
+    rows = read_explained(an)
     md = ["## Where the paper's gain went (cost model)\n"]
     if not rows:
         return md + ["No `explain.csv` beside the results (`lsbench explain --csv`, HARNESS.md, \"Cost model\").\n"]
     md += ["Every 1-thread row priced by `lsbench explain`: counts per ray (the counting pass) × unit costs "
            "measured by `lsbench calibrate` on generated workloads, none of these rows among them. How far the "
            "prediction is from the measured time:\n", accuracy_table(rows),
+           "The modelled T_ntree / T_LS is within ±0.05 of the measured (median ns per ray) on %d of %d line-space "
+           "rows (each against the N-tree row of its scene, N, d, batch and view).\n" % ratio_agreement(rows),
            "Per scene and batch kind, the plain N-tree: its measured ns per ray, its predicted time by share (walk: "
            "rays, cells and node walks; leaves: leaf calls and SIMD blocks; exact tests; memory: lines missed by "
            "the simulated caches); the most any skip of empty space could give it, T / (T − saved), for a free "
@@ -194,10 +222,22 @@ def crossover(cs):
                sum(p[0] >= 1.25 for p in pairs))]
 
 
+def explain_sources(an, relative_to):
+    """`folder/` (results commit X, calibrated at Y) for each explain.csv read."""
+    parts = []
+    for folder in explain_folders(an):
+        with open(os.path.join(folder, "explain.csv"), newline="") as f:
+            rows = list(csv.DictReader(f))
+        shas = sorted({r["git_sha"][:12] for r in rows}), sorted({r["calibration_git_sha"][:12] for r in rows})
+        parts.append("`%s/` (commit %s, calibrated at %s)" % (os.path.relpath(folder, relative_to).replace(os.sep, "/"),
+                                                               ", ".join(shas[0]), ", ".join(shas[1])))
+    return ", ".join(parts)
+
+
 def gain_summary(an):
     """One line per scene for the README: the frame's perfect-skip bound and what the lookups cost
     and save; [] without explain rows."""
-    cs = cells(read_explained(an.sources))
+    cs = cells(read_explained(an))
     lines = []
     for scene, kind, tree, spaces in trees_and_spaces(cs):
         paper = paper_space(spaces)

@@ -2,7 +2,7 @@
 and commits they come from, written between the markers of a README, the rest byte for byte."""
 import os
 
-from lsb.explain import gain_summary
+from lsb.explain import explain_sources, gain_summary
 from lsb.results import view_order
 from lsb.tables import names_list
 from lsb.verdicts import future_verdicts, verdict_line, verdicts
@@ -30,14 +30,15 @@ def sources_line(an, relative_to=None):
                else "on view %s" % (views[0] if views else "-"), updates))
 
 
-GAIN = ("Where the paper's gain went (`lsbench explain`, a cost model calibrated on generated workloads; report, "
-        "\"Where the paper's gain went\"):")
+GAIN = ("Where the paper's gain went, from %s: `lsbench explain` prices each 1-thread row by its counts and unit "
+        "costs calibrated on generated workloads, none of these rows (report, \"Where the paper's gain went\"):")
 
 
 def reproduction_block(an, relative_to=None):
     gain = gain_summary(an)
+    where = explain_sources(an, relative_to if relative_to is not None else os.getcwd())
     return "\n".join([sources_line(an, relative_to), ""] + [verdict_line(v) for v in verdicts(an)]
-                     + (["", GAIN, ""] + gain if gain else [])
+                     + (["", GAIN % where, ""] + gain if gain else [])
                      + ["", FUTURE_WORK, ""] + [verdict_line(v) for v in future_verdicts(an)])
 
 

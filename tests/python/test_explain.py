@@ -40,20 +40,20 @@ class ExplainSection(unittest.TestCase):
             w = csv.DictWriter(f, COLUMNS)
             w.writeheader()
             w.writerows(rows)
-        self.an = type("An", (), {"sources": [Source(self.dir.name)]})()
+        self.an = type("An", (), {"sources": [], "explain_folders": [self.dir.name]})()
 
     def tearDown(self):
         self.dir.cleanup()
 
     def test_kinds_are_ray_weighted_and_the_bound_is_time_over_time_left(self):
-        cs = explain.cells(explain.read_explained(self.an.sources))
+        cs = explain.cells(explain.read_explained(self.an))
         tree = cs[("bunny", "ntree", "N=9,d=3", "bounce")]
         self.assertAlmostEqual(tree.ns("measured_ns"), (100 * 100 + 300 * 200) / 400)  # 175
         self.assertAlmostEqual(explain.bound(tree, "skip_bound_ns"), 175 / (175 - 20))
         self.assertAlmostEqual(explain.bound(tree, "rest_bound_ns"), 175 / (175 - 50))
 
     def test_the_paper_line_space_is_the_one_without_mode_or_share(self):
-        cs = explain.cells(explain.read_explained(self.an.sources))
+        cs = explain.cells(explain.read_explained(self.an))
         self.assertEqual(len(explain.gain_rows(cs, frame_only=True)), 1)
         rows = explain.gain_rows(cs)
         bounce = next(r for r in rows if r[1] == "bounce")
@@ -61,14 +61,20 @@ class ExplainSection(unittest.TestCase):
         self.assertEqual(bounce[-3], "%.1f" % ((100 * 100 + 300 * 200) / 400 - (100 * 90 + 300 * 180) / 400))
         self.assertEqual(bounce[-1], "%.3f" % (175 / 185))
 
+    def test_ratio_agreement_pairs_each_line_space_with_its_tree(self):
+        # bounce1: model 100/100 = 1.0 against 100/110; bounce2: 200/190 against 200/210; table: 100/85 vs 100/90.
+        self.assertEqual(explain.ratio_agreement(explain.read_explained(self.an)), (0, 3))
+
     def test_errors_per_scene(self):
-        n, median, worst, within = explain.model_errors(explain.read_explained(self.an.sources))["bunny"]
+        n, median, worst, within = explain.model_errors(explain.read_explained(self.an))[("bunny", "ntree, linespace")]
         self.assertEqual(n, 5)
         self.assertAlmostEqual(worst, 190 / 210 - 1)
         self.assertEqual(within, 5)
 
     def test_without_an_explain_csv_the_section_says_so(self):
         empty = type("An", (), {"sources": [Source(tempfile.gettempdir() + "/no-such-folder")]})()
+        self.assertEqual(explain.read_explained(type("An", (), {"sources": [Source(self.dir.name)]})()),
+                         explain.read_explained(self.an), "a source folder's own explain.csv is read too")
         self.assertIn("No `explain.csv`", "".join(explain.explain_section(empty, None)))
         self.assertEqual(explain.gain_summary(empty), [])
         self.assertEqual(len(explain.gain_summary(self.an)), 1)
