@@ -244,10 +244,10 @@ def gain_summary(an):
         if kind != "frame" or not paper:
             continue
         walk_saved = tree.share(WALK) - paper.share(WALK)
-        lines.append("- %s: a free and perfect node skip would make the N-tree at most %s× faster (%s× skipping "
+        lines.append("- %s (N-tree %s): a free and perfect node skip would make the N-tree at most %s× faster (%s× skipping "
                      "the rest of every node too); the paper's lookups cost %s ns per ray and save %s ns of "
                      "walking; measured T_ntree/T_LS %s, modelled %s."
-                     % (scene, fmt(bound(tree, "skip_bound_ns"), 3), fmt(bound(tree, "rest_bound_ns"), 3),
+                     % (scene, tree.params, fmt(bound(tree, "skip_bound_ns"), 3), fmt(bound(tree, "rest_bound_ns"), 3),
                         fmt(paper.ns("ns_lookup"), 1), fmt(walk_saved, 1),
                         fmt(tree.ns("measured_ns") / paper.ns("measured_ns"), 3),
                         fmt(tree.ns("predicted_ns") / paper.ns("predicted_ns"), 3)))
