@@ -149,7 +149,8 @@ TEST(ExplainCommand, PricesEveryOneThreadRowAsCountsTimesUnitCosts) {
         double sum = 0;
         for (const char* p : kPartNames) sum += std::stod(x.at(std::string("ns_") + p));
         EXPECT_NEAR(sum, expected, 1e-4 * expected);
-        EXPECT_NEAR(std::stod(x.at("measured_ns")), 1000.0 / std::stod(row.at("mrays_per_s_median")), 1e-3);
+        const double measured = 1000.0 / std::stod(row.at("mrays_per_s_median"));  // 6 significant digits each way
+        EXPECT_NEAR(std::stod(x.at("measured_ns")), measured, 1e-5 * measured);
         EXPECT_FALSE(x.at("skip_bound_ns").empty());
     }
     EXPECT_THROW(run_explain({(dir / "cal.csv").string(), e.calibration, ""}), InputError) << "not a comparison CSV";
