@@ -1,5 +1,7 @@
 #include "harness/batch_set.h"
 
+#include <cstring>
+
 #include <fmt/format.h>
 
 #include <filesystem>
@@ -62,6 +64,26 @@ void put_in_order(LoadedBatch& batch, RayOrder order, const Aabb& bounds) {
         batch.traceable = select_traceable(batch.batch.rays);
     }
     batch.order = order;
+}
+
+/// How many rays `got` answers differently from `want`: another primitive or other t bits
+/// (closest hit), another flag (any hit).
+std::uint64_t answer_differences(const Accel& want, const Accel& got, const LoadedBatch& b, int threads) {
+    std::uint64_t n = 0;
+    const Coherence coherence = coherence_of(b.batch.kind);
+    if (is_any_hit(b.batch.kind)) {
+        std::vector<std::uint8_t> x, y;
+        trace_occluded(want, b.traceable, threads, x, nullptr, coherence);
+        trace_occluded(got, b.traceable, threads, y, nullptr, coherence);
+        for (std::size_t i = 0; i < x.size(); ++i) n += x[i] != y[i];
+        return n;
+    }
+    std::vector<Hit> x, y;
+    trace_closest(want, b.traceable, threads, x, nullptr, coherence);
+    trace_closest(got, b.traceable, threads, y, nullptr, coherence);
+    for (std::size_t i = 0; i < x.size(); ++i)
+        n += x[i].prim != y[i].prim || std::memcmp(&x[i].t, &y[i].t, sizeof(float)) != 0;
+    return n;
 }
 
 }  // namespace lsb

@@ -31,6 +31,10 @@ LoadedBatch loaded_batch(RayBatch batch);
 std::vector<LoadedBatch> load_batches(const std::string& dir, const std::vector<BatchKind>& kinds,
                                       std::uint64_t scene_hash);
 
+/// How many rays of `b` accel `got` answers differently from `want`, bit for bit: another
+/// primitive or other t bits (closest hit), another flag (any hit).
+std::uint64_t answer_differences(const Accel& want, const Accel& got, const LoadedBatch& b, int threads);
+
 /// Puts the traceable rays of `batch` in `order` (sorted: by octant and origin over `bounds`,
 /// the scene's), the same for every structure that traces it.
 void put_in_order(LoadedBatch& batch, RayOrder order, const Aabb& bounds);

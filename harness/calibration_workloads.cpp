@@ -6,19 +6,15 @@
 #include <tuple>
 #include <utility>
 
+#include "core/splitmix.h"
+
 namespace lsb {
 namespace {
 
-/// splitmix64: the same numbers on every platform (std:: distributions are not).
-class Random {
+/// Uniform floats, points and directions from splitmix64 (core/splitmix.h).
+class Random : public SplitMix64 {
 public:
-    explicit Random(std::uint64_t seed) : state_(seed) {}
-    std::uint64_t next() {
-        std::uint64_t z = (state_ += 0x9e3779b97f4a7c15ull);
-        z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ull;
-        z = (z ^ (z >> 27)) * 0x94d049bb133111ebull;
-        return z ^ (z >> 31);
-    }
+    using SplitMix64::SplitMix64;
     float uniform(float lo = 0.0f, float hi = 1.0f) { return lo + (hi - lo) * float(next() >> 40) * 0x1p-24f; }
     Vec3 point(float lo, float hi) { return {uniform(lo, hi), uniform(lo, hi), uniform(lo, hi)}; }
     Vec3 direction() {
@@ -28,9 +24,6 @@ public:
             if (l > 1e-4f && l <= 1.0f) return d * (1.0f / std::sqrt(l));
         }
     }
-
-private:
-    std::uint64_t state_;
 };
 
 void add_triangle(Scene& s, Vec3 a, Vec3 b, Vec3 c) {

@@ -34,15 +34,11 @@ struct ReadyWorkload {
 void check_against_bruteforce(const Scene& scene, const ReadyWorkload& r) {
     auto truth = make_accel(parse_accel_spec("bruteforce"));
     truth->build(scene, {});
-    const std::span<const Ray> rays(r.batch.traceable.rays.data(), std::min<std::size_t>(512, r.batch.traceable.rays.size()));
-    std::vector<Hit> a(rays.size()), b(rays.size());
-    std::vector<std::uint8_t> oa(rays.size()), ob(rays.size());
-    if (r.workload->any_hit) truth->occluded(rays, oa, nullptr), r.accel->occluded(rays, ob, nullptr);
-    else truth->intersect(rays, a, nullptr), r.accel->intersect(rays, b, nullptr);
-    for (std::size_t i = 0; i < rays.size(); ++i)
-        if (a[i].prim != b[i].prim || !(a[i].t == b[i].t || (std::isinf(a[i].t) && std::isinf(b[i].t))) || oa[i] != ob[i])
-            throw std::runtime_error("calibration workload '" + r.workload->name + "': ray " + std::to_string(i) +
-                                     " differs from the brute force");
+    RayBatch first = r.batch.batch;
+    first.rays.resize(std::min<std::size_t>(512, first.rays.size()));
+    if (const std::uint64_t n = answer_differences(*truth, *r.accel, loaded_batch(std::move(first)), 1))
+        throw std::runtime_error("calibration workload '" + r.workload->name + "': " + std::to_string(n) +
+                                 " rays differ from the brute force");
 }
 
 std::vector<ReadyWorkload> prepare(const std::vector<Scene>& scenes, const std::vector<CalibrationWorkload>& workloads) {

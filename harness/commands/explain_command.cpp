@@ -3,6 +3,7 @@
 // bound of a free and perfect skip for every N-tree and grid row; and for every line space
 // its ratio over its N-tree, predicted and measured. The calibration never saw these rows.
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 
 #include <cmath>
 #include <fstream>
@@ -138,9 +139,7 @@ void write_csv(const std::string& path, const std::vector<Explained>& rows, cons
     for (const char* p : kPartNames) header.push_back(std::string("ns_") + p);
     for (const char* c : {"skip_bound_ns", "rest_bound_ns", "git_sha", "calibration_git_sha", "cpu", "calibration_cpu"})
         header.push_back(c);
-    std::string head;
-    for (const std::string& h : header) head += (head.empty() ? "" : ",") + h;
-    CsvAppender out(path, head);
+    CsvAppender out(path, fmt::format("{}", fmt::join(header, ",")));
     for (const Explained& e : rows) {
         std::vector<std::string> f;
         for (const char* c : {"scene", "structure", "params", "batch", "view", "rays"}) f.push_back(csv_quote(e.row.at(c)));
@@ -150,9 +149,7 @@ void write_csv(const std::string& path, const std::vector<Explained>& rows, cons
         f.push_back(e.skip_bound ? fmt::format("{:.6g}", *e.skip_bound) : "");
         f.push_back(e.rest_bound ? fmt::format("{:.6g}", *e.rest_bound) : "");
         for (const std::string& s : {e.row.at("git_sha"), cal.git_sha, e.row.at("cpu"), cal.cpu}) f.push_back(csv_quote(s));
-        std::string line;
-        for (const std::string& s : f) line += (line.empty() ? "" : ",") + s;
-        out.append({line});
+        out.append(f);
     }
 }
 

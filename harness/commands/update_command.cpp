@@ -29,26 +29,6 @@ double seconds_since(std::chrono::steady_clock::time_point start) {
     return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 }
 
-/// How many rays `got` answers differently from `want`: another primitive or other t bits
-/// (closest hit), another flag (any hit).
-std::uint64_t differences(const Accel& want, const Accel& got, const LoadedBatch& b, int threads) {
-    std::uint64_t n = 0;
-    const Coherence coherence = coherence_of(b.batch.kind);
-    if (is_any_hit(b.batch.kind)) {
-        std::vector<std::uint8_t> x, y;
-        trace_occluded(want, b.traceable, threads, x, nullptr, coherence);
-        trace_occluded(got, b.traceable, threads, y, nullptr, coherence);
-        for (std::size_t i = 0; i < x.size(); ++i) n += x[i] != y[i];
-        return n;
-    }
-    std::vector<Hit> x, y;
-    trace_closest(want, b.traceable, threads, x, nullptr, coherence);
-    trace_closest(got, b.traceable, threads, y, nullptr, coherence);
-    for (std::size_t i = 0; i < x.size(); ++i)
-        n += x[i].prim != y[i].prim || std::memcmp(&x[i].t, &y[i].t, sizeof(float)) != 0;
-    return n;
-}
-
 bool is_in_house(const AccelSpec& spec) { return spec.name != "embree"; }
 
 /// The arguments, checked before any work starts.
@@ -191,7 +171,7 @@ private:
             const Tally t = verify_batch(scene_, rule, b.batch, b.traceable, *u.accel, *reference.embree.accel,
                                          reference.answers[k], o_.threads, counters, u.spec.canonical());
             *r.mismatches += t.mismatches, *r.ties += t.ties;
-            *r.rebuild_differences += differences(rebuilt, *u.accel, b, o_.threads);
+            *r.rebuild_differences += answer_differences(rebuilt, *u.accel, b, o_.threads);
             r.rays += b.batch.rays.size();
         }
     }
