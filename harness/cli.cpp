@@ -60,6 +60,9 @@ void add_bench(CLI::App& app, lsb::BenchOptions& o) {
                   "ray order traced: recorded, or sorted (per batch by direction octant, then by the Morton code of "
                   "the origin; the same for every structure)")
         ->capture_default_str();
+    c->add_flag("--cold", o.cold,
+                "time cold caches: before every chunk of 256 rays write a buffer of twice the last-level cache "
+                "(at least 64 MiB), time only the chunks, count misses on emptied caches; needs --threads 1");
     c->add_option("--csv", o.csv, "append comparison rows to this CSV file");
     c->add_option("--json", o.json, "also write Google Benchmark's JSON here");
     c->add_option("--threads", o.threads, "threads (0: all)")->capture_default_str();

@@ -48,6 +48,7 @@ struct ResultRow {
         exact_tests_per_ray, sphere_blocks_per_ray, sphere_exact_tests_per_ray, cache_lines_per_ray, misses_32k_per_ray, misses_512k_per_ray, misses_16m_per_ray, skippable_cells_per_ray,
         skippable_walks_per_ray, tail_cells_per_ray;
     std::vector<double> node_entries_per_ray;  ///< by depth, root first, up to the deepest entered
+    std::string cache = "warm";  ///< the cache state timed and counted: warm or cold (cache_state.h)
 };
 
 /// Column names, in order.

@@ -16,7 +16,7 @@ namespace lsb {
 namespace {
 
 const std::vector<std::string> kRequired = {"scene", "accel", "batches", "res", "bounces", "view"};
-const std::vector<std::string> kOptional = {"lights", "memory_budget", "threads"};
+const std::vector<std::string> kOptional = {"lights", "memory_budget", "threads", "cache"};
 
 std::string trim(const std::string& s) {
     const auto b = s.find_first_not_of(" \t\r");
@@ -145,6 +145,15 @@ PlanRow plan_row(const PlanReader& reader, const PlanColumns& column, const std:
     row.memory_budget_bytes = reader.bytes(field("memory_budget"));
     if (column.count("threads") && !field("threads").empty())
         row.threads = reader.integer("threads", field("threads"), 1, 1024);
+    if (!field("cache").empty()) {
+        try {
+            row.cache = parse_cache_state(field("cache"));
+        } catch (const InputError& e) {
+            reader.fail(e.what());
+        }
+    }
+    if (row.cache == CacheState::cold && row.threads > 1)
+        reader.fail(fmt::format("cache cold times one thread; the row asks for threads {}", row.threads));
     row.batches = parse_batches(reader, field("batches"), row.bounces);
     return row;
 }
@@ -153,16 +162,16 @@ PlanRow plan_row(const PlanReader& reader, const PlanColumns& column, const std:
 /// batch, view, threads); `first_line` remembers the line of every key so far.
 void check_new_keys(const PlanReader& reader, const PlanRow& row, std::map<std::string, int>& first_line) {
     for (BatchKind kind : row.batches) {
-        const std::string key = fmt::format("{} {} {} {} {}", row.scene, row.accel.canonical(), batch_name(kind),
-                                            row.view, row.threads);
+        const std::string key = fmt::format("{} {} {} {} {} {}", row.scene, row.accel.canonical(), batch_name(kind),
+                                            row.view, row.threads, cache_state_name(row.cache));
         const auto [it, fresh] = first_line.emplace(key, row.line);
         if (!fresh)
-            reader.fail(fmt::format("{} {} batch {} view {}{} is already on line {} (results are keyed by scene, "
-                                    "structure, batch, view and threads: use another --out for another "
+            reader.fail(fmt::format("{} {} batch {} view {}{}{} is already on line {} (results are keyed by scene, "
+                                    "structure, batch, view, threads and cache: use another --out for another "
                                     "resolution)",
                                     row.scene, row.accel.canonical(), batch_name(kind), row.view,
                                     row.threads ? fmt::format(" threads {}", row.threads) : std::string(),
-                                    it->second));
+                                    row.cache == CacheState::cold ? " cold" : "", it->second));
     }
 }
 

@@ -100,23 +100,39 @@ void build_accel(Accel& accel, const Scene& scene, const BuildOptions& options) 
     arena.execute([&] { accel.build(scene, options); });
 }
 
-TraceCounters count_trace(const Accel& accel, std::span<const Ray> rays, BatchKind kind, int threads) {
-    const Coherence coherence = coherence_of(kind);
-    // The simulated caches (core/cache_sim.h) start empty, are warmed by one pass over the batch
-    // and counted in a second: the steady state the timed pass, which traces the batch over and
-    // over after a warm-up trace, runs in. Every other counter is the same in both passes.
-    begin_counting_pass();
-    TraceCounters warm, counters;
-    for (TraceCounters* c : {&warm, &counters}) {
-        if (is_any_hit(kind)) {
-            std::vector<std::uint8_t> occluded(rays.size());
-            trace_occluded_compact(accel, rays, threads, occluded, c, coherence);
-        } else {
-            std::vector<Hit> hits(rays.size());
-            trace_closest_compact(accel, rays, threads, hits, c, coherence);
-        }
+namespace {
+void trace_counting(const Accel& accel, std::span<const Ray> rays, BatchKind kind, int threads, TraceCounters& c) {
+    if (is_any_hit(kind)) {
+        std::vector<std::uint8_t> occluded(rays.size());
+        trace_occluded_compact(accel, rays, threads, occluded, &c, coherence_of(kind));
+    } else {
+        std::vector<Hit> hits(rays.size());
+        trace_closest_compact(accel, rays, threads, hits, &c, coherence_of(kind));
+    }
+}
+}  // namespace
+
+TraceCounters count_after_warm_up(const Accel& accel, std::span<const Ray> rays, BatchKind kind, int threads,
+                                  CacheState cache) {
+    TraceCounters counters;
+    if (cache == CacheState::warm) {
+        trace_counting(accel, rays, kind, threads, counters);
+        return counters;
+    }
+    for (std::size_t b = 0; b < rays.size(); b += kChunkRays) {  // one chunk per pass, in order
+        begin_counting_pass();
+        trace_counting(accel, rays.subspan(b, std::min(kChunkRays, rays.size() - b)), kind, 1, counters);
     }
     return counters;
+}
+
+TraceCounters count_trace(const Accel& accel, std::span<const Ray> rays, BatchKind kind, int threads, CacheState cache) {
+    begin_counting_pass();
+    if (cache == CacheState::warm) {
+        TraceCounters warm_up;
+        trace_counting(accel, rays, kind, threads, warm_up);
+    }
+    return count_after_warm_up(accel, rays, kind, threads, cache);
 }
 
 }  // namespace lsb

@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "core/accel.h"
+#include "harness/cache_state.h"
 #include "rays/batch_file.h"
 
 namespace lsb {
@@ -43,9 +44,17 @@ void trace_occluded_compact(const Accel& accel, std::span<const Ray> rays, int t
                             std::span<std::uint8_t> occluded, TraceCounters* counters,
                             Coherence coherence = Coherence::incoherent);
 
-/// The counting pass: one untimed trace of the traceable `rays` of a batch of `kind`, with
-/// counters (closest hits or occlusion, as the kind asks), for the rows' cost per ray.
-TraceCounters count_trace(const Accel& accel, std::span<const Ray> rays, BatchKind kind, int threads);
+/// The counting pass: untimed traces of the traceable `rays` of a batch of `kind`, with counters
+/// (closest hits or occlusion, as the kind asks), for the rows' cost per ray. Warm: the simulated
+/// caches (core/cache_sim.h) start empty, one trace warms them, a second counts (the steady state
+/// of the timed loop). Cold: one trace, chunk after chunk on the calling thread, with the caches
+/// emptied before each chunk, as 'bench --cold' times it.
+TraceCounters count_trace(const Accel& accel, std::span<const Ray> rays, BatchKind kind, int threads,
+                          CacheState cache = CacheState::warm);
+/// The counting half of count_trace: after a trace that warmed the current counting pass's
+/// caches (warm), or on caches emptied per chunk (cold).
+TraceCounters count_after_warm_up(const Accel& accel, std::span<const Ray> rays, BatchKind kind, int threads,
+                                  CacheState cache);
 
 /// The thread count a request of `threads` means (0: all hardware threads).
 int resolve_threads(int threads);

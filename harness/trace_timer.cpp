@@ -159,8 +159,29 @@ std::string benchmark_name(const std::string& scene, const AccelSpec& spec, Batc
     return scene + "/" + spec.canonical() + "/" + batch_name(kind) + (order == RayOrder::sorted ? "/sorted" : "");
 }
 
+namespace {
+
+/// A cold trace's benchmark: a repetition is one trace of the batch, whatever the minimum time;
+/// Google Benchmark keeps the seconds spent inside the chunks (manual time), not the flushes.
+void register_cold(const std::string& name, const TimedTrace& t, std::shared_ptr<CacheEvictor> evictor,
+                   const TimingSettings& s) {
+    benchmark::RegisterBenchmark(name.c_str(), [t, evictor](benchmark::State& state) {
+        const std::vector<Ray>& rays = t.batch->traceable.rays;
+        for (auto _ : state) state.SetIterationTime(trace_cold(*t.accel, rays, t.batch->batch.kind, *evictor));
+        state.counters[kRateCounter] =
+            benchmark::Counter(double(rays.size()) * double(state.iterations()), benchmark::Counter::kIsRate);
+    })
+        ->Repetitions(s.interleave ? 1 : s.repetitions)
+        ->Iterations(1)  // one trace of the batch: 256 rays cost 5-10 ms of flushing per chunk
+        ->UseManualTime()
+        ->Unit(benchmark::kMillisecond);
+}
+
+}  // namespace
+
 struct TraceTimer::State {
     TimingSettings settings;
+    std::shared_ptr<CacheEvictor> evictor;  ///< made for the first cold trace
     std::ofstream json_file;
     std::unique_ptr<benchmark::JSONReporter> json;
     bool json_started = false;
@@ -204,6 +225,14 @@ void TraceTimer::run_rounds(const std::vector<TimedTrace>& traces, int from, int
             const std::string name = s.interleave ? fmt::format("{}/round:{}", t.name, round + 1) : t.name;
             if (!index.emplace(name, i).second) throw std::logic_error("duplicate benchmark name " + t.name);
             const int threads = t.threads.value_or(s.threads);
+            if (t.cache == CacheState::cold) {
+                if (resolve_threads(threads) != 1)
+                    throw InputError(fmt::format("{}: cold timing traces on one thread; it was asked for {} (--threads 1)",
+                                                 t.name, resolve_threads(threads)));
+                if (!state_->evictor) state_->evictor = std::make_shared<CacheEvictor>();
+                register_cold(name, t, state_->evictor, s);
+                continue;
+            }
             benchmark::RegisterBenchmark(name.c_str(), [t, threads, warm = rates.warmed[i]](benchmark::State& state) {
                 const std::vector<Ray>& rays = t.batch->traceable.rays;
                 const bool any_hit = is_any_hit(t.batch->batch.kind);

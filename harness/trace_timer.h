@@ -8,6 +8,7 @@
 
 #include "core/accel.h"
 #include "harness/batch_set.h"
+#include "harness/cache_state.h"
 #include "harness/registry.h"
 
 namespace lsb {
@@ -56,6 +57,9 @@ struct TimedTrace {
     /// until_ci and ci_halfwidth pair a frame only with the frames of the same compare key
     /// (e.g. the parameters, to pair a line space with its N-tree); empty keys pair with all.
     std::string compare_key;
+    /// Cold: chunk by chunk on one thread, the caches flushed before each chunk, only the chunks
+    /// timed (cache_state.h); `threads` must resolve to 1.
+    CacheState cache = CacheState::warm;
 };
 /// scene/structure/batch, and "/sorted" for a batch traced in sorted order.
 std::string benchmark_name(const std::string& scene, const AccelSpec& spec, BatchKind kind,

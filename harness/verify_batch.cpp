@@ -2,6 +2,7 @@
 
 #include <fmt/format.h>
 
+#include "core/cache_sim.h"
 #include "core/error.h"
 
 namespace lsb {
@@ -84,11 +85,17 @@ void check_answerable(const Accel& accel, const std::string& who, BatchKind kind
 
 Tally verify_batch(const Scene& scene, const ExactnessRule& rule, const RayBatch& batch, const TraceableRays& rays,
                    const Accel& accel, const Accel& reference, const ReferenceAnswers& answers, int threads,
-                   TraceCounters& counters, const std::string& who) {
+                   TraceCounters& counters, const std::string& who, CacheState cache) {
     check_answerable(accel, who, batch.kind);
+    // The verifying trace is the counting pass's warm-up (trace.h, count_trace); a second
+    // trace counts, so that verified rows count what 'bench' rows count.
+    begin_counting_pass();
+    TraceCounters warm_up;
+    const auto counted = [&] { counters += count_after_warm_up(accel, rays.rays, batch.kind, threads, cache); };
     if (accel.approximate()) {
         std::vector<std::uint8_t> occluded;
-        trace_occluded(accel, rays, threads, occluded, &counters, coherence_of(batch.kind));
+        trace_occluded(accel, rays, threads, occluded, &warm_up, coherence_of(batch.kind));
+        counted();
         Tally tally;
         tally.approximate = true;
         for (std::size_t i = 0; i < occluded.size(); ++i) {
@@ -99,11 +106,13 @@ Tally verify_batch(const Scene& scene, const ExactnessRule& rule, const RayBatch
     }
     if (is_any_hit(batch.kind)) {
         std::vector<std::uint8_t> occluded;
-        trace_occluded(accel, rays, threads, occluded, &counters, coherence_of(batch.kind));
+        trace_occluded(accel, rays, threads, occluded, &warm_up, coherence_of(batch.kind));
+        counted();
         return compare_occluded_batch(scene, rule, batch, occluded, answers.occluded, accel, reference, who);
     }
     std::vector<Hit> hits;
-    trace_closest(accel, rays, threads, hits, &counters, coherence_of(batch.kind));
+    trace_closest(accel, rays, threads, hits, &warm_up, coherence_of(batch.kind));
+    counted();
     return compare_closest_batch(scene, rule, batch, hits, answers.hits, who);
 }
 

@@ -38,10 +38,11 @@ struct ReferenceAnswers {
 ReferenceAnswers trace_reference(const Accel& reference, const RayBatch& batch, const TraceableRays& rays,
                                  int threads);
 
-/// Traces `accel` over the batch, summing into `counters` (this is the counting pass), and
-/// compares every ray with the reference. The first few mismatches go to stderr, naming `who`.
+/// Traces `accel` over the batch and compares every ray with the reference; the first few
+/// mismatches go to stderr, naming `who`. The counting pass (count_trace, in `cache` state) sums
+/// into `counters`, with the verifying trace as its warm-up.
 Tally verify_batch(const Scene& scene, const ExactnessRule& rule, const RayBatch& batch, const TraceableRays& rays,
                    const Accel& accel, const Accel& reference, const ReferenceAnswers& answers, int threads,
-                   TraceCounters& counters, const std::string& who);
+                   TraceCounters& counters, const std::string& who, CacheState cache = CacheState::warm);
 
 }  // namespace lsb

@@ -90,6 +90,57 @@ TEST_F(BenchCommand, WritesOneRowPerStructureAndBatchWithTheContractsColumns) {
     EXPECT_EQ(text.find_last_not_of(" \n"), text.rfind('}'));  // closed once, after the last run
 }
 
+TEST_F(BenchCommand, ColdRowsTimeOneThreadAndCountMissesOnEmptiedCaches) {
+    lsb::BenchOptions o = options();
+    o.accels = {"ntree:N=4,d=2"};
+    o.threads = 2;
+    o.cold = true;
+    EXPECT_THROW(lsb::run_bench(o), lsb::InputError) << "a cold trace flushes and times on one thread";
+    EXPECT_FALSE(fs::exists(o.csv));
+    o.threads = 1;
+    o.repetitions = 1;
+    ASSERT_EQ(lsb::run_bench(o), 0);
+    o.cold = false;
+    ASSERT_EQ(lsb::run_bench(o), 0);
+    const std::vector<CsvRow> rows = read_rows(o.csv);
+    ASSERT_EQ(rows.size(), 2u * 3u);
+    for (std::size_t i = 0; i < 3; ++i) {
+        const CsvRow& cold = rows[i];
+        const CsvRow& warm = rows[i + 3];
+        EXPECT_EQ(cold.at("cache"), "cold");
+        EXPECT_EQ(warm.at("cache"), "warm");
+        EXPECT_GT(std::stod(cold.at("mrays_per_s")), 0.0);
+        EXPECT_EQ(cold.at("exact_tests_per_ray"), warm.at("exact_tests_per_ray")) << "the same walks";
+        // The whole structure fits the simulated 16 MiB cache: warm misses nothing there.
+        EXPECT_EQ(std::stod(warm.at("misses_16m_per_ray")), 0.0) << warm.at("batch");
+        EXPECT_GT(std::stod(cold.at("misses_16m_per_ray")), 0.0) << cold.at("batch");
+    }
+}
+
+TEST_F(BenchCommand, VerifiedRowsCountWhatBenchRowsCount) {
+    // verify's trace is the counting pass's warm-up, so its misses are those of the steady
+    // state: none of 16 MiB, for a structure this small, on the first batch as on the others. (The two
+    // builds may land differently modulo 64 bytes, so lines are not compared.)
+    lsb::BenchOptions o = options();
+    o.accels = {"ntree:N=4,d=2"};
+    o.threads = 1;
+    o.repetitions = 1;
+    ASSERT_EQ(lsb::run_bench(o), 0);
+    lsb::VerifyOptions v;
+    v.scene = kScene;
+    v.rays = o.rays;
+    v.accels = o.accels;
+    v.threads = 1;
+    v.csv = (dir_ / "verify.csv").string();
+    ASSERT_EQ(lsb::run_verify(v), 0);
+    const std::vector<CsvRow> bench = read_rows(o.csv), verified = read_rows(v.csv);
+    ASSERT_EQ(bench.size(), verified.size());
+    for (std::size_t i = 0; i < bench.size(); ++i)
+        EXPECT_EQ(bench[i].at("exact_tests_per_ray"), verified[i].at("exact_tests_per_ray"));
+    for (std::size_t i = 0; i < bench.size(); ++i)
+        EXPECT_EQ(std::stod(verified[i].at("misses_16m_per_ray")), 0.0) << verified[i].at("batch");
+}
+
 TEST_F(BenchCommand, BadStructureIsRefusedBeforeAnyWork) {
     lsb::BenchOptions o = options();
     o.accels = {"embree", "linespace:N=99"};

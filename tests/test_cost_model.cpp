@@ -152,6 +152,18 @@ TEST(ExplainCommand, PricesEveryOneThreadRowAsCountsTimesUnitCosts) {
         const double measured = 1000.0 / std::stod(row.at("mrays_per_s_median"));  // 6 significant digits each way
         EXPECT_NEAR(std::stod(x.at("measured_ns")), measured, 1e-5 * measured);
         EXPECT_FALSE(x.at("skip_bound_ns").empty());
+        EXPECT_EQ(x.at("cache"), "warm");
+    }
+    // Cold rows of the same structures are rows of their own, priced with their cold misses.
+    b.cold = true, b.accels = {"ntree:N=4,d=2"};
+    ASSERT_EQ(run_bench(b), 0);
+    const std::string cold_csv = (dir / "explain-cold.csv").string();
+    ASSERT_EQ(run_explain({b.csv, e.calibration, cold_csv}), 0);
+    const std::vector<CsvRow> with_cold = read_rows(cold_csv, explain_header);
+    ASSERT_EQ(with_cold.size(), 9u);
+    for (std::size_t i = 6; i < 9; ++i) {
+        EXPECT_EQ(with_cold[i].at("cache"), "cold");
+        EXPECT_GT(std::stod(with_cold[i].at("ns_miss_16m")), std::stod(with_cold[i - 6].at("ns_miss_16m")));
     }
     EXPECT_THROW(run_explain({(dir / "cal.csv").string(), e.calibration, ""}), InputError) << "not a comparison CSV";
     const lsb::testing::CliResult missing = lsb::testing::lsbench("explain --results " + b.csv + " --calibration /nonexistent");

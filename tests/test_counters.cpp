@@ -216,6 +216,28 @@ TEST(Counters, ABlocksLinesMissOnceAndARereadHits) {
     EXPECT_EQ(two.cache_lines, 2 * one.cache_lines);
 }
 
+TEST(Counters, ColdCountingEmptiesTheCachesBeforeEveryChunk) {
+    // The same ray over three chunks: cold, each chunk misses what one ray alone misses; warm,
+    // the steady state misses nothing. Every other counter is the same.
+    const Scene s = corners();
+    const auto tree = ntree(s, 4, 1, 8);
+    const Ray ray = up_at(0.1f);
+    std::vector<Hit> hit(1);
+    TraceCounters one;
+    begin_counting_pass();
+    tree->intersect(std::span(&ray, 1), hit, &one);
+    ASSERT_GT(one.misses_16m, 0u);
+    const std::vector<Ray> rays(2 * kChunkRays + 1, ray);
+    const TraceCounters cold = count_trace(*tree, rays, BatchKind::primary, 1, CacheState::cold);
+    const TraceCounters warm = count_trace(*tree, rays, BatchKind::primary, 1);
+    EXPECT_EQ(cold.misses_32k, 3 * one.misses_32k);
+    EXPECT_EQ(cold.misses_16m, 3 * one.misses_16m);
+    EXPECT_EQ(warm.misses_16m, 0u);
+    EXPECT_EQ(cold.cache_lines, warm.cache_lines);
+    EXPECT_EQ(cold.leaf_visits, warm.leaf_visits);
+    EXPECT_EQ(cold.node_visits, warm.node_visits);
+}
+
 TEST(Counters, TheCountingPassCountsMissesInSteadyState) {
     // A batch that fits in 32 KiB misses nothing once the simulated caches have seen it: the
     // timed pass traces it over and over, so cold misses are not what it pays.

@@ -93,6 +93,23 @@ TEST(SweepPlan, OptionalThreadsColumnKeysRowsByThreadCount) {
     EXPECT_NE(repeated.find("threads 2 is already on line 2"), std::string::npos) << repeated;
 }
 
+TEST(SweepPlan, OptionalCacheColumnKeysRowsByCacheState) {
+    const std::string header = "scene,accel,batches,res,bounces,view,threads,cache\n";
+    const auto rows = parse(header + "bunny,embree,all,64,1,0,1,cold\nbunny,embree,all,64,1,0,1,warm\n"
+                                     "bunny,grid,all,64,1,0,1,\n");
+    ASSERT_EQ(rows.size(), 3u);
+    EXPECT_EQ(rows[0].cache, lsb::CacheState::cold);
+    EXPECT_EQ(rows[1].cache, lsb::CacheState::warm) << "the same structure warm is another row";
+    EXPECT_EQ(rows[2].cache, lsb::CacheState::warm) << "empty: warm";
+    const std::string bad = parse_error(header + "bunny,embree,all,64,1,0,1,lukewarm\n");
+    EXPECT_NE(bad.find("line 2"), std::string::npos) << bad;
+    EXPECT_NE(bad.find("neither warm nor cold"), std::string::npos) << bad;
+    const std::string two = parse_error(header + "bunny,embree,all,64,1,0,2,cold\n");
+    EXPECT_NE(two.find("one thread"), std::string::npos) << two;
+    const std::string repeated = parse_error(header + "bunny,embree,all,64,1,0,1,cold\nbunny,embree,shadow,64,1,0,1,cold\n");
+    EXPECT_NE(repeated.find("cold is already on line 2"), std::string::npos) << repeated;
+}
+
 TEST(SweepPlan, MalformedPlansNameTheLine) {
     const std::string row = "bunny,embree,all,64,3,0\n";
     {
@@ -279,6 +296,39 @@ TEST_F(SweepRun, RowsRunWithTheirOwnThreadCountAndResumeByIt) {
     o.resume = true;
     EXPECT_EQ(lsb::run_sweep(o), 0);
     EXPECT_EQ(data_lines(dir_ / "out" / "results.csv"), rows.size()) << "both thread counts count as finished";
+}
+
+TEST_F(SweepRun, ColdAndWarmRowsOfOneStructureAreTwoRowsAndResumeByCacheState) {
+    const std::string path = (dir_ / "plan.csv").string();
+    const std::string rows = "\"" + scene_ + "\",\"ntree:N=4,d=2\",primary;shadow,24,2,0,1,";
+    std::ofstream(path) << "scene,accel,batches,res,bounces,view,threads,cache\n" << rows << "warm\n" << rows << "cold\n";
+    lsb::SweepOptions o;
+    o.plan = path;
+    o.out = (dir_ / "out").string();
+    o.threads = 2;  // the rows' own threads column wins
+    o.repetitions = 1;
+    o.min_time_s = 0.01;
+    ASSERT_EQ(lsb::run_sweep(o), 0);
+    const std::vector<CsvRow> out = read_rows(dir_ / "out" / "results.csv");
+    ASSERT_EQ(out.size(), 4u);
+    EXPECT_EQ(out[0].at("cache"), "warm");
+    EXPECT_EQ(out[2].at("cache"), "cold");
+    EXPECT_EQ(out[2].at("mismatches"), "0");
+    EXPECT_FALSE(out[2].at("mrays_per_s").empty());
+    EXPECT_EQ(out[0].at("exact_tests_per_ray"), out[2].at("exact_tests_per_ray")) << "the same walks";
+    // Lines depend on where each row's build landed modulo 64 bytes: near, not equal.
+    EXPECT_NEAR(std::stod(out[0].at("cache_lines_per_ray")), std::stod(out[2].at("cache_lines_per_ray")),
+                0.05 * std::stod(out[0].at("cache_lines_per_ray")));
+    EXPECT_LT(std::stod(out[0].at("misses_16m_per_ray")), std::stod(out[2].at("misses_16m_per_ray")));
+    o.resume = true;
+    ASSERT_EQ(lsb::run_sweep(o), 0);
+    EXPECT_EQ(data_lines(dir_ / "out" / "results.csv"), 4u) << "both states were done";
+    // Cold on two threads is refused before any work.
+    std::ofstream(path) << "scene,accel,batches,res,bounces,view,cache\n" << "\"" + scene_ + "\",embree,primary,24,2,0,cold\n";
+    o.out = (dir_ / "out2").string();
+    o.resume = false;
+    EXPECT_THROW(lsb::run_sweep(o), lsb::InputError);
+    EXPECT_FALSE(fs::exists(dir_ / "out2" / "results.csv"));
 }
 
 TEST_F(SweepRun, UntilCiAddsRoundsUntilEveryPairedFrameIntervalDecides) {

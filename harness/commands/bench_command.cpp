@@ -22,12 +22,13 @@ namespace {
 /// measures the peak RSS: one row per batch, without verification (mismatches, ties empty).
 std::vector<ResultRow> bench_structure(const Scene& scene, const BuiltAccel& built,
                                        const std::vector<const LoadedBatch*>& batches, TraceTimer& timer,
-                                       int threads, const RunContext& context) {
+                                       int threads, CacheState cache, const RunContext& context) {
     for (const LoadedBatch* b : batches) check_answerable(*built.accel, built.spec.canonical(), b->batch.kind);
     std::vector<TimedTrace> traces;
     for (const LoadedBatch* b : batches)
-        traces.push_back(
-            {benchmark_name(scene.name, built.spec, b->batch.kind, b->order), built.accel.get(), b, threads, -1, {}});
+        traces.push_back({benchmark_name(scene.name, built.spec, b->batch.kind, b->order) +
+                              (cache == CacheState::cold ? "/cold" : ""),
+                          built.accel.get(), b, threads, -1, {}, cache});
     const std::vector<std::optional<Throughput>> times = timer.time(traces);
     const CounterSupport support = built.accel->counter_support();
     std::vector<ResultRow> rows;
@@ -35,8 +36,9 @@ std::vector<ResultRow> bench_structure(const Scene& scene, const BuiltAccel& bui
         const LoadedBatch& b = *batches[i];
         ResultRow row = batch_row(scene, built, b, threads, context);
         set_throughput(row, times[i]);
-        set_counters(row, support, count_trace(*built.accel, b.traceable.rays, b.batch.kind, threads),
+        set_counters(row, support, count_trace(*built.accel, b.traceable.rays, b.batch.kind, threads, cache),
                      b.traceable.rays.size());
+        row.cache = cache_state_name(cache);
         row.peak_rss_bytes = double(peak_rss_bytes());
         row.mismatches.reset();  // bench does not verify; 'lsbench verify' and 'sweep' do
         row.ties.reset();
@@ -55,6 +57,9 @@ int run_bench(const BenchOptions& o) {
     const RayOrder order = parse_ray_order(o.order);
     const TimingSettings settings{o.threads, o.repetitions, o.min_time_s};
     check_timing_settings(settings);
+    const CacheState cache = o.cold ? CacheState::cold : CacheState::warm;
+    if (o.cold && resolve_threads(o.threads) != 1)
+        throw InputError(fmt::format("--cold times one thread; add --threads 1 (asked for {})", resolve_threads(o.threads)));
     const std::vector<BatchKind> kinds = select_batches(o.rays, o.batches);
     std::unique_ptr<ResultsCsvWriter> csv;
     if (!o.csv.empty()) csv = std::make_unique<ResultsCsvWriter>(o.csv);
@@ -75,13 +80,14 @@ int run_bench(const BenchOptions& o) {
         const BuiltAccel built = build_structure(spec, scene, options);
         fmt::print(stderr, "built {} in {:.3f} s, {}\n", spec.canonical(), built.build_s,
                    format_bytes(built.accel->memory().total()));
-        for (ResultRow& row : bench_structure(scene, built, batch_ptrs, timer, o.threads, context)) {
+        for (ResultRow& row : bench_structure(scene, built, batch_ptrs, timer, o.threads, cache, context)) {
             if (csv) csv->write(row);
             rows.push_back(std::move(row));
         }
     }
-    fmt::print("bench {}: {} primitives, {} threads, {} repetitions of at least {} s, {} order\n", scene.name,
-               scene.prim_count(), resolve_threads(o.threads), o.repetitions, o.min_time_s, ray_order_name(order));
+    fmt::print("bench {}: {} primitives, {} threads, {} repetitions of at least {} s, {} order, {} caches\n",
+               scene.name, scene.prim_count(), resolve_threads(o.threads), o.repetitions, o.min_time_s,
+               ray_order_name(order), cache_state_name(cache));
     print_bench_table(stdout, rows);
     return 0;
 }

@@ -44,6 +44,7 @@ struct BenchOptions {
     std::vector<std::string> accels;
     std::vector<std::string> batches;
     std::string order = "recorded";  ///< recorded or sorted (harness/ray_order.h)
+    bool cold = false;               ///< flush the caches before every chunk (harness/cache_state.h)
     int threads = 0;
     int repetitions = 3;
     double min_time_s = 0.5;

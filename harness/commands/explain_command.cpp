@@ -92,8 +92,17 @@ std::string tree_params(const std::string& params) {
     return out;
 }
 
+/// A row's cache state; CSVs written before the cache column are warm.
+std::string cache_of(const CsvRecord& r) {
+    const auto it = r.find("cache");
+    return it == r.end() || it->second.empty() ? "warm" : it->second;
+}
+
+/// The batch as printed: "/cold" after a cold row's.
+std::string batch_label(const CsvRecord& r) { return r.at("batch") + (cache_of(r) == "cold" ? "/cold" : ""); }
+
 std::string key_of(const CsvRecord& r, const std::string& params) {
-    return r.at("scene") + "|" + params + "|" + r.at("batch") + "|" + r.at("view");
+    return r.at("scene") + "|" + params + "|" + r.at("batch") + "|" + r.at("view") + "|" + cache_of(r);
 }
 
 void print_rows(const std::vector<Explained>& rows) {
@@ -102,7 +111,7 @@ void print_rows(const std::vector<Explained>& rows) {
     fmt::print(" {:>9}\n", "skip max");
     for (const Explained& e : rows) {
         const std::string spec = e.row.at("structure") + (e.row.at("params").empty() ? "" : ":" + e.row.at("params"));
-        fmt::print("{:<12} {:<26} {:<9} {:>9.1f} {:>9.1f} {:>+6.1f}%", e.row.at("scene"), spec, e.row.at("batch"),
+        fmt::print("{:<12} {:<26} {:<9} {:>9.1f} {:>9.1f} {:>+6.1f}%", e.row.at("scene"), spec, batch_label(e.row),
                    e.measured, e.predicted, 100.0 * (e.predicted / e.measured - 1.0));
         for (double t : e.terms) fmt::print(" {:>8.1f}", t);
         fmt::print(" {:>9}\n", e.skip_bound ? fmt::format("{:.2f}x", e.measured / (e.measured - *e.skip_bound)) : "-");
@@ -129,7 +138,7 @@ void print_ratios(const std::vector<Explained>& rows) {
             if (r.low && r.high) measured = fmt::format("{:.3f} [{:.3f}, {:.3f}]", r.median, *r.low, *r.high);
         }
         const std::string bound = tree.skip_bound ? fmt::format("{:.3f}", tree.measured / (tree.measured - *tree.skip_bound)) : "-";
-        fmt::print("{:<12} {:<30} {:<9} {:>10.3f} {:>18} {:>10}\n", e.row.at("scene"), e.row.at("params"), e.row.at("batch"),
+        fmt::print("{:<12} {:<30} {:<9} {:>10.3f} {:>18} {:>10}\n", e.row.at("scene"), e.row.at("params"), batch_label(e.row),
                    tree.predicted / e.predicted, measured, bound);
     }
 }
@@ -137,7 +146,7 @@ void print_ratios(const std::vector<Explained>& rows) {
 void write_csv(const std::string& path, const std::vector<Explained>& rows, const Calibration& cal) {
     std::vector<std::string> header = {"scene", "structure", "params", "batch", "view", "rays", "measured_ns", "predicted_ns"};
     for (const char* p : kPartNames) header.push_back(std::string("ns_") + p);
-    for (const char* c : {"skip_bound_ns", "rest_bound_ns", "git_sha", "calibration_git_sha", "cpu", "calibration_cpu"})
+    for (const char* c : {"skip_bound_ns", "rest_bound_ns", "git_sha", "calibration_git_sha", "cpu", "calibration_cpu", "cache"})
         header.push_back(c);
     CsvAppender out(path, fmt::format("{}", fmt::join(header, ",")));
     for (const Explained& e : rows) {
@@ -148,7 +157,8 @@ void write_csv(const std::string& path, const std::vector<Explained>& rows, cons
         for (double t : e.terms) f.push_back(fmt::format("{:.6g}", t));
         f.push_back(e.skip_bound ? fmt::format("{:.6g}", *e.skip_bound) : "");
         f.push_back(e.rest_bound ? fmt::format("{:.6g}", *e.rest_bound) : "");
-        for (const std::string& s : {e.row.at("git_sha"), cal.git_sha, e.row.at("cpu"), cal.cpu}) f.push_back(csv_quote(s));
+        for (const std::string& s : {e.row.at("git_sha"), cal.git_sha, e.row.at("cpu"), cal.cpu, cache_of(e.row)})
+            f.push_back(csv_quote(s));
         out.append(f);
     }
 }

@@ -25,12 +25,13 @@
 namespace lsb {
 namespace {
 
-/// What identifies a row of results.csv for --resume: scene, structure, params, batch, view
-/// and the number of threads it ran with.
+/// What identifies a row of results.csv for --resume: scene, structure, params, batch, view,
+/// the number of threads it ran with and its cache state.
 using RowKey = std::string;
 RowKey row_key(const std::string& scene, const std::string& structure, const std::string& params,
-               const std::string& batch, int view, int threads) {
-    return fmt::format("{}\x1f{}\x1f{}\x1f{}\x1f{}\x1f{}", scene, structure, params, batch, view, threads);
+               const std::string& batch, int view, int threads, const std::string& cache) {
+    return fmt::format("{}\x1f{}\x1f{}\x1f{}\x1f{}\x1f{}\x1f{}", scene, structure, params, batch, view, threads,
+                       cache);
 }
 
 /// Rows already in results.csv, with their status. A last line cut short by a kill is
@@ -64,7 +65,7 @@ std::map<RowKey, std::string> read_finished_rows(const std::string& path) {
         }
         if (f.size() != col.size()) throw InputError(fmt::format("{}: malformed row '{}'", path, line));
         done[row_key(f[col["scene"]], f[col["structure"]], f[col["params"]], f[col["batch"]],
-                     std::stoi(f[col["view"]]), std::stoi(f[col["threads"]]))] = f[col["status"]];
+                     std::stoi(f[col["view"]]), std::stoi(f[col["threads"]]), f[col["cache"]])] = f[col["status"]];
     }
     return done;
 }
@@ -208,11 +209,16 @@ private:
     void time_and_write(std::vector<Pending>& group) {
         std::vector<TimedTrace> traces;
         for (std::size_t f = 0; f < group.size(); ++f)  // a plan row's batches are one frame
-            for (const LoadedBatch* b : group[f].timed)
+            for (const LoadedBatch* b : group[f].timed) {
+                const PlanRow& row = *group[f].row;
+                const bool cold = row.cache == CacheState::cold;
+                // Cold frames pair with cold ones only (ci_pairs all: every frame of a state).
+                const std::string key = (cold ? "cold|" : "warm|") +
+                                        (o_.ci_pairs == "all" ? std::string() : "params:" + params_of(row.accel));
                 traces.push_back({benchmark_name(state_.scene->name, group[f].built->spec, b->batch.kind) +
-                                      fmt::format("/threads:{}", resolve_threads(threads(*group[f].row))),
-                                  group[f].built->accel.get(), b, threads(*group[f].row), int(f),
-                                  o_.ci_pairs == "all" ? std::string() : "params:" + params_of(group[f].row->accel)});
+                                      fmt::format("/threads:{}", resolve_threads(threads(row))) + (cold ? "/cold" : ""),
+                                  group[f].built->accel.get(), b, threads(row), int(f), key, row.cache});
+            }
         if (traces.empty()) return;
         // Unique over resumed runs too: the run's start and its count of timed groups.
         const std::string timing_group = fmt::format("{}#{}", context_.date, ++timed_groups_);
@@ -223,8 +229,8 @@ private:
                 set_throughput(r, times[k++]);
                 r.timing_group = timing_group;
                 write(r);
-                fmt::print("sweep {} {}:{} {} ({} thread{}): {} rays, {}, {}\n", r.scene, r.structure, r.params, r.batch,
-                           r.threads, r.threads == 1 ? "" : "s", r.rays,
+                fmt::print("sweep {} {}:{} {} ({} thread{}{}): {} rays, {}, {}\n", r.scene, r.structure, r.params,
+                           r.batch, r.threads, r.threads == 1 ? "" : "s", r.cache == "cold" ? ", cold" : "", r.rays,
                            r.false_occlusions ? fmt::format("{} false occlusions", *r.false_occlusions)
                                               : fmt::format("{} mismatches, {} ties", *r.mismatches, *r.ties),
                            r.mrays_per_s ? fmt::format("{:.3f} Mrays/s", *r.mrays_per_s) : "not timed");
@@ -234,7 +240,7 @@ private:
 
     RowKey key(const std::string& scene, const PlanRow& row, BatchKind kind) const {
         return row_key(scene, row.accel.name, params_of(row.accel), batch_name(kind), row.view,
-                       resolve_threads(threads(row)));
+                       resolve_threads(threads(row)), cache_state_name(row.cache));
     }
 
     /// The row's own thread count, else the sweep's. The reference (Embree) and the
@@ -300,8 +306,9 @@ private:
         const Tally tally =
             verify_batch(scene, ExactnessRule::for_scene(scene, o_.relative_tolerance), batch.batch, batch.traceable,
                          *built.accel, *reference().accel, answers->second, threads(row), counters,
-                         built.spec.canonical());
+                         built.spec.canonical(), row.cache);
         ResultRow out = batch_row(scene, built, batch, threads(row), context_);
+        out.cache = cache_state_name(row.cache);
         set_counters(out, built.accel->counter_support(), counters, batch.traceable.rays.size());
         set_tally(out, tally);
         if (tally.mismatches) {
@@ -331,6 +338,7 @@ private:
             out.context = context_;
             out.view = row.view;
             out.status = "failed";
+            out.cache = cache_state_name(row.cache);
             write(out);
             ++failed_;
         }
@@ -338,7 +346,7 @@ private:
 
     void write(const ResultRow& r) {
         csv_.write(r);
-        finished_[row_key(r.scene, r.structure, r.params, r.batch, r.view, r.threads)] = r.status;
+        finished_[row_key(r.scene, r.structure, r.params, r.batch, r.view, r.threads, r.cache)] = r.status;
         ++written_;
     }
 
@@ -363,6 +371,11 @@ int run_sweep(const SweepOptions& o) {
     std::vector<PlanRow> plan = read_plan(o.plan);
     const std::string plan_text = read_text(o.plan);
     if (!o.shard.empty()) plan = shard_of(plan, o.shard);
+    for (const PlanRow& row : plan)
+        if (row.cache == CacheState::cold && resolve_threads(row.threads ? row.threads : o.threads) != 1)
+            throw InputError(fmt::format("{} line {}: cache cold times one thread; give the row threads 1 or run the "
+                                         "sweep with --threads 1",
+                                         o.plan, row.line));
     std::error_code ec;
     std::filesystem::create_directories(o.out + "/rays", ec);
     if (ec) throw InputError(fmt::format("cannot create output folder '{}': {}", o.out, ec.message()));
