@@ -30,8 +30,20 @@ def read_explained(an):
     rows = []
     for folder in explain_folders(an):
         with open(os.path.join(folder, "explain.csv"), newline="") as f:
-            rows.extend(dict(r, folder=folder) for r in csv.DictReader(f))
+            rows.extend(with_cache(dict(r, folder=folder)) for r in csv.DictReader(f))
     return rows
+
+
+def with_cache(r):
+    """A row with its cache state (warm before the column existed); a cold row's scene reads
+    "S (cold)", so that every table keeps it apart from the warm row of the same structure."""
+    r["cache"] = r.get("cache") or "warm"
+    if r["cache"] == "cold":
+        r["scene"] += COLD
+    return r
+
+
+COLD = " (cold)"
 
 
 class Cell:
@@ -194,7 +206,34 @@ def explain_section(an, out):
            table(["scene", "line space", "lookups ns", "walk saved ns", "model T_nt/T_LS", "measured T_nt/T_LS"],
                  variant_rows(cs))]
     md += crossover(cs)
+    md += cache_section(cs)
     return md
+
+
+def cache_section(cs):
+    """Per scene and N-tree parameters timed both warm and cold: the N-tree's frame time in each
+    state, and T_ntree / T_LS of the paper's line space in each, measured and modelled."""
+    rows = []
+    for scene, kind, tree, spaces in trees_and_spaces(cs):
+        cold_key = (scene + COLD, "ntree", tree.params, kind)
+        if kind != "frame" or scene.endswith(COLD) or cold_key not in cs:
+            continue
+        cold = cs[cold_key]
+        cold_spaces = [(p, c) for (s2, st, p, k), c in cs.items()
+                       if s2 == scene + COLD and k == kind and st == "linespace" and tree_params(p) == tree.params]
+        warm_ls, cold_ls = paper_space(spaces), paper_space(cold_spaces)
+        ratio = lambda t, l, key: fmt(t.ns(key) / l.ns(key), 3) if l else "-"  # noqa: E731
+        rows.append([scene + " " + tree.params, fmt(tree.ns("measured_ns"), 0), fmt(cold.ns("measured_ns"), 0),
+                     fmt(cold.ns("measured_ns") / tree.ns("measured_ns"), 2),
+                     ratio(tree, warm_ls, "measured_ns"), ratio(cold, cold_ls, "measured_ns"),
+                     ratio(tree, warm_ls, "predicted_ns"), ratio(cold, cold_ls, "predicted_ns")])
+    if not rows:
+        return []
+    return ["Warm and cold caches (HARNESS.md, \"Cold caches\": cold rows flush the caches before every chunk of 256 "
+            "rays), per frame: the N-tree's ns per ray in each state, how much slower cold is, and the paper's line "
+            "space's T_ntree / T_LS in each, measured and modelled (median ns per ray, not paired):\n",
+            table(["scene", "ntree ns warm", "ntree ns cold", "cold / warm", "measured T_nt/T_LS warm",
+                   "measured cold", "model warm", "model cold"], rows)]
 
 
 def variant_rows(cs):

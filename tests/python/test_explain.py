@@ -83,5 +83,39 @@ class ExplainSection(unittest.TestCase):
         self.assertIn("0 of 1 (scene, parameters) reach 1.17", section)
 
 
+
+class ColdRows(unittest.TestCase):
+    """Cold rows (explain.csv's cache column) are kept apart from the warm rows of the same
+    structure, paired with cold rows only, and compared with the warm ones in a table."""
+
+    def setUp(self):
+        self.dir = tempfile.TemporaryDirectory()
+        warm = [row("ntree", "N=8,d=2", "primary", 100, 100.0, 60.0, 40.0),
+                row("linespace", "N=8,d=2", "primary", 100, 100.0, 50.0, 40.0, lookup=10.0)]
+        cold = [dict(row("ntree", "N=8,d=2", "primary", 100, 300.0, 60.0, 40.0), cache="cold"),
+                dict(row("linespace", "N=8,d=2", "primary", 100, 250.0, 50.0, 40.0, lookup=10.0), cache="cold")]
+        with open(os.path.join(self.dir.name, "explain.csv"), "w", newline="") as f:
+            w = csv.DictWriter(f, COLUMNS + ["cache"])
+            w.writeheader()
+            w.writerows([dict(r, cache="warm") for r in warm] + cold)
+        self.an = type("An", (), {"sources": [], "explain_folders": [self.dir.name]})()
+
+    def tearDown(self):
+        self.dir.cleanup()
+
+    def test_cold_rows_are_a_scene_of_their_own_and_pair_with_cold_rows(self):
+        cs = explain.cells(explain.read_explained(self.an))
+        self.assertAlmostEqual(cs[("bunny", "ntree", "N=8,d=2", "frame")].ns("measured_ns"), 100.0)
+        self.assertAlmostEqual(cs[("bunny (cold)", "ntree", "N=8,d=2", "frame")].ns("measured_ns"), 300.0)
+        self.assertEqual(explain.ratio_agreement(explain.read_explained(self.an)), (1, 2))  # warm 1.0 vs 1.0; cold 1.0 vs 1.2
+
+    def test_the_cache_table_puts_warm_beside_cold(self):
+        md = explain.cache_section(explain.cells(explain.read_explained(self.an)))
+        self.assertEqual(len(md), 2)
+        line = next(l for l in md[1].splitlines() if l.startswith("| bunny N=8,d=2"))
+        cells = [c.strip() for c in line.strip("|").split("|")]
+        self.assertEqual(cells[1:6], ["100", "300", "3.00", "1.000", "1.200"])
+
+
 if __name__ == "__main__":
     unittest.main()
