@@ -5,6 +5,7 @@
 #include <fstream>
 
 #include "core/error.h"
+#include "core/fp_state.h"
 #include "harness/trace.h"
 
 namespace lsb {
@@ -52,6 +53,7 @@ double trace_cold(const Accel& accel, std::span<const Ray> rays, BatchKind kind,
     std::vector<Hit> hits(kChunkRays);
     std::vector<std::uint8_t> occluded(kChunkRays);
     clock::duration traced{};
+    const DenormalsFlushed fp;  // as every other trace (core/fp_state.h)
     for (std::size_t b = 0; b < rays.size(); b += kChunkRays) {
         const std::size_t n = std::min(kChunkRays, rays.size() - b);
         evictor.evict();

@@ -2,6 +2,7 @@
 
 #include <fmt/format.h>
 
+#include "core/fp_state.h"
 #include "harness/trace.h"
 
 namespace lsb {
@@ -17,6 +18,11 @@ std::string cell(const std::optional<double>& v, const char* format_spec = "{:.2
 }
 
 }  // namespace
+
+std::string row_settings(const Accel& accel) {
+    const std::string settings = accel.settings();
+    return settings + (settings.empty() ? "" : ",") + fp_state_setting();
+}
 
 ResultRow batch_row(const Scene& scene, const BuiltAccel& built, const LoadedBatch& batch, int threads,
                     const RunContext& context) {
@@ -34,7 +40,7 @@ ResultRow batch_row(const Scene& scene, const BuiltAccel& built, const LoadedBat
     row.view = int(batch.batch.view);
     row.untraceable = batch.traceable.untraceable();
     row.coherence = batch.coherence;
-    row.accel_settings = built.accel->settings();
+    row.accel_settings = row_settings(*built.accel);
     row.order = ray_order_name(batch.order);
     for (const auto& [what, count] : built.accel->shape())
         row.shape += fmt::format("{}{}={}", row.shape.empty() ? "" : ";", what, count);

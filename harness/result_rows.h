@@ -13,6 +13,10 @@
 
 namespace lsb {
 
+/// A row's accel_settings: the structure's settings, then the floating-point state every trace
+/// runs in (core/fp_state.h, "fp=ftz+daz").
+std::string row_settings(const Accel& accel);
+
 /// The row fields every command fills alike for a structure and a batch (no measurement).
 ResultRow batch_row(const Scene& scene, const BuiltAccel& built, const LoadedBatch& batch, int threads,
                     const RunContext& context);

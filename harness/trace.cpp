@@ -10,6 +10,7 @@
 #include <thread>
 
 #include "core/cache_sim.h"
+#include "core/fp_state.h"
 
 namespace lsb {
 int resolve_threads(int threads) { return threads > 0 ? threads : int(std::thread::hardware_concurrency()); }
@@ -37,6 +38,7 @@ void for_each_chunk(std::size_t count, int threads, TraceCounters* counters, Bod
         tbb::parallel_for(
             tbb::blocked_range<std::size_t>(0, chunks, 1),
             [&](const tbb::blocked_range<std::size_t>& r) {
+                const DenormalsFlushed fp;  // core/fp_state.h: every structure alike
                 for (std::size_t c = r.begin(); c != r.end(); ++c) {
                     const std::size_t b = c * kChunkRays, e = std::min(count, b + kChunkRays);
                     body(b, e, counters ? &per_chunk[c] : nullptr);

@@ -187,8 +187,9 @@ TEST_F(EmbreeModesCli, VerifyBenchAndSweepRunAPacketMode) {
     for (std::size_t i = 0; i < 2; ++i) {
         const std::string& settings = rows[i].at("accel_settings");
         EXPECT_EQ(settings.rfind("isa=" + embree_isa() + ",quality=medium,flags=robust,threads=1,", 0), 0u) << settings;
+        EXPECT_EQ(settings.substr(settings.rfind(',') + 1), "fp=ftz+daz") << "every row traced with FTZ and DAZ";
     }
-    EXPECT_EQ(rows[2].at("accel_settings"), "") << "bruteforce has no settings beyond its (empty) params";
+    EXPECT_EQ(rows[2].at("accel_settings"), "fp=ftz+daz") << "bruteforce: nothing beyond its (empty) params but the FP state";
 
     const std::string plan = write_file(temp->path() / "plan.csv", "scene,accel,batches,res,bounces,view\n"
                                                                    "sphereflake:2,embree:mode=" + mode +

@@ -15,6 +15,7 @@
 #include "harness/built_accel.h"
 #include "harness/commands/commands.h"
 #include "harness/exactness.h"
+#include "harness/result_rows.h"
 #include "harness/results_csv.h"
 #include "harness/scene_motion.h"
 #include "harness/trace.h"
@@ -219,7 +220,7 @@ private:
         r.prims = scene_.prim_count();
         r.structure = b.spec.name;
         r.params = params_of(b.spec);
-        r.accel_settings = b.accel->settings();
+        r.accel_settings = row_settings(*b.accel);
         r.threads = threads_;
         r.step = step;
         r.move_fraction = o_.move_fraction;
