@@ -6,7 +6,7 @@ import os
 import statistics
 from collections import defaultdict
 
-from lsb.results import kind_of, number
+from lsb.results import COLD, kind_of, number
 from lsb.tables import fmt, table
 
 PARTS = ("ray", "cell", "incoherent_cell", "walk", "incoherent_walk", "leaf", "block", "sphere_block", "exact",
@@ -43,7 +43,6 @@ def with_cache(r):
     return r
 
 
-COLD = " (cold)"
 
 
 class Cell:

@@ -47,7 +47,13 @@ def read_rows(path, required=(), who=None):
         missing = sorted(set(required) - set(reader.fieldnames or ()))
     if missing:
         sys.exit(f"{who}: {path} lacks the columns {missing}")
+    for r in rows:  # a cold row (`cache` column) is a scene of its own: never merged with warm rows
+        if r.get("cache") == "cold":
+            r["scene"] += COLD
     return rows
+
+
+COLD = " (cold)"
 
 
 def row_key(row):

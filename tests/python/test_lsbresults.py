@@ -73,6 +73,12 @@ class ReadRows(TempDir):
         self.assertEqual(len(rows), 1)
         self.assertEqual(rows[0]["scene"], "bunny")
 
+    def test_a_cold_row_is_a_scene_of_its_own_and_keys_apart(self):
+        write_csv(self.path("results.csv"), [row(cache="warm"), row(cache="cold"), row(cache="")])
+        rows = lsbresults.read_rows(self.dir)
+        self.assertEqual([r["scene"] for r in rows], ["bunny", "bunny (cold)", "bunny"])
+        self.assertNotEqual(lsbresults.row_key(rows[0]), lsbresults.row_key(rows[1]))
+
     def test_a_missing_file_is_a_clear_exit(self):
         with self.assertRaises(SystemExit) as e:
             lsbresults.read_rows(self.path("nothing.csv"), who="test")
