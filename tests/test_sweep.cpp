@@ -316,9 +316,8 @@ TEST_F(SweepRun, ColdAndWarmRowsOfOneStructureAreTwoRowsAndResumeByCacheState) {
     EXPECT_EQ(out[2].at("mismatches"), "0");
     EXPECT_FALSE(out[2].at("mrays_per_s").empty());
     EXPECT_EQ(out[0].at("exact_tests_per_ray"), out[2].at("exact_tests_per_ray")) << "the same walks";
-    // Lines depend on where each row's build landed modulo 64 bytes: near, not equal.
-    EXPECT_NEAR(std::stod(out[0].at("cache_lines_per_ray")), std::stod(out[2].at("cache_lines_per_ray")),
-                0.05 * std::stod(out[0].at("cache_lines_per_ray")));
+    // Lines are not compared: they depend on where each row's build landed modulo 64 bytes (under
+    // ASan a whole line per ray apart on this small tree).
     EXPECT_LT(std::stod(out[0].at("misses_16m_per_ray")), std::stod(out[2].at("misses_16m_per_ray")));
     o.resume = true;
     ASSERT_EQ(lsb::run_sweep(o), 0);
