@@ -68,14 +68,23 @@ def figures(out):
     return found
 
 
+# What a figure's pixels depend on besides the data: matplotlib, its FreeType and the fonts it
+# finds (a fresh Debian machine drew one figure differently with the same matplotlib 3.6.3).
+PLOTTER = """
+import hashlib, os, matplotlib, matplotlib.ft2font, matplotlib.font_manager as fm
+fonts = sorted((os.path.basename(f.fname), os.path.getsize(f.fname)) for f in fm.fontManager.ttflist)
+print(matplotlib.__version__, "freetype", matplotlib.ft2font.__freetype_version__,
+      "fonts", hashlib.sha256(repr(fonts).encode()).hexdigest()[:12])
+"""
+
+
 def matplotlib_version():
-    """The matplotlib scripts/report plots with: this interpreter's, else /usr/bin/python3's (where
-    the report re-executes itself); None without one."""
+    """The matplotlib scripts/report plots with, with its FreeType and fonts (PLOTTER): this
+    interpreter's, else /usr/bin/python3's (where the report re-executes itself); None without one."""
     for python in (sys.executable, "/usr/bin/python3"):
         if not os.path.exists(python):
             continue
-        done = subprocess.run([python, "-c", "import matplotlib; print(matplotlib.__version__)"], capture_output=True,
-                              text=True)
+        done = subprocess.run([python, "-c", PLOTTER], capture_output=True, text=True)
         if done.returncode == 0:
             return done.stdout.strip()
     return None
