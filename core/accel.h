@@ -37,6 +37,7 @@ struct TraceCounters {
     /// What a free and perfect skip would save: the cells of walks that met no non-empty cell
     /// (and those walks), and the empty cells after a walk's last non-empty one.
     std::uint64_t skippable_cells = 0, skippable_walks = 0, tail_cells = 0;
+    std::uint64_t expansion_jumps = 0;  ///< cell expansion: jumps across an empty box (each one cell of node_visits)
     std::uint64_t node_entries[kEntryDepths] = {};  ///< walks of inner nodes begun, by depth
 
     TraceCounters& operator+=(const TraceCounters& o) {
@@ -58,6 +59,7 @@ struct TraceCounters {
         skippable_cells += o.skippable_cells;
         skippable_walks += o.skippable_walks;
         tail_cells += o.tail_cells;
+        expansion_jumps += o.expansion_jumps;
         for (int d = 0; d < kEntryDepths; ++d) node_entries[d] += o.node_entries[d];
         return *this;
     }
@@ -71,6 +73,7 @@ struct CounterSupport {
     bool linespace = false;
     bool parts = false;       ///< empty_cells .. misses_16m and node_entries
     bool skip_bound = false;  ///< skippable_cells, skippable_walks, tail_cells
+    bool expansion = false;   ///< expansion_jumps
 };
 
 /// Bytes the structure itself holds (not the scene), by part.

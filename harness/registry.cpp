@@ -54,6 +54,7 @@ NTreeAccelConfig ntree_config(const std::map<std::string, int>& p, bool with_lin
     c.max_depth = p.at("d");
     c.max_leaf_prims = std::uint32_t(p.at("leaf"));
     c.dense = p.at("dense") != 0;
+    c.expand = p.at("expand") != 0;
     c.with_linespace = with_linespace;
     if (with_linespace) {
         c.share_percent = p.at("share");
@@ -64,6 +65,10 @@ NTreeAccelConfig ntree_config(const std::map<std::string, int>& p, bool with_lin
     }
     return c;
 }
+
+const ParamDef kExpandKey = {
+    "expand", 0, 1, 0,
+    "1: cell expansion: an empty cell stores the all-empty box around it, and a walk jumps to the box's exit", false};
 
 /// Not const only so that a test build can replace a factory (replace_structure_factory).
 std::vector<StructureDef>& structures() {
@@ -90,7 +95,8 @@ std::vector<StructureDef>& structures() {
          {{"N", kNTreeMinN, kNTreeMaxN, 8, "children per axis"},
           {"d", kNTreeMinDepth, kNTreeMaxDepth, 3, "maximum depth"},
           {"leaf", 1, kMaxNTreeLeaf, int(kDefaultMaxLeafPrims), "split nodes holding more primitives", false},
-          {"dense", 0, 1, 0, "1: every inner node stores all N^3 child records, as the paper's N-tree", false}},
+          {"dense", 0, 1, 0, "1: every inner node stores all N^3 child records, as the paper's N-tree", false},
+          kExpandKey},
          "N-tree (paper 3.1)",
          [](auto& p) { return make_ntree_accel(ntree_config(p, false)); }},
         {"linespace",
@@ -112,7 +118,8 @@ std::vector<StructureDef>& structures() {
           {"approx", 0, kNTreeMaxDepth, 0,
            "mode=paper: any-hit answered from the line-space bits from this depth on, no primitive test below "
            "(approximate shadows; closest hit refused); 0 = exact",
-           false}},
+           false},
+          kExpandKey},
          "N-tree with line-space skips (paper 3.2-3.4)",
          [](auto& p) { return make_ntree_accel(ntree_config(p, true)); }},
         {"bruteforce", {}, "every primitive per ray (tests, small scenes)", [](auto&) { return make_bruteforce_accel(); }},

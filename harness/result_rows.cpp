@@ -66,6 +66,7 @@ void set_counters(ResultRow& row, const CounterSupport& support, const TraceCoun
     row.skippable_cells_per_ray = per_ray(support.skip_bound, counters.skippable_cells, traced);
     row.skippable_walks_per_ray = per_ray(support.skip_bound, counters.skippable_walks, traced);
     row.tail_cells_per_ray = per_ray(support.skip_bound, counters.tail_cells, traced);
+    row.jumps_per_ray = per_ray(support.expansion, counters.expansion_jumps, traced);
     row.node_entries_per_ray.clear();
     int deepest = -1;
     for (int d = 0; d < kEntryDepths; ++d)

@@ -49,6 +49,7 @@ struct ResultRow {
         skippable_walks_per_ray, tail_cells_per_ray;
     std::vector<double> node_entries_per_ray;  ///< by depth, root first, up to the deepest entered
     std::string cache = "warm";  ///< the cache state timed and counted: warm or cold (cache_state.h)
+    std::optional<double> jumps_per_ray;  ///< cell expansion's jumps (expand=1 only)
 };
 
 /// Column names, in order.

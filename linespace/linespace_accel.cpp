@@ -6,6 +6,7 @@
 
 #include "core/budget.h"
 #include "core/error.h"
+#include "linespace/cell_expansion.h"
 #include "linespace/linespace_builder.h"
 #include "linespace/mask_atlas.h"
 #include "linespace/ntree_builder.h"
@@ -28,12 +29,13 @@ public:
                         ",d=" + std::to_string(c.max_depth);
         if (c.max_leaf_prims != kDefaultMaxLeafPrims) s += ",leaf=" + std::to_string(c.max_leaf_prims);
         if (c.dense) s += ",dense=1";
-        if (!c.with_linespace) return s;
+        if (!c.with_linespace) return c.expand ? s + ",expand=1" : s;
         if (c.share_percent != 0) s += ",share=" + std::to_string(c.share_percent);
         if (c.mode != LineSpaceMode::kPaper) s += std::string(",mode=") + kLineSpaceModeNames[int(c.mode)];
         if (c.table_resolution != 0) s += ",M=" + std::to_string(c.table_resolution);
         if (c.counting) s += ",count=1";
         if (c.approx_depth != 0) s += ",approx=" + std::to_string(c.approx_depth);
+        if (c.expand) s += ",expand=1";
         return s;
     }
 
@@ -42,6 +44,7 @@ public:
         tree_ = {};
         line_spaces_ = {};
         table_ = {};
+        expansion_ = {};
         const NTreeAccelConfig& c = config_;
         const bool paper = c.with_linespace && c.mode == LineSpaceMode::kPaper;
         const bool table = c.with_linespace && c.mode == LineSpaceMode::kTable;
@@ -74,6 +77,7 @@ public:
                                   budget);
             table_ = build_shaft_table(tree_, m);
         }
+        if (c.expand) build_expansion(budget);
     }
 
     void intersect(std::span<const Ray> rays, std::span<Hit> hits, TraceCounters* counters) const override {
@@ -100,13 +104,18 @@ public:
         } else if (config_.with_linespace) {
             report.parts.emplace_back("shaft table (M=" + std::to_string(table_.m) + ")", table_.bytes());
         }
+        if (config_.expand) report.parts.emplace_back("cell expansion", expansion_.bytes());
         return report;
     }
 
-    CounterSupport counter_support() const override { return {true, true, config_.with_linespace, true, true}; }
+    CounterSupport counter_support() const override {
+        return {true, true, config_.with_linespace, true, true, config_.expand};
+    }
     bool approximate() const override { return config_.approx_depth > 0; }
 
-    bool updatable() const override { return config_.counting || (!config_.with_linespace && config_.dense); }
+    bool updatable() const override {
+        return !config_.expand && (config_.counting || (!config_.with_linespace && config_.dense));
+    }
     void remove(std::span<const std::uint32_t> prims) override {
         TreeUpdate u = update_target();
         remove_primitives(u, prims);
@@ -133,11 +142,23 @@ public:
 
 private:
     NTreeView view() const {
-        NTreeView v{&tree_, scene_, nullptr, nullptr, 0};
+        NTreeView v{&tree_, scene_, nullptr, nullptr, nullptr, 0};
         if (line_spaces_.stored() > 0) v.line_spaces = &line_spaces_;  // none stored: the plain walk
         if (v.line_spaces) v.approx_depth = config_.approx_depth;
         if (table_.m > 0) v.table = &table_;
+        if (config_.expand && !tree_.empty()) v.expansion = &expansion_;
         return v;
+    }
+
+    /// The expansion's boxes, charged to the budget beside everything built before them.
+    void build_expansion(std::uint64_t budget) {
+        if (tree_.empty()) return;
+        const std::uint64_t before = memory().total() - expansion_.bytes();
+        const std::uint64_t needed = cell_expansion_bytes(tree_.n, tree_.nodes.size());
+        if (budget != 0 && before + needed > budget)
+            throw over_budget(spec(), before + needed,
+                              "the rest " + format_bytes(before) + ", cell expansion " + format_bytes(needed), budget);
+        expansion_ = build_cell_expansion(tree_);
     }
 
     TreeUpdate update_target() {
@@ -155,6 +176,7 @@ private:
     NTree tree_;
     LineSpaces line_spaces_;
     ShaftTable table_;
+    CellExpansion expansion_;
     PendingMerges pending_merges_;  ///< from a remove() to the insert() after it
 };
 
@@ -176,6 +198,8 @@ std::unique_ptr<Accel> make_ntree_accel(const NTreeAccelConfig& c) {
                          " is above N=" + std::to_string(c.n) + " (patches per face side: 2..N)");
     if (c.counting && !(c.with_linespace && c.mode == LineSpaceMode::kPaper && c.share_percent == 0))
         throw InputError("structure '" + name + "': count=1 goes with mode=paper and share=0 (a line space per inner node)");
+    if (c.counting && c.expand)
+        throw InputError("structure '" + name + "': count=1 and expand=1 do not go together (the boxes are not updated)");
     if (c.counting && c.approx_depth != 0)
         throw InputError("structure '" + name + "': count=1 and approx do not go together");
     if (c.approx_depth != 0 && !(c.with_linespace && c.mode == LineSpaceMode::kPaper))

@@ -7,6 +7,7 @@
 #include <type_traits>
 
 #include "core/leaf_loop.h"
+#include "linespace/cell_expansion.h"
 #include "linespace/shaft.h"
 
 namespace lsb {
@@ -34,6 +35,7 @@ struct Walk {
     float line_in, line_out;           ///< t of the line's entry and exit
     std::uint32_t node;
     const std::uint64_t* shaft_cells;  ///< the table row of the walk's shaft; nullptr until needed
+    const ExpansionWord* expansion;    ///< the node's cell boxes (expand=1 only)
     WalkTally tally;  ///< the counting pass's (core/leaf_loop.h)
 };
 
@@ -89,6 +91,41 @@ struct Cursor {
         t_in = t_out;
         return t_out;
     }
+    /// Cell expansion: from an empty cell whose all-empty box reaches far(a) cells further
+    /// along each axis the ray moves (`word`, masked to those extents), goes to the state the
+    /// step loop reaches when it leaves the box, and returns the t of that crossing. The step
+    /// loop takes the crossings in the order of (t, axis); the box is left at the first of its
+    /// far planes' crossings in that order, and along every other axis the walk has by then
+    /// taken exactly the crossings before it (DESIGN.md, "Cell expansion").
+    template <class Frame>
+    float jump(const Walk& w, const Frame& ray, ExpansionWord word) {
+        int c[3] = {c0, c1, c2}, last[3];
+        float n[3] = {n0, n1, n2}, t_exit[3];
+        for (int a = 0; a < 3; ++a) {
+            // A parallel axis has extent 0 (masked) and t_next = inf: it is never left.
+            last[a] = c[a] + ray.step[a] * int((word >> ray.far_shift[a]) & 15u);
+            t_exit[a] = last[a] == c[a] ? n[a] : w.t_base[a] + float(ray.far_plane(a, last[a])) * w.t_delta[a];
+        }
+        const int e = t_exit[0] <= t_exit[1] ? (t_exit[0] <= t_exit[2] ? 0 : 2) : (t_exit[1] <= t_exit[2] ? 1 : 2);
+        const float t_out = t_exit[e];
+        for (int a = 0; a < 3; ++a) {
+            if (a == e) continue;
+            // The crossings of axis a before the exit: t below it, or equal on an earlier axis.
+            while (c[a] != last[a] && (n[a] < t_out || (n[a] == t_out && a < e))) {
+                c[a] += ray.step[a];
+                n[a] = w.t_base[a] + float(ray.far_plane(a, c[a])) * w.t_delta[a];
+            }
+        }
+        c[e] = last[e] + ray.step[e];
+        n[e] = w.t_base[e] + float(ray.far_plane(e, c[e])) * w.t_delta[e];
+        index += std::uint32_t((c[0] - c0) * ray.stride[0] + (c[1] - c1) * ray.stride[1] + (c[2] - c2) * ray.stride[2]);
+        next_ = c[e];
+        c0 = c[0], c1 = c[1], c2 = c[2];
+        n0 = n[0], n1 = n[1], n2 = n[2];
+        t_in = t_out;
+        return t_out;
+    }
+
     /// Whether the cell stepped into is still in the node.
     bool inside(int n) const { return std::uint32_t(next_) < std::uint32_t(n); }
 
@@ -102,6 +139,9 @@ struct RayFrame {
     int step[3];
     int far_offset[3];     ///< the far plane of child c along axis a is c + far_offset[a]
     int index_step[3];     ///< change of cell_index for a step along each axis
+    int stride[3];         ///< change of cell_index for a coordinate + 1
+    int far_shift[3];      ///< expansion_shift of the extent toward the ray's direction
+    ExpansionWord expand_mask = 0;  ///< the extents the ray can use: toward it, non-parallel axes
     bool any_parallel;     ///< a direction component is zero
     float tnear, tfar;
     float scale;  ///< |origin| + |root box|, max norm: the scale of its float errors
@@ -109,7 +149,7 @@ struct RayFrame {
     explicit RayFrame(const Ray& r, const NTree& tree)
         : org(r.org), dir(r.dir), inv_dir(1.0f / r.dir.x, 1.0f / r.dir.y, 1.0f / r.dir.z), tnear(r.tnear),
           tfar(r.tfar), scale(max_component(abs(r.org)) + tree.root_max_abs) {
-        const int stride[3] = {1, tree.n, tree.n * tree.n};
+        stride[0] = 1, stride[1] = tree.n, stride[2] = tree.n * tree.n;
         // A component below 2^-40 of the largest walks as parallel: across the root box it moves
         // the ray by less than 2^-40 of the box, far below the binning margin, while its 1/d
         // (infinite for a subnormal) would make the crossings inf - inf (DESIGN.md, "The supported range").
@@ -118,6 +158,8 @@ struct RayFrame {
             step[a] = std::fabs(r.dir[a]) <= negligible ? 0 : (r.dir[a] > 0.0f ? 1 : -1);
             far_offset[a] = step[a] > 0 ? 1 : 0;
             index_step[a] = step[a] * stride[a];
+            far_shift[a] = expansion_shift(a, step[a]);
+            if (step[a] != 0) expand_mask |= ExpansionWord(15) << far_shift[a];
         }
         any_parallel = step[0] == 0 || step[1] == 0 || step[2] == 0;
     }
@@ -134,13 +176,14 @@ struct RayFrame {
 };
 
 /// One ray's walk down the tree; `leaves` (core/leaf_loop.h) tests the leaves it reaches.
-template <Mode kMode, bool kDense, class Leaves>
+template <Mode kMode, bool kDense, bool kExpand, class Leaves>
 class Traversal {
 public:
     static constexpr bool kCount = Leaves::kCounting;
 
     Traversal(const NTreeView& view, const Ray& ray, Leaves& leaves, TraceCounters& counters)
-        : tree_(*view.tree), ls_(view.line_spaces), table_(view.table), approx_(view.approx_depth), ray_(ray, tree_),
+        : tree_(*view.tree), ls_(view.line_spaces), table_(view.table), expansion_(view.expansion),
+          approx_(view.approx_depth), ray_(ray, tree_),
           leaves_(leaves), counters_(counters) {
         if constexpr (kMode == Mode::kTable)
             for (int a = 0; a < 3; ++a) ahead_[a] = table_->ahead_of(a, ray_.step[a] < 0 ? 1 : 0, 0);
@@ -181,7 +224,7 @@ public:
                 const std::uint32_t slot =
                     kDense || !occupied ? 0 : w.first_child + NTree::rank_of(w.occupancy, cell);
                 // Step the walk first, so that an entered child resumes it at the next cell.
-                const float t_out = c.step(w, ray_);
+                const float t_out = advance(w, c, cell, occupied);
                 const bool walking = c.inside(tree_.n) && t_out <= w.t_end;
                 if (!walking) end_walk(w);
                 if (!occupied) {  // Algorithm 1, line 8: empty children are never entered
@@ -218,6 +261,25 @@ private:
         else leaves_.touch(&w.occupancy[cell >> 6], sizeof(OccupancyWord));
         if (!kDense && occupied)
             leaves_.touch(&tree_.children[w.first_child + NTree::rank_of(w.occupancy, cell)], sizeof(NTreeChild));
+    }
+
+    /// Steps the walk out of `cell`; with cell expansion, an empty cell whose box reaches
+    /// ahead of the ray jumps to the box's exit. Returns the t of the crossing.
+    float advance(const Walk& w, Cursor& c, std::uint32_t cell, bool occupied) {
+        if constexpr (kExpand) {
+            const ExpansionWord box = occupied ? 0 : w.expansion[cell] & ray_.expand_mask;
+            if constexpr (kCount) count_jump(w, cell, occupied, box);
+            return box ? c.jump(w, ray_, box) : c.step(w, ray_);
+        } else {
+            return c.step(w, ray_);
+        }
+    }
+
+    /// Counting pass: an empty cell's box is read; a jump stands for one cell of the walk.
+    void count_jump(const Walk& w, std::uint32_t cell, bool occupied, ExpansionWord box) {
+        if (occupied) return;
+        leaves_.touch(&w.expansion[cell], sizeof(ExpansionWord));
+        counters_.expansion_jumps += box != 0;
     }
 
     /// Pops the walk on top, w; the counting pass tallies what a perfect skip would have saved
@@ -287,6 +349,7 @@ private:
         }
         w.index = cell_index(tree_.n, w.cell[0], w.cell[1], w.cell[2]);
         w.tally = {};
+        if constexpr (kExpand) w.expansion = expansion_->of(index);
         if constexpr (kCount) leaves_.touch(&w.occupancy[w.index >> 6], sizeof(OccupancyWord));
         // When the first cell is non-empty the shaft touches it, so the lookup cannot skip:
         // save it (a ray leaving a surface starts in such a cell at every level).
@@ -373,6 +436,7 @@ private:
     const NTree& tree_;
     const LineSpaces* ls_;
     const ShaftTable* table_;
+    const CellExpansion* expansion_;
     const int approx_;      ///< approximate any-hit from this depth on (0: exact)
     bool blocked_ = false;  ///< an approximate decision said: blocked
     const std::uint64_t* ahead_[3] = {};
@@ -383,20 +447,27 @@ private:
     int depth_ = 0;
 };
 
-template <Mode kMode, bool kDense>
+template <Mode kMode, bool kDense, bool kExpand>
 auto walk(const NTreeView& view) {
     return [&view](const PreparedRay& pr, auto& leaves, TraceCounters& counters) {
-        Traversal<kMode, kDense, std::remove_reference_t<decltype(leaves)>>(view, pr.ray, leaves, counters).run();
+        Traversal<kMode, kDense, kExpand, std::remove_reference_t<decltype(leaves)>>(view, pr.ray, leaves, counters).run();
     };
 }
 
-/// Runs `trace(walk)` with the walk of the view's line space and layout.
+/// Runs `trace(walk)` with the walk of the view's layout and cell expansion.
+template <Mode kMode, class Trace>
+void with_layout(const NTreeView& view, Trace&& trace) {
+    const bool dense = view.tree->dense, expand = view.expansion != nullptr;
+    if (expand) dense ? trace(walk<kMode, true, true>(view)) : trace(walk<kMode, false, true>(view));
+    else dense ? trace(walk<kMode, true, false>(view)) : trace(walk<kMode, false, false>(view));
+}
+
+/// Runs `trace(walk)` with the walk of the view's line space, layout and cell expansion.
 template <class Trace>
 void with_walk(const NTreeView& view, Trace&& trace) {
-    const bool dense = view.tree->dense;
-    if (view.table) dense ? trace(walk<Mode::kTable, true>(view)) : trace(walk<Mode::kTable, false>(view));
-    else if (view.line_spaces) dense ? trace(walk<Mode::kPaper, true>(view)) : trace(walk<Mode::kPaper, false>(view));
-    else dense ? trace(walk<Mode::kPlain, true>(view)) : trace(walk<Mode::kPlain, false>(view));
+    if (view.table) with_layout<Mode::kTable>(view, trace);
+    else if (view.line_spaces) with_layout<Mode::kPaper>(view, trace);
+    else with_layout<Mode::kPlain>(view, trace);
 }
 
 }  // namespace

@@ -22,6 +22,7 @@
 #include <span>
 
 #include "core/accel.h"
+#include "linespace/cell_expansion.h"
 #include "linespace/linespace_builder.h"
 #include "linespace/ntree_node.h"
 #include "linespace/shaft_table.h"
@@ -34,6 +35,7 @@ struct NTreeView {
     const Scene* scene = nullptr;
     const LineSpaces* line_spaces = nullptr;  ///< the paper's per-node line spaces
     const ShaftTable* table = nullptr;        ///< or the shared shaft table
+    const CellExpansion* expansion = nullptr;  ///< expand=1: empty cells jump across their boxes
     /// > 0 (with line_spaces): any-hit answered approximately: a node at this depth or deeper
     /// that the segment crosses from face to face is decided by its shaft's bit, a crossed
     /// non-empty leaf there blocks; nothing below is tested. Closest hit is not answered.

@@ -35,6 +35,11 @@ const char* const kSpecs[] = {
     "linespace:N=2,d=3,mode=table",  "linespace:mode=table",          "ntree:N=4,d=3,leaf=1",
     "linespace:N=4,d=3,leaf=2,mode=table,M=4", "ntree:N=3,d=3,leaf=2,dense=1", "linespace:N=4,d=3,leaf=4,dense=1",
     "linespace:N=5,d=2,dense=1,mode=table",
+    // Cell expansion alone, on a dense tree, with each line space and with tiny leaves (deep
+    // trees, many small boxes).
+    "ntree:N=4,d=3,expand=1",        "ntree:N=16,d=2,expand=1",       "ntree:N=3,d=3,leaf=2,dense=1,expand=1",
+    "linespace:N=4,d=3,expand=1",    "linespace:N=5,d=3,mode=table,expand=1", "ntree:N=2,d=3,leaf=1,expand=1",
+    "linespace:N=8,d=2,leaf=2,mode=table,M=4,expand=1",
 };
 
 /// Structures the suite does not cover: the reference itself, and Embree (not bit-exact).

@@ -124,8 +124,12 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     const int n = 2 + int(size % 3), d = 1 + int(size / 3 % 3);
     std::unique_ptr<lsb::Accel> brute = lsb::make_bruteforce_accel();
     brute->build(scene, {1, 0});
+    lsb::NTreeAccelConfig expand;  // cell expansion on a deep tree of tiny leaves, with the shaft table
+    expand.n = n, expand.max_depth = d, expand.max_leaf_prims = 2, expand.expand = true;
+    expand.with_linespace = size % 2 == 0, expand.mode = lsb::LineSpaceMode::kTable;
     const std::unique_ptr<lsb::Accel> structures[] = {lsb::make_ntree_accel(n, d, false), lsb::make_ntree_accel(n, d, true),
                                                       lsb::make_ntree_accel(n, d, true, 2),  // tiny leaves: deep trees
+                                                      lsb::make_ntree_accel(expand),
                                                       lsb::make_grid_accel(0), lsb::make_octree_accel(6, 2)};
     for (const auto& accel : structures) {
         try {
