@@ -1,10 +1,15 @@
 #include "linespace/ntree_traversal.h"
 
 #include <algorithm>
+#include <bit>
 #include <cmath>
 #include <limits>
 #include <stdexcept>
 #include <type_traits>
+
+#if defined(__AVX2__)
+#include <immintrin.h>
+#endif
 
 #include "core/leaf_loop.h"
 #include "linespace/cell_expansion.h"
@@ -42,6 +47,34 @@ struct Walk {
 /// Which line space a traversal asks: none (the plain N-tree), the paper's per-node bits, or
 /// the shared shaft table.
 enum class Mode { kPlain, kPaper, kTable };
+
+/// How many of one axis's crossings j = 0..ext, at t = base + (far0 + j * step) * delta (the
+/// walk's formula), come before an exit crossing at t_exit or are it: below it, or equal to it
+/// when `ties` (the axis is the exit's or before it). The crossings do not decrease with j, so
+/// these are the first ones.
+inline int crossings_before(float base, float delta, int far0, int step, int ext, float t_exit, bool ties) {
+#if defined(__AVX2__)
+    const __m256i j = _mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7), s = _mm256_set1_epi32(step);
+    const __m256i plane_lo = _mm256_add_epi32(_mm256_set1_epi32(far0), _mm256_sign_epi32(j, s));
+    const __m256i plane_hi = _mm256_add_epi32(plane_lo, _mm256_sign_epi32(_mm256_set1_epi32(8), s));
+    const __m256 b = _mm256_set1_ps(base), d = _mm256_set1_ps(delta), te = _mm256_set1_ps(t_exit);
+    const __m256 tie = _mm256_castsi256_ps(_mm256_set1_epi32(ties ? -1 : 0));
+    auto before = [&](__m256i plane) {
+        const __m256 t = _mm256_add_ps(b, _mm256_mul_ps(_mm256_cvtepi32_ps(plane), d));
+        const __m256 lt = _mm256_cmp_ps(t, te, _CMP_LT_OQ), eq = _mm256_cmp_ps(t, te, _CMP_EQ_OQ);
+        return std::uint32_t(_mm256_movemask_ps(_mm256_or_ps(lt, _mm256_and_ps(eq, tie))));
+    };
+    const std::uint32_t mask = before(plane_lo) | before(plane_hi) << 8;
+    return std::popcount(mask & ((2u << ext) - 1u));
+#else
+    int count = 0;
+    for (int k = 0; k <= ext; ++k) {
+        const float t = base + float(far0 + k * step) * delta;
+        count += (t < t_exit || (ties && t == t_exit)) ? 1 : 0;
+    }
+    return count;
+#endif
+}
 
 /// The changing part of a Walk as scalars, so that the step loop keeps it in registers
 /// instead of storing and reloading the stack entry at every cell (a store-to-load chain).
@@ -91,7 +124,13 @@ struct Cursor {
         t_in = t_out;
         return t_out;
     }
-    /// Cell expansion: from an empty cell whose all-empty box reaches far(a) cells further
+    /// The t where the ray leaves cell c of axis a: the walk's one formula for a crossing.
+    template <class Frame>
+    static float crossing(const Walk& w, const Frame& ray, int a, int c) {
+        return w.t_base[a] + float(ray.far_plane(a, c)) * w.t_delta[a];
+    }
+
+    /// Cell expansion: from an empty cell whose all-empty box reaches ext(a) cells further
     /// along each axis the ray moves (`word`, masked to those extents), goes to the state the
     /// step loop reaches when it leaves the box, and returns the t of that crossing. The step
     /// loop takes the crossings in the order of (t, axis); the box is left at the first of its
@@ -99,29 +138,24 @@ struct Cursor {
     /// taken exactly the crossings before it (DESIGN.md, "Cell expansion").
     template <class Frame>
     float jump(const Walk& w, const Frame& ray, ExpansionWord word) {
-        int c[3] = {c0, c1, c2}, last[3];
-        float n[3] = {n0, n1, n2}, t_exit[3];
-        for (int a = 0; a < 3; ++a) {
-            // A parallel axis has extent 0 (masked) and t_next = inf: it is never left.
-            last[a] = c[a] + ray.step[a] * int((word >> ray.far_shift[a]) & 15u);
-            t_exit[a] = last[a] == c[a] ? n[a] : w.t_base[a] + float(ray.far_plane(a, last[a])) * w.t_delta[a];
-        }
-        const int e = t_exit[0] <= t_exit[1] ? (t_exit[0] <= t_exit[2] ? 0 : 2) : (t_exit[1] <= t_exit[2] ? 1 : 2);
-        const float t_out = t_exit[e];
-        for (int a = 0; a < 3; ++a) {
-            if (a == e) continue;
-            // The crossings of axis a before the exit: t below it, or equal on an earlier axis.
-            while (c[a] != last[a] && (n[a] < t_out || (n[a] == t_out && a < e))) {
-                c[a] += ray.step[a];
-                n[a] = w.t_base[a] + float(ray.far_plane(a, c[a])) * w.t_delta[a];
-            }
-        }
-        c[e] = last[e] + ray.step[e];
-        n[e] = w.t_base[e] + float(ray.far_plane(e, c[e])) * w.t_delta[e];
-        index += std::uint32_t((c[0] - c0) * ray.stride[0] + (c[1] - c1) * ray.stride[1] + (c[2] - c2) * ray.stride[2]);
-        next_ = c[e];
-        c0 = c[0], c1 = c[1], c2 = c[2];
-        n0 = n[0], n1 = n[1], n2 = n[2];
+        // A parallel axis has extent 0 (masked) and t_base = inf: its crossings are inf.
+        const int e0 = int((word >> ray.far_shift[0]) & 15u), e1 = int((word >> ray.far_shift[1]) & 15u),
+                  e2 = int((word >> ray.far_shift[2]) & 15u);
+        const float x0 = crossing(w, ray, 0, c0 + ray.step[0] * e0), x1 = crossing(w, ray, 1, c1 + ray.step[1] * e1),
+                    x2 = crossing(w, ray, 2, c2 + ray.step[2] * e2);
+        // The exit axis, the first on ties, chosen without branches as in step().
+        const bool x_first = x0 <= x1, y_before_z = x1 <= x2;
+        const bool ax = x_first & (x0 <= x2), ay = !x_first & y_before_z, az = !ax & !ay;
+        const float t_out = ax ? x0 : (ay ? x1 : x2);
+        // Every axis takes its crossings keyed up to the exit's: t below it, or equal on an axis
+        // up to the exit's (the exit axis thus takes all of its ext + 1).
+        const int m0 = crossings_before(w.t_base[0], w.t_delta[0], ray.far_plane(0, c0), ray.step[0], e0, t_out, true);
+        const int m1 = crossings_before(w.t_base[1], w.t_delta[1], ray.far_plane(1, c1), ray.step[1], e1, t_out, !ax);
+        const int m2 = crossings_before(w.t_base[2], w.t_delta[2], ray.far_plane(2, c2), ray.step[2], e2, t_out, az);
+        c0 += ray.step[0] * m0, c1 += ray.step[1] * m1, c2 += ray.step[2] * m2;
+        n0 = crossing(w, ray, 0, c0), n1 = crossing(w, ray, 1, c1), n2 = crossing(w, ray, 2, c2);
+        index += std::uint32_t(m0 * ray.index_step[0] + m1 * ray.index_step[1] + m2 * ray.index_step[2]);
+        next_ = ax ? c0 : (ay ? c1 : c2);
         t_in = t_out;
         return t_out;
     }
@@ -141,7 +175,8 @@ struct RayFrame {
     int index_step[3];     ///< change of cell_index for a step along each axis
     int stride[3];         ///< change of cell_index for a coordinate + 1
     int far_shift[3];      ///< expansion_shift of the extent toward the ray's direction
-    ExpansionWord expand_mask = 0;  ///< the extents the ray can use: toward it, non-parallel axes
+    ExpansionWord extent_mask = 0;  ///< the extents the ray can use: toward it, non-parallel axes
+    ExpansionWord expand_mask = 0;  ///< of those, the bits of extents >= 2: where a jump pays
     bool any_parallel;     ///< a direction component is zero
     float tnear, tfar;
     float scale;  ///< |origin| + |root box|, max norm: the scale of its float errors
@@ -159,7 +194,10 @@ struct RayFrame {
             far_offset[a] = step[a] > 0 ? 1 : 0;
             index_step[a] = step[a] * stride[a];
             far_shift[a] = expansion_shift(a, step[a]);
-            if (step[a] != 0) expand_mask |= ExpansionWord(15) << far_shift[a];
+            if (step[a] != 0) {
+                extent_mask |= ExpansionWord(15) << far_shift[a];
+                expand_mask |= ExpansionWord(14) << far_shift[a];  // an extent of 2..15
+            }
         }
         any_parallel = step[0] == 0 || step[1] == 0 || step[2] == 0;
     }
@@ -263,13 +301,14 @@ private:
             leaves_.touch(&tree_.children[w.first_child + NTree::rank_of(w.occupancy, cell)], sizeof(NTreeChild));
     }
 
-    /// Steps the walk out of `cell`; with cell expansion, an empty cell whose box reaches
-    /// ahead of the ray jumps to the box's exit. Returns the t of the crossing.
+    /// Steps the walk out of `cell`; with cell expansion, an empty cell whose box reaches two
+    /// or more cells ahead of the ray along some axis jumps to the box's exit (a jump costs
+    /// several steps: a shorter one does not pay). Returns the t of the crossing.
     float advance(const Walk& w, Cursor& c, std::uint32_t cell, bool occupied) {
         if constexpr (kExpand) {
             const ExpansionWord box = occupied ? 0 : w.expansion[cell] & ray_.expand_mask;
             if constexpr (kCount) count_jump(w, cell, occupied, box);
-            return box ? c.jump(w, ray_, box) : c.step(w, ray_);
+            return box ? c.jump(w, ray_, w.expansion[cell] & ray_.extent_mask) : c.step(w, ray_);
         } else {
             return c.step(w, ray_);
         }
