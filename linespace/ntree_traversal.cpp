@@ -1,18 +1,15 @@
 #include "linespace/ntree_traversal.h"
 
 #include <algorithm>
-#include <bit>
 #include <cmath>
 #include <limits>
 #include <stdexcept>
 #include <type_traits>
 
-#if defined(__AVX2__)
-#include <immintrin.h>
-#endif
 
 #include "core/leaf_loop.h"
 #include "linespace/cell_expansion.h"
+#include "linespace/expansion_jump.h"
 #include "linespace/shaft.h"
 
 namespace lsb {
@@ -47,34 +44,6 @@ struct Walk {
 /// Which line space a traversal asks: none (the plain N-tree), the paper's per-node bits, or
 /// the shared shaft table.
 enum class Mode { kPlain, kPaper, kTable };
-
-/// How many of one axis's crossings j = 0..ext, at t = base + (far0 + j * step) * delta (the
-/// walk's formula), come before an exit crossing at t_exit or are it: below it, or equal to it
-/// when `ties` (the axis is the exit's or before it). The crossings do not decrease with j, so
-/// these are the first ones.
-inline int crossings_before(float base, float delta, int far0, int step, int ext, float t_exit, bool ties) {
-#if defined(__AVX2__)
-    const __m256i j = _mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7), s = _mm256_set1_epi32(step);
-    const __m256i plane_lo = _mm256_add_epi32(_mm256_set1_epi32(far0), _mm256_sign_epi32(j, s));
-    const __m256i plane_hi = _mm256_add_epi32(plane_lo, _mm256_sign_epi32(_mm256_set1_epi32(8), s));
-    const __m256 b = _mm256_set1_ps(base), d = _mm256_set1_ps(delta), te = _mm256_set1_ps(t_exit);
-    const __m256 tie = _mm256_castsi256_ps(_mm256_set1_epi32(ties ? -1 : 0));
-    auto before = [&](__m256i plane) {
-        const __m256 t = _mm256_add_ps(b, _mm256_mul_ps(_mm256_cvtepi32_ps(plane), d));
-        const __m256 lt = _mm256_cmp_ps(t, te, _CMP_LT_OQ), eq = _mm256_cmp_ps(t, te, _CMP_EQ_OQ);
-        return std::uint32_t(_mm256_movemask_ps(_mm256_or_ps(lt, _mm256_and_ps(eq, tie))));
-    };
-    const std::uint32_t mask = before(plane_lo) | before(plane_hi) << 8;
-    return std::popcount(mask & ((2u << ext) - 1u));
-#else
-    int count = 0;
-    for (int k = 0; k <= ext; ++k) {
-        const float t = base + float(far0 + k * step) * delta;
-        count += (t < t_exit || (ties && t == t_exit)) ? 1 : 0;
-    }
-    return count;
-#endif
-}
 
 /// The changing part of a Walk as scalars, so that the step loop keeps it in registers
 /// instead of storing and reloading the stack entry at every cell (a store-to-load chain).
