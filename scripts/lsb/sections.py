@@ -10,6 +10,7 @@ from lsb.paper_sections import (equal_resolution_section, future_work_section, s
                                 table2_section)
 from lsb.readme import reproduction_block
 from lsb.results import kind_of, label_of, number, ratio
+from lsb.skips import has_expansion, skip_tables
 from lsb.tables import fmt, fmt_ft, fmt_mb, fmt_ratio, names_list, table
 
 KINDS = ("primary", "bounce", "shadow", "frame")
@@ -164,6 +165,18 @@ def line_space_section(an, out):
                        + ["/embree %s" % k for k in kinds], rows)]
 
 
+def skips_section(an, out):
+    """Which empty-space skip pays where: only where the results hold a cell-expansion row."""
+    rows = all_rows(an)
+    if not has_expansion(rows):
+        return []
+    return ["## Which empty-space skip pays where\n",
+            "Cell expansion (`expand=1`), the paper's line space and the shaft table, alone and together, over "
+            "the plain N-tree of the same parameters: paired per-round ratios of the frame (every batch's "
+            "seconds summed) and of every batch, median [95 % interval], 1 thread (`scripts/skip-table`).\n"] + \
+        skip_tables(rows, heading="###")
+
+
 def rounds_section(an, out):
     """Per results folder, scene and view: the timing groups, the rounds they ran and the widest
     paired interval their rows reached (`ci_halfwidth`)."""
@@ -209,7 +222,8 @@ def counters_section(an, out):
 
 
 SECTIONS = (heading_section, not_ok_section, reproduction_section, rounds_section, throughput_section,
-            frame_time_section, coherence_section, line_space_section, memory_section, counters_section,
+            frame_time_section, coherence_section, line_space_section, skips_section, memory_section,
+            counters_section,
             explain_section, table1_section,
             equal_resolution_section, search_section, table2_section, future_work_section)
 

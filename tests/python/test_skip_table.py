@@ -7,6 +7,9 @@ import sys
 import tempfile
 import unittest
 
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__)))), "scripts"))
+from lsb import skips  # noqa: E402
+
 ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
 SCRIPT = os.path.join(ROOT, "scripts", "skip-table")
 COLUMNS = ("scene", "structure", "params", "batch", "view", "threads", "rays", "round_mrays_per_s", "memory_bytes",
@@ -46,6 +49,14 @@ class SkipTable(unittest.TestCase):
         # Embree's share of speed: its 0.5 ms frame over the N-tree's 2 ms and the expanded tree's 1.5 ms.
         self.assertIn("| N-tree | 0.250 [0.250, 0.250] | 1.000 |", out)
         self.assertIn("| expansion | 0.333 [0.333, 0.333] | 2.000 | 10 | 2.5 |", out)
+
+    def test_the_report_section_is_there_only_with_an_expanded_row(self):
+        # The same tables as the script's, one heading level down; none without expansion.
+        tables = skips.skip_tables(rows(), heading="###")
+        self.assertEqual(len(tables), 1)
+        self.assertTrue(tables[0].startswith("### bunny (N-tree N=8,d=3)"), tables[0][:40])
+        self.assertTrue(skips.has_expansion(rows()))
+        self.assertFalse(skips.has_expansion([r for r in rows() if "expand" not in r["params"]]))
 
 
 if __name__ == "__main__":
