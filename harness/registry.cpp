@@ -68,7 +68,8 @@ NTreeAccelConfig ntree_config(const std::map<std::string, int>& p, bool with_lin
 
 const ParamDef kExpandKey = {
     "expand", 0, 1, 0,
-    "1: cell expansion: an empty cell stores the all-empty box around it, and a walk jumps to the box's exit", false};
+    "1: cell expansion: an empty cell stores the all-empty box around it, and a walk jumps to the box's exit "
+    "where the box reaches 2+ cells ahead", false};
 
 /// Not const only so that a test build can replace a factory (replace_structure_factory).
 std::vector<StructureDef>& structures() {
