@@ -20,9 +20,15 @@ struct WatertightRay {
         kx = (kz + 1) % 3;
         ky = (kx + 1) % 3;
         if (r.dir[kz] < 0.0f) std::swap(kx, ky);  // keep the winding
-        sx = r.dir[kx] / r.dir[kz];
-        sy = r.dir[ky] / r.dir[kz];
-        sz = 1.0f / r.dir[kz];
+        // A component at most 2^-40 of the largest counts as 0, as the walks count it parallel
+        // (DESIGN.md, "The supported range"): sheared by it, a ray in a triangle's plane would
+        // be decided by subnormal noise instead of the exact zero of its degenerate projection.
+        const float negligible = std::fabs(r.dir[kz]) * 0x1p-40f;
+        for (int a = 0; a < 3; ++a)
+            if (std::fabs(dir[a]) <= negligible) dir[a] = 0.0f;
+        sx = dir[kx] / dir[kz];
+        sy = dir[ky] / dir[kz];
+        sz = 1.0f / dir[kz];
     }
 };
 

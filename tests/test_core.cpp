@@ -75,6 +75,25 @@ TEST(Triangle, ZeroAreaIsNeverHit) {
     EXPECT_FALSE(hit_triangle({{0, 0, 0}, {0, 0, 0}, {1, 0, 0}}, ray({0.5f, 0, 1}, {0, 0, -1}), t));
 }
 
+TEST(Triangle, ARayInItsPlaneIsNotDecidedBySubnormalNoise) {
+    // From the scene-trace fuzzer: a vertical triangle and a ray down its plane, outside it,
+    // whose x component is a subnormal. Sheared by it the degenerate projection became a hit
+    // at t = 0 (the origin, 12 below the triangle); counted as 0, as the walks count it, the
+    // ray misses as the same ray with x = 0 does.
+    const Triangle tri{{1, 0, 0}, {0, 1, 0}, {0.5f, 0.5f, 1.25f}};
+    float t = 0;
+    for (const float x : {2.80259693e-45f, 0.0f, -1e-30f}) {
+        EXPECT_FALSE(hit_triangle(tri, {{0.5f, 0.5f, -12.0f}, 0.0f, {x, 0.0f, -1.0f}, 10.0f}, t)) << x;
+        EXPECT_FALSE(hit_triangle(tri, {{0.5f, 0.5f, 12.0f}, 0.0f, {x, 0.0f, -1.0f}, 100.0f}, t)) << x;
+    }
+    // Across the plane the triangle is hit, with or without a negligible component, and with
+    // one above 2^-40 of the largest (it shears as before).
+    for (const float z : {0.0f, 1e-20f, 1e-6f}) {
+        ASSERT_TRUE(hit_triangle(tri, {{0.0f, 0.0f, 0.5f}, 0.0f, {1.0f, 1.0f, z}, 10.0f}, t)) << z;
+        EXPECT_EQ(t, 0.5f) << z;
+    }
+}
+
 TEST(Triangle, IntervalIsInclusive) {
     Scene s;
     s.vertices = {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}};
