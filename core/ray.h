@@ -34,6 +34,10 @@ inline bool is_closer(float t, std::uint32_t prim, const Hit& current) {
 
 /// A ray any structure can trace: finite origin and direction, non-zero direction,
 /// tnear >= 0 and tnear <= tfar (tfar may be +inf). Anything else traces as a miss.
+/// Direction components at most this are counted as 0 (parallel) by the walks and the triangle
+/// test alike: 2^-40 of the largest (DESIGN.md, "The supported range").
+inline float negligible_component(const Vec3& dir) { return max_component(abs(dir)) * 0x1p-40f; }
+
 inline bool is_traceable(const Ray& r) {
     if (!is_finite(r.org) || !is_finite(r.dir)) return false;
     if (r.dir.x == 0.0f && r.dir.y == 0.0f && r.dir.z == 0.0f) return false;

@@ -23,7 +23,7 @@ struct WatertightRay {
         // A component at most 2^-40 of the largest counts as 0, as the walks count it parallel
         // (DESIGN.md, "The supported range"): sheared by it, a ray in a triangle's plane would
         // be decided by subnormal noise instead of the exact zero of its degenerate projection.
-        const float negligible = std::fabs(r.dir[kz]) * 0x1p-40f;
+        const float negligible = negligible_component(r.dir);
         for (int a = 0; a < 3; ++a)
             if (std::fabs(dir[a]) <= negligible) dir[a] = 0.0f;
         sx = dir[kx] / dir[kz];

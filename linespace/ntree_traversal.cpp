@@ -6,7 +6,6 @@
 #include <stdexcept>
 #include <type_traits>
 
-
 #include "core/leaf_loop.h"
 #include "linespace/cell_expansion.h"
 #include "linespace/expansion_jump.h"
@@ -68,6 +67,12 @@ struct Cursor {
 
     int coord(int axis) const { return axis == 0 ? c0 : (axis == 1 ? c1 : c2); }
 
+    /// The t where the ray leaves cell c of axis a: the walk's one formula for a crossing.
+    template <class Frame>
+    static float crossing(const Walk& w, const Frame& ray, int a, int c) {
+        return w.t_base[a] + float(ray.far_plane(a, c)) * w.t_delta[a];
+    }
+
     /// Steps to the next cell across the nearest crossing (the first axis on ties) and
     /// returns the t of that crossing.
     template <class Frame>
@@ -75,9 +80,7 @@ struct Cursor {
         // The next cell and its far crossing along every axis, computed while the axis is
         // chosen (they do not depend on it), then selected: a short dependency chain.
         const int x = c0 + ray.step[0], y = c1 + ray.step[1], z = c2 + ray.step[2];
-        const float after_x = w.t_base[0] + float(ray.far_plane(0, x)) * w.t_delta[0];
-        const float after_y = w.t_base[1] + float(ray.far_plane(1, y)) * w.t_delta[1];
-        const float after_z = w.t_base[2] + float(ray.far_plane(2, z)) * w.t_delta[2];
+        const float after_x = crossing(w, ray, 0, x), after_y = crossing(w, ray, 1, y), after_z = crossing(w, ray, 2, z);
         const bool x_first = n0 <= n1, y_before_z = n1 <= n2;
         const bool ax = x_first & (n0 <= n2), ay = !x_first & y_before_z, az = !ax & !ay;
         const float t_out = ax ? n0 : (ay ? n1 : n2);
@@ -93,12 +96,6 @@ struct Cursor {
         t_in = t_out;
         return t_out;
     }
-    /// The t where the ray leaves cell c of axis a: the walk's one formula for a crossing.
-    template <class Frame>
-    static float crossing(const Walk& w, const Frame& ray, int a, int c) {
-        return w.t_base[a] + float(ray.far_plane(a, c)) * w.t_delta[a];
-    }
-
     /// Cell expansion: from an empty cell whose all-empty box reaches ext(a) cells further
     /// along each axis the ray moves (`word`, masked to those extents), goes to the state the
     /// step loop reaches when it leaves the box, and returns the t of that crossing. The step
@@ -142,7 +139,6 @@ struct RayFrame {
     int step[3];
     int far_offset[3];     ///< the far plane of child c along axis a is c + far_offset[a]
     int index_step[3];     ///< change of cell_index for a step along each axis
-    int stride[3];         ///< change of cell_index for a coordinate + 1
     int far_shift[3];      ///< expansion_shift of the extent toward the ray's direction
     ExpansionWord extent_mask = 0;  ///< the extents the ray can use: toward it, non-parallel axes
     ExpansionWord expand_mask = 0;  ///< of those, the bits of extents >= 2: where a jump pays
@@ -153,11 +149,11 @@ struct RayFrame {
     explicit RayFrame(const Ray& r, const NTree& tree)
         : org(r.org), dir(r.dir), inv_dir(1.0f / r.dir.x, 1.0f / r.dir.y, 1.0f / r.dir.z), tnear(r.tnear),
           tfar(r.tfar), scale(max_component(abs(r.org)) + tree.root_max_abs) {
-        stride[0] = 1, stride[1] = tree.n, stride[2] = tree.n * tree.n;
+        const int stride[3] = {1, tree.n, tree.n * tree.n};
         // A component below 2^-40 of the largest walks as parallel: across the root box it moves
         // the ray by less than 2^-40 of the box, far below the binning margin, while its 1/d
         // (infinite for a subnormal) would make the crossings inf - inf (DESIGN.md, "The supported range").
-        const float negligible = max_component(abs(r.dir)) * 0x1p-40f;
+        const float negligible = negligible_component(r.dir);
         for (int a = 0; a < 3; ++a) {
             step[a] = std::fabs(r.dir[a]) <= negligible ? 0 : (r.dir[a] > 0.0f ? 1 : -1);
             far_offset[a] = step[a] > 0 ? 1 : 0;
@@ -275,19 +271,20 @@ private:
     /// several steps: a shorter one does not pay). Returns the t of the crossing.
     float advance(const Walk& w, Cursor& c, std::uint32_t cell, bool occupied) {
         if constexpr (kExpand) {
-            const ExpansionWord box = occupied ? 0 : w.expansion[cell] & ray_.expand_mask;
-            if constexpr (kCount) count_jump(w, cell, occupied, box);
-            return box ? c.jump(w, ray_, w.expansion[cell] & ray_.extent_mask) : c.step(w, ray_);
+            const ExpansionWord word = occupied ? 0 : w.expansion[cell];
+            const bool pays = (word & ray_.expand_mask) != 0;
+            if constexpr (kCount) count_jump(w, cell, occupied, pays);
+            return pays ? c.jump(w, ray_, word & ray_.extent_mask) : c.step(w, ray_);
         } else {
             return c.step(w, ray_);
         }
     }
 
     /// Counting pass: an empty cell's box is read; a jump stands for one cell of the walk.
-    void count_jump(const Walk& w, std::uint32_t cell, bool occupied, ExpansionWord box) {
+    void count_jump(const Walk& w, std::uint32_t cell, bool occupied, bool jumps) {
         if (occupied) return;
         leaves_.touch(&w.expansion[cell], sizeof(ExpansionWord));
-        counters_.expansion_jumps += box != 0;
+        counters_.expansion_jumps += jumps;
     }
 
     /// Pops the walk on top, w; the counting pass tallies what a perfect skip would have saved
