@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <bit>
+#include <cstring>
 #include <limits>
 #include <numeric>
 
@@ -18,6 +19,58 @@ std::uint64_t valid_bits(std::uint32_t shafts, std::uint32_t w) {
     if (first >= shafts) return 0;
     const std::uint64_t count = std::min<std::uint64_t>(64, shafts - first);
     return count == 64 ? ~std::uint64_t(0) : (std::uint64_t(1) << count) - 1;
+}
+
+/// Counts of one type as lanes of a 64-bit word (SWAR): 8 byte counts or 4 16-bit ones.
+template <class Count>
+struct CountLanes {
+    static constexpr std::uint32_t kLanes = 8 / sizeof(Count), kBits = 8 * sizeof(Count);
+    static constexpr std::uint64_t kHigh = kBits == 8 ? 0x8080808080808080u : 0x8000800080008000u;
+    /// Moves lane k's top bit to bit 64 - kLanes + k (the shifted copies never meet or carry).
+    static constexpr std::uint64_t kGather = kBits == 8 ? 0x0002040810204081u : 0x0000200040008001u;
+    /// spread[b]: lane k holds bit k of b.
+    static constexpr std::array<std::uint64_t, 1u << kLanes> spread = [] {
+        std::array<std::uint64_t, 1u << kLanes> t{};
+        for (std::uint32_t b = 0; b < t.size(); ++b)
+            for (std::uint32_t k = 0; k < kLanes; ++k) t[b] |= std::uint64_t(b >> k & 1u) << (kBits * k);
+        return t;
+    }();
+    /// Bit k set iff lane k of x is non-zero.
+    static std::uint64_t nonzero(std::uint64_t x) { return ((((x & ~kHigh) + ~kHigh) | x) & kHigh) * kGather >> (64 - kLanes); }
+};
+
+/// Adds delta (+1 or -1) to the `lanes` (<= 64) consecutive counts whose bits `word` sets,
+/// and returns which of the lanes are non-zero afterwards. A word of counts at a time, not a
+/// set bit at a time. No lane carries into the next: a count stays in [0, N^3].
+template <class Count>
+std::uint64_t add_word(Count* counts, std::uint64_t word, int delta, std::uint32_t lanes) {
+    using L = CountLanes<Count>;
+    const std::uint64_t sign = std::uint64_t(std::int64_t(delta));  // x + s * sign: x + s or x - s
+    std::uint64_t nonzero = 0;
+    std::uint32_t b = 0;
+    for (; b + L::kLanes <= lanes; b += L::kLanes) {
+        std::uint64_t x;
+        std::memcpy(&x, counts + b, sizeof x);
+        x += L::spread[(word >> b) & ((1u << L::kLanes) - 1)] * sign;
+        std::memcpy(counts + b, &x, sizeof x);
+        nonzero |= L::nonzero(x) << b;
+    }
+    for (; b < lanes; ++b) {  // the last word of an odd N's line space
+        counts[b] = Count(counts[b] + Count((word >> b) & 1u) * delta);
+        nonzero |= std::uint64_t(counts[b] != 0) << b;
+    }
+    return nonzero;
+}
+
+/// Adds a child's atlas mask, times delta, to one node's counts; when `bits` is given, its
+/// words that the mask touches become the node's non-empty shafts.
+template <class Count>
+void add_mask(Count* counts, const std::uint64_t* mask, std::uint32_t shafts, int delta, std::uint64_t* bits) {
+    for (std::uint32_t w = 0, first = 0; first < shafts; ++w, first += 64) {
+        if (mask[w] == 0) continue;
+        const std::uint64_t nonzero = add_word(counts + first, mask[w], delta, std::min(64u, shafts - first));
+        if (bits) bits[w] = nonzero;
+    }
 }
 
 /// Surface area of the node's box times the sampled fraction of its empty shafts (see the
@@ -155,65 +208,42 @@ std::array<float, kNTreeMaxDepth + 1> trusted_ray_scales(const NTree& tree) {
 
 LineSpaceCounts::LineSpaceCounts(const NTree& tree, const MaskAtlas& atlas)
     : width_(tree.cells_per_node() <= 255 ? 1 : 2), shafts_(shaft_count(tree.n)) {
-    counts_.assign(tree.nodes.size() * std::size_t(shafts_) * std::size_t(width_), 0);
-    const std::uint32_t cells = tree.cells_per_node(), words = atlas.words_per_mask();
-    tbb::parallel_for(std::size_t(0), tree.nodes.size(), [&](std::size_t node) {
-        const OccupancyWord* occ = tree.occupancy_of(std::uint32_t(node));
-        for (std::uint32_t c = 0; c < cells; ++c) {
-            if (!NTree::is_occupied(occ, c)) continue;
-            const std::uint64_t* mask = atlas.mask(c);
-            for (std::uint32_t w = 0; w < words; ++w)
-                for (std::uint64_t bits = mask[w]; bits != 0; bits &= bits - 1)
-                    add((node * shafts_ + w * 64 + std::uint32_t(std::countr_zero(bits))) * std::size_t(width_), 1);
-        }
+    const std::uint32_t cells = tree.cells_per_node();
+    with_counts([&](auto& counts) {
+        counts.assign(tree.nodes.size() * std::size_t(shafts_), 0);
+        tbb::parallel_for(std::size_t(0), tree.nodes.size(), [&](std::size_t node) {
+            const OccupancyWord* occ = tree.occupancy_of(std::uint32_t(node));
+            for (std::uint32_t c = 0; c < cells; ++c)
+                if (NTree::is_occupied(occ, c)) add_mask(counts.data() + node * shafts_, atlas.mask(c), shafts_, 1, nullptr);
+        });
     });
 }
 
-void LineSpaceCounts::add(std::size_t at, int delta) {
-    if (width_ == 1) {
-        counts_[at] = std::uint8_t(int(counts_[at]) + delta);
-        return;
-    }
-    const int v = int(counts_[at]) | int(counts_[at + 1]) << 8;
-    const int next = v + delta;
-    counts_[at] = std::uint8_t(next & 0xff);
-    counts_[at + 1] = std::uint8_t(next >> 8);
-}
-
 std::uint32_t LineSpaceCounts::count(std::uint32_t node, std::uint32_t shaft) const {
-    const std::size_t at = (std::size_t(node) * shafts_ + shaft) * std::size_t(width_);
-    return width_ == 1 ? counts_[at] : std::uint32_t(counts_[at]) | std::uint32_t(counts_[at + 1]) << 8;
+    const std::size_t at = std::size_t(node) * shafts_ + shaft;
+    return width_ == 1 ? counts8_[at] : counts16_[at];
 }
 
 void LineSpaceCounts::count_child(LineSpaces& spaces, const MaskAtlas& atlas, std::uint32_t node, std::uint32_t cell,
                                   int delta) {
-    const std::uint64_t* mask = atlas.mask(cell);
     std::uint64_t* bits = spaces.bits.data() + std::size_t(spaces.slot_of_node[node]) * spaces.words_per_node;
-    for (std::uint32_t w = 0; w < atlas.words_per_mask(); ++w)
-        for (std::uint64_t m = mask[w]; m != 0; m &= m - 1) {
-            const std::uint32_t shaft = w * 64 + std::uint32_t(std::countr_zero(m));
-            add((std::size_t(node) * shafts_ + shaft) * std::size_t(width_), delta);
-            const std::uint64_t bit = std::uint64_t(1) << (shaft & 63u);
-            if (count(node, shaft) > 0) bits[shaft >> 6] |= bit;
-            else bits[shaft >> 6] &= ~bit;
-        }
+    with_counts([&](auto& counts) { add_mask(counts.data() + std::size_t(node) * shafts_, atlas.mask(cell), shafts_, delta, bits); });
 }
 
 void LineSpaceCounts::add_node(LineSpaces& spaces) {
     spaces.slot_of_node.push_back(spaces.stored());
     spaces.bits.resize(spaces.bits.size() + spaces.words_per_node, 0);
-    counts_.resize(counts_.size() + std::size_t(shafts_) * std::size_t(width_), 0);
+    with_counts([&](auto& counts) { counts.resize(counts.size() + shafts_, 0); });
 }
 
 void LineSpaceCounts::clear_node(LineSpaces& spaces, std::uint32_t node) {
     std::fill_n(spaces.bits.begin() + std::size_t(spaces.slot_of_node[node]) * spaces.words_per_node,
                 spaces.words_per_node, std::uint64_t(0));
-    std::fill_n(counts_.begin() + std::size_t(node) * shafts_ * std::size_t(width_), std::size_t(shafts_) * width_,
-                std::uint8_t(0));
+    with_counts([&](auto& counts) { std::fill_n(counts.begin() + std::size_t(node) * shafts_, shafts_, 0); });
 }
 
 void LineSpaceCounts::trim(LineSpaces& spaces) {
-    trim_capacity(spaces.bits), trim_capacity(spaces.slot_of_node), trim_capacity(counts_);
+    trim_capacity(spaces.bits), trim_capacity(spaces.slot_of_node), trim_capacity(counts8_), trim_capacity(counts16_);
 }
 
 }  // namespace lsb

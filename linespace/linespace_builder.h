@@ -94,13 +94,19 @@ public:
     /// Gives back the capacity the counts and bits grew beyond a quarter over their size.
     void trim(LineSpaces& spaces);
     int width() const { return width_; }
-    std::uint64_t bytes() const { return counts_.capacity(); }
+    std::uint64_t bytes() const { return counts8_.capacity() + counts16_.capacity() * sizeof(std::uint16_t); }
 
 private:
-    void add(std::size_t at, int delta);
+    /// Calls f with the counts in use (counts8_ or counts16_).
+    template <class F>
+    void with_counts(F&& f) {
+        if (width_ == 1) f(counts8_);
+        else f(counts16_);
+    }
     int width_ = 1;
     std::uint32_t shafts_ = 0;
-    std::vector<std::uint8_t> counts_;  ///< node-major, width_ bytes per shaft
+    std::vector<std::uint8_t> counts8_;    ///< node-major, one per shaft, when width_ is 1
+    std::vector<std::uint16_t> counts16_;  ///< the same when width_ is 2
 };
 
 }  // namespace lsb

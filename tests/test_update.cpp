@@ -165,6 +165,31 @@ void expect_counts_of_the_tree(const NTree& tree, const MaskAtlas& atlas, const 
     EXPECT_EQ(differ, 0u) << what;
 }
 
+// The counts by their definition, a bit test per occupied child and shaft, against the word-at-
+// a-time set-up (both widths, and odd N, whose last word is partly lanes of another node).
+TEST(Update, ACountIsHowManyOccupiedChildrenTouchTheShaft) {
+    for (const int n : {3, 4, 7}) {
+        Scene scene = mixed_scene(7);
+        NTreeBuildConfig config;
+        config.n = n, config.max_depth = 2, config.max_leaf_prims = 3, config.dense = true;
+        const NTree tree = build_ntree(scene, config);
+        const MaskAtlas atlas(n);
+        const LineSpaceCounts counts(tree, atlas);
+        std::uint64_t differ = 0;
+        std::uint32_t most = 0;
+        for (std::uint32_t node = 0; node < tree.nodes.size(); ++node)
+            for (std::uint32_t shaft = 0; shaft < shaft_count(n); ++shaft) {
+                std::uint32_t want = 0;
+                for (std::uint32_t cell = 0; cell < tree.cells_per_node(); ++cell)
+                    want += NTree::is_occupied(tree.occupancy_of(node), cell) && (atlas.mask(cell)[shaft / 64] >> (shaft % 64) & 1u);
+                differ += counts.count(node, shaft) != want;
+                most = std::max(most, want);
+            }
+        EXPECT_EQ(differ, 0u) << "N=" << n;
+        EXPECT_GE(most, 4u) << "N=" << n << ": no shaft touches several children, the test tests little";
+    }
+}
+
 TEST(Update, CountsAndBitsAreThoseOfTheUpdatedTree) {
     Scene scene = mixed_scene(9);
     NTreeBuildConfig config;
