@@ -6,7 +6,9 @@
 // After every step the tree must be what a set-up computes for itself (occupancy and bits; the
 // counts after the last step), reach the nodes and references a rebuild reaches, stay within 1.3x of a rebuild's
 // bytes, and answer probe rays bit for bit as the brute force, closest and any hit. A motion
-// that leaves the root box must be refused with InputError. Anything else is a finding.
+// that leaves the root box must be refused with InputError; one that leaves the room the root
+// box was made for ends the input (a rebuild would have another root box). Anything else is a
+// finding.
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
@@ -123,12 +125,14 @@ void check_counts(const lsb::NTree& tree, const lsb::MaskAtlas& atlas, const lsb
 }
 
 void check_step(const lsb::NTree& tree, const lsb::Scene& s, const lsb::MaskAtlas& atlas, const lsb::LineSpaces& spaces,
-                const lsb::NTreeBuildConfig& config, std::uint32_t seed) {
+                const lsb::NTreeBuildConfig& config, std::uint32_t seed, bool compare_with_rebuild) {
     if (build_line_spaces(tree, atlas).bits != spaces.bits) lsb::fuzz::fail(kTarget, "bits differ from a fresh set-up");
-    const lsb::NTree rebuilt = build_ntree(s, config);
-    const Reached now = reached(tree), want = reached(rebuilt);
-    if (now.inner != want.inner || now.refs != want.refs) lsb::fuzz::fail(kTarget, "the tree is not a rebuild's shape");
-    if (double(tree.bytes()) > 1.3 * double(rebuilt.bytes()) + 4096.0) lsb::fuzz::fail(kTarget, "memory above 1.3x a rebuild");
+    if (compare_with_rebuild) {
+        const lsb::NTree rebuilt = build_ntree(s, config);
+        const Reached now = reached(tree), want = reached(rebuilt);
+        if (now.inner != want.inner || now.refs != want.refs) lsb::fuzz::fail(kTarget, "the tree is not a rebuild's shape");
+        if (double(tree.bytes()) > 1.3 * double(rebuilt.bytes()) + 4096.0) lsb::fuzz::fail(kTarget, "memory above 1.3x a rebuild");
+    }
 
     const std::vector<lsb::Ray> rays = probe_rays(s, seed);
     std::unique_ptr<lsb::Accel> brute = lsb::make_bruteforce_accel();
@@ -182,7 +186,12 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
         } catch (const lsb::InputError&) {
             return 0;  // left the root box: the structure must be built again
         }
-        check_step(tree, s, atlas, spaces, config, std::uint32_t(step));
+        // Out of the room but within the root box's margin, the tree is kept and must still be
+        // exact, while a rebuild would cover the new bounds with another root box and bin
+        // everything differently: its shape is no longer the reference, and the input ends.
+        const bool in_room = config.room.contains(s.bounds.lo) && config.room.contains(s.bounds.hi);
+        check_step(tree, s, atlas, spaces, config, std::uint32_t(step), in_room);
+        if (!in_room) return 0;
     }
     check_counts(tree, atlas, counts);
     return 0;
