@@ -27,14 +27,6 @@ struct PendingNode {
     std::vector<std::uint32_t> prims;
 };
 
-/// The primitives of the non-empty children of one node, as ranges of one array: child
-/// cells[k] holds prims[offsets[k], offsets[k + 1]). Sparse nodes cost their children only.
-struct ChildBins {
-    std::vector<std::uint32_t> cells;    ///< ascending
-    std::vector<std::uint32_t> offsets;  ///< cells.size() + 1
-    std::vector<std::uint32_t> prims;
-};
-
 /// The boxes the exact tests see, enlarged(child_box(node, n, x, y, z), margin), coordinate
 /// by coordinate: child x's bounds along an axis are lo[axis][x] and hi[axis][x].
 struct ChildPlanes {
@@ -144,30 +136,6 @@ ChildBins sort_by_cell(std::span<const std::vector<CellPrim>> pairs, std::uint32
     return bins;
 }
 
-/// Bins a node's primitives into its N^3 children with the exact overlap tests; stable
-/// (each child keeps the node's primitive order), parallel over chunks of primitives.
-ChildBins bin_into_children(const Scene& scene, const NTreeNode& node, int n, float margin,
-                            std::span<const std::uint32_t> prims) {
-    const ChildPlanes planes(node, n, margin);
-    const std::uint32_t cells = std::uint32_t(n) * n * n;
-    if (prims.size() <= kBinChunk) {
-        // Most nodes: one chunk, binned into a buffer the thread reuses (no TBB wait while
-        // it is in use, so no other task of this thread can take it meanwhile).
-        thread_local std::vector<CellPrim> scratch;
-        scratch.clear();
-        bin_range(scene, node, n, margin, planes, prims, scratch);
-        return sort_by_cell({&scratch, 1}, cells);
-    }
-    const std::size_t chunks = (prims.size() + kBinChunk - 1) / kBinChunk;
-    std::vector<std::vector<CellPrim>> pairs(chunks);
-    tbb::parallel_for(std::size_t(0), chunks, [&](std::size_t c) {
-        const std::size_t begin = c * kBinChunk, count = std::min(prims.size() - begin, kBinChunk);
-        pairs[c].reserve(2 * count);
-        bin_range(scene, node, n, margin, planes, prims.subspan(begin, count), pairs[c]);
-    });
-    return sort_by_cell(pairs, cells);
-}
-
 /// Charges the tree's growth to the budget check: refs_only(...) is the cheap test of the
 /// parallel binning loop (does the check refuse already?), check(...) the real one.
 struct BudgetLedger {
@@ -191,11 +159,27 @@ struct BudgetLedger {
 
 }  // namespace
 
-void child_cells_of(const Scene& scene, const NTreeNode& node, int n, float margin, std::uint32_t prim,
-                    std::vector<std::uint32_t>& out) {
-    out.clear();
+/// Parallel over chunks of primitives.
+ChildBins bin_into_children(const Scene& scene, const NTreeNode& node, int n, float margin,
+                            std::span<const std::uint32_t> prims) {
     const ChildPlanes planes(node, n, margin);
-    for_each_overlapped_child(scene, node, n, margin, planes, prim, [&](std::uint32_t cell) { out.push_back(cell); });
+    const std::uint32_t cells = std::uint32_t(n) * n * n;
+    if (prims.size() <= kBinChunk) {
+        // Most nodes: one chunk, binned into a buffer the thread reuses (no TBB wait while
+        // it is in use, so no other task of this thread can take it meanwhile).
+        thread_local std::vector<CellPrim> scratch;
+        scratch.clear();
+        bin_range(scene, node, n, margin, planes, prims, scratch);
+        return sort_by_cell({&scratch, 1}, cells);
+    }
+    const std::size_t chunks = (prims.size() + kBinChunk - 1) / kBinChunk;
+    std::vector<std::vector<CellPrim>> pairs(chunks);
+    tbb::parallel_for(std::size_t(0), chunks, [&](std::size_t c) {
+        const std::size_t begin = c * kBinChunk, count = std::min(prims.size() - begin, kBinChunk);
+        pairs[c].reserve(2 * count);
+        bin_range(scene, node, n, margin, planes, prims.subspan(begin, count), pairs[c]);
+    });
+    return sort_by_cell(pairs, cells);
 }
 
 std::uint64_t NTreeSize::bytes() const {

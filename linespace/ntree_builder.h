@@ -4,6 +4,7 @@
 /// overlap tests of overlap.h on the child's box enlarged by binning_margin(scene.bounds).
 #include <cstdint>
 #include <functional>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -56,10 +57,19 @@ std::uint64_t ntree_inner_node_bytes(int n);
 /// hit can be computed at lies strictly inside.
 Aabb ntree_root_box(const Aabb& scene_bounds);
 
-/// The child cells of `node` whose boxes, enlarged by `margin`, primitive `prim` overlaps, in
-/// cell order: the binning of build_ntree, for a tree updated in place (ntree_update.h).
-void child_cells_of(const Scene& scene, const NTreeNode& node, int n, float margin, std::uint32_t prim,
-                    std::vector<std::uint32_t>& out);
+/// The primitives of the non-empty children of one node, as ranges of one array: child
+/// cells[k] holds prims[offsets[k], offsets[k + 1]). Sparse nodes cost their children only.
+struct ChildBins {
+    std::vector<std::uint32_t> cells;    ///< ascending
+    std::vector<std::uint32_t> offsets;  ///< cells.size() + 1
+    std::vector<std::uint32_t> prims;
+};
+
+/// Bins primitives into the N^3 children of `node` whose boxes, enlarged by `margin`, they
+/// overlap: the binning of build_ntree, stable (each child keeps the order of `prims`), for a
+/// tree updated in place too (ntree_update.h).
+ChildBins bin_into_children(const Scene& scene, const NTreeNode& node, int n, float margin,
+                            std::span<const std::uint32_t> prims);
 
 /// Calls config.check_budget before the tree is allocated and level by level as it grows
 /// (binning stops early once the references alone exceed it).

@@ -83,30 +83,17 @@ std::vector<std::uint32_t> live_ids(const NTree& tree, const NTreeChild& leaf) {
 // ---------------------------------------------------------------------------------------------
 // Removal, and inner nodes merged back into leaves
 
-/// (cell, primitive) for every child cell of `node` that a primitive's geometry overlaps (the
-/// build's binning), sorted: the primitives of one cell together, in id order.
-std::vector<std::pair<std::uint32_t, std::uint32_t>> bin_by_cell(const TreeUpdate& u, std::uint32_t node,
-                                                                 std::span<const std::uint32_t> prims) {
-    std::vector<std::pair<std::uint32_t, std::uint32_t>> pairs;
-    std::vector<std::uint32_t> cells;
-    for (const std::uint32_t prim : prims) {
-        child_cells_of(u.scene, u.tree.nodes[node], u.tree.n, u.tree.margin, prim, cells);
-        for (const std::uint32_t cell : cells) pairs.emplace_back(cell, prim);
-    }
-    std::sort(pairs.begin(), pairs.end());
-    return pairs;
+/// The primitives per child cell of `node` whose geometry overlaps it (the build's binning),
+/// in the order of `prims`: ascending ids, when they are (as the callers keep them).
+ChildBins bin_by_cell(const TreeUpdate& u, std::uint32_t node, std::span<const std::uint32_t> prims) {
+    return bin_into_children(u.scene, u.tree.nodes[node], u.tree.n, u.tree.margin, prims);
 }
 
-/// Calls visit(cell, prims) once per cell of the sorted pairs, with that cell's primitives.
+/// Calls visit(cell, prims) once per non-empty cell of the bins, with that cell's primitives.
 template <class Visit>
-void for_each_cell(const std::vector<std::pair<std::uint32_t, std::uint32_t>>& pairs, Visit visit) {
-    std::vector<std::uint32_t> group;
-    for (std::size_t i = 0; i < pairs.size();) {
-        const std::uint32_t cell = pairs[i].first;
-        group.clear();
-        for (; i < pairs.size() && pairs[i].first == cell; ++i) group.push_back(pairs[i].second);
-        visit(cell, std::span<const std::uint32_t>(group));
-    }
+void for_each_cell(const ChildBins& bins, Visit visit) {
+    for (std::size_t k = 0; k < bins.cells.size(); ++k)
+        visit(bins.cells[k], std::span<const std::uint32_t>(bins.prims).subspan(bins.offsets[k], bins.offsets[k + 1] - bins.offsets[k]));
 }
 
 /// Takes `prims` out of the subtree of `node`, all at once as a build bins them: each leaf is
@@ -274,7 +261,8 @@ void split(TreeUpdate& u, std::vector<std::uint32_t>& free_nodes, const CellRef&
     const NTreeChild leaf = record(t, at.node, at.cell);
     const std::uint32_t n = std::uint32_t(t.n), c = at.cell;
     const Aabb box = child_box(t.nodes[at.node], t.n, int(c % n), int(c / n % n), int(c / (n * n)));
-    const std::vector<std::uint32_t> ids = live_ids(t, leaf);
+    std::vector<std::uint32_t> ids = live_ids(t, leaf);
+    std::sort(ids.begin(), ids.end());  // holes filled out of order
     const std::uint32_t node = new_inner_node(u, free_nodes, box, at.depth + 1);
     record(t, at.node, at.cell) = {node, kInnerChild};  // still non-empty: the parent's counts stay
 
@@ -362,8 +350,10 @@ void check(const TreeUpdate& u) {
 
 void remove_primitives(TreeUpdate& u, std::span<const std::uint32_t> prims) {
     check(u);
+    std::vector<std::uint32_t> sorted(prims.begin(), prims.end());  // a leaf is searched for them
+    std::sort(sorted.begin(), sorted.end());
     std::vector<CellRef> inner_touched;
-    remove_below(u, 0, prims, inner_touched);
+    remove_below(u, 0, sorted, inner_touched);
     if (u.pending) {  // merged after the insert that follows: what comes back need not split again
         u.pending->merge_candidates.insert(u.pending->merge_candidates.end(), inner_touched.begin(), inner_touched.end());
         return;
@@ -385,6 +375,7 @@ void insert_primitives(TreeUpdate& u, std::span<const std::uint32_t> prims) {
                              " moved outside the structure's root box: build the structure again");
         binned.push_back(prim);
     }
+    std::sort(binned.begin(), binned.end());  // leaves in id order, as a build makes them
     std::vector<CellRef> leaves_touched;
     insert_below(u, 0, binned, leaves_touched);
     sort_deepest_first(leaves_touched);
