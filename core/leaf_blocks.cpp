@@ -3,6 +3,7 @@
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
 
+#include <algorithm>
 #include <stdexcept>
 
 namespace lsb {
@@ -29,23 +30,22 @@ void fill_lane(const Scene& scene, PrimBlock& block, std::uint32_t lane, std::ui
 }  // namespace
 
 void LeafBlocks::assign(const Scene& scene, std::uint64_t slot, std::uint32_t id) {
-    const std::uint64_t block = slot / kBlockLanes;
-    while (blocks_.size() <= block) {
-        blocks_.emplace_back();
-        for (std::uint32_t lane = 0; lane < kBlockLanes; ++lane) fill_lane(scene, blocks_.back(), lane, kNoHit);
-    }
-    fill_lane(scene, blocks_[block], std::uint32_t(slot % kBlockLanes), id);
+    fill_lane(scene, blocks_.at(slot / kBlockLanes), std::uint32_t(slot % kBlockLanes), id);
 }
 
-LeafBlocks::LeafBlocks(const Scene& scene, std::span<const std::uint32_t> ids) {
+void LeafBlocks::follow(const Scene& scene, std::span<const std::uint32_t> ids, std::uint64_t from) {
     if (ids.size() % kBlockLanes != 0) throw std::invalid_argument("LeafBlocks: ids not padded to whole blocks");
-    blocks_.resize(ids.size() / kBlockLanes);
-    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, blocks_.size(), 1024), [&](const auto& range) {
-        for (std::size_t b = range.begin(); b != range.end(); ++b) {
-            for (std::uint32_t lane = 0; lane < kBlockLanes; ++lane)
-                fill_lane(scene, blocks_[b], lane, ids[b * kBlockLanes + lane]);
-        }
-    });
+    const std::size_t blocks = ids.size() / kBlockLanes;
+    if (blocks > blocks_.capacity()) blocks_.reserve(blocks);  // not the doubling of resize
+    blocks_.resize(blocks);
+    tbb::parallel_for(tbb::blocked_range<std::size_t>(std::min<std::size_t>(from / kBlockLanes, blocks), blocks, 1024),
+                      [&](const auto& range) {
+                          for (std::size_t b = range.begin(); b != range.end(); ++b)
+                              for (std::uint32_t lane = 0; lane < kBlockLanes; ++lane)
+                                  fill_lane(scene, blocks_[b], lane, ids[b * kBlockLanes + lane]);
+                      });
 }
+
+LeafBlocks::LeafBlocks(const Scene& scene, std::span<const std::uint32_t> ids) { follow(scene, ids, 0); }
 
 }  // namespace lsb

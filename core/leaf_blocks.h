@@ -60,9 +60,15 @@ public:
 
     const PrimBlock* data() const { return blocks_.data(); }
     std::uint64_t bytes() const { return blocks_.capacity() * sizeof(PrimBlock); }
-    /// Slot `slot` now holds `id` (kNoHit: nothing); the blocks grow to reach it. For the
-    /// structures that update their leaves in place.
+    /// Slots the blocks cover.
+    std::uint64_t slots() const { return blocks_.size() * kBlockLanes; }
+    /// Slot `slot` (< slots()) now holds `id` (kNoHit: nothing). For the structures that
+    /// update their leaves in place.
     void assign(const Scene& scene, std::uint64_t slot, std::uint32_t id);
+    /// The blocks now cover `ids` (padded to whole blocks), and slots from `from` on are copied
+    /// afresh from the scene: for ids appended or rewritten since the blocks last followed them.
+    /// Grows to exactly the blocks needed (parallel over blocks).
+    void follow(const Scene& scene, std::span<const std::uint32_t> ids, std::uint64_t from);
     /// Gives back the capacity assign() grew beyond a quarter over the blocks in use.
     void trim() { trim_capacity(blocks_); }
 

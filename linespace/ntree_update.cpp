@@ -58,7 +58,14 @@ bool node_is_empty(const NTree& tree, std::uint32_t node) {
 void set_slot(TreeUpdate& u, std::uint64_t slot, std::uint32_t id) {
     if (slot >= u.tree.prim_ids.size()) u.tree.prim_ids.resize(slot + 1, kNoHit);
     u.tree.prim_ids[slot] = id;
-    u.tree.leaf_blocks.assign(u.scene, slot, id);
+    // Appended slots are copied into the leaf blocks once, when the update ends (follow_ids).
+    if (slot < u.tree.leaf_blocks.slots()) u.tree.leaf_blocks.assign(u.scene, slot, id);
+}
+
+/// The leaf blocks over the ids as they now are: the slots appended since they last followed.
+void follow_ids(TreeUpdate& u) {
+    pad_to_blocks(u.tree.prim_ids);
+    u.tree.leaf_blocks.follow(u.scene, u.tree.prim_ids, u.tree.leaf_blocks.slots());
 }
 
 /// Appends a leaf holding `ids` and `spare` empty slots after them (room to grow); returns its
@@ -298,7 +305,8 @@ void reachable_leaves(NTree& t, std::uint32_t node, std::vector<NTreeChild*>& ou
 }
 
 /// Rewrites the id array without holes once the slots no leaf uses are more than a fifth of
-/// it (so the array stays within 1.25x of what its leaves hold), and trims vectors that grew.
+/// it (so the array stays within 1.25x of what its leaves hold), then has the leaf blocks follow
+/// the ids, and trims vectors that grew.
 void compact(TreeUpdate& u) {
     NTree& t = u.tree;
     std::vector<NTreeChild*> leaves;
@@ -318,7 +326,9 @@ void compact(TreeUpdate& u) {
         pad_to_blocks(ids);
         ids.shrink_to_fit();
         t.prim_ids = std::move(ids);
-        t.leaf_blocks = LeafBlocks(u.scene, t.prim_ids);
+        t.leaf_blocks.follow(u.scene, t.prim_ids, 0);  // in the blocks' memory, already mapped
+    } else {
+        follow_ids(u);
     }
     trim_capacity(t.nodes), trim_capacity(t.children), trim_capacity(t.occupancy), trim_capacity(t.prim_ids);
     t.leaf_blocks.trim();
@@ -359,8 +369,7 @@ void remove_primitives(TreeUpdate& u, std::span<const std::uint32_t> prims) {
         return;
     }
     merge_small_nodes(u, inner_touched);
-    pad_to_blocks(u.tree.prim_ids);
-    u.tree.leaf_blocks.assign(u.scene, u.tree.prim_ids.size() - 1, u.tree.prim_ids.back());
+    follow_ids(u);
 }
 
 void insert_primitives(TreeUpdate& u, std::span<const std::uint32_t> prims) {
@@ -387,8 +396,7 @@ void insert_primitives(TreeUpdate& u, std::span<const std::uint32_t> prims) {
         merge_small_nodes(u, candidates);
     }
     pad_to_blocks(u.tree.prim_ids);
-    u.tree.leaf_blocks.assign(u.scene, u.tree.prim_ids.size() - 1, u.tree.prim_ids.back());
-    compact(u);
+    compact(u);  // and the leaf blocks follow the ids
 }
 
 }  // namespace lsb

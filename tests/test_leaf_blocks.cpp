@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cstring>
 #include <random>
 #include <vector>
 
@@ -82,6 +83,31 @@ TEST(LeafBlocks, RowsHoldTheSceneDataOfEverySlot) {
             EXPECT_EQ(b.row[3][lane], s.radius);
         }
     }
+}
+
+// An update's way to keep the blocks: slots rewritten one by one, ids appended and then
+// followed, and a rewrite followed in the blocks' own memory; each time the same bytes as
+// blocks made afresh from the ids.
+TEST(LeafBlocks, FollowingTheIdsGivesTheBlocksOfAFreshCopy) {
+    BlockFixture f;
+    auto expect_fresh = [&](const char* what) {
+        const LeafBlocks fresh(f.scene, f.ids);
+        ASSERT_EQ(f.blocks.slots(), f.ids.size()) << what;
+        EXPECT_EQ(std::memcmp(f.blocks.data(), fresh.data(), f.ids.size() / kBlockLanes * sizeof(PrimBlock)), 0) << what;
+    };
+    f.ids[3] = f.ids[20], f.ids[41] = kNoHit;
+    f.blocks.assign(f.scene, 3, f.ids[3]), f.blocks.assign(f.scene, 41, kNoHit);
+    expect_fresh("slots assigned");
+    const std::uint64_t before = f.blocks.slots();
+    const std::vector<std::uint32_t> leaf(f.ids.begin() + 8, f.ids.begin() + 27);
+    append_leaf(f.ids, leaf.data(), leaf.data() + leaf.size());
+    pad_to_blocks(f.ids);
+    f.blocks.follow(f.scene, f.ids, before);
+    expect_fresh("a leaf appended");
+    f.ids.resize(f.ids.size() / 2 / kBlockLanes * kBlockLanes);
+    std::reverse(f.ids.begin(), f.ids.end());
+    f.blocks.follow(f.scene, f.ids, 0);
+    expect_fresh("rewritten, shorter");
 }
 
 TEST(LeafBlocks, PreTestKeepsEveryHitOfTheLeafRangeAndNothingOutsideIt) {
