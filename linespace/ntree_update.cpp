@@ -26,10 +26,34 @@ void set_occupied(NTree& tree, std::uint32_t node, std::uint32_t cell, bool occu
     w.bits = occupied ? w.bits | bit : w.bits & ~bit;
 }
 
-/// Cell `cell` of `node` changes between empty and non-empty: occupancy and line space follow.
+/// Cell `cell` of `node` changes between empty and non-empty; the counts follow later
+/// (follow_counts), from the occupancy they hold, remembered here at the node's first change.
 void changed(TreeUpdate& u, std::uint32_t node, std::uint32_t cell, bool occupied) {
+    if (u.counts) {
+        const OccupancyWord* occ = u.tree.occupancy_of(node);
+        u.pending->counted_occupancy.try_emplace(node, occ, occ + u.tree.occupancy_words);
+    }
     set_occupied(u.tree, node, cell, occupied);
-    if (u.counts) u.counts->count_child(*u.spaces, *u.atlas, node, cell, occupied ? 1 : -1);
+}
+
+/// The counts (and bits) of `node` were set to zero: they hold an empty occupancy now.
+void counts_cleared(TreeUpdate& u, std::uint32_t node) {
+    u.pending->counted_occupancy[node].assign(u.tree.occupancy_words, OccupancyWord{});
+}
+
+/// Every node's counts follow its occupancy: a child's mask added or taken away per cell that
+/// differs from the occupancy they hold, once however often the cell changed meanwhile.
+void follow_counts(TreeUpdate& u) {
+    if (!u.counts) return;
+    for (const auto& [node, counted] : u.pending->counted_occupancy) {
+        const OccupancyWord* occ = u.tree.occupancy_of(node);
+        for (std::uint32_t w = 0; w < u.tree.occupancy_words; ++w)
+            for (std::uint64_t diff = counted[w].bits ^ occ[w].bits; diff != 0; diff &= diff - 1) {
+                const std::uint32_t cell = w * 64 + std::uint32_t(std::countr_zero(diff));
+                u.counts->count_child(*u.spaces, *u.atlas, node, cell, occ[w].bits >> (cell & 63u) & 1u ? 1 : -1);
+            }
+    }
+    u.pending->counted_occupancy.clear();
 }
 
 bool is_leaf(const NTreeChild& c) { return c.count != 0 && c.count != kInnerChild; }
@@ -159,7 +183,7 @@ void release_subtree(TreeUpdate& u, std::uint32_t node) {
         c = {0, 0};
     });
     std::fill_n(t.occupancy.begin() + std::size_t(node) * t.occupancy_words, t.occupancy_words, OccupancyWord{});
-    if (u.counts) u.counts->clear_node(*u.spaces, node);
+    if (u.counts) u.counts->clear_node(*u.spaces, node), counts_cleared(u, node);
 }
 
 /// The build's rule, undone: an inner child that holds no more than the split threshold of
@@ -223,7 +247,7 @@ std::uint32_t new_inner_node(TreeUpdate& u, std::vector<std::uint32_t>& free_nod
         t.nodes[node] = fresh;
         std::fill_n(t.children.begin() + fresh.first_child, t.cells_per_node(), NTreeChild{0, 0});
         std::fill_n(t.occupancy.begin() + std::size_t(node) * t.occupancy_words, t.occupancy_words, OccupancyWord{});
-        if (u.counts) u.counts->clear_node(*u.spaces, node);
+        if (u.counts) u.counts->clear_node(*u.spaces, node), counts_cleared(u, node);
         return node;
     }
     node = std::uint32_t(t.nodes.size());
@@ -231,7 +255,7 @@ std::uint32_t new_inner_node(TreeUpdate& u, std::vector<std::uint32_t>& free_nod
     t.nodes.push_back(fresh);
     t.children.resize(t.children.size() + t.cells_per_node(), NTreeChild{0, 0});
     t.occupancy.resize(t.occupancy.size() + t.occupancy_words, OccupancyWord{});
-    if (u.counts) u.counts->add_node(*u.spaces);
+    if (u.counts) u.counts->add_node(*u.spaces), counts_cleared(u, node);
     if (t.children.size() > 0xffffffffull) throw InputError("N-tree update: more child slots than 32-bit indices address");
     return node;
 }
@@ -358,22 +382,29 @@ void check(const TreeUpdate& u) {
 
 }  // namespace
 
-void remove_primitives(TreeUpdate& u, std::span<const std::uint32_t> prims) {
-    check(u);
+void remove_primitives(TreeUpdate& update, std::span<const std::uint32_t> prims) {
+    check(update);
+    PendingMerges own;  // without a move's: merged and counted before the removal returns
+    TreeUpdate u = update;
+    if (!u.pending) u.pending = &own;
     std::vector<std::uint32_t> sorted(prims.begin(), prims.end());  // a leaf is searched for them
     std::sort(sorted.begin(), sorted.end());
     std::vector<CellRef> inner_touched;
     remove_below(u, 0, sorted, inner_touched);
-    if (u.pending) {  // merged after the insert that follows: what comes back need not split again
+    if (update.pending) {  // merged after the insert that follows: what comes back need not split again
         u.pending->merge_candidates.insert(u.pending->merge_candidates.end(), inner_touched.begin(), inner_touched.end());
         return;
     }
     merge_small_nodes(u, inner_touched);
+    follow_counts(u);
     follow_ids(u);
 }
 
-void insert_primitives(TreeUpdate& u, std::span<const std::uint32_t> prims) {
-    check(u);
+void insert_primitives(TreeUpdate& update, std::span<const std::uint32_t> prims) {
+    check(update);
+    PendingMerges own;
+    TreeUpdate u = update;
+    if (!u.pending) u.pending = &own;
     std::vector<std::uint32_t> binned;
     const Aabb& root = u.tree.root_box;
     for (const std::uint32_t prim : prims) {
@@ -391,10 +422,9 @@ void insert_primitives(TreeUpdate& u, std::span<const std::uint32_t> prims) {
     std::vector<std::uint32_t> free_nodes;
     bool found_free = false;
     for (const CellRef& at : leaves_touched) split_if_large(u, free_nodes, found_free, at);
-    if (u.pending) {
-        std::vector<CellRef> candidates = std::exchange(u.pending->merge_candidates, {});
-        merge_small_nodes(u, candidates);
-    }
+    std::vector<CellRef> candidates = std::exchange(u.pending->merge_candidates, {});
+    merge_small_nodes(u, candidates);
+    follow_counts(u);
     pad_to_blocks(u.tree.prim_ids);
     compact(u);  // and the leaf blocks follow the ids
 }

@@ -8,6 +8,7 @@
 /// exact like a build: the same binning, the same shared leaf test.
 #include <cstdint>
 #include <span>
+#include <unordered_map>
 #include <vector>
 
 #include "core/scene.h"
@@ -24,6 +25,10 @@ struct PendingMerges {
         std::uint32_t node, cell, depth;  ///< an inner node's child cell, and the node's depth
     };
     std::vector<Candidate> merge_candidates;
+    /// Per inner node whose occupancy changed since the counting line space last followed it,
+    /// the occupancy its counts hold: they follow once, by the difference, when the insert
+    /// ends, so that a cell emptied by the removal and filled again costs nothing.
+    std::unordered_map<std::uint32_t, std::vector<OccupancyWord>> counted_occupancy;
 };
 
 struct TreeUpdate {
@@ -32,8 +37,9 @@ struct TreeUpdate {
     LineSpaces* spaces = nullptr;        ///< with counts and atlas: the counting line space
     LineSpaceCounts* counts = nullptr;
     const MaskAtlas* atlas = nullptr;
-    /// Kept from remove_primitives to the next insert_primitives (a move's two halves); empty:
-    /// each removal merges at once.
+    /// Kept from remove_primitives to the next insert_primitives (a move's two halves, between
+    /// which the structure is not traced: its counts and bits follow at the insert's end);
+    /// null: each removal merges and counts at once.
     PendingMerges* pending = nullptr;
 };
 

@@ -190,34 +190,41 @@ TEST(Update, ACountIsHowManyOccupiedChildrenTouchTheShaft) {
     }
 }
 
+// Both ways an update is driven: each half on its own (counted at once), and a move's two
+// halves with the merges and the counts kept from the removal to the insert's end.
 TEST(Update, CountsAndBitsAreThoseOfTheUpdatedTree) {
-    Scene scene = mixed_scene(9);
-    NTreeBuildConfig config;
-    config.n = 4, config.max_depth = 3, config.max_leaf_prims = 2, config.dense = true;
-    NTree tree = build_ntree(scene, config);
-    const MaskAtlas atlas(config.n);
-    LineSpaces spaces = build_line_spaces(tree, atlas);
-    LineSpaceCounts counts(tree, atlas);
-    EXPECT_EQ(counts.width(), 1);  // 64 children fit a byte
-    TreeUpdate update{tree, scene, &spaces, &counts, &atlas};
-    const SceneMotion motion = select_motion(scene, 0.3);
-    for (int step = 1; step <= 4; ++step) {
-        const std::vector<std::uint64_t> before = spaces.bits;
-        remove_primitives(update, motion.prims);
-        apply_motion(scene, motion, step);
-        insert_primitives(update, motion.prims);
-        EXPECT_FALSE(before == spaces.bits) << "step " << step << " changed no shaft: the test tests nothing";
-        expect_counts_of_the_tree(tree, atlas, spaces, counts, "step " + std::to_string(step));
-    }
+    for (const bool as_moves : {false, true}) {
+        SCOPED_TRACE(as_moves ? "moves" : "halves");
+        Scene scene = mixed_scene(9);
+        NTreeBuildConfig config;
+        config.n = 4, config.max_depth = 3, config.max_leaf_prims = 2, config.dense = true;
+        NTree tree = build_ntree(scene, config);
+        const MaskAtlas atlas(config.n);
+        LineSpaces spaces = build_line_spaces(tree, atlas);
+        LineSpaceCounts counts(tree, atlas);
+        EXPECT_EQ(counts.width(), 1);  // 64 children fit a byte
+        PendingMerges pending;
+        TreeUpdate update{tree, scene, &spaces, &counts, &atlas, as_moves ? &pending : nullptr};
+        const SceneMotion motion = select_motion(scene, 0.3);
+        for (int step = 1; step <= 4; ++step) {
+            const std::vector<std::uint64_t> before = spaces.bits;
+            remove_primitives(update, motion.prims);
+            apply_motion(scene, motion, step);
+            insert_primitives(update, motion.prims);
+            EXPECT_FALSE(before == spaces.bits) << "step " << step << " changed no shaft: the test tests nothing";
+            expect_counts_of_the_tree(tree, atlas, spaces, counts, "step " + std::to_string(step));
+        }
 
-    // Everything out: every count and bit 0, nothing hit; everything back: the brute force's answers.
-    std::vector<std::uint32_t> all(scene.prim_count());
-    for (std::uint32_t p = 0; p < scene.prim_count(); ++p) all[p] = p;
-    remove_primitives(update, all);
-    EXPECT_TRUE(std::all_of(spaces.bits.begin(), spaces.bits.end(), [](auto w) { return w == 0; }));
-    expect_counts_of_the_tree(tree, atlas, spaces, counts, "emptied");
-    insert_primitives(update, all);
-    expect_counts_of_the_tree(tree, atlas, spaces, counts, "refilled");
+        // Everything out: every count and bit 0, nothing hit; everything back: the brute force's answers.
+        std::vector<std::uint32_t> all(scene.prim_count());
+        for (std::uint32_t p = 0; p < scene.prim_count(); ++p) all[p] = p;
+        update.pending = nullptr;  // the emptied tree is looked at before anything comes back
+        remove_primitives(update, all);
+        EXPECT_TRUE(std::all_of(spaces.bits.begin(), spaces.bits.end(), [](auto w) { return w == 0; }));
+        expect_counts_of_the_tree(tree, atlas, spaces, counts, "emptied");
+        insert_primitives(update, all);
+        expect_counts_of_the_tree(tree, atlas, spaces, counts, "refilled");
+    }
 }
 
 TEST(Update, WideNodesCountInTwoBytes) {
