@@ -230,10 +230,20 @@ void LineSpaceCounts::count_child(LineSpaces& spaces, const MaskAtlas& atlas, st
     with_counts([&](auto& counts) { add_mask(counts.data() + std::size_t(node) * shafts_, atlas.mask(cell), shafts_, delta, bits); });
 }
 
+namespace {
+/// Appends `more` zeros; a full vector grows by an eighth, not doubles, so that the trim after
+/// an update (at a quarter over) keeps the room instead of copying everything back.
+template <class Vector>
+void append_zeros(Vector& v, std::size_t more) {
+    if (v.size() + more > v.capacity()) v.reserve(v.size() + more + v.size() / 8);
+    v.resize(v.size() + more, 0);
+}
+}  // namespace
+
 void LineSpaceCounts::add_node(LineSpaces& spaces) {
     spaces.slot_of_node.push_back(spaces.stored());
-    spaces.bits.resize(spaces.bits.size() + spaces.words_per_node, 0);
-    with_counts([&](auto& counts) { counts.resize(counts.size() + shafts_, 0); });
+    append_zeros(spaces.bits, spaces.words_per_node);
+    with_counts([&](auto& counts) { append_zeros(counts, shafts_); });
 }
 
 void LineSpaceCounts::clear_node(LineSpaces& spaces, std::uint32_t node) {
