@@ -187,7 +187,7 @@ BatchHeader open_and_check(const std::string& path, std::optional<std::uint64_t>
         h.view = v1.view, h.resolution = v1.resolution, h.payload_crc = v1.payload_crc;
         header_bytes = sizeof v1;
     } else if (version == kBatchVersion) {
-        std::memcpy(&h, start, sizeof start);
+        std::memcpy(static_cast<void*>(&h), start, sizeof start);  // a trivially copyable header
         if (size < sizeof h || std::fread(reinterpret_cast<char*>(&h) + sizeof start, sizeof h - sizeof start, 1, f.get()) != 1)
             throw InputError(fmt::format("ray batch '{}' is truncated: {} bytes, the header alone is {}", path, size, sizeof h));
         if (h.header_crc != crc_of(&h, offsetof(BatchHeader, header_crc)))

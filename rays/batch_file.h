@@ -5,6 +5,7 @@
 #include <optional>
 #include <span>
 #include <string>
+#include <type_traits>
 #include <vector>
 
 #include "core/ray.h"
@@ -65,6 +66,7 @@ struct BatchHeader {
     std::uint32_t header_crc;    ///< CRC-32 of the 60 bytes before it
 };
 static_assert(sizeof(BatchHeader) == 64);
+static_assert(std::is_trivially_copyable_v<BatchHeader>);  // read and written with memcpy
 inline constexpr std::uint32_t kBatchVersion = 2;
 /// Bytes before the rays in a file of this version: 48 for version 1 (no RecordParams), 64 now.
 constexpr std::size_t batch_header_bytes(std::uint32_t version) { return version == 1 ? 48 : sizeof(BatchHeader); }
