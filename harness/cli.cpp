@@ -50,6 +50,29 @@ void add_verify(CLI::App& app, lsb::VerifyOptions& o) {
     c->add_option("--memory-budget", o.memory_budget_bytes, "refuse --accel structures above this many bytes (0: half the RAM; Embree's reference keeps that default)");
 }
 
+void add_trace(CLI::App& app, lsb::TraceOptions& o) {
+    auto* c = app.add_subcommand("trace", "Write one structure's answers to every batch as hit files (HARNESS.md, \"Hit files\")");
+    c->add_option("--scene", o.scene, kSceneHelp)->required();
+    c->add_option("--rays", o.rays, "folder written by 'lsbench record'")->required();
+    c->add_option("--accel", o.accel, "structure NAME[:key=value,...] (exact ones only)")->required();
+    c->add_option("--out", o.out, "output folder (created); one <batch>.hits file per batch")->required();
+    c->add_option("--batch", o.batches, "batch name; default all present");
+    c->add_option("--threads", o.threads, "threads (0: all)")->capture_default_str();
+    c->add_option("--memory-budget", o.memory_budget_bytes, "refuse the structure above this many bytes (0: half the RAM)");
+}
+
+void add_check(CLI::App& app, lsb::CheckOptions& o) {
+    auto* c = app.add_subcommand("check",
+                                 "Compare the hit files of any tracer (HARNESS.md, \"Hit files\") with Embree ray by ray, "
+                                 "as 'verify' does; exit 1 on any mismatch, 2 on a hit file that does not answer the batch");
+    c->add_option("--scene", o.scene, kSceneHelp)->required();
+    c->add_option("--rays", o.rays, "folder written by 'lsbench record': the rays the hits answer")->required();
+    c->add_option("--hits", o.hits, "folder of <batch>.hits files, one per batch checked")->required();
+    c->add_option("--batch", o.batches, "batch name; default every batch of --rays (each needs its hit file)");
+    c->add_option("--threads", o.threads, "threads of Embree's reference (0: all)")->capture_default_str();
+    c->add_option("--tolerance", o.relative_tolerance, "t tolerance relative to the scene diagonal")->capture_default_str();
+}
+
 void add_bench(CLI::App& app, lsb::BenchOptions& o) {
     auto* c = app.add_subcommand("bench", "Measure throughput, memory, build time and cost counters");
     c->add_option("--scene", o.scene, kSceneHelp)->required();
@@ -179,6 +202,8 @@ void add_explain(CLI::App& app, lsb::ExplainOptions& o) {
 struct CommandOptions {
     lsb::RecordOptions record;
     lsb::VerifyOptions verify;
+    lsb::TraceOptions trace;
+    lsb::CheckOptions check;
     lsb::BenchOptions bench;
     lsb::SweepOptions sweep;
     lsb::RenderOptions render;
@@ -194,6 +219,8 @@ void add_commands(CLI::App& app, CommandOptions& o) {
     app.require_subcommand(1);
     add_record(app, o.record);
     add_verify(app, o.verify);
+    add_trace(app, o.trace);
+    add_check(app, o.check);
     add_bench(app, o.bench);
     add_sweep(app, o.sweep);
     add_render(app, o.render);
@@ -209,7 +236,7 @@ bool command_is_known(CLI::App& app, int argc, char** argv) {
     for (const CLI::App* sub : app.get_subcommands([](const CLI::App*) { return true; }))
         known |= argc > 1 && sub->get_name() == argv[1];
     if (!known)
-        fmt::print(stderr, "lsbench: error: unknown command '{}' (accepted: record, verify, bench, sweep, render, stats, update, calibrate, explain)\n",
+        fmt::print(stderr, "lsbench: error: unknown command '{}' (accepted: record, verify, trace, check, bench, sweep, render, stats, update, calibrate, explain)\n",
                    argv[1]);
     return known;
 }
@@ -218,6 +245,8 @@ bool command_is_known(CLI::App& app, int argc, char** argv) {
 int run_command(const CLI::App& app, const CommandOptions& o) {
     if (app.got_subcommand("record")) return lsb::run_record(o.record);
     if (app.got_subcommand("verify")) return lsb::run_verify(o.verify);
+    if (app.got_subcommand("trace")) return lsb::run_trace(o.trace);
+    if (app.got_subcommand("check")) return lsb::run_check(o.check);
     if (app.got_subcommand("bench")) return lsb::run_bench(o.bench);
     if (app.got_subcommand("sweep")) return lsb::run_sweep(o.sweep);
     if (app.got_subcommand("render")) return lsb::run_render(o.render);

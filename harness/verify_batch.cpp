@@ -10,6 +10,8 @@ namespace {
 
 constexpr int kReportedMismatches = 3;  ///< per structure and batch, on stderr
 
+}  // namespace
+
 Tally compare_closest_batch(const Scene& scene, const ExactnessRule& rule, const RayBatch& batch,
                             const std::vector<Hit>& ours, const std::vector<Hit>& ref, const std::string& who) {
     Tally tally;
@@ -25,16 +27,16 @@ Tally compare_closest_batch(const Scene& scene, const ExactnessRule& rule, const
     return tally;
 }
 
-/// Occlusion answers; where they differ, the occluding side's closest hit decides a tie.
 Tally compare_occluded_batch(const Scene& scene, const ExactnessRule& rule, const RayBatch& batch,
                              const std::vector<std::uint8_t>& ours, const std::vector<std::uint8_t>& ref,
-                             const Accel& accel, const Accel& reference, const std::string& who) {
+                             const std::function<Hit(std::size_t)>& our_occluder, const Accel& reference,
+                             const std::string& who) {
     Tally tally;
     for (std::size_t i = 0; i < batch.rays.size(); ++i) {
         if (ours[i] == ref[i]) continue;
         Hit occluder;
-        const Accel& occluding = ours[i] ? accel : reference;
-        occluding.intersect(std::span(&batch.rays[i], 1), std::span(&occluder, 1), nullptr);
+        if (ours[i]) occluder = our_occluder(i);
+        else reference.intersect(std::span(&batch.rays[i], 1), std::span(&occluder, 1), nullptr);
         const Verdict v = compare_occluded(scene, rule, batch.rays[i], ours[i] != 0, ref[i] != 0, occluder);
         if (v == Verdict::tie) ++tally.ties;
         if (v != Verdict::mismatch) continue;
@@ -43,8 +45,6 @@ Tally compare_occluded_batch(const Scene& scene, const ExactnessRule& rule, cons
     }
     return tally;
 }
-
-}  // namespace
 
 ReferenceAnswers trace_reference(const Accel& reference, const RayBatch& batch, const TraceableRays& rays,
                                  int threads) {
@@ -108,7 +108,12 @@ Tally verify_batch(const Scene& scene, const ExactnessRule& rule, const RayBatch
         std::vector<std::uint8_t> occluded;
         trace_occluded(accel, rays, threads, occluded, &warm_up, coherence_of(batch.kind));
         counted();
-        return compare_occluded_batch(scene, rule, batch, occluded, answers.occluded, accel, reference, who);
+        const auto our_occluder = [&](std::size_t i) {
+            Hit occluder;
+            accel.intersect(std::span(&batch.rays[i], 1), std::span(&occluder, 1), nullptr);
+            return occluder;
+        };
+        return compare_occluded_batch(scene, rule, batch, occluded, answers.occluded, our_occluder, reference, who);
     }
     std::vector<Hit> hits;
     trace_closest(accel, rays, threads, hits, &warm_up, coherence_of(batch.kind));

@@ -2,6 +2,7 @@
 /// One batch of one structure checked against Embree, ray by ray (HARNESS.md, "Exactness"):
 /// the core that 'lsbench verify' and 'lsbench sweep' share.
 #include <cstdint>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -37,6 +38,17 @@ struct ReferenceAnswers {
 };
 ReferenceAnswers trace_reference(const Accel& reference, const RayBatch& batch, const TraceableRays& rays,
                                  int threads);
+
+/// Closest hits against the reference's, ray by ray; the first few mismatches go to stderr,
+/// naming `who`, with both answers.
+Tally compare_closest_batch(const Scene& scene, const ExactnessRule& rule, const RayBatch& batch,
+                            const std::vector<Hit>& ours, const std::vector<Hit>& ref, const std::string& who);
+/// Occlusion answers against the reference's; where they differ, the occluding side's closest
+/// hit decides a tie: our_occluder(i) for ours, the reference's own for the reference.
+Tally compare_occluded_batch(const Scene& scene, const ExactnessRule& rule, const RayBatch& batch,
+                             const std::vector<std::uint8_t>& ours, const std::vector<std::uint8_t>& ref,
+                             const std::function<Hit(std::size_t)>& our_occluder, const Accel& reference,
+                             const std::string& who);
 
 /// Traces `accel` over the batch and compares every ray with the reference; the first few
 /// mismatches go to stderr, naming `who`. The counting pass (count_trace, in `cache` state) sums

@@ -29,7 +29,14 @@ struct BatchHeaderV1 {
 };
 static_assert(sizeof(BatchHeaderV1) == batch_header_bytes(1));
 
-std::uint32_t crc_of(const void* data, std::size_t bytes) {
+struct FileCloser {
+    void operator()(std::FILE* f) const { std::fclose(f); }
+};
+using File = std::unique_ptr<std::FILE, FileCloser>;
+
+}  // namespace
+
+std::uint32_t file_checksum(const void* data, std::size_t bytes) {
     uLong crc = crc32(0L, Z_NULL, 0);
     const auto* p = static_cast<const Bytef*>(data);
     while (bytes > 0) {  // zlib takes uInt lengths
@@ -41,12 +48,23 @@ std::uint32_t crc_of(const void* data, std::size_t bytes) {
     return std::uint32_t(crc);
 }
 
-struct FileCloser {
-    void operator()(std::FILE* f) const { std::fclose(f); }
-};
-using File = std::unique_ptr<std::FILE, FileCloser>;
-
-}  // namespace
+void write_file_atomically(const std::string& path, std::initializer_list<std::span<const std::byte>> parts) {
+    const std::string tmp = fmt::format("{}.tmp.{}", path, ::getpid());
+    {
+        File f(std::fopen(tmp.c_str(), "wb"));
+        if (!f) throw InputError(fmt::format("cannot write '{}': {}", path, std::strerror(errno)));
+        bool ok = true;
+        for (const auto& part : parts) ok = ok && (part.empty() || std::fwrite(part.data(), part.size(), 1, f.get()) == 1);
+        if (!ok || std::fflush(f.get()) != 0) {
+            std::remove(tmp.c_str());
+            throw InputError(fmt::format("cannot write '{}': {}", path, std::strerror(errno)));
+        }
+    }
+    if (std::rename(tmp.c_str(), path.c_str()) != 0) {
+        std::remove(tmp.c_str());
+        throw InputError(fmt::format("cannot write '{}': {}", path, std::strerror(errno)));
+    }
+}
 
 int bounce_of(BatchKind kind) {
     const auto k = std::uint32_t(kind);
@@ -132,26 +150,9 @@ void write_batch(const std::string& path, const RayBatch& batch) {
     h.view = batch.view;
     h.resolution = batch.resolution;
     h.params = batch.params;
-    h.payload_crc = crc_of(batch.rays.data(), batch.rays.size() * sizeof(Ray));
-    h.header_crc = crc_of(&h, offsetof(BatchHeader, header_crc));
-
-    const std::string tmp = fmt::format("{}.tmp.{}", path, ::getpid());
-    {
-        File f(std::fopen(tmp.c_str(), "wb"));
-        if (!f) throw InputError(fmt::format("cannot write '{}': {}", path, std::strerror(errno)));
-        const bool ok = std::fwrite(&h, sizeof h, 1, f.get()) == 1 &&
-                        (batch.rays.empty() ||
-                         std::fwrite(batch.rays.data(), sizeof(Ray), batch.rays.size(), f.get()) == batch.rays.size()) &&
-                        std::fflush(f.get()) == 0;
-        if (!ok) {
-            std::remove(tmp.c_str());
-            throw InputError(fmt::format("cannot write '{}': {}", path, std::strerror(errno)));
-        }
-    }
-    if (std::rename(tmp.c_str(), path.c_str()) != 0) {
-        std::remove(tmp.c_str());
-        throw InputError(fmt::format("cannot write '{}': {}", path, std::strerror(errno)));
-    }
+    h.payload_crc = file_checksum(batch.rays.data(), batch.rays.size() * sizeof(Ray));
+    h.header_crc = file_checksum(&h, offsetof(BatchHeader, header_crc));
+    write_file_atomically(path, {std::as_bytes(std::span(&h, 1)), std::as_bytes(std::span(batch.rays))});
 }
 
 namespace {
@@ -180,7 +181,7 @@ BatchHeader open_and_check(const std::string& path, std::optional<std::uint64_t>
         std::memcpy(&v1, start, sizeof start);
         if (std::fread(reinterpret_cast<char*>(&v1) + sizeof start, sizeof v1 - sizeof start, 1, f.get()) != 1)
             throw InputError(fmt::format("ray batch '{}' is truncated", path));
-        if (v1.header_crc != crc_of(&v1, offsetof(BatchHeaderV1, header_crc)))
+        if (v1.header_crc != file_checksum(&v1, offsetof(BatchHeaderV1, header_crc)))
             throw InputError(fmt::format("ray batch '{}' has a corrupt header (checksum mismatch)", path));
         std::memcpy(h.magic, v1.magic, sizeof h.magic);
         h.version = 1, h.kind = v1.kind, h.count = v1.count, h.scene_hash = v1.scene_hash;
@@ -190,7 +191,7 @@ BatchHeader open_and_check(const std::string& path, std::optional<std::uint64_t>
         std::memcpy(static_cast<void*>(&h), start, sizeof start);  // a trivially copyable header
         if (size < sizeof h || std::fread(reinterpret_cast<char*>(&h) + sizeof start, sizeof h - sizeof start, 1, f.get()) != 1)
             throw InputError(fmt::format("ray batch '{}' is truncated: {} bytes, the header alone is {}", path, size, sizeof h));
-        if (h.header_crc != crc_of(&h, offsetof(BatchHeader, header_crc)))
+        if (h.header_crc != file_checksum(&h, offsetof(BatchHeader, header_crc)))
             throw InputError(fmt::format("ray batch '{}' has a corrupt header (checksum mismatch)", path));
     } else {
         throw InputError(fmt::format("ray batch '{}' has format version {}; this lsbench reads versions 1 and {} "
@@ -237,7 +238,7 @@ RayBatch read_batch(const std::string& path, std::optional<std::uint64_t> expect
     batch.rays.resize(h.count);
     if (h.count > 0 && std::fread(batch.rays.data(), sizeof(Ray), h.count, f.get()) != h.count)
         throw InputError(fmt::format("ray batch '{}' is truncated", path));
-    if (crc_of(batch.rays.data(), batch.rays.size() * sizeof(Ray)) != h.payload_crc)
+    if (file_checksum(batch.rays.data(), batch.rays.size() * sizeof(Ray)) != h.payload_crc)
         throw InputError(fmt::format("ray batch '{}' is corrupt (payload checksum mismatch)", path));
     check_rays_in_range(batch.rays, fmt::format("ray batch '{}'", path));
     return batch;

@@ -1,7 +1,9 @@
 #pragma once
 /// Ray batch files (HARNESS.md, "Ray batches"): a versioned header, then the rays.
 /// Reading never trusts the header: sizes and checksums are checked before any allocation.
+#include <cstddef>
 #include <cstdint>
+#include <initializer_list>
 #include <optional>
 #include <span>
 #include <string>
@@ -91,6 +93,12 @@ BatchHeader read_batch_header(const std::string& path, std::optional<std::uint64
 /// Throws InputError, naming `source`, the ray and the limits, when a traceable ray (core/ray.h)
 /// is outside the supported range (core/float_range.h). Untraceable rays stay misses.
 void check_rays_in_range(std::span<const Ray> rays, const std::string& source);
+
+/// CRC-32 (zlib's) of `bytes` bytes: the checksums of batch and hit files.
+std::uint32_t file_checksum(const void* data, std::size_t bytes);
+/// Writes the parts one after the other to a temporary name and renames it into place, so that
+/// an interrupted write never leaves a file that looks complete. Throws InputError.
+void write_file_atomically(const std::string& path, std::initializer_list<std::span<const std::byte>> parts);
 
 /// Path of a batch in a ray folder: DIR/<name>.rays.
 std::string batch_path(const std::string& dir, BatchKind kind);

@@ -39,6 +39,22 @@ struct VerifyOptions {
 };
 int run_verify(const VerifyOptions& o);
 
+struct TraceOptions {
+    std::string scene, rays, accel, out;
+    std::vector<std::string> batches;  ///< empty: every batch in the folder
+    int threads = 0;
+    std::uint64_t memory_budget_bytes = 0;  ///< 0: the default budget
+};
+int run_trace(const TraceOptions& o);
+
+struct CheckOptions {
+    std::string scene, rays, hits;
+    std::vector<std::string> batches;  ///< empty: every batch in the ray folder
+    int threads = 0;
+    float relative_tolerance = 1e-5f;
+};
+int run_check(const CheckOptions& o);
+
 struct BenchOptions {
     std::string scene, rays, csv, json;
     std::vector<std::string> accels;
