@@ -4,6 +4,7 @@
 /// 48-byte header binds the file to its batch (kind, ray count, scene hash and the CRC-32 of
 /// the batch's rays), then one 8-byte record per ray, in batch order.
 #include <cstdint>
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -15,7 +16,7 @@ namespace lsb {
 /// Any-hit batches (shadow, ao): prim = kHitMiss when nothing blocks the segment, else a
 /// primitive that blocks it and its t (which decides a tie when Embree disagrees).
 struct HitRecord {
-    float t = 0.0f;
+    float t = std::numeric_limits<float>::infinity();  ///< what a miss writes
     std::uint32_t prim = kNoHit;
 };
 static_assert(sizeof(HitRecord) == 8);

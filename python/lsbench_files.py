@@ -1,0 +1,106 @@
+"""lsbench's ray batches and hit files from Python (standard library only), so that a tracer
+outside lsbench can be checked ray by ray against Embree (HARNESS.md, "Ray batches" and "Hit
+files"):
+
+    import lsbench_files as lf
+    batch = lf.read_batch("rays/bunny/primary.rays")
+    answers = [my_tracer.closest(org, dir, tnear, tfar) for org, tnear, dir, tfar in batch.rays]
+    lf.write_hits("hits/bunny/primary.hits", batch, answers)   # (t, prim) per ray, None: a miss
+    # then: lsbench check --scene bunny --rays rays/bunny --hits hits/bunny --batch primary
+
+For an any-hit batch (batch.any_hit: shadow, ao) an answer is None when nothing blocks the
+segment, else (t, prim) of a primitive that blocks it. Primitive ids are the scene's: triangles
+in file order, then spheres.
+"""
+import os
+import struct
+import zlib
+
+MISS = 0xFFFFFFFF
+_RAY = struct.Struct("<8f")
+_HIT = struct.Struct("<fI")
+_BATCH_V2 = struct.Struct("<8sIIQQII16sII")  # 64 bytes: ... params (16), payload_crc, header_crc
+_BATCH_V1 = struct.Struct("<8sIIQQIIII")  # 48 bytes
+_HITS = struct.Struct("<8sIIQQIIII")  # 48 bytes
+
+
+def batch_name(kind):
+    """'primary', 'bounce3', 'shadow', 'diffuse2', 'ao', 'random' (rays/batch_file.h)."""
+    if kind == 0:
+        return "primary"
+    if 1 <= kind <= 10:
+        return "bounce%d" % kind
+    if kind == 11:
+        return "shadow"
+    if 12 <= kind <= 21:
+        return "diffuse%d" % (kind - 11)
+    return {22: "ao", 23: "random"}.get(kind, "kind %d" % kind)
+
+
+class Batch:
+    """A ray batch: kind, name, scene_hash, view, resolution, rays_crc and rays, a list of
+    ((ox, oy, oz), tnear, (dx, dy, dz), tfar) in batch order."""
+
+    def __init__(self, kind, scene_hash, view, resolution, rays_crc, rays):
+        self.kind, self.scene_hash, self.view, self.resolution = kind, scene_hash, view, resolution
+        self.rays_crc, self.rays = rays_crc, rays
+        self.name = batch_name(kind)
+        self.any_hit = kind in (11, 22)
+
+
+def read_batch(path):
+    """Reads a batch file (versions 1 and 2); raises ValueError when it is not one or is corrupt."""
+    with open(path, "rb") as f:
+        data = f.read()
+    if data[:8] != b"LSBRAYS\0":
+        raise ValueError("%s: not an lsbench ray batch (bad magic)" % path)
+    version = struct.unpack_from("<I", data, 8)[0]
+    if version == 2:
+        magic, _, kind, count, scene_hash, view, resolution, _, payload_crc, header_crc = _BATCH_V2.unpack_from(data)
+        header = _BATCH_V2.size
+    elif version == 1:
+        magic, _, kind, count, scene_hash, view, resolution, payload_crc, header_crc = _BATCH_V1.unpack_from(data)
+        header = _BATCH_V1.size
+    else:
+        raise ValueError("%s: batch format version %d, not 1 or 2" % (path, version))
+    if zlib.crc32(data[:header - 4]) != header_crc:
+        raise ValueError("%s: corrupt header (checksum mismatch)" % path)
+    if len(data) != header + count * _RAY.size:
+        raise ValueError("%s: truncated or padded: %d rays, %d bytes" % (path, count, len(data)))
+    payload = data[header:]
+    if zlib.crc32(payload) != payload_crc:
+        raise ValueError("%s: corrupt rays (checksum mismatch)" % path)
+    rays = [(v[0:3], v[3], v[4:7], v[7]) for v in _RAY.iter_unpack(payload)]
+    return Batch(kind, scene_hash, view, resolution, payload_crc, rays)
+
+
+def write_hits(path, batch, answers):
+    """Writes one answer per ray of `batch`, in batch order: (t, prim), or None for a miss (no
+    occluder, for an any-hit batch). Written to a temporary name, then renamed into place."""
+    if len(answers) != len(batch.rays):
+        raise ValueError("%s: %d answers for %d rays" % (path, len(answers), len(batch.rays)))
+    payload = b"".join(_HIT.pack(float("inf"), MISS) if a is None else _HIT.pack(a[0], a[1]) for a in answers)
+    head = _HITS.pack(b"LSBHITS\0", 1, batch.kind, len(answers), batch.scene_hash, batch.rays_crc,
+                      zlib.crc32(payload), 0, 0)[:44]
+    tmp = "%s.tmp.%d" % (path, os.getpid())
+    with open(tmp, "wb") as f:
+        f.write(head + struct.pack("<I", zlib.crc32(head)) + payload)
+    os.replace(tmp, path)
+
+
+def read_hits(path, batch):
+    """The answers of a hit file to `batch`: (t, prim) per ray, None for a miss; raises
+    ValueError when the file is corrupt or answers another batch."""
+    with open(path, "rb") as f:
+        data = f.read()
+    if len(data) < _HITS.size or data[:8] != b"LSBHITS\0":
+        raise ValueError("%s: not an lsbench hit file" % path)
+    _, version, kind, count, scene_hash, rays_crc, payload_crc, _, header_crc = _HITS.unpack_from(data)
+    if version != 1 or zlib.crc32(data[:44]) != header_crc:
+        raise ValueError("%s: version %d or a corrupt header" % (path, version))
+    if (kind, count, scene_hash, rays_crc) != (batch.kind, len(batch.rays), batch.scene_hash, batch.rays_crc):
+        raise ValueError("%s: does not answer this batch" % path)
+    payload = data[_HITS.size:]
+    if len(payload) != count * _HIT.size or zlib.crc32(payload) != payload_crc:
+        raise ValueError("%s: truncated or corrupt records" % path)
+    return [None if prim == MISS else (t, prim) for t, prim in _HIT.iter_unpack(payload)]
