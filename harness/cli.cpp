@@ -69,6 +69,7 @@ void add_check(CLI::App& app, lsb::CheckOptions& o) {
     c->add_option("--rays", o.rays, "folder written by 'lsbench record': the rays the hits answer")->required();
     c->add_option("--hits", o.hits, "folder of <batch>.hits files, one per batch checked")->required();
     c->add_option("--batch", o.batches, "batch name; default every batch of --rays (each needs its hit file)");
+    c->add_option("--csv", o.csv, "append one comparison row per batch to this CSV file (structure 'hits', params the folder)");
     c->add_option("--threads", o.threads, "threads of Embree's reference (0: all)")->capture_default_str();
     c->add_option("--tolerance", o.relative_tolerance, "t tolerance relative to the scene diagonal")->capture_default_str();
 }

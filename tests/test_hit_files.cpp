@@ -78,10 +78,18 @@ TEST_F(HitFiles, AWrongAnswerIsAMismatchNamingTheRay) {
     ASSERT_LT(ray, hits.size());
     hits[ray].t *= 0.5f;
     lsb::write_hits(lsb::hits_path(bad.string(), lsb::BatchKind::primary), primary, hits);
-    auto r = check("bunny", bad);
+    const fs::path csv = dir / "check.csv";
+    auto r = check("bunny", bad, "--batch primary --csv " + csv.string());
     EXPECT_EQ(r.status, 1) << r.out << r.err;
     EXPECT_NE(r.out.find("primary: 576 rays, 1 mismatches"), std::string::npos) << r.out;
     EXPECT_NE(r.err.find("ray " + std::to_string(ray) + ":"), std::string::npos) << r.err;
+    std::ifstream rows(csv);
+    std::string header, row;
+    std::getline(rows, header), std::getline(rows, row);
+    EXPECT_EQ(header.rfind("scene,prims,structure,params,batch,rays", 0), 0u) << header;
+    EXPECT_EQ(row.rfind("bunny,", 0), 0u) << row;
+    EXPECT_NE(row.find(",hits," + bad.string() + ",primary,576,"), std::string::npos) << row;
+    EXPECT_NE(row.find(",mismatch,"), std::string::npos) << row;
 
     // An occluded shadow ray said to be visible.
     bad = copy_of(good, "visible");

@@ -4,12 +4,15 @@
 
 #include <cmath>
 #include <filesystem>
+#include <memory>
 
 #include "core/error.h"
 #include "harness/batch_set.h"
 #include "harness/built_accel.h"
 #include "harness/commands/commands.h"
 #include "harness/exactness.h"
+#include "harness/result_rows.h"
+#include "harness/results_csv.h"
 #include "harness/verify_batch.h"
 #include "io/scene_loader.h"
 #include "rays/hit_file.h"
@@ -32,6 +35,25 @@ Tally check_batch(const Scene& scene, const ExactnessRule& rule, const LoadedBat
     return compare_closest_batch(scene, rule, batch, hits, answers.hits, who);
 }
 
+/// The comparison CSV row of one batch's hit files: structure "hits", params the folder.
+ResultRow hits_row(const Scene& scene, const CheckOptions& o, const LoadedBatch& loaded, const Tally& tally,
+                   const RunContext& context) {
+    ResultRow row;
+    row.scene = scene.name;
+    row.prims = scene.prim_count();
+    row.structure = "hits";
+    row.params = o.hits;
+    row.batch = batch_name(loaded.batch.kind);
+    row.rays = loaded.batch.rays.size();
+    row.threads = resolve_threads(o.threads);
+    row.context = context;
+    row.view = int(loaded.batch.view);
+    row.untraceable = loaded.traceable.untraceable();
+    row.coherence = loaded.coherence;
+    set_tally(row, tally);
+    return row;
+}
+
 }  // namespace
 
 int run_check(const CheckOptions& o) {
@@ -46,6 +68,9 @@ int run_check(const CheckOptions& o) {
     check_batch_headers(o.rays, kinds, scene.hash);
     const ExactnessRule rule = ExactnessRule::for_scene(scene, o.relative_tolerance);
     const BuiltAccel reference = build_structure(parse_accel_spec("embree"), scene, {o.threads, 0});
+    std::unique_ptr<ResultsCsvWriter> csv;
+    if (!o.csv.empty()) csv = std::make_unique<ResultsCsvWriter>(o.csv);
+    const RunContext context = RunContext::current();
     bool any_mismatch = false;
     for (const BatchKind kind : kinds) {
         const LoadedBatch loaded = std::move(load_batches(o.rays, {kind}, scene.hash).front());
@@ -55,6 +80,7 @@ int run_check(const CheckOptions& o) {
         fmt::print("check {} {}: {} rays, {}\n", o.hits, batch_name(kind), records.size(),
                    tally_text(tally, records.size()));
         std::fflush(stdout);
+        if (csv) csv->write(hits_row(scene, o, loaded, tally, context));
     }
     return any_mismatch ? 1 : 0;
 }

@@ -48,7 +48,7 @@ struct TraceOptions {
 int run_trace(const TraceOptions& o);
 
 struct CheckOptions {
-    std::string scene, rays, hits;
+    std::string scene, rays, hits, csv;
     std::vector<std::string> batches;  ///< empty: every batch in the ray folder
     int threads = 0;
     float relative_tolerance = 1e-5f;
