@@ -252,6 +252,25 @@ void LineSpaceCounts::clear_node(LineSpaces& spaces, std::uint32_t node) {
     with_counts([&](auto& counts) { std::fill_n(counts.begin() + std::size_t(node) * shafts_, shafts_, 0); });
 }
 
+void LineSpaceCounts::keep_nodes(LineSpaces& spaces, const std::vector<std::uint32_t>& kept) {
+    with_counts([&](auto& counts) {
+        std::remove_reference_t<decltype(counts)> next(kept.size() * std::size_t(shafts_));
+        for (std::size_t k = 0; k < kept.size(); ++k)
+            std::copy_n(counts.begin() + std::size_t(kept[k]) * shafts_, shafts_, next.begin() + k * shafts_);
+        counts = std::move(next);
+    });
+    std::vector<std::uint64_t> bits;
+    std::vector<std::uint32_t> slots(kept.size(), kNoLineSpace);
+    for (std::size_t k = 0; k < kept.size(); ++k) {
+        const std::uint32_t slot = spaces.slot_of_node[kept[k]];
+        if (slot == kNoLineSpace) continue;
+        slots[k] = std::uint32_t(bits.size() / spaces.words_per_node);
+        bits.insert(bits.end(), spaces.bits.begin() + std::size_t(slot) * spaces.words_per_node,
+                    spaces.bits.begin() + std::size_t(slot + 1) * spaces.words_per_node);
+    }
+    spaces.bits = std::move(bits), spaces.slot_of_node = std::move(slots);
+}
+
 void LineSpaceCounts::trim(LineSpaces& spaces) {
     trim_capacity(spaces.bits), trim_capacity(spaces.slot_of_node), trim_capacity(counts8_), trim_capacity(counts16_);
 }

@@ -93,6 +93,9 @@ public:
     void clear_node(LineSpaces& spaces, std::uint32_t node);
     /// Gives back the capacity the counts and bits grew beyond a quarter over their size.
     void trim(LineSpaces& spaces);
+    /// Only the inner nodes `kept` (old indices, in their new order) stay, counts and line
+    /// spaces renumbered with them: for an update that drops unreachable nodes.
+    void keep_nodes(LineSpaces& spaces, const std::vector<std::uint32_t>& kept);
     int width() const { return width_; }
     std::uint64_t bytes() const { return counts8_.capacity() + counts16_.capacity() * sizeof(std::uint16_t); }
 

@@ -359,6 +359,39 @@ void compact(TreeUpdate& u) {
     if (u.counts) u.counts->trim(*u.spaces);
 }
 
+/// Drops the inner nodes no record reaches once they are more than a fifth of the nodes (a
+/// tree that shrank): the reachable ones keep their order, their child records, occupancy and
+/// line spaces move with them, and inner records point at the new indices.
+void compact_nodes(TreeUpdate& u) {
+    NTree& t = u.tree;
+    const std::vector<std::uint32_t> unreachable = unreachable_nodes(t);
+    if (4 * t.nodes.size() <= 5 * (t.nodes.size() - unreachable.size())) return;
+    std::vector<std::uint32_t> new_index(t.nodes.size(), 0), kept;
+    std::vector<char> dropped(t.nodes.size(), 0);
+    for (const std::uint32_t node : unreachable) dropped[node] = 1;
+    for (std::uint32_t node = 0; node < t.nodes.size(); ++node)
+        if (!dropped[node]) new_index[node] = std::uint32_t(kept.size()), kept.push_back(node);
+    const std::uint32_t cells = t.cells_per_node();
+    std::vector<NTreeNode> nodes;
+    std::vector<NTreeChild> children;
+    std::vector<OccupancyWord> occupancy;
+    nodes.reserve(kept.size()), children.reserve(std::size_t(kept.size()) * cells);
+    occupancy.reserve(std::size_t(kept.size()) * t.occupancy_words);
+    for (const std::uint32_t old : kept) {
+        nodes.push_back(t.nodes[old]);
+        nodes.back().first_child = std::uint32_t(children.size());
+        for (std::uint32_t c = 0; c < cells; ++c) {
+            NTreeChild child = t.children[t.nodes[old].first_child + c];
+            if (child.count == kInnerChild) child.first = new_index[child.first];
+            children.push_back(child);
+        }
+        const OccupancyWord* occ = t.occupancy_of(old);
+        occupancy.insert(occupancy.end(), occ, occ + t.occupancy_words);
+    }
+    t.nodes = std::move(nodes), t.children = std::move(children), t.occupancy = std::move(occupancy);
+    if (u.counts) u.counts->keep_nodes(*u.spaces, kept);
+}
+
 void sort_deepest_first(std::vector<CellRef>& refs) {
     std::sort(refs.begin(), refs.end(), [](const CellRef& a, const CellRef& b) {
         return a.depth != b.depth ? a.depth > b.depth : a.node != b.node ? a.node < b.node : a.cell < b.cell;
@@ -425,6 +458,7 @@ void insert_primitives(TreeUpdate& update, std::span<const std::uint32_t> prims)
     std::vector<CellRef> candidates = std::exchange(u.pending->merge_candidates, {});
     merge_small_nodes(u, candidates);
     follow_counts(u);
+    compact_nodes(u);
     pad_to_blocks(u.tree.prim_ids);
     compact(u);  // and the leaf blocks follow the ids
 }

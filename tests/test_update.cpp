@@ -190,6 +190,32 @@ TEST(Update, ACountIsHowManyOccupiedChildrenTouchTheShaft) {
     }
 }
 
+// A tree that shrinks (most primitives taken out, then a few put back) gives back the nodes no
+// record reaches: no more than 1.25x the nodes it reaches, counts and bits renumbered with them
+// and still those of a fresh set-up, and the answers the brute force's. (fuzz_update found the
+// nodes of a shrunk tree at 3x a rebuild's bytes.)
+TEST(Update, AShrinkingTreeGivesItsUnreachableNodesBack) {
+    Scene scene = mixed_scene(9);
+    NTreeBuildConfig config;
+    config.n = 4, config.max_depth = 3, config.max_leaf_prims = 2, config.dense = true;
+    NTree tree = build_ntree(scene, config);
+    const MaskAtlas atlas(config.n);
+    LineSpaces spaces = build_line_spaces(tree, atlas);
+    LineSpaceCounts counts(tree, atlas);
+    TreeUpdate update{tree, scene, &spaces, &counts, &atlas};
+    const std::size_t nodes_before = tree.nodes.size();
+    std::vector<std::uint32_t> most, few;
+    for (std::uint32_t p = 0; p < scene.prim_count(); ++p) (p % 10 == 0 ? few : most).push_back(p);
+    remove_primitives(update, most);
+    insert_primitives(update, {});
+    EXPECT_LE(double(tree.nodes.size()), 1.25 * double(reached(tree).inner_nodes));
+    EXPECT_LT(2 * tree.nodes.size(), nodes_before) << "the tree did not shrink: the test tests nothing";
+    expect_counts_of_the_tree(tree, atlas, spaces, counts, "shrunk");
+    insert_primitives(update, most);
+    expect_counts_of_the_tree(tree, atlas, spaces, counts, "grown again");
+    EXPECT_EQ(reached(tree).inner_nodes, reached(build_ntree(scene, config)).inner_nodes);
+}
+
 // Both ways an update is driven: each half on its own (counted at once), and a move's two
 // halves with the merges and the counts kept from the removal to the insert's end.
 TEST(Update, CountsAndBitsAreThoseOfTheUpdatedTree) {
