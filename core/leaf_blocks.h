@@ -69,7 +69,7 @@ public:
     /// afresh from the scene: for ids appended or rewritten since the blocks last followed them.
     /// Grows to exactly the blocks needed (parallel over blocks).
     void follow(const Scene& scene, std::span<const std::uint32_t> ids, std::uint64_t from);
-    /// Gives back the capacity assign() grew beyond a quarter over the blocks in use.
+    /// Gives back the capacity held beyond a quarter over the blocks in use.
     void trim() { trim_capacity(blocks_); }
 
 private:

@@ -32,8 +32,8 @@ std::string binding_error(const HitFileHeader& h, const RayBatch& batch) {
     if (h.scene_hash != batch.scene_hash)
         return fmt::format("was traced on another scene (scene hash {:016x}, the batch's {:016x})", h.scene_hash,
                            batch.scene_hash);
-    if (h.rays_crc != rays_checksum(batch))
-        return fmt::format("answers other rays (ray checksum {:08x}, the batch's {:08x})", h.rays_crc, rays_checksum(batch));
+    if (const std::uint32_t crc = rays_checksum(batch); h.rays_crc != crc)
+        return fmt::format("answers other rays (ray checksum {:08x}, the batch's {:08x})", h.rays_crc, crc);
     return {};
 }
 

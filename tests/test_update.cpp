@@ -190,30 +190,39 @@ TEST(Update, ACountIsHowManyOccupiedChildrenTouchTheShaft) {
     }
 }
 
-// A tree that shrinks (most primitives taken out, then a few put back) gives back the nodes no
-// record reaches: no more than 1.25x the nodes it reaches, counts and bits renumbered with them
-// and still those of a fresh set-up, and the answers the brute force's. (fuzz_update found the
-// nodes of a shrunk tree at 3x a rebuild's bytes.)
-TEST(Update, AShrinkingTreeGivesItsUnreachableNodesBack) {
+/// The mixed scene's dense N=4, d=3, leaf=2 tree with its counting line space, set up afresh.
+struct CountedTree {
     Scene scene = mixed_scene(9);
-    NTreeBuildConfig config;
-    config.n = 4, config.max_depth = 3, config.max_leaf_prims = 2, config.dense = true;
+    NTreeBuildConfig config = [] {
+        NTreeBuildConfig c;
+        c.n = 4, c.max_depth = 3, c.max_leaf_prims = 2, c.dense = true;
+        return c;
+    }();
     NTree tree = build_ntree(scene, config);
-    const MaskAtlas atlas(config.n);
+    MaskAtlas atlas{config.n};
     LineSpaces spaces = build_line_spaces(tree, atlas);
-    LineSpaceCounts counts(tree, atlas);
-    TreeUpdate update{tree, scene, &spaces, &counts, &atlas};
-    const std::size_t nodes_before = tree.nodes.size();
-    std::vector<std::uint32_t> most, few;
-    for (std::uint32_t p = 0; p < scene.prim_count(); ++p) (p % 10 == 0 ? few : most).push_back(p);
+    LineSpaceCounts counts{tree, atlas};
+};
+
+// A tree that shrinks (most primitives taken out, then none put back) gives back the nodes no
+// record reaches: no more than 1.25x the nodes it reaches, counts and bits renumbered with them
+// and still those of a fresh set-up; grown again, it has a rebuild's inner nodes. (fuzz_update
+// found the nodes of a shrunk tree at 3x a rebuild's bytes.)
+TEST(Update, AShrinkingTreeGivesItsUnreachableNodesBack) {
+    CountedTree t;
+    TreeUpdate update{t.tree, t.scene, &t.spaces, &t.counts, &t.atlas};
+    const std::size_t nodes_before = t.tree.nodes.size();
+    std::vector<std::uint32_t> most;
+    for (std::uint32_t p = 0; p < t.scene.prim_count(); ++p)
+        if (p % 10 != 0) most.push_back(p);
     remove_primitives(update, most);
     insert_primitives(update, {});
-    EXPECT_LE(double(tree.nodes.size()), 1.25 * double(reached(tree).inner_nodes));
-    EXPECT_LT(2 * tree.nodes.size(), nodes_before) << "the tree did not shrink: the test tests nothing";
-    expect_counts_of_the_tree(tree, atlas, spaces, counts, "shrunk");
+    EXPECT_LE(double(t.tree.nodes.size()), 1.25 * double(reached(t.tree).inner_nodes));
+    EXPECT_LT(2 * t.tree.nodes.size(), nodes_before) << "the tree did not shrink: the test tests nothing";
+    expect_counts_of_the_tree(t.tree, t.atlas, t.spaces, t.counts, "shrunk");
     insert_primitives(update, most);
-    expect_counts_of_the_tree(tree, atlas, spaces, counts, "grown again");
-    EXPECT_EQ(reached(tree).inner_nodes, reached(build_ntree(scene, config)).inner_nodes);
+    expect_counts_of_the_tree(t.tree, t.atlas, t.spaces, t.counts, "grown again");
+    EXPECT_EQ(reached(t.tree).inner_nodes, reached(build_ntree(t.scene, t.config)).inner_nodes);
 }
 
 // Both ways an update is driven: each half on its own (counted at once), and a move's two
@@ -221,35 +230,29 @@ TEST(Update, AShrinkingTreeGivesItsUnreachableNodesBack) {
 TEST(Update, CountsAndBitsAreThoseOfTheUpdatedTree) {
     for (const bool as_moves : {false, true}) {
         SCOPED_TRACE(as_moves ? "moves" : "halves");
-        Scene scene = mixed_scene(9);
-        NTreeBuildConfig config;
-        config.n = 4, config.max_depth = 3, config.max_leaf_prims = 2, config.dense = true;
-        NTree tree = build_ntree(scene, config);
-        const MaskAtlas atlas(config.n);
-        LineSpaces spaces = build_line_spaces(tree, atlas);
-        LineSpaceCounts counts(tree, atlas);
-        EXPECT_EQ(counts.width(), 1);  // 64 children fit a byte
+        CountedTree t;
+        EXPECT_EQ(t.counts.width(), 1);  // 64 children fit a byte
         PendingMerges pending;
-        TreeUpdate update{tree, scene, &spaces, &counts, &atlas, as_moves ? &pending : nullptr};
-        const SceneMotion motion = select_motion(scene, 0.3);
+        TreeUpdate update{t.tree, t.scene, &t.spaces, &t.counts, &t.atlas, as_moves ? &pending : nullptr};
+        const SceneMotion motion = select_motion(t.scene, 0.3);
         for (int step = 1; step <= 4; ++step) {
-            const std::vector<std::uint64_t> before = spaces.bits;
+            const std::vector<std::uint64_t> before = t.spaces.bits;
             remove_primitives(update, motion.prims);
-            apply_motion(scene, motion, step);
+            apply_motion(t.scene, motion, step);
             insert_primitives(update, motion.prims);
-            EXPECT_FALSE(before == spaces.bits) << "step " << step << " changed no shaft: the test tests nothing";
-            expect_counts_of_the_tree(tree, atlas, spaces, counts, "step " + std::to_string(step));
+            EXPECT_FALSE(before == t.spaces.bits) << "step " << step << " changed no shaft: the test tests nothing";
+            expect_counts_of_the_tree(t.tree, t.atlas, t.spaces, t.counts, "step " + std::to_string(step));
         }
 
         // Everything out: every count and bit 0, nothing hit; everything back: the brute force's answers.
-        std::vector<std::uint32_t> all(scene.prim_count());
-        for (std::uint32_t p = 0; p < scene.prim_count(); ++p) all[p] = p;
+        std::vector<std::uint32_t> all(t.scene.prim_count());
+        for (std::uint32_t p = 0; p < t.scene.prim_count(); ++p) all[p] = p;
         update.pending = nullptr;  // the emptied tree is looked at before anything comes back
         remove_primitives(update, all);
-        EXPECT_TRUE(std::all_of(spaces.bits.begin(), spaces.bits.end(), [](auto w) { return w == 0; }));
-        expect_counts_of_the_tree(tree, atlas, spaces, counts, "emptied");
+        EXPECT_TRUE(std::all_of(t.spaces.bits.begin(), t.spaces.bits.end(), [](auto w) { return w == 0; }));
+        expect_counts_of_the_tree(t.tree, t.atlas, t.spaces, t.counts, "emptied");
         insert_primitives(update, all);
-        expect_counts_of_the_tree(tree, atlas, spaces, counts, "refilled");
+        expect_counts_of_the_tree(t.tree, t.atlas, t.spaces, t.counts, "refilled");
     }
 }
 
