@@ -225,6 +225,37 @@ std::vector<StructureInfo> structure_infos() {
     return out;
 }
 
+namespace {
+
+/// [a-z][a-z0-9_]*, or for a key [A-Za-z][A-Za-z0-9_]* (the N-tree's N).
+bool is_name(const std::string& s, bool upper_too) {
+    const auto letter = [&](char c) { return (c >= 'a' && c <= 'z') || (upper_too && c >= 'A' && c <= 'Z'); };
+    if (s.empty() || !letter(s[0])) return false;
+    for (char c : s)
+        if (!(letter(c) || (c >= '0' && c <= '9') || c == '_')) return false;
+    return true;
+}
+
+}  // namespace
+
+void register_structure(const std::string& name, const std::string& help, const std::vector<KeyDef>& keys,
+                        AccelFactory factory) {
+    if (!is_name(name, false)) throw std::invalid_argument("register_structure: bad name '" + name + "'");
+    if (find_structure(name)) throw std::invalid_argument("register_structure: '" + name + "' is taken");
+    if (!factory) throw std::invalid_argument("register_structure: '" + name + "' has no factory");
+    StructureDef def{name, {}, help, std::move(factory)};
+    for (const KeyDef& k : keys) {
+        if (!is_name(k.key, true))
+            throw std::invalid_argument("register_structure: '" + name + "' has a bad key '" + k.key + "'");
+        if (!(k.min <= k.def && k.def <= k.max))
+            throw std::invalid_argument("register_structure: key '" + k.key + "' has its default outside its range");
+        for (const ParamDef& p : def.params)
+            if (p.key == k.key) throw std::invalid_argument("register_structure: key '" + k.key + "' twice");
+        def.params.push_back({k.key, k.min, k.max, k.def, k.help});
+    }
+    structures().push_back(std::move(def));
+}
+
 void replace_structure_factory(const std::string& name, AccelFactory factory) {
     for (auto& s : structures())
         if (s.name == name) {

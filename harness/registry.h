@@ -36,6 +36,18 @@ std::vector<StructureInfo> structure_infos();
 
 /// What makes a structure from its parameters (every key, defaults filled in).
 using AccelFactory = std::function<std::unique_ptr<Accel>(const std::map<std::string, int>&)>;
+/// An integer key of a structure registered by register_structure: [min, max], default `def`.
+struct KeyDef {
+    std::string key;
+    int min = 0, max = 0, def = 0;
+    std::string help;
+};
+/// The public entry point for a structure built outside lsbench (examples/bvh2, on the
+/// installed package): from now on `name[:key=value,...]` is accepted by every command,
+/// listed by --help and made by `factory`. Call it before lsbench_main (harness/cli.h).
+/// Throws std::invalid_argument for a name taken or not [a-z][a-z0-9_]*, or a bad key.
+void register_structure(const std::string& name, const std::string& help, const std::vector<KeyDef>& keys,
+                        AccelFactory factory);
 /// For test builds only (tests/support/faulty_lsbench.cpp): from now on, make_accel builds
 /// structure `name` with `factory`; its keys, ranges and help stay. lsbench never calls it.
 /// Throws std::invalid_argument for a name the registry does not have.

@@ -84,3 +84,46 @@ TEST(Registry, KeysThatDoNotGoTogetherAreRefusedWhenMade) {
     EXPECT_NE(made("linespace:M=1,mode=table").find("M=2..N"), std::string::npos);
     EXPECT_EQ(made("linespace:N=4,M=4,mode=table"), "");
 }
+
+namespace {
+/// What register_structure refuses, as its message ("" when it registers).
+std::string registered(const std::string& name, const std::vector<KeyDef>& keys) {
+    try {
+        register_structure(name, "a test structure", keys,
+                           [](const std::map<std::string, int>&) -> std::unique_ptr<Accel> { return nullptr; });
+    } catch (const std::invalid_argument& e) {
+        return e.what();
+    }
+    return "";
+}
+}  // namespace
+
+TEST(Registry, AStructureFromOutsideIsParsedListedAndMadeLikeTheOwnOnes) {
+    int made_with = -1;
+    register_structure("outside", "a structure from outside lsbench", {{"k", 1, 8, 2, "a key"}, {"N", 0, 3, 0, "n"}},
+                       [&](const std::map<std::string, int>& p) -> std::unique_ptr<Accel> {
+                           made_with = p.at("k");
+                           return nullptr;
+                       });
+    EXPECT_EQ(parse_accel_spec("outside").canonical(), "outside:k=2,N=0");
+    EXPECT_EQ(parse_accel_spec("outside:N=3,k=5").canonical(), "outside:k=5,N=3");
+    make_accel(parse_accel_spec("outside:k=7"));
+    EXPECT_EQ(made_with, 7);
+    EXPECT_NE(error_of("outside:k=9").find("k=1..8"), std::string::npos);
+    EXPECT_NE(error_of("outside:j=1").find("accepted: k=1..8, N=0..3"), std::string::npos);
+    EXPECT_NE(accel_help().find("outside     a structure from outside lsbench (k=1..8, N=0..3)"), std::string::npos);
+    EXPECT_NE(error_of("nosuch").find("outside"), std::string::npos);
+}
+
+TEST(Registry, AStructureFromOutsideNeedsAFreeNameAndSoundKeys) {
+    EXPECT_NE(registered("ntree", {}).find("'ntree' is taken"), std::string::npos);
+    EXPECT_NE(registered("Bvh", {}).find("bad name"), std::string::npos);
+    EXPECT_NE(registered("bvh:2", {}).find("bad name"), std::string::npos);
+    EXPECT_NE(registered("", {}).find("bad name"), std::string::npos);
+    EXPECT_NE(registered("a1", {{"k=1", 0, 1, 0, ""}}).find("bad key"), std::string::npos);
+    EXPECT_NE(registered("a2", {{"k", 1, 4, 5, ""}}).find("outside its range"), std::string::npos);
+    EXPECT_NE(registered("a3", {{"k", 0, 1, 0, ""}, {"k", 0, 1, 0, ""}}).find("'k' twice"), std::string::npos);
+    EXPECT_EQ(registered("a4", {{"k", 0, 1, 0, ""}}), "");
+    EXPECT_NE(registered("a4", {}).find("taken"), std::string::npos);
+    EXPECT_NE(parse_accel_spec("a4:k=1").canonical().find("a4:k=1"), std::string::npos);
+}
