@@ -61,12 +61,14 @@ find_package(Threads REQUIRED)
 # Where the bundled scenes live unless LSB_SCENE_DIR says otherwise at run time.
 set(LSB_DEFAULT_SCENE_DIR "${CMAKE_CURRENT_SOURCE_DIR}/scenes")
 
+include(GNUInstallDirs)
 add_subdirectory(core)
 add_subdirectory(io)
 add_subdirectory(rays)
 add_subdirectory(baselines)
 add_subdirectory(linespace)
 add_subdirectory(harness)
+include(cmake/install.cmake)
 
 if(LSB_TESTS)
   lsb_require(GTest libgtest-dev)

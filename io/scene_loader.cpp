@@ -107,6 +107,12 @@ bool is_generated_scene(std::string_view arg) {
 std::string scene_dir() {
     const char* env = std::getenv("LSB_SCENE_DIR");
     if (env && *env) return env;
+    // An installed lsbench (PREFIX/bin) reads its installed copy, PREFIX/share/lsbench/scenes
+    // (cmake/install.cmake), so that it does not depend on the source tree it was built from.
+    std::error_code ec;
+    const std::filesystem::path exe = std::filesystem::read_symlink("/proc/self/exe", ec);
+    const std::filesystem::path installed = exe.parent_path().parent_path() / "share/lsbench/scenes";
+    if (!ec && std::filesystem::is_directory(installed, ec)) return installed.string();
     return LSB_DEFAULT_SCENE_DIR;
 }
 

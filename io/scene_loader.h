@@ -22,7 +22,8 @@ bool is_generated_scene(std::string_view arg);
 /// stem, without views or lights. Throws InputError naming the file.
 Scene load_mesh_file(const std::string& path);
 
-/// The folder of the bundled scenes: $LSB_SCENE_DIR, else the repository's scenes/.
+/// The folder of the bundled scenes: $LSB_SCENE_DIR, else for an installed program (PREFIX/bin)
+/// the installed copy (PREFIX/share/lsbench/scenes), else the repository's scenes/.
 std::string scene_dir();
 
 }  // namespace lsb

@@ -30,3 +30,10 @@ foreach(src ${LSB_PYTHON_TESTS})
   add_test(NAME python.${name} COMMAND ${Python3_EXECUTABLE} ${src} WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
   set_tests_properties(python.${name} PROPERTIES ENVIRONMENT "LSBENCH=$<TARGET_FILE:lsbench>;LSB_SCENE_DIR=${PROJECT_SOURCE_DIR}/scenes")
 endforeach()
+
+# The installed package, used by a project outside this tree (tests/package/example_bvh2.sh).
+add_test(NAME package.example_bvh2
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/package/example_bvh2.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR}
+                 ${CMAKE_CURRENT_BINARY_DIR}/package-example)
+set_tests_properties(package.example_bvh2 PROPERTIES ENVIRONMENT "LSB_SCENE_DIR=${PROJECT_SOURCE_DIR}/scenes"
+                     TIMEOUT 600)

@@ -66,6 +66,11 @@ class CheckLayers(unittest.TestCase):
     def test_only_the_dispatcher_includes_the_commands(self):
         self.assert_breach("harness/bench.cpp", "harness/commands/commands.h", "only harness/cli.cpp")
 
+    def test_examples_include_only_what_is_installed(self):
+        self.write("harness/bench.h", "#pragma once\n")
+        self.assert_breach("examples/bvh2/bvh2.cpp", "harness/bench.h", "only the installed")
+        self.assert_breach("examples/bvh2/bvh2.cpp", "linespace/shaft.h", "examples/ may include only")
+
     def test_includes_are_written_from_the_root(self):
         self.assert_breach("core/aabb.h", "ray.h", "from the repository root")
 
