@@ -225,6 +225,60 @@ class Compare(TempDir):
         self.assertIn("2 matching rows", p.stdout)
 
 
+class CompareGate(TempDir):
+    """scripts/compare --tolerance: B gated against A, counters always, throughput on one cpu."""
+
+    def compare(self, b_rows, *flags, a_rows=None):
+        a = write_csv(self.path("a.csv"), a_rows or [new_row(mrays_per_s_median=2.0), new_row(batch="shadow")])
+        b = write_csv(self.path("b.csv"), b_rows)
+        return run_script(os.path.join(SCRIPTS, "compare"), a, b, *flags)
+
+    def assert_fails(self, p, words):
+        self.assertEqual(p.returncode, 1, p.stdout + p.stderr)
+        self.assertIn("FAIL: ", p.stdout)
+        self.assertIn(words, p.stdout)
+
+    def test_the_same_run_passes(self):
+        p = self.compare([new_row(mrays_per_s_median=2.0), new_row(batch="shadow")], "--tolerance", "0.05")
+        self.assertEqual(p.returncode, 0, p.stdout + p.stderr)
+        self.assertIn("compare: PASS", p.stdout)
+        self.assertIn("throughput gated at a tolerance of 5.0 %", p.stdout)
+
+    def test_more_work_per_ray_fails_on_any_machine(self):
+        b = [new_row(mrays_per_s_median=2.0, cpu="other", prim_tests_per_ray=5.01), new_row(batch="shadow")]
+        self.assert_fails(self.compare(b, "--tolerance", "0.05"), "prim_tests_per_ray 5.01, was 5")
+        b = [new_row(mrays_per_s_median=2.0, ls_lookups_per_ray=1), new_row(batch="shadow")]
+        p = self.compare(b, "--tolerance", "0.05", a_rows=[new_row(mrays_per_s_median=2.0, ls_lookups_per_ray=0.5)])
+        self.assert_fails(p, "ls_lookups_per_ray 1, was 0.5")
+        fewer = [new_row(mrays_per_s_median=2.0, node_visits_per_ray=9), new_row(batch="shadow")]
+        self.assertEqual(self.compare(fewer, "--tolerance", "0.05").returncode, 0)
+
+    def test_a_slower_row_fails_beyond_the_tolerance_on_one_cpu_only(self):
+        slower = [new_row(mrays_per_s_median=1.8), new_row(batch="shadow")]  # 10 % slower
+        self.assert_fails(self.compare(slower, "--tolerance", "0.05"), "10.0 % slower (tolerance 5.0 %)")
+        self.assertEqual(self.compare(slower, "--tolerance", "0.15").returncode, 0)
+        self.assertEqual(self.compare(slower, "--tolerance", "0.05", "--throughput", "never").returncode, 0)
+        elsewhere = [new_row(mrays_per_s_median=1.8, cpu="other"), new_row(batch="shadow", cpu="other")]
+        p = self.compare(elsewhere, "--tolerance", "0.05")
+        self.assertEqual(p.returncode, 0, p.stdout)
+        self.assertIn("not gated (the runs were measured on different cpus)", p.stdout)
+        self.assertEqual(self.compare(elsewhere, "--tolerance", "0.05", "--throughput", "always").returncode, 1)
+
+    def test_a_mismatch_or_a_failed_row_fails(self):
+        self.assert_fails(self.compare([new_row(mrays_per_s_median=2.0, mismatches=3)], "--tolerance", "0.5"),
+                          "3 mismatches against Embree")
+        self.assert_fails(self.compare([new_row(mrays_per_s_median=2.0, status="error")], "--tolerance", "0.5"),
+                          "status error (was ok)")
+
+    def test_without_a_tolerance_it_only_prints(self):
+        p = self.compare([new_row(mrays_per_s_median=0.1, prim_tests_per_ray=50)])
+        self.assertEqual(p.returncode, 0, p.stdout + p.stderr)
+        self.assertNotIn("FAIL", p.stdout)
+
+    def test_runs_with_no_row_in_common_fail(self):
+        self.assert_fails(self.compare([new_row(scene="dragon")], "--tolerance", "0.05"), "no row in both runs")
+
+
 class CiGate(TempDir):
     """scripts/ci-gate against a stand-in for `lsbench sweep` that writes a given results CSV."""
 
