@@ -10,7 +10,7 @@ target_include_directories(lsb_fuzz_tinyobjloader PRIVATE
 # suppressed there; with halt_on_error=1 every other report still stops the fuzzer.
 target_compile_options(lsb_fuzz_tinyobjloader PRIVATE -fsanitize-recover=undefined)
 
-set(LSB_FUZZ_TARGETS fuzz_ply fuzz_obj fuzz_gzip fuzz_batch fuzz_scene_trace fuzz_update)
+set(LSB_FUZZ_TARGETS fuzz_ply fuzz_obj fuzz_gzip fuzz_batch fuzz_hits fuzz_scene_trace fuzz_update)
 foreach(target ${LSB_FUZZ_TARGETS})
   add_executable(${target} ${target}.cpp)
   target_compile_options(${target} PRIVATE -fsanitize=fuzzer)
@@ -20,6 +20,7 @@ target_link_libraries(fuzz_ply PRIVATE lsb_io)
 target_link_libraries(fuzz_obj PRIVATE lsb_io lsb_fuzz_tinyobjloader)
 target_link_libraries(fuzz_gzip PRIVATE lsb_io)
 target_link_libraries(fuzz_batch PRIVATE lsb_rays ZLIB::ZLIB)
+target_link_libraries(fuzz_hits PRIVATE lsb_rays ZLIB::ZLIB)
 # The whole path: a scene file to built structures and traced rays, against the brute force.
 target_link_libraries(fuzz_scene_trace PRIVATE lsb_io lsb_fuzz_tinyobjloader lsb_linespace lsb_baselines)
 # Updates in place: moves the input chooses, every step against a set-up, a rebuild and the brute force.

@@ -2,54 +2,30 @@
 // to one temporary file (in /dev/shm when there is one). The custom mutator repairs the two
 // CRC-32s of most mutants: without it nearly every input would stop at the header checksum
 // and the checks behind it (version, kind, count against the size, payload) would go unfuzzed.
-#include <fcntl.h>
-#include <unistd.h>
 #include <zlib.h>
 
 #include <cstddef>
 #include <cstdint>
-#include <cstdlib>
 #include <cstring>
 #include <string>
 
 #include "core/error.h"
 #include "rays/batch_file.h"
 #include "tests/fuzz/fuzz_check.h"
+#include "tests/fuzz/temp_input.h"
 
 extern "C" std::size_t LLVMFuzzerMutate(std::uint8_t* data, std::size_t size, std::size_t max_size);
 
 namespace {
 
-std::string temp_path;
-
-void remove_temp_file() { ::unlink(temp_path.c_str()); }
-
 std::uint32_t crc_of(const std::uint8_t* p, std::size_t n) {
     return std::uint32_t(crc32(crc32(0L, Z_NULL, 0), p, uInt(n)));
-}
-
-void write_input(const std::uint8_t* data, std::size_t size) {
-    const int fd = ::open(temp_path.c_str(), O_WRONLY | O_TRUNC);
-    if (fd < 0) lsb::fuzz::fail("fuzz_batch", "cannot open the temporary file");
-    std::size_t done = 0;
-    while (done < size) {
-        const ssize_t n = ::write(fd, data + done, size - done);
-        if (n <= 0) lsb::fuzz::fail("fuzz_batch", "cannot write the temporary file");
-        done += std::size_t(n);
-    }
-    ::close(fd);
 }
 
 }  // namespace
 
 extern "C" int LLVMFuzzerInitialize(int*, char***) {
-    const char* dir = ::access("/dev/shm", W_OK) == 0 ? "/dev/shm" : (std::getenv("TMPDIR") ? std::getenv("TMPDIR") : "/tmp");
-    std::string pattern = std::string(dir) + "/lsb_fuzz_batch_XXXXXX";
-    const int fd = ::mkstemp(pattern.data());
-    if (fd < 0) lsb::fuzz::fail("fuzz_batch", "cannot create a temporary file");
-    ::close(fd);
-    temp_path = pattern;
-    std::atexit(remove_temp_file);
+    lsb::fuzz::TempInput::make("fuzz_batch");
     return 0;
 }
 
@@ -72,7 +48,9 @@ extern "C" std::size_t LLVMFuzzerCustomMutator(std::uint8_t* data, std::size_t s
 }
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
-    write_input(data, size);
+    const lsb::fuzz::TempInput& input = lsb::fuzz::TempInput::make("fuzz_batch");
+    input.write(data, size);
+    const std::string& temp_path = input.path();
     std::uint64_t header_count = 0;
     std::size_t header_bytes = 0;
     try {

@@ -108,6 +108,22 @@ put("fuzz_batch", "ao.batch", batch(22, RAYS[1:3], params=(0, 4, 0.1, 1)))
 put("fuzz_batch", "v1_primary.batch", batch(0, RAYS, version=1))
 
 
+# fuzz_hits answers one fixed batch (tests/fuzz/fuzz_hits.cpp): primary, RAYS[:3], this hash.
+def hits(records, kind=0, scene_hash=0x1234ABCD5678EF90, rays=RAYS[:3]):
+    ray_crc = zlib.crc32(b"".join(struct.pack("<8f", *r) for r in rays))
+    payload = b"".join(struct.pack("<fI", t, prim) for t, prim in records)
+    head = struct.pack("<8sIIQQIII", b"LSBHITS\0", 1, kind, len(records), scene_hash, ray_crc,
+                       zlib.crc32(payload), 0)
+    return head + struct.pack("<I", zlib.crc32(head)) + payload
+
+
+MISS = (INF, 0xFFFFFFFF)
+put("fuzz_hits", "three.hits", hits([(5.0, 0), MISS, (1.5, 7)]))
+put("fuzz_hits", "misses.hits", hits([MISS, MISS, MISS]))
+put("fuzz_hits", "other_scene.hits", hits([(5.0, 0), MISS, (1.5, 7)], scene_hash=1))
+put("fuzz_hits", "short.hits", hits([(5.0, 0)]))
+
+
 # fuzz_scene_trace: a scene file, optionally "\n#rays\n" and rays of 7 little-endian floats.
 def rays(*rs):
     return b"\n#rays\n" + b"".join(struct.pack("<7f", *r) for r in rs)
