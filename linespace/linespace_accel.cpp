@@ -9,6 +9,7 @@
 #include "linespace/cell_expansion.h"
 #include "linespace/linespace_builder.h"
 #include "linespace/mask_atlas.h"
+#include "linespace/ntree_auto.h"
 #include "linespace/ntree_builder.h"
 #include "linespace/ntree_traversal.h"
 #include "linespace/ntree_update.h"
@@ -29,13 +30,14 @@ public:
                         ",d=" + std::to_string(c.max_depth);
         if (c.max_leaf_prims != kDefaultMaxLeafPrims) s += ",leaf=" + std::to_string(c.max_leaf_prims);
         if (c.dense) s += ",dense=1";
-        if (!c.with_linespace) return c.expand ? s + ",expand=1" : s;
+        if (!c.with_linespace) return s + (c.expand ? ",expand=1" : "") + (c.auto_params ? ",auto=1" : "");
         if (c.share_percent != 0) s += ",share=" + std::to_string(c.share_percent);
         if (c.mode != LineSpaceMode::kPaper) s += std::string(",mode=") + kLineSpaceModeNames[int(c.mode)];
         if (c.table_resolution != 0) s += ",M=" + std::to_string(c.table_resolution);
         if (c.counting) s += ",count=1";
         if (c.approx_depth != 0) s += ",approx=" + std::to_string(c.approx_depth);
         if (c.expand) s += ",expand=1";
+        if (c.auto_params) s += ",auto=1";
         return s;
     }
 
@@ -57,23 +59,30 @@ public:
         const std::uint64_t budget = options.memory_budget_bytes;
         config.check_budget = paper ? line_space_budget_check(spec(), c.n, c.share_percent, budget)
                                     : ntree_budget(spec(), budget);
+        auto_ = {};
+        if (c.auto_params) {  // the choice is part of the build, and of its time
+            auto_ = choose_ntree_n(scene, config);
+            config.n = auto_.n;
+            config.by_cost = true;
+            if (paper) config.check_budget = line_space_budget_check(spec(), config.n, c.share_percent, budget);
+        }
         tree_ = build_ntree(scene, config);
         if (tree_.empty()) return;
         if (paper) {
             if (c.share_percent != 0) check_share_budget(tree_, c.share_percent, spec(), budget);
-            MaskAtlas atlas(c.n);  // set-up data only (section 3.3): the lookups never read it
+            MaskAtlas atlas(tree_.n);  // set-up data only (section 3.3): the lookups never read it
             line_spaces_ = build_line_spaces(tree_, atlas, c.share_percent);
             if (c.counting) {  // the updates need the atlas again: kept
                 counts_ = LineSpaceCounts(tree_, atlas);
                 atlas_ = std::move(atlas);
             }
         } else if (table) {
-            const int m = c.table_resolution ? c.table_resolution : shaft_table_resolution(c.n, tree_.bytes());
-            const std::uint64_t needed = tree_.bytes() + shaft_table_bytes(c.n, m);
+            const int m = c.table_resolution ? c.table_resolution : shaft_table_resolution(tree_.n, tree_.bytes());
+            const std::uint64_t needed = tree_.bytes() + shaft_table_bytes(tree_.n, m);
             if (budget != 0 && needed > budget)
                 throw over_budget(spec(), needed,
                                   "tree " + format_bytes(tree_.bytes()) + ", shaft table at M=" + std::to_string(m) + " " +
-                                      format_bytes(shaft_table_bytes(c.n, m)),
+                                      format_bytes(shaft_table_bytes(tree_.n, m)),
                                   budget);
             table_ = build_shaft_table(tree_, m);
         }
@@ -114,7 +123,8 @@ public:
     bool approximate() const override { return config_.approx_depth > 0; }
 
     bool updatable() const override {
-        return !config_.expand && (config_.counting || (!config_.with_linespace && config_.dense));
+        return !config_.expand && !config_.auto_params &&
+               (config_.counting || (!config_.with_linespace && config_.dense));
     }
     void remove(std::span<const std::uint32_t> prims) override {
         TreeUpdate u = update_target();
@@ -137,8 +147,17 @@ public:
         if (table_.m > 0) s.emplace_back("shaft table patches per face side", std::uint64_t(table_.m));
         return s;
     }
-    /// mode=table: the patches per face side of its shaft table (M=0 picks them from the tree).
-    std::string settings() const override { return table_.m > 0 ? "M=" + std::to_string(table_.m) : std::string(); }
+    /// mode=table: the patches per face side of its shaft table (M=0 picks them from the tree);
+    /// auto=1: the N chosen and the candidates' modelled costs.
+    std::string settings() const override {
+        std::string s;
+        if (table_.m > 0) s = "M=" + std::to_string(table_.m);
+        if (config_.auto_params && auto_.n > 0) {
+            if (!s.empty()) s += ',';
+            s += auto_.settings();
+        }
+        return s;
+    }
 
 private:
     NTreeView view() const {
@@ -178,6 +197,7 @@ private:
     ShaftTable table_;
     CellExpansion expansion_;
     PendingMerges pending_merges_;  ///< from a remove() to the insert() after it
+    NTreeAutoChoice auto_;          ///< auto=1: what the cost model chose
 };
 
 }  // namespace
@@ -207,6 +227,11 @@ std::unique_ptr<Accel> make_ntree_accel(const NTreeAccelConfig& c) {
     if (c.approx_depth > c.max_depth)
         throw InputError("structure '" + name + "': approx=" + std::to_string(c.approx_depth) + " is deeper than d=" +
                          std::to_string(c.max_depth) + " (approx: the depth from which line spaces decide, 1..d)");
+    if (c.auto_params && c.max_leaf_prims != kDefaultMaxLeafPrims)
+        throw InputError("structure '" + name + "': leaf=" + std::to_string(c.max_leaf_prims) +
+                         " does not go with auto=1 (the cost model chooses where to stop splitting)");
+    if (c.auto_params && (c.table_resolution != 0 || c.counting))
+        throw InputError("structure '" + name + "': auto=1 goes with M=0 and count=0 (N is chosen at build time)");
     if (c.table_resolution == 1)
         throw InputError("structure '" + name + "': M=1 gives one patch per face: use M=2..N or 0 (automatic)");
     return std::make_unique<NTreeAccel>(c);

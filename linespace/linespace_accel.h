@@ -1,8 +1,9 @@
 #pragma once
-/// `ntree[:N=n,d=d,leaf=L,dense=0|1,expand=0|1]` and
-/// `linespace[:N=n,d=d,leaf=L,dense=0|1,share=P,mode=paper|table,M=m,...,expand=0|1]`: the N-tree of
-/// the paper (section 3.1), with or without a line-space skip (sections 3.2 to 3.4), and with
-/// or without cell expansion (cell_expansion.h).
+/// `ntree[:N=n,d=d,leaf=L,dense=0|1,expand=0|1,auto=0|1]` and
+/// `linespace[:N=n,d=d,leaf=L,dense=0|1,share=P,mode=paper|table,M=m,...,expand=0|1,auto=0|1]`: the
+/// N-tree of the paper (section 3.1), with or without a line-space skip (sections 3.2 to 3.4),
+/// with or without cell expansion (cell_expansion.h), at the given N and leaf threshold or
+/// with N and the leaves chosen by the cost model (auto=1, ntree_auto.h).
 ///   mode=paper: the paper's per-node line spaces (Algorithm 2), looked up at node entry;
 ///     `share` > 0 keeps them only for the nodes where they pay most (linespace_builder.h).
 ///   mode=table: one shaft table shared by every node, at M patches per face side
@@ -35,6 +36,7 @@ struct NTreeAccelConfig {
     int approx_depth = 0;      ///< mode=paper only: approximate any-hit from this depth (0: exact)
     bool counting = false;     ///< mode=paper, share 0: counters per shaft, a dense tree, updates in place
     bool expand = false;       ///< cell expansion (cell_expansion.h), with or without a line space
+    bool auto_params = false;  ///< auto=1: N (up to n) and where to stop (down to max_depth) by the cost model (ntree_auto.h)
 };
 
 /// Ranges as the registry checks them (std::invalid_argument otherwise); a key that does not

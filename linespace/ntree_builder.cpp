@@ -220,11 +220,13 @@ Aabb ntree_root_box(const Aabb& bounds) {
 
 namespace {
 
-/// The root's primitives: all but the degenerate triangles, which no ray ever hits.
-PendingNode root_pending(const Scene& scene) {
+/// The root's primitives: all but the degenerate triangles, which no ray ever hits; of those
+/// every `stride`-th (a sample).
+PendingNode root_pending(const Scene& scene, std::uint32_t stride) {
     PendingNode root;
+    std::uint32_t seen = 0;
     for (std::uint32_t p = 0; p < scene.prim_count(); ++p)
-        if (p >= scene.triangle_count() || !scene.degenerate[p]) root.prims.push_back(p);
+        if ((p >= scene.triangle_count() || !scene.degenerate[p]) && seen++ % stride == 0) root.prims.push_back(p);
     return root;
 }
 
@@ -257,14 +259,32 @@ std::vector<ChildBins> bin_level(const Scene& scene, NTree& tree, const NTreeBui
     return bins;
 }
 
+/// How a node's primitives spread over its children: the fraction of its cells occupied and
+/// the references binned per primitive. The cost model expects a child to spread alike.
+struct Spread {
+    double occupied = 1, refs_per_prim = 1;
+};
+
+/// The cost model's split rule (by_cost): the child's N^3 cells cost a ray less than the child
+/// as a leaf. A line meets N cells of a node on average and each child with chance 1/N^2.
+bool split_pays(const NTreeBuildConfig& config, std::uint32_t count, const Spread& spread) {
+    const NTreeCosts& c = config.costs;
+    const double n = config.n, prims = double(count) * config.sample_stride;
+    const double as_leaf = c.leaf + c.prim * prims;
+    const double as_node = c.walk + n * c.cell + spread.occupied * n * c.leaf + c.prim * prims * spread.refs_per_prim / (n * n);
+    return as_node < as_leaf;
+}
+
 /// The child of `node` in `cell` with primitives `ids`: a node of the next level when it is
-/// worth subdividing (depth, primitive count, box wide enough for the margin), else a leaf.
+/// worth subdividing (depth, primitive count or the cost model, box wide enough for the
+/// margin), else a leaf.
 void add_child(NTree& tree, const NTreeBuildConfig& config, const NTreeNode& node, std::uint32_t cell,
-               std::span<const std::uint32_t> ids, std::vector<PendingNode>& next) {
+               std::span<const std::uint32_t> ids, const Spread& spread, std::vector<PendingNode>& next) {
     const int n = config.n;
     const std::uint32_t count = std::uint32_t(ids.size());
     const Aabb box = child_box(node, n, int(cell % n), int(cell / n % n), int(cell / (n * n)));
-    const bool split = int(node.depth) + 1 < config.max_depth && count > config.max_leaf_prims &&
+    const bool worth = config.by_cost ? split_pays(config, count, spread) : count > config.max_leaf_prims;
+    const bool split = int(node.depth) + 1 < config.max_depth && worth &&
                        min_component(box.extent()) / float(n) >= 2.0f * tree.margin;
     if (split) {
         tree.children.push_back({std::uint32_t(tree.nodes.size()), kInnerChild});
@@ -278,8 +298,10 @@ void add_child(NTree& tree, const NTreeBuildConfig& config, const NTreeNode& nod
 
 /// Flattens one binned node: its non-empty children get consecutive slots in cell order (a
 /// dense tree also gets a record for every empty cell), its occupancy bits and their ranks.
-void flatten_node(NTree& tree, const NTreeBuildConfig& config, std::uint32_t parent, const ChildBins& bins,
-                  std::vector<PendingNode>& next) {
+void flatten_node(NTree& tree, const NTreeBuildConfig& config, std::uint32_t parent, std::size_t prims,
+                  const ChildBins& bins, std::vector<PendingNode>& next) {
+    const Spread spread{double(bins.cells.size()) / tree.cells_per_node(),
+                        prims ? double(bins.prims.size()) / double(prims) : 1.0};
     const NTreeNode node = tree.nodes[parent];  // a copy: nodes grows below
     const std::uint32_t first_child = std::uint32_t(tree.children.size());
     tree.nodes[parent].first_child = first_child;
@@ -290,7 +312,8 @@ void flatten_node(NTree& tree, const NTreeBuildConfig& config, std::uint32_t par
             while (tree.children.size() < first_child + c) tree.children.push_back({0, 0});
         const std::uint32_t begin = bins.offsets[k], count = bins.offsets[k + 1] - begin;
         occ[c >> 6].bits |= std::uint64_t(1) << (c & 63u);
-        add_child(tree, config, node, c, std::span<const std::uint32_t>(bins.prims).subspan(begin, count), next);
+        add_child(tree, config, node, c, std::span<const std::uint32_t>(bins.prims).subspan(begin, count), spread,
+                  next);
     }
     if (config.dense)
         while (tree.children.size() < first_child + tree.cells_per_node()) tree.children.push_back({0, 0});
@@ -335,7 +358,7 @@ NTree build_ntree(const Scene& scene, const NTreeBuildConfig& config) {
     tree.occupancy_words = (tree.cells_per_node() + 63) / 64;
     const BudgetLedger ledger{config};
 
-    PendingNode root = root_pending(scene);
+    PendingNode root = root_pending(scene, std::max<std::uint32_t>(config.sample_stride, 1));
     // Even an empty tree is refused when the rest of the structure alone is over the budget.
     ledger.check(root.prims.empty() ? 0 : 1, 0, root.prims.size());
     if (root.prims.empty()) return tree;
@@ -351,8 +374,9 @@ NTree build_ntree(const Scene& scene, const NTreeBuildConfig& config) {
         std::vector<ChildBins> bins = bin_level(scene, tree, config, ledger, level);
         std::vector<PendingNode> next;
         for (std::size_t i = 0; i < level.size(); ++i) {
+            const std::size_t prims = level[i].prims.size();
             level[i].prims = {};
-            flatten_node(tree, config, level[i].node, bins[i], next);
+            flatten_node(tree, config, level[i].node, prims, bins[i], next);
             bins[i] = {};
         }
         level = std::move(next);
@@ -362,6 +386,37 @@ NTree build_ntree(const Scene& scene, const NTreeBuildConfig& config) {
     }
     finish_tree(scene, tree);
     return tree;
+}
+
+namespace {
+
+/// What one line read by a walk or a leaf costs on average in a tree of `bytes`: the share of
+/// the tree each cache level cannot hold, times its miss.
+double line_cost(const NTreeCosts& costs, double bytes) {
+    const auto beyond = [&](double cache) { return bytes > cache ? 1.0 - cache / bytes : 0.0; };
+    return costs.miss_512k * beyond(512.0 * 1024) + costs.miss_16m * beyond(16.0 * 1024 * 1024);
+}
+
+double node_model_cost(const NTree& tree, std::uint32_t index, const NTreeCosts& costs, double count_scale,
+                       double line) {
+    const NTreeNode& node = tree.nodes[index];
+    const OccupancyWord* occ = tree.occupancy_of(index);
+    const double chance = 1.0 / (double(tree.n) * tree.n);  // S(child) / S(node)
+    double cost = costs.walk + line + tree.n * costs.cell;
+    for (std::uint32_t cell = 0; cell < tree.cells_per_node(); ++cell) {
+        if (!NTree::is_occupied(occ, cell)) continue;
+        const NTreeChild& child = tree.children[tree.slot_of(node, occ, cell)];
+        cost += chance * (child.count == kInnerChild ? node_model_cost(tree, child.first, costs, count_scale, line)
+                                                     : costs.leaf + line + costs.prim * child.count * count_scale);
+    }
+    return cost;
+}
+
+}  // namespace
+
+double ntree_model_cost(const NTree& tree, const NTreeCosts& costs, double count_scale) {
+    if (tree.empty()) return 0.0;
+    return node_model_cost(tree, 0, costs, count_scale, line_cost(costs, double(tree.bytes()) * count_scale));
 }
 
 }  // namespace lsb

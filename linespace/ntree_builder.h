@@ -33,10 +33,30 @@ struct NTreeSize {
 /// build. A structure built on the tree (the line space) charges its own parts there too.
 using NTreeBudgetCheck = std::function<void(const NTreeSize&)>;
 
+/// The cost model `auto=1` builds by (DESIGN.md, "auto=1: the cost model"): ns a ray spends
+/// in each part of a walk, from the committed calibration (results/explain/calibration.csv,
+/// a walk and a cell at coherence 1/2; a primitive as an eighth of a SIMD block plus 2 % of an
+/// exact test, the share the counters show).
+struct NTreeCosts {
+    double walk = 22.4;  ///< an inner node's walk begun
+    double cell = 9.1;   ///< a cell stepped
+    double leaf = 5.0;   ///< a non-empty leaf handed to the leaf loop
+    double prim = 1.6;   ///< a primitive of that leaf
+    /// A 64-byte line missed by a 512 KiB cache (held by 16 MiB) and by a 16 MiB one: a walk
+    /// and a leaf each read about one line more, missed as often as the tree outgrows them.
+    double miss_512k = 52.7, miss_16m = 143.6;
+};
+
 struct NTreeBuildConfig {
     int n = 8;
     int max_depth = 3;
     std::uint32_t max_leaf_prims = kDefaultMaxLeafPrims;
+    /// Split a node while the cost model says its children cost a ray less than the leaf
+    /// would, instead of above max_leaf_prims (max_depth stays a cap): auto=1.
+    bool by_cost = false;
+    NTreeCosts costs;
+    /// Build over every k-th primitive only, each counted as k (auto=1's candidate trees).
+    std::uint32_t sample_stride = 1;
     /// Every inner node stores all N^3 child records, empty ones included, as a pointer-based
     /// N-tree does (the paper's); the walk then reads a cell's record to learn it is empty.
     bool dense = false;
@@ -74,5 +94,12 @@ ChildBins bin_into_children(const Scene& scene, const NTreeNode& node, int n, fl
 /// Calls config.check_budget before the tree is allocated and level by level as it grows
 /// (binning stops early once the references alone exceed it).
 NTree build_ntree(const Scene& scene, const NTreeBuildConfig& config);
+
+/// The cost model's ns per ray that enters the root: every inner node's walk and the N cells
+/// a line crosses on average, every leaf and its primitives (each counted `count_scale`
+/// times), weighted by the chance S(box) / S(root) that a line through the root meets it;
+/// a walk and a leaf also pay a line's miss in proportion to how far the tree's bytes (times
+/// `count_scale`) outgrow 512 KiB and 16 MiB.
+double ntree_model_cost(const NTree& tree, const NTreeCosts& costs, double count_scale = 1);
 
 }  // namespace lsb

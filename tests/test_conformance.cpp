@@ -40,6 +40,9 @@ const char* const kSpecs[] = {
     "ntree:N=4,d=3,expand=1",        "ntree:N=16,d=2,expand=1",       "ntree:N=3,d=3,leaf=2,dense=1,expand=1",
     "linespace:N=4,d=3,expand=1",    "linespace:N=5,d=3,mode=table,expand=1", "ntree:N=2,d=3,leaf=1,expand=1",
     "linespace:N=8,d=2,leaf=2,mode=table,M=4,expand=1",
+    // N and the leaves by the cost model: every candidate N, deep caps, with each skip.
+    "ntree:N=12,d=6,auto=1",         "ntree:N=4,d=8,auto=1",          "linespace:N=6,d=5,auto=1",
+    "linespace:N=8,d=4,mode=table,auto=1", "ntree:N=5,d=4,dense=1,expand=1,auto=1", "linespace:N=2,d=3,auto=1",
 };
 
 /// Structures the suite does not cover: the reference itself, and Embree (not bit-exact).

@@ -127,9 +127,12 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     lsb::NTreeAccelConfig expand;  // cell expansion on a deep tree of tiny leaves, with the shaft table
     expand.n = n, expand.max_depth = d, expand.max_leaf_prims = 2, expand.expand = true;
     expand.with_linespace = size % 2 == 0, expand.mode = lsb::LineSpaceMode::kTable;
+    lsb::NTreeAccelConfig chosen;  // auto=1: N up to 4..6 and the leaves by the cost model, deeper caps
+    chosen.n = 4 + int(size % 3), chosen.max_depth = d + 2, chosen.auto_params = true;
+    chosen.with_linespace = size % 4 < 2;
     const std::unique_ptr<lsb::Accel> structures[] = {lsb::make_ntree_accel(n, d, false), lsb::make_ntree_accel(n, d, true),
                                                       lsb::make_ntree_accel(n, d, true, 2),  // tiny leaves: deep trees
-                                                      lsb::make_ntree_accel(expand),
+                                                      lsb::make_ntree_accel(expand), lsb::make_ntree_accel(chosen),
                                                       lsb::make_grid_accel(0), lsb::make_octree_accel(6, 2)};
     for (const auto& accel : structures) {
         try {

@@ -1,0 +1,109 @@
+// auto=1 (linespace/ntree_auto.h; DESIGN.md, "auto=1: the cost model"): the model's price of
+// a tree, the split rule's direction, the choice of N, and the structure's keys and settings.
+// Exactness against the brute force is the conformance suite's (test_conformance.cpp).
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <string>
+
+#include "core/error.h"
+#include "harness/registry.h"
+#include "linespace/ntree_auto.h"
+#include "linespace/ntree_builder.h"
+#include "tests/support/test_scenes.h"
+
+namespace lsb {
+namespace {
+
+using namespace lsb::testing;
+
+/// Deepest level of inner nodes (root 0), and the largest leaf.
+int deepest(const NTree& t) {
+    int d = 0;
+    for (const NTreeNode& n : t.nodes) d = std::max(d, int(n.depth));
+    return d;
+}
+std::uint32_t largest_leaf(const NTree& t) {
+    std::uint32_t most = 0;
+    for (const NTreeChild& c : t.children)
+        if (c.count != kInnerChild) most = std::max(most, c.count);
+    return most;
+}
+
+NTreeBuildConfig by_cost(int n, int d, NTreeCosts costs = {}) {
+    NTreeBuildConfig c;
+    c.n = n;
+    c.max_depth = d;
+    c.by_cost = true;
+    c.costs = costs;
+    return c;
+}
+
+}  // namespace
+
+TEST(NTreeAuto, TheModelPricesEveryWalkCellLeafAndPrimitiveByItsChance) {
+    const Scene scene = triangle_soup(3, 40, 0.05f);
+    NTreeBuildConfig fixed;
+    fixed.n = 2, fixed.max_depth = 1;  // the root and its leaves
+    const NTree tree = build_ntree(scene, fixed);
+    const NTreeCosts costs{10, 1, 3, 0.5};
+    double expected = costs.walk + 2 * costs.cell;
+    for (const NTreeChild& c : tree.children) expected += 0.25 * (costs.leaf + costs.prim * c.count);
+    EXPECT_NEAR(ntree_model_cost(tree, costs), expected, 1e-9 * expected);
+    // Each primitive counted k times (a sample's tree): the primitives' part k times over.
+    double refs = 0;
+    for (const NTreeChild& c : tree.children) refs += c.count;
+    EXPECT_NEAR(ntree_model_cost(tree, costs, 4) - ntree_model_cost(tree, costs), 0.25 * costs.prim * refs * 3, 1e-9 * expected);
+    EXPECT_EQ(ntree_model_cost(NTree{}, costs), 0.0);
+}
+
+TEST(NTreeAuto, NodesSplitWhilePrimitivesCostMoreThanCellsAndStopAtTheCap) {
+    const Scene scene = triangle_soup(5, 3000, 0.01f);
+    // Primitives dear: split wherever more than one shares a leaf, down to the cap d = 4.
+    const NTree dear = build_ntree(scene, by_cost(4, 4, {1, 1, 1, 1000}));
+    EXPECT_EQ(deepest(dear), 3);
+    // Primitives free: nothing under the root pays.
+    const NTree free = build_ntree(scene, by_cost(4, 4, {1, 1, 1, 0}));
+    EXPECT_EQ(deepest(free), 0);
+    // The calibrated model lands between: deeper than the root, leaves far below the fixed
+    // threshold's 128 primitives on this uniform soup.
+    const NTree model = build_ntree(scene, by_cost(4, 8));
+    EXPECT_GT(deepest(model), 0);
+    EXPECT_LT(largest_leaf(model), 128u);
+}
+
+TEST(NTreeAuto, ChoosesTheCheapestCandidateOverASampleAndBuildsIt) {
+    const Scene scene = triangle_soup(7, 40000, 0.004f);
+    NTreeBuildConfig base = by_cost(9, 5);
+    const NTreeAutoChoice choice = choose_ntree_n(scene, base);
+    ASSERT_EQ(choice.tried.size(), std::size_t(9 - kAutoMinN + 1));
+    EXPECT_EQ(choice.tried.front().first, kAutoMinN);
+    EXPECT_EQ(choice.tried.back().first, 9);
+    EXPECT_EQ(choice.sample_stride, 40000u / kAutoSamplePrims);
+    const auto cheapest = std::min_element(choice.tried.begin(), choice.tried.end(),
+                                           [](const auto& a, const auto& b) { return a.second < b.second; });
+    EXPECT_EQ(choice.n, cheapest->first);
+    for (const auto& [n, cost] : choice.tried) EXPECT_TRUE(std::isfinite(cost) && cost > 0) << n;
+    EXPECT_NE(choice.settings().find("auto_N=" + std::to_string(choice.n) + ",auto_tried=4..9,"), std::string::npos)
+        << choice.settings();
+    // A cap below kAutoMinN is the one candidate.
+    base.n = 3;
+    EXPECT_EQ(choose_ntree_n(scene, base).n, 3);
+}
+
+TEST(NTreeAuto, TheStructureSaysWhatItChoseAndRefusesKeysTheModelDecides) {
+    const Scene scene = triangle_soup(9, 2000, 0.02f);
+    const std::unique_ptr<Accel> accel = make_accel(parse_accel_spec("ntree:N=10,d=6,auto=1"));
+    EXPECT_EQ(accel->spec(), "ntree:N=10,d=6,auto=1");
+    accel->build(scene, {1, 0});
+    EXPECT_NE(accel->settings().find("auto_N="), std::string::npos) << accel->settings();
+    EXPECT_NE(accel->settings().find("auto_tried=4..10"), std::string::npos) << accel->settings();
+    EXPECT_FALSE(accel->updatable());
+    EXPECT_EQ(make_accel(parse_accel_spec("linespace:N=6,d=4,mode=table,auto=1"))->spec(),
+              "linespace:N=6,d=4,mode=table,auto=1");
+    for (const char* refused : {"ntree:leaf=16,auto=1", "linespace:mode=table,M=4,auto=1", "linespace:count=1,auto=1"})
+        EXPECT_THROW(make_accel(parse_accel_spec(refused)), InputError) << refused;
+}
+
+}  // namespace lsb
