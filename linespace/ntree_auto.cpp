@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <cstdio>
+#include <limits>
+#include <optional>
 
 namespace lsb {
 
@@ -16,19 +18,43 @@ std::string NTreeAutoChoice::settings() const {
     return text;
 }
 
+namespace {
+
+struct CandidateTooBig {};
+
+/// The candidate's tree, or nothing when its references outgrow kAutoMaxRefsPerPrim per
+/// primitive of the sample (the build stops at the level where they do).
+std::optional<NTree> build_candidate(const Scene& scene, NTreeBuildConfig config) {
+    const std::uint64_t limit = std::uint64_t(kAutoMaxRefsPerPrim) * (scene.prim_count() / config.sample_stride + 1);
+    config.check_budget = [outer = config.check_budget, limit](const NTreeSize& size) {
+        if (outer) outer(size);
+        if (size.prim_ids > limit) throw CandidateTooBig{};
+    };
+    try {
+        return build_ntree(scene, config);
+    } catch (const CandidateTooBig&) {
+        return std::nullopt;
+    }
+}
+
+}  // namespace
+
 NTreeAutoChoice choose_ntree_n(const Scene& scene, const NTreeBuildConfig& base) {
     NTreeAutoChoice choice;
     choice.sample_stride = std::max<std::uint32_t>(1, scene.prim_count() / kAutoSamplePrims);
     NTreeBuildConfig candidate = base;
     candidate.by_cost = true;
     candidate.sample_stride = choice.sample_stride;
-    double best = 0;
+    double best = std::numeric_limits<double>::infinity();
     for (int n = std::min(kAutoMinN, base.n); n <= base.n; ++n) {
         candidate.n = n;
-        const double cost = ntree_model_cost(build_ntree(scene, candidate), base.costs, choice.sample_stride);
+        const std::optional<NTree> tree = build_candidate(scene, candidate);
+        const double cost = tree ? ntree_model_cost(*tree, base.costs, choice.sample_stride)
+                                 : std::numeric_limits<double>::infinity();
         choice.tried.emplace_back(n, cost);
-        if (choice.n == 0 || cost < best) choice.n = n, best = cost;
+        if (cost < best) choice.n = n, best = cost;
     }
+    if (choice.n == 0) choice.n = base.n;  // every candidate dropped
     return choice;
 }
 

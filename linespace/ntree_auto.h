@@ -16,6 +16,9 @@ namespace lsb {
 inline constexpr int kAutoMinN = 4;
 /// Candidate trees are built over about this many primitives (every k-th of the scene's).
 inline constexpr std::uint32_t kAutoSamplePrims = 16384;
+/// A candidate whose references outgrow this many per primitive of the sample is dropped
+/// (priced +inf): it bounds the choice's time (on the dragon, N=4..6 took 1.4 of 1.6 s).
+inline constexpr std::uint32_t kAutoMaxRefsPerPrim = 16;
 
 struct NTreeAutoChoice {
     int n = 0;
@@ -26,7 +29,8 @@ struct NTreeAutoChoice {
 };
 
 /// The N of the cheapest candidate in [kAutoMinN, base.n] (base.n itself when it is smaller),
-/// each built as `base` says with by_cost on (its budget check too) over the sample.
+/// each built as `base` says with by_cost on (its budget check too) over the sample; base.n
+/// when every candidate is dropped.
 NTreeAutoChoice choose_ntree_n(const Scene& scene, const NTreeBuildConfig& base);
 
 }  // namespace lsb

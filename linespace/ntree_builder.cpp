@@ -390,13 +390,6 @@ NTree build_ntree(const Scene& scene, const NTreeBuildConfig& config) {
 
 namespace {
 
-/// What one line read by a walk or a leaf costs on average in a tree of `bytes`: the share of
-/// the tree each cache level cannot hold, times its miss.
-double line_cost(const NTreeCosts& costs, double bytes) {
-    const auto beyond = [&](double cache) { return bytes > cache ? 1.0 - cache / bytes : 0.0; };
-    return costs.miss_512k * beyond(512.0 * 1024) + costs.miss_16m * beyond(16.0 * 1024 * 1024);
-}
-
 double node_model_cost(const NTree& tree, std::uint32_t index, const NTreeCosts& costs, double count_scale,
                        double line) {
     const NTreeNode& node = tree.nodes[index];
@@ -414,9 +407,14 @@ double node_model_cost(const NTree& tree, std::uint32_t index, const NTreeCosts&
 
 }  // namespace
 
+double ntree_line_cost(const NTreeCosts& costs, double bytes) {
+    const auto beyond = [&](double cache) { return bytes > cache ? 1.0 - cache / bytes : 0.0; };
+    return costs.miss_512k * beyond(512.0 * 1024) + costs.miss_16m * beyond(16.0 * 1024 * 1024);
+}
+
 double ntree_model_cost(const NTree& tree, const NTreeCosts& costs, double count_scale) {
     if (tree.empty()) return 0.0;
-    return node_model_cost(tree, 0, costs, count_scale, line_cost(costs, double(tree.bytes()) * count_scale));
+    return node_model_cost(tree, 0, costs, count_scale, ntree_line_cost(costs, double(tree.bytes()) * count_scale));
 }
 
 }  // namespace lsb

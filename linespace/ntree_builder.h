@@ -47,6 +47,10 @@ struct NTreeCosts {
     double miss_512k = 52.7, miss_16m = 143.6;
 };
 
+/// The expected miss cost of one line read from a tree of `bytes`: the share of the tree each
+/// cache level cannot hold, times its miss.
+double ntree_line_cost(const NTreeCosts& costs, double bytes);
+
 struct NTreeBuildConfig {
     int n = 8;
     int max_depth = 3;

@@ -92,6 +92,18 @@ TEST(NTreeAuto, ChoosesTheCheapestCandidateOverASampleAndBuildsIt) {
     EXPECT_EQ(choose_ntree_n(scene, base).n, 3);
 }
 
+TEST(NTreeAuto, ACandidateWhoseReferencesExplodeIsDropped) {
+    // Big overlapping triangles, primitives priced dear: every candidate splits to its cap and
+    // each triangle lands in ever more cells, past kAutoMaxRefsPerPrim references each.
+    const Scene scene = triangle_soup(11, 400, 0.9f);
+    const NTreeAutoChoice choice = choose_ntree_n(scene, by_cost(6, 8, {1, 1, 1, 1e6}));
+    ASSERT_EQ(choice.tried.size(), 3u);
+    for (const auto& [n, cost] : choice.tried) EXPECT_TRUE(std::isinf(cost)) << n;
+    EXPECT_EQ(choice.n, 6);  // every candidate dropped: the cap itself
+    // The same scene at the calibrated costs keeps its candidates.
+    for (const auto& [n, cost] : choose_ntree_n(scene, by_cost(6, 3)).tried) EXPECT_TRUE(std::isfinite(cost)) << n;
+}
+
 TEST(NTreeAuto, TheStructureSaysWhatItChoseAndRefusesKeysTheModelDecides) {
     const Scene scene = triangle_soup(9, 2000, 0.02f);
     const std::unique_ptr<Accel> accel = make_accel(parse_accel_spec("ntree:N=10,d=6,auto=1"));
