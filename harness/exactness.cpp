@@ -50,6 +50,24 @@ double ray_segment_distance(D3 o, D3 d, double t0, double t1, D3 a, D3 b) {
 
 double dir_length(const Ray& ray) { return norm(D3(ray.dir)); }
 
+/// Distance from p to the triangle abc: to its plane when p projects inside, else to the
+/// nearest edge.
+double point_triangle_distance(D3 p, D3 a, D3 b, D3 c) {
+    const D3 ab = b - a, ac = c - a;
+    const D3 n(ab.y * ac.z - ab.z * ac.y, ab.z * ac.x - ab.x * ac.z, ab.x * ac.y - ab.y * ac.x);
+    const double nn = dot(n, n);
+    const double edges = std::min({point_segment_distance(p, a, b), point_segment_distance(p, b, c),
+                                   point_segment_distance(p, c, a)});
+    if (!(nn > 0.0)) return edges;  // degenerate: its edges are all of it
+    // Barycentric coordinates of p's projection on the plane.
+    const D3 ap = p - a;
+    const D3 q(ap.y * ac.z - ap.z * ac.y, ap.z * ac.x - ap.x * ac.z, ap.x * ac.y - ap.y * ac.x);
+    const D3 r(ab.y * ap.z - ab.z * ap.y, ab.z * ap.x - ab.x * ap.z, ab.x * ap.y - ab.y * ap.x);
+    const double v = dot(q, n) / nn, w = dot(r, n) / nn;
+    if (v >= 0.0 && w >= 0.0 && v + w <= 1.0) return std::fabs(dot(ap, n)) / std::sqrt(nn);
+    return edges;
+}
+
 }  // namespace
 
 double ExactnessRule::at(const Ray& ray, float t) const {
@@ -85,13 +103,28 @@ bool grazes(const Scene& scene, const ExactnessRule& rule, const Ray& ray, std::
     return std::fabs(line_dist - s.radius) <= tol;
 }
 
+bool lies_on(const Scene& scene, const ExactnessRule& rule, const Ray& ray, std::uint32_t prim, float t) {
+    if (prim >= scene.prim_count() || !std::isfinite(t)) return false;
+    const D3 p = D3(ray.org) + D3(ray.dir) * double(t);
+    const double tol = rule.at(ray, t);
+    if (scene.is_sphere(prim)) {
+        const Sphere& s = scene.sphere(prim);
+        return std::fabs(norm(p - D3(s.center)) - s.radius) <= tol;
+    }
+    const Triangle& tri = scene.triangles[prim];
+    return point_triangle_distance(p, D3(tri.a), D3(tri.b), D3(tri.c)) <= tol;
+}
+
 Verdict compare_closest(const Scene& scene, const ExactnessRule& rule, const Ray& ray, const Hit& ours,
                         const Hit& reference) {
     if (!ours.found() && !reference.found()) return Verdict::match;
     if (ours.found() && reference.found()) {
         const double gap = std::fabs(double(ours.t) - reference.t) * dir_length(ray);
-        if (gap <= rule.at(ray, std::max(ours.t, reference.t)))
-            return ours.prim == reference.prim ? Verdict::match : Verdict::tie;
+        if (gap <= rule.at(ray, std::max(ours.t, reference.t))) {
+            if (ours.prim == reference.prim) return Verdict::match;
+            // Another primitive at the same t: a tie only where that primitive is there.
+            return lies_on(scene, rule, ray, ours.prim, ours.t) ? Verdict::tie : Verdict::mismatch;
+        }
         const Hit& nearer = ours.t < reference.t ? ours : reference;
         return grazes(scene, rule, ray, nearer.prim, nearer.t) ? Verdict::tie : Verdict::mismatch;
     }

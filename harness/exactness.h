@@ -26,8 +26,13 @@ struct ExactnessRule {
 /// end of the segment (tnear, or a finite tfar).
 bool grazes(const Scene& scene, const ExactnessRule& rule, const Ray& ray, std::uint32_t prim, float t);
 
+/// True when the point of parameter t of the ray lies within the tolerance of primitive `prim`
+/// (a triangle's closest point, a sphere's surface); false for an id the scene does not have.
+bool lies_on(const Scene& scene, const ExactnessRule& rule, const Ray& ray, std::uint32_t prim, float t);
+
 /// Closest hit: both miss, or the same primitive within tolerance, match; another primitive
-/// at the same t within tolerance, or a disagreement on a grazing ray, is a tie.
+/// at the same t within tolerance that lies there (lies_on), or a disagreement on a grazing
+/// ray, is a tie.
 Verdict compare_closest(const Scene& scene, const ExactnessRule& rule, const Ray& ray, const Hit& ours,
                         const Hit& reference);
 

@@ -41,6 +41,20 @@ TEST(Exactness, CoincidentHitsOnAnotherPrimitiveAreTies) {
     EXPECT_EQ(compare_closest(s, rule, kDown, {2.0f, 0}, {2.0f, 1}), Verdict::tie);
 }
 
+TEST(Exactness, AnotherPrimitiveAtTheRightDistanceIsATieOnlyWhereItLies) {
+    const Scene s = two_triangles();
+    const auto rule = ExactnessRule::for_scene(s);
+    // At (0.25, 0.25, 0) lies triangle 0 only: naming triangle 1 there, at the right t, is wrong.
+    EXPECT_EQ(compare_closest(s, rule, kDown, {2.0f, 1}, {2.0f, 0}), Verdict::mismatch);
+    EXPECT_EQ(compare_closest(s, rule, kDown, {2.0f, 3}, {2.0f, 0}), Verdict::mismatch);   // the sphere, far away
+    EXPECT_EQ(compare_closest(s, rule, kDown, {2.0f, 99}, {2.0f, 0}), Verdict::mismatch);  // no such primitive
+    EXPECT_TRUE(lies_on(s, rule, kDown, 0, 2.0f));
+    EXPECT_FALSE(lies_on(s, rule, kDown, 1, 2.0f));
+    const Ray up{{5.0f, 5.0f, 0}, 0, {0, 0, 1}, 1e30f};  // meets the sphere at z = 4
+    EXPECT_TRUE(lies_on(s, rule, up, 3, 4.0f));
+    EXPECT_FALSE(lies_on(s, rule, up, 3, 4.5f));
+}
+
 TEST(Exactness, GrazingTheSharedEdgeIsATie) {
     const Scene s = two_triangles();
     const auto rule = ExactnessRule::for_scene(s);

@@ -91,6 +91,15 @@ TEST_F(HitFiles, AWrongAnswerIsAMismatchNamingTheRay) {
     EXPECT_NE(row.find(",hits," + bad.string() + ",primary,576,"), std::string::npos) << row;
     EXPECT_NE(row.find(",mismatch,"), std::string::npos) << row;
 
+    // The right t on the wrong primitive: one far away in the mesh's order.
+    bad = copy_of(good, "wrong-prim");
+    hits = lsb::read_hits(lsb::hits_path(good.string(), lsb::BatchKind::primary), primary);
+    hits[ray].prim = (hits[ray].prim + 30000) % 69451;
+    lsb::write_hits(lsb::hits_path(bad.string(), lsb::BatchKind::primary), primary, hits);
+    r = check("bunny", bad, "--batch primary");
+    EXPECT_EQ(r.status, 1) << r.out << r.err;
+    EXPECT_NE(r.out.find("primary: 576 rays, 1 mismatches"), std::string::npos) << r.out;
+
     // An occluded shadow ray said to be visible.
     bad = copy_of(good, "visible");
     hits = lsb::read_hits(lsb::hits_path(bad.string(), lsb::BatchKind::shadow), shadow);
