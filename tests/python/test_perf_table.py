@@ -125,6 +125,22 @@ class PerfTable(unittest.TestCase):
         self.assertIn("- ntree: reached", section)
         self.assertIn("- linespace: not reached", section)
 
+    def test_beside_embrees_query_modes_with_what_was_chosen(self):
+        rows = perf_rows()
+        for scene in ("bunny", "dragon"):  # Embree's packet8 at 2x single's max, an auto=1 N-tree at 1.5x the N-tree
+            rows += structure_rows(COLUMNS, scene, "embree", "mode=packet8", scaled(EMBREE, 2.0), 5e6, 0.1)
+            rows += structure_rows(COLUMNS, scene, "ntree", "N=12,d=6,auto=1", scaled(NTREE, 1.5), 1e6, 0.3)
+        settings = {"N=4,d=3,mode=table": "M=3", "N=12,d=6,auto=1": "auto_N=7,auto_tried=4..12,auto_sample=1/4"}
+        for r in rows:
+            r["accel_settings"] = settings.get(r["params"], "")
+        section = self.section(self.table(rows, COLUMNS + ("accel_settings",)), "## 7.")
+        self.assertIn("(single, packet8)", section)
+        self.assertNotIn("over stream", section, "a mode the run lacks has no column")
+        # paper-frame: the N-tree 0.598 of Embree single, half that of packet8.
+        self.assertIn("| bunny | ntree:N=4,d=3 | - | 0.60 | 0.30 |", section)
+        self.assertIn("| bunny | ntree:N=12,d=6,auto=1 | N=7 | 0.90 | 0.45 |", section)
+        self.assertIn("| bunny | linespace:N=4,d=3,mode=table | M=3 |", section)
+
     def test_variants_over_the_ntree(self):
         section = self.section(self.table(perf_rows()), "## 2.")
         # (its lowest batch is 1.5 too, on any of its batches)
