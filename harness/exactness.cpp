@@ -17,6 +17,7 @@ D3 operator+(D3 a, D3 b) { return {a.x + b.x, a.y + b.y, a.z + b.z}; }
 D3 operator-(D3 a, D3 b) { return {a.x - b.x, a.y - b.y, a.z - b.z}; }
 D3 operator*(D3 a, double s) { return {a.x * s, a.y * s, a.z * s}; }
 double dot(D3 a, D3 b) { return a.x * b.x + a.y * b.y + a.z * b.z; }
+D3 cross(D3 a, D3 b) { return {a.y * b.z - a.z * b.y, a.z * b.x - a.x * b.z, a.x * b.y - a.y * b.x}; }
 double norm(D3 a) { return std::sqrt(dot(a, a)); }
 
 /// Closest point of the segment a + s (b - a), s in [0, 1], to the point p.
@@ -54,16 +55,14 @@ double dir_length(const Ray& ray) { return norm(D3(ray.dir)); }
 /// nearest edge.
 double point_triangle_distance(D3 p, D3 a, D3 b, D3 c) {
     const D3 ab = b - a, ac = c - a;
-    const D3 n(ab.y * ac.z - ab.z * ac.y, ab.z * ac.x - ab.x * ac.z, ab.x * ac.y - ab.y * ac.x);
+    const D3 n = cross(ab, ac);
     const double nn = dot(n, n);
     const double edges = std::min({point_segment_distance(p, a, b), point_segment_distance(p, b, c),
                                    point_segment_distance(p, c, a)});
     if (!(nn > 0.0)) return edges;  // degenerate: its edges are all of it
     // Barycentric coordinates of p's projection on the plane.
     const D3 ap = p - a;
-    const D3 q(ap.y * ac.z - ap.z * ac.y, ap.z * ac.x - ap.x * ac.z, ap.x * ac.y - ap.y * ac.x);
-    const D3 r(ab.y * ap.z - ab.z * ap.y, ab.z * ap.x - ab.x * ap.z, ab.x * ap.y - ab.y * ap.x);
-    const double v = dot(q, n) / nn, w = dot(r, n) / nn;
+    const double v = dot(cross(ap, ac), n) / nn, w = dot(cross(ab, ap), n) / nn;
     if (v >= 0.0 && w >= 0.0 && v + w <= 1.0) return std::fabs(dot(ap, n)) / std::sqrt(nn);
     return edges;
 }

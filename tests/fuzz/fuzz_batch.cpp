@@ -2,8 +2,6 @@
 // to one temporary file (in /dev/shm when there is one). The custom mutator repairs the two
 // CRC-32s of most mutants: without it nearly every input would stop at the header checksum
 // and the checks behind it (version, kind, count against the size, payload) would go unfuzzed.
-#include <zlib.h>
-
 #include <cstddef>
 #include <cstdint>
 #include <cstring>
@@ -15,14 +13,6 @@
 #include "tests/fuzz/temp_input.h"
 
 extern "C" std::size_t LLVMFuzzerMutate(std::uint8_t* data, std::size_t size, std::size_t max_size);
-
-namespace {
-
-std::uint32_t crc_of(const std::uint8_t* p, std::size_t n) {
-    return std::uint32_t(crc32(crc32(0L, Z_NULL, 0), p, uInt(n)));
-}
-
-}  // namespace
 
 extern "C" int LLVMFuzzerInitialize(int*, char***) {
     lsb::fuzz::TempInput::make("fuzz_batch");
@@ -39,10 +29,10 @@ extern "C" std::size_t LLVMFuzzerCustomMutator(std::uint8_t* data, std::size_t s
     const std::size_t header_bytes = lsb::batch_header_bytes(version);
     if (size < header_bytes) return size;
     if (seed % 8 != 1) {
-        const std::uint32_t payload = crc_of(data + header_bytes, size - header_bytes);
+        const std::uint32_t payload = lsb::file_checksum(data + header_bytes, size - header_bytes);
         std::memcpy(data + header_bytes - 8, &payload, 4);
     }
-    const std::uint32_t header = crc_of(data, header_bytes - 4);
+    const std::uint32_t header = lsb::file_checksum(data, header_bytes - 4);
     std::memcpy(data + header_bytes - 4, &header, 4);
     return size;
 }

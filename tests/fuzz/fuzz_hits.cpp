@@ -3,8 +3,6 @@
 // batch's ray checksum, so that the checks behind them (kind, count against the batch and the
 // size, scene hash) are reached. An accepted file must hold one answer per ray, be exactly as
 // long as they say, read back the same once rewritten, and be refused for another scene.
-#include <zlib.h>
-
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
@@ -38,10 +36,6 @@ const lsb::RayBatch& the_batch() {
     return batch;
 }
 
-std::uint32_t crc_of(const std::uint8_t* p, std::size_t n) {
-    return std::uint32_t(crc32(crc32(0L, Z_NULL, 0), p, uInt(n)));
-}
-
 bool same_records(const std::vector<lsb::HitRecord>& a, const std::vector<lsb::HitRecord>& b) {
     return a.size() == b.size() && std::memcmp(a.data(), b.data(), a.size() * sizeof(lsb::HitRecord)) == 0;
 }
@@ -63,9 +57,9 @@ extern "C" std::size_t LLVMFuzzerCustomMutator(std::uint8_t* data, std::size_t s
         const std::uint32_t rays = lsb::file_checksum(rays_of.data(), rays_of.size() * sizeof(lsb::Ray));
         std::memcpy(data + offsetof(lsb::HitFileHeader, rays_crc), &rays, 4);
     }
-    const std::uint32_t payload = crc_of(data + kHeader, size - kHeader);
+    const std::uint32_t payload = lsb::file_checksum(data + kHeader, size - kHeader);
     std::memcpy(data + offsetof(lsb::HitFileHeader, payload_crc), &payload, 4);
-    const std::uint32_t header = crc_of(data, offsetof(lsb::HitFileHeader, header_crc));
+    const std::uint32_t header = lsb::file_checksum(data, offsetof(lsb::HitFileHeader, header_crc));
     std::memcpy(data + offsetof(lsb::HitFileHeader, header_crc), &header, 4);
     return size;
 }
