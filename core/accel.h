@@ -39,6 +39,11 @@ struct TraceCounters {
     std::uint64_t skippable_cells = 0, skippable_walks = 0, tail_cells = 0;
     std::uint64_t expansion_jumps = 0;  ///< cell expansion: jumps across an empty box (each one cell of node_visits)
     std::uint64_t node_entries[kEntryDepths] = {};  ///< walks of inner nodes begun, by depth
+    /// Packet traversal (packet=8): packets walked together, their rays, the rays traced
+    /// alone, the subtrees a packet's ray walked alone where the packet spread, and the node
+    /// entries where 2+ rays of a packet asked a line space, with how many of those all asked
+    /// the same shaft.
+    std::uint64_t packets = 0, packet_rays = 0, alone_rays = 0, ray_walks = 0, shaft_groups = 0, shared_shafts = 0;
 
     TraceCounters& operator+=(const TraceCounters& o) {
         node_visits += o.node_visits;
@@ -61,6 +66,12 @@ struct TraceCounters {
         tail_cells += o.tail_cells;
         expansion_jumps += o.expansion_jumps;
         for (int d = 0; d < kEntryDepths; ++d) node_entries[d] += o.node_entries[d];
+        packets += o.packets;
+        packet_rays += o.packet_rays;
+        alone_rays += o.alone_rays;
+        ray_walks += o.ray_walks;
+        shaft_groups += o.shaft_groups;
+        shared_shafts += o.shared_shafts;
         return *this;
     }
     void enter_node(int depth) { ++node_entries[depth < kEntryDepths ? depth : kEntryDepths - 1]; }

@@ -56,6 +56,7 @@ NTreeAccelConfig ntree_config(const std::map<std::string, int>& p, bool with_lin
     c.dense = p.at("dense") != 0;
     c.expand = p.at("expand") != 0;
     c.auto_params = p.at("auto") != 0;
+    c.packet = p.at("packet");
     c.with_linespace = with_linespace;
     if (with_linespace) {
         c.share_percent = p.at("share");
@@ -76,6 +77,11 @@ const ParamDef kAutoKey = {
     "auto", 0, 1, 0,
     "1: N and the leaves chosen by the cost model at build time: every N from 4 to N priced on a sample, "
     "nodes split while it pays, d a cap (try N=12,d=6)", false};
+
+const ParamDef kPacketKey = {
+    "packet", 0, 8, 0,
+    "8: packets of 8 consecutive rays walk the tree together, slice by slice (plain tree and mode=paper); "
+    "0 = one ray at a time", false};
 
 /// Not const only so that a test build can replace a factory (replace_structure_factory).
 std::vector<StructureDef>& structures() {
@@ -103,7 +109,7 @@ std::vector<StructureDef>& structures() {
           {"d", kNTreeMinDepth, kNTreeMaxDepth, 3, "maximum depth"},
           {"leaf", 1, kMaxNTreeLeaf, int(kDefaultMaxLeafPrims), "split nodes holding more primitives", false},
           {"dense", 0, 1, 0, "1: every inner node stores all N^3 child records, as the paper's N-tree", false},
-          kExpandKey, kAutoKey},
+          kExpandKey, kAutoKey, kPacketKey},
          "N-tree (paper 3.1)",
          [](auto& p) { return make_ntree_accel(ntree_config(p, false)); }},
         {"linespace",
@@ -126,7 +132,7 @@ std::vector<StructureDef>& structures() {
            "mode=paper: any-hit answered from the line-space bits from this depth on, no primitive test below "
            "(approximate shadows; closest hit refused); 0 = exact",
            false},
-          kExpandKey, kAutoKey},
+          kExpandKey, kAutoKey, kPacketKey},
          "N-tree with line-space skips (paper 3.2-3.4)",
          [](auto& p) { return make_ntree_accel(ntree_config(p, true)); }},
         {"bruteforce", {}, "every primitive per ray (tests, small scenes)", [](auto&) { return make_bruteforce_accel(); }},

@@ -11,6 +11,7 @@
 #include "linespace/mask_atlas.h"
 #include "linespace/ntree_auto.h"
 #include "linespace/ntree_builder.h"
+#include "linespace/ntree_packet.h"
 #include "linespace/ntree_traversal.h"
 #include "linespace/ntree_update.h"
 #include "linespace/shaft_table.h"
@@ -30,7 +31,8 @@ public:
                         ",d=" + std::to_string(c.max_depth);
         if (c.max_leaf_prims != kDefaultMaxLeafPrims) s += ",leaf=" + std::to_string(c.max_leaf_prims);
         if (c.dense) s += ",dense=1";
-        if (!c.with_linespace) return s + (c.expand ? ",expand=1" : "") + (c.auto_params ? ",auto=1" : "");
+        const std::string packet = c.packet ? ",packet=" + std::to_string(c.packet) : "";
+        if (!c.with_linespace) return s + (c.expand ? ",expand=1" : "") + (c.auto_params ? ",auto=1" : "") + packet;
         if (c.share_percent != 0) s += ",share=" + std::to_string(c.share_percent);
         if (c.mode != LineSpaceMode::kPaper) s += std::string(",mode=") + kLineSpaceModeNames[int(c.mode)];
         if (c.table_resolution != 0) s += ",M=" + std::to_string(c.table_resolution);
@@ -38,7 +40,7 @@ public:
         if (c.approx_depth != 0) s += ",approx=" + std::to_string(c.approx_depth);
         if (c.expand) s += ",expand=1";
         if (c.auto_params) s += ",auto=1";
-        return s;
+        return s + packet;
     }
 
     void build(const Scene& scene, const BuildOptions& options) override {
@@ -91,11 +93,13 @@ public:
 
     void intersect(std::span<const Ray> rays, std::span<Hit> hits, TraceCounters* counters) const override {
         if (approximate()) throw std::logic_error(spec() + " answers any-hit queries only");
-        ntree_intersect(view(), rays, hits, counters);
+        if (config_.packet) ntree_packet_intersect(view(), rays, hits, counters);
+        else ntree_intersect(view(), rays, hits, counters);
     }
 
     void occluded(std::span<const Ray> rays, std::span<std::uint8_t> occluded, TraceCounters* counters) const override {
-        ntree_occluded(view(), rays, occluded, counters);
+        if (config_.packet) ntree_packet_occluded(view(), rays, occluded, counters);
+        else ntree_occluded(view(), rays, occluded, counters);
     }
 
     MemoryReport memory() const override {
@@ -118,6 +122,7 @@ public:
     }
 
     CounterSupport counter_support() const override {
+        if (config_.packet) return {true, true, config_.with_linespace, false, false, false};  // parts are per ray
         return {true, true, config_.with_linespace, true, true, config_.expand};
     }
     bool approximate() const override { return config_.approx_depth > 0; }
@@ -151,11 +156,10 @@ public:
     /// auto=1: the N chosen and the candidates' modelled costs.
     std::string settings() const override {
         std::string s;
-        if (table_.m > 0) s = "M=" + std::to_string(table_.m);
-        if (config_.auto_params && auto_.n > 0) {
-            if (!s.empty()) s += ',';
-            s += auto_.settings();
-        }
+        const auto add = [&](const std::string& item) { s += (s.empty() ? "" : ",") + item; };
+        if (table_.m > 0) add("M=" + std::to_string(table_.m));
+        if (config_.auto_params && auto_.n > 0) add(auto_.settings());
+        if (config_.packet) add(ntree_packet_settings());
         return s;
     }
 
@@ -232,6 +236,12 @@ std::unique_ptr<Accel> make_ntree_accel(const NTreeAccelConfig& c) {
                          " does not go with auto=1 (the cost model chooses where to stop splitting)");
     if (c.auto_params && (c.table_resolution != 0 || c.counting))
         throw InputError("structure '" + name + "': auto=1 goes with M=0 and count=0 (N is chosen at build time)");
+    if (c.packet != 0 && c.packet != kNTreePacketWidth)
+        throw InputError("structure '" + name + "': packet=" + std::to_string(c.packet) + " is not a packet width (0 or " +
+                         std::to_string(kNTreePacketWidth) + ")");
+    if (c.packet != 0 && (c.expand || c.approx_depth != 0 || (c.with_linespace && c.mode == LineSpaceMode::kTable)))
+        throw InputError("structure '" + name + "': packet=" + std::to_string(c.packet) +
+                         " goes with the plain N-tree and the paper's line space (not expand, approx or mode=table)");
     if (c.table_resolution == 1)
         throw InputError("structure '" + name + "': M=1 gives one patch per face: use M=2..N or 0 (automatic)");
     return std::make_unique<NTreeAccel>(c);

@@ -43,6 +43,9 @@ const char* const kSpecs[] = {
     // N and the leaves by the cost model: every candidate N, deep caps, with each skip.
     "ntree:N=12,d=6,auto=1",         "ntree:N=4,d=8,auto=1",          "linespace:N=6,d=5,auto=1",
     "linespace:N=8,d=4,mode=table,auto=1", "ntree:N=5,d=4,dense=1,expand=1,auto=1", "linespace:N=2,d=3,auto=1",
+    // Packets of 8 rays (the adversarial rays mostly walk alone; test_ntree_packet.cpp has coherent ones).
+    "ntree:N=4,d=3,packet=8",        "ntree:N=2,d=3,leaf=1,packet=8", "ntree:N=3,d=3,leaf=2,dense=1,packet=8",
+    "linespace:N=5,d=3,packet=8",    "linespace:N=4,d=3,leaf=4,dense=1,packet=8", "linespace:N=6,d=5,auto=1,packet=8",
 };
 
 /// Structures the suite does not cover: the reference itself, and Embree (not bit-exact).

@@ -53,6 +53,13 @@ std::vector<lsb::Ray> probe_rays(const lsb::Scene& scene) {
         Vec3 corner = b.lo;
         rays.push_back({corner - d * max_component(ext), 0, d, 3.0f * max_component(ext)});  // a finite segment
     }
+    // Coherent packets for packet=8: a camera's 8 x 8 rays toward the box, and a beam down the
+    // first vertex's probe direction.
+    const Vec3 eye = c + Vec3(2.1f, 1.7f, -1.3f) * max_component(ext);
+    for (int y = 0; y < 8; ++y)
+        for (int x = 0; x < 8; ++x) rays.push_back({eye, 0, b.lo + ext * Vec3(float(x) / 7.0f, float(y) / 7.0f, 0.5f) - eye});
+    for (int i = 0; i < 16; ++i)
+        rays.push_back({b.lo - Vec3(0.1f) * max_component(ext) + Vec3(0, ext.y, ext.z) * (float(i) / 15.0f), 0, dirs[5]});
     const std::size_t near = rays.size();
     for (std::size_t i = 0; i < near; i += 2) {  // the same, 10,000 scene sizes away (far rays)
         lsb::Ray r = rays[i];
@@ -130,9 +137,13 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     lsb::NTreeAccelConfig chosen;  // auto=1: N up to 4..6 and the leaves by the cost model, deeper caps
     chosen.n = 4 + int(size % 3), chosen.max_depth = d + 2, chosen.auto_params = true;
     chosen.with_linespace = size % 4 < 2;
+    lsb::NTreeAccelConfig packet;  // packets of 8 on a tree of small leaves, with or without the line space
+    packet.n = n, packet.max_depth = d + 1, packet.max_leaf_prims = 1 + std::uint32_t(size % 4), packet.packet = 8;
+    packet.with_linespace = size % 2 == 1, packet.dense = size % 5 == 0;
     const std::unique_ptr<lsb::Accel> structures[] = {lsb::make_ntree_accel(n, d, false), lsb::make_ntree_accel(n, d, true),
                                                       lsb::make_ntree_accel(n, d, true, 2),  // tiny leaves: deep trees
                                                       lsb::make_ntree_accel(expand), lsb::make_ntree_accel(chosen),
+                                                      lsb::make_ntree_accel(packet),
                                                       lsb::make_grid_accel(0), lsb::make_octree_accel(6, 2)};
     for (const auto& accel : structures) {
         try {

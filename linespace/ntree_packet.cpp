@@ -1,0 +1,495 @@
+#include "linespace/ntree_packet.h"
+
+#include <algorithm>
+#include <array>
+#include <bit>
+#include <cstring>
+#include <cmath>
+#include <limits>
+#include <optional>
+#include <stdexcept>
+#include <vector>
+
+#include "core/leaf_loop.h"
+#if defined(__AVX2__)
+#include <immintrin.h>
+#endif
+#include "linespace/ntree_walk.h"
+#include "linespace/shaft.h"
+
+namespace lsb {
+namespace {
+
+constexpr int W = kNTreePacketWidth;
+constexpr float kInf = std::numeric_limits<float>::infinity();
+using Mask = std::uint32_t;
+
+/// The lanes of a mask, lowest first.
+template <class F>
+void for_lanes(Mask mask, F&& f) {
+    for (; mask; mask &= mask - 1) f(std::countr_zero(mask));
+}
+
+/// A packet's rays as lanes. `dir` is the walk's direction: a component at most 2^-40 of the
+/// largest is 0 (walked as parallel, as the single-ray walk does); `line_dir` and `line_inv`
+/// are the ray's own, which the line-space lookup reads as the single-ray walk does.
+struct PacketRays {
+    alignas(32) float org[3][W], dir[3][W], inv[3][W], line_dir[3][W], line_inv[3][W];
+    alignas(32) float tnear[W], tfar[W], scale[W];
+    alignas(32) std::int32_t parallel[3][W];  ///< -1 where the walk treats the axis as parallel
+    int step[3][W];
+    int major = 0;  ///< the axis the packet steps along
+    int sign = 1;   ///< every walked ray's direction along it has this sign
+};
+
+/// Which of rays [0, count) walk together (bit i: ray i); 0 when fewer than kPacketMinRays
+/// can. They must be near, start within one root cell of the first near ray (max norm) and
+/// point within kPacketCone of it, with the sign of its major axis along it (tested on the
+/// rays before any is prepared, so that an incoherent chunk costs little more than its
+/// single-ray walk).
+Mask choose_lanes(const Scene& scene, const NTree& tree, const Ray* rays, int count, int& major, int& sign) {
+    const float reach = max_component(tree.root_box.extent()) / float(tree.n);
+    int ref = -1;
+    Mask lanes = 0;
+    for (int l = 0; l < count; ++l) {
+        const Ray& r = rays[l];
+        if (scene.far_rays.is_far(r)) continue;
+        if (ref < 0) {
+            ref = l;
+            const Vec3 a = abs(r.dir);
+            major = a.x >= a.y && a.x >= a.z ? 0 : (a.y >= a.z ? 1 : 2);
+            sign = r.dir[major] > 0.0f ? 1 : -1;
+        }
+        const Vec3 d = r.dir, e = rays[ref].dir;
+        const float de = dot(d, e);
+        const bool along = std::fabs(d[major]) > negligible_component(d) && (d[major] > 0.0f) == (sign > 0);
+        const bool close = max_component(abs(r.org - rays[ref].org)) <= reach;
+        if (along && close && de > 0.0f && de * de >= kPacketCone * kPacketCone * dot(d, d) * dot(e, e))
+            lanes |= Mask(1) << l;
+    }
+    return std::popcount(lanes) < kPacketMinRays ? 0 : lanes;
+}
+
+/// The lanes of `p` from the rays of `lanes` (the other lanes copy a walked one).
+void fill_packet(const NTree& tree, const Ray* rays, Mask lanes, PacketRays& p) {
+    const int any = std::countr_zero(lanes);
+    for (int l = 0; l < W; ++l) {
+        const Ray& r = rays[(lanes >> l) & 1u ? l : any];
+        const float negligible = negligible_component(r.dir);
+        for (int a = 0; a < 3; ++a) {
+            const bool parallel = std::fabs(r.dir[a]) <= negligible;
+            p.org[a][l] = r.org[a];
+            p.dir[a][l] = parallel ? 0.0f : r.dir[a];
+            p.inv[a][l] = parallel ? 0.0f : 1.0f / r.dir[a];  // unused where parallel
+            p.parallel[a][l] = parallel ? -1 : 0;
+            p.line_dir[a][l] = r.dir[a];
+            p.line_inv[a][l] = 1.0f / r.dir[a];
+            p.step[a][l] = parallel ? 0 : (r.dir[a] > 0.0f ? 1 : -1);
+        }
+        p.tnear[l] = r.tnear;
+        p.tfar[l] = r.tfar;
+        p.scale[l] = max_component(abs(r.org)) + tree.root_max_abs;
+    }
+}
+
+/// Eight lanes, as GCC's vector extensions (AVX2 where the ISA pin has it).
+using VF = float __attribute__((vector_size(4 * W)));
+using VI = std::int32_t __attribute__((vector_size(4 * W)));
+
+VF load(const float* p) {
+    VF v;
+    std::memcpy(&v, p, sizeof v);
+    return v;
+}
+VI load(const std::int32_t* p) {
+    VI v;
+    std::memcpy(&v, p, sizeof v);
+    return v;
+}
+VF vmin(VF a, VF b) { return a < b ? a : b; }
+VF vmax(VF a, VF b) { return a > b ? a : b; }
+VI vmin(VI a, VI b) { return a < b ? a : b; }
+VI vmax(VI a, VI b) { return a > b ? a : b; }
+/// The lanes where a comparison's result is true (-1).
+Mask lanes_of(VI m) {
+#if defined(__AVX2__)
+    return Mask(_mm256_movemask_ps(_mm256_castsi256_ps(__m256i(m))));
+#else
+    Mask out = 0;
+    for (int l = 0; l < W; ++l) out |= Mask(m[l] != 0) << l;
+    return out;
+#endif
+}
+/// -1 in the lanes of `mask`.
+VI vector_of(Mask mask) {
+    const VI bit = {1, 2, 4, 8, 16, 32, 64, 128};
+    return (bit & std::int32_t(mask)) != 0;
+}
+/// slice_of (shaft.h) in every lane: the slice of the coordinate o + t d.
+VI slices_of(VF o, VF d, VF t, float lo, float inv_cell, int n) {
+    const VF f = (o + t * d - lo) * inv_cell;
+    return __builtin_convertvector(vmin(vmax(f, VF{} + 0.0f), VF{} + float(n - 1)), VI);
+}
+int hmin(VI v) {
+    int m = v[0];
+    for (int l = 1; l < W; ++l) m = std::min(m, int(v[l]));
+    return m;
+}
+int hmax(VI v) {
+    int m = v[0];
+    for (int l = 1; l < W; ++l) m = std::max(m, int(v[l]));
+    return m;
+}
+
+/// One packet's walk down the tree; leaves[l] (core/leaf_loop.h) tests the leaves of ray l.
+template <bool kLineSpace, bool kDense, class Leaves>
+class PacketWalk {
+public:
+    static constexpr bool kCount = Leaves::kCounting;
+    /// The single-ray walk a ray takes alone below a node where the packet spreads.
+    using Alone = ntree_walk::Traversal<kLineSpace ? ntree_walk::Mode::kPaper : ntree_walk::Mode::kPlain, kDense, false,
+                                        Leaves>;
+
+    PacketWalk(const NTreeView& view, const PacketRays& rays, const Ray* own, Leaves* const* leaves,
+               TraceCounters& counters)
+        : view_(view), tree_(*view.tree), ls_(view.line_spaces), rays_(rays), own_(own), leaves_(leaves),
+          counters_(counters), eps_(0.25f * view.tree->margin) {
+        for (int l = 0; l < W; ++l) best_[l] = kInf;
+    }
+
+    void run(Mask lanes) {
+        live_ = lanes;
+        if (!tree_.empty()) visit(0, lanes);
+    }
+
+private:
+    /// The lanes of `mask` whose segment meets the box enlarged by a quarter of the binning
+    /// margin (and, for closest hit, enters it before the ray's best t), with their t range
+    /// in it. The enlargement is far above the rounding of the slab test and keeps the test
+    /// conservative: a ray that passes through the exact box always passes (DESIGN.md).
+    Mask clip(const Vec3& lo, const Vec3& hi, Mask mask, VF& t_in, VF& t_out) const {
+        VF tn = load(rays_.tnear), tf = load(rays_.tfar);
+        VI inside = VI{} - 1;
+        for (int a = 0; a < 3; ++a) {
+            const float lo_a = lo[a] - eps_, hi_a = hi[a] + eps_;
+            const VF o = load(rays_.org[a]), inv = load(rays_.inv[a]);
+            const VI parallel = load(rays_.parallel[a]);
+            const VF t_lo = (lo_a - o) * inv, t_hi = (hi_a - o) * inv;
+            tn = parallel ? tn : vmax(tn, vmin(t_lo, t_hi));
+            tf = parallel ? tf : vmin(tf, vmax(t_lo, t_hi));
+            inside &= ~parallel | ((o >= lo_a) & (o <= hi_a));
+        }
+        VI ok = inside & (tn <= tf);
+        if constexpr (!Leaves::kAnyHit) ok &= tn < load(best_);
+        t_in = tn;
+        t_out = tf;
+        return mask & lanes_of(ok);
+    }
+
+    /// Enters an inner node with the rays of `mask`.
+    void visit(std::uint32_t index, Mask mask) {
+        const NTreeNode& node = tree_.nodes[index];
+        VF t0, t1;
+        mask = clip(node.lo, node.hi, mask & live_, t0, t1);
+        if (index != 0 && mask && spread(node, mask, t0) > kPacketSpread) return alone(index, mask);
+        if constexpr (kLineSpace)
+            if (mask) mask = line_space(index, node, mask);
+        if (!mask) return;
+        if constexpr (kCount) counters_.node_visits += index == 0;  // other nodes count as cells of their parent
+        walk_slices(index, node, mask, t0, t1);
+    }
+
+    /// The node's slices along the packet's major axis, front to back; in each, the union of
+    /// the rays' footprints, every non-empty cell of it handed to the rays whose footprint
+    /// holds it. A ray leaves the walk once its best t is at or before the end of its slice.
+    // long by design: the packet's hot loop, read top to bottom (STYLE.md).
+    void walk_slices(std::uint32_t index, const NTreeNode& node, Mask mask, VF t0, VF t1) {
+        const int n = tree_.n, m = rays_.major, b = (m + 1) % 3, c = (m + 2) % 3, s = rays_.sign;
+        const OccupancyWord* occ = tree_.occupancy_of(index);
+        const VF om = load(rays_.org[m]), dm = load(rays_.dir[m]), inv_m = load(rays_.inv[m]);
+        const VF ob = load(rays_.org[b]), db = load(rays_.dir[b]), oc = load(rays_.org[c]), dc = load(rays_.dir[c]);
+        const VF base = (node.lo[m] - om) * inv_m, delta = node.cell[m] * inv_m;
+        const VI k_first = slices_of(om, dm, t0, node.lo[m], node.inv_cell[m], n);
+        const VI k_last = slices_of(om, dm, t1, node.lo[m], node.inv_cell[m], n);
+        const VI walked = vector_of(mask);
+        const int start = s > 0 ? hmin(walked ? k_first : VI{} + n) : hmax(walked ? k_first : VI{} - 1);
+        const int end = s > 0 ? hmax(walked ? k_last : VI{} - 1) : hmin(walked ? k_last : VI{} + n);
+        for (int k = start; mask && (s > 0 ? k <= end : k >= end); k += s) {
+            // Each ray's footprint in slice k: the cells between its points where it enters
+            // and leaves the slice (clipped to its range in the node).
+            mask &= ~lanes_of(s > 0 ? k_last < k : k_last > k);  // past their last slice
+            const VF ta = vmax(t0, base + float(s > 0 ? k : k + 1) * delta);
+            const VF tb = vmin(t1, base + float(s > 0 ? k + 1 : k) * delta);
+            if constexpr (!Leaves::kAnyHit) mask &= ~lanes_of(load(best_) <= ta);  // done
+            const Mask in_slice = mask & lanes_of(s > 0 ? k_first <= k : k_first >= k);
+            if (!in_slice) continue;
+            const VI ua = slices_of(ob, db, ta, node.lo[b], node.inv_cell[b], n);
+            const VI ub = slices_of(ob, db, tb, node.lo[b], node.inv_cell[b], n);
+            const VI va = slices_of(oc, dc, ta, node.lo[c], node.inv_cell[c], n);
+            const VI vb = slices_of(oc, dc, tb, node.lo[c], node.inv_cell[c], n);
+            const VI u0 = vmin(ua, ub), u1 = vmax(ua, ub), v0 = vmin(va, vb), v1 = vmax(va, vb);
+            const VI on = vector_of(in_slice);
+            const int fu0 = hmin(on ? u0 : VI{} + n), fu1 = hmax(on ? u1 : VI{} - 1);
+            const int fv0 = hmin(on ? v0 : VI{} + n), fv1 = hmax(on ? v1 : VI{} - 1);
+            // The footprint in the direction of the first ray, for an early best t.
+            const int first = std::countr_zero(in_slice);
+            const bool u_up = rays_.dir[b][first] >= 0.0f, v_up = rays_.dir[c][first] >= 0.0f;
+            int cell[3];
+            cell[m] = k;
+            for (int vi = 0; vi <= fv1 - fv0; ++vi) {
+                const int v = v_up ? fv0 + vi : fv1 - vi;
+                cell[c] = v;
+                const VI in_v = (v0 <= v) & (v1 >= v);
+                for (int ui = 0; ui <= fu1 - fu0; ++ui) {
+                    const int u = u_up ? fu0 + ui : fu1 - ui;
+                    cell[b] = u;
+                    const std::uint32_t idx = cell_index(n, cell[0], cell[1], cell[2]);
+                    if constexpr (kCount) ++counters_.node_visits;
+                    if (!NTree::is_occupied(occ, idx)) continue;
+                    const Mask rays = in_slice & live_ & lanes_of(in_v & (u0 <= u) & (u1 >= u));
+                    if (!rays) continue;
+                    const NTreeChild child = tree_.children[tree_.slot_of(node, occ, idx)];
+                    if (child.count == kInnerChild) visit(child.first, rays);
+                    else leaf(node, cell, child, rays);
+                }
+            }
+            if constexpr (Leaves::kAnyHit) mask &= live_;
+            else mask &= ~(in_slice & lanes_of(load(best_) <= tb));
+        }
+    }
+
+    /// The cells of the node's face grid (across the major axis) the rays' entry points span.
+    int spread(const NTreeNode& node, Mask mask, VF t0) const {
+        const int n = tree_.n, b = (rays_.major + 1) % 3, c = (rays_.major + 2) % 3;
+        const VI on = vector_of(mask);
+        const VI u = slices_of(load(rays_.org[b]), load(rays_.dir[b]), t0, node.lo[b], node.inv_cell[b], n);
+        const VI v = slices_of(load(rays_.org[c]), load(rays_.dir[c]), t0, node.lo[c], node.inv_cell[c], n);
+        const int du = hmax(on ? u : VI{} - 1) - hmin(on ? u : VI{} + n);
+        const int dv = hmax(on ? v : VI{} - 1) - hmin(on ? v : VI{} + n);
+        return (du + 1) * (dv + 1);
+    }
+
+    /// Each ray of `mask` walks the subtree of inner node `index` on its own, as the single-ray
+    /// walk enters a child (ntree_walk.h): the same entry, lookup and steps.
+    void alone(std::uint32_t index, Mask mask) {
+        for_lanes(mask, [&](int l) {
+            Leaves& lv = *leaves_[l];
+            Alone(view_, own_[l], lv, counters_).run(index);
+            if constexpr (Leaves::kAnyHit) live_ &= lv.occluded() ? ~(Mask(1) << l) : ~Mask(0);
+            else best_[l] = lv.best_t();
+            if constexpr (kCount) ++counters_.ray_walks;
+        });
+    }
+
+    /// A leaf cell: each ray of `rays` that meets its (enlarged) box tests its primitives.
+    void leaf(const NTreeNode& node, const int* cell, const NTreeChild& child, Mask rays) {
+        // lo + c * cell is within a few ulps of the exact box (child_box), far inside the
+        // quarter margin clip() adds.
+        Vec3 lo, hi;
+        for (int a = 0; a < 3; ++a) lo[a] = node.lo[a] + float(cell[a]) * node.cell[a], hi[a] = lo[a] + node.cell[a];
+        VF t_in, t_out;
+        rays = clip(lo, hi, rays, t_in, t_out);
+        for_lanes(rays, [&](int l) {
+            Leaves& lv = *leaves_[l];
+            const bool hit = lv(child.first, child.count, t_out[l]);
+            if constexpr (Leaves::kAnyHit) live_ &= hit ? ~(Mask(1) << l) : ~Mask(0);
+            else best_[l] = lv.best_t();
+        });
+    }
+
+    /// The paper's lookup at node entry, per ray, as the single-ray walk makes it (the same
+    /// entry and exit points, the same conditions): returns the rays whose shaft is not empty.
+    Mask line_space(std::uint32_t index, const NTreeNode& node, Mask mask) {
+        const std::uint64_t* bits = ls_->of(index);
+        if (!bits) return mask;
+        const float max_scale = ls_->max_ray_scale[node.depth];
+        std::uint32_t shared = kNoShaft;
+        int asked = 0;
+        bool same = true;
+        for_lanes(mask, [&](int l) {
+            if (!(rays_.scale[l] <= max_scale)) return;
+            const std::uint32_t shaft = shaft_of_ray(node, l);
+            if (shaft == kNoShaft) return;
+            same = same && (asked == 0 || shaft == shared);
+            shared = shaft;
+            ++asked;
+            if constexpr (kCount) ++counters_.ls_lookups;
+            if (shaft_bit(bits, shaft)) return;
+            if constexpr (kCount) ++counters_.ls_skips;
+            mask &= ~(Mask(1) << l);
+        });
+        if constexpr (kCount)
+            if (asked >= 2) ++counters_.shaft_groups, counters_.shared_shafts += same;
+        return mask;
+    }
+
+    /// The shaft ray l looks up on entering the node, or kNoShaft where the single-ray walk
+    /// makes no lookup (it misses the exact box, its first cell is not empty, or it enters and
+    /// leaves through one face): ntree_traversal.cpp, Traversal::enter, lane by lane.
+    std::uint32_t shaft_of_ray(const NTreeNode& node, int l) const {
+        Vec3 org, dir, inv;
+        int step[3];
+        for (int a = 0; a < 3; ++a)
+            org[a] = rays_.org[a][l], dir[a] = rays_.line_dir[a][l], inv[a] = rays_.line_inv[a][l],
+            step[a] = rays_.step[a][l];
+        float line_in = -kInf, line_out = kInf;
+        int axis_in = 0, axis_out = 0;
+        if (step[0] != 0 && step[1] != 0 && step[2] != 0) {
+            float t_near[3], t_far[3];
+            for (int a = 0; a < 3; ++a) {
+                const float t_lo = (node.lo[a] - org[a]) * inv[a], t_hi = (node.hi[a] - org[a]) * inv[a];
+                t_near[a] = std::min(t_lo, t_hi);
+                t_far[a] = std::max(t_lo, t_hi);
+            }
+            line_in = t_near[0];
+            line_out = t_far[0];
+            for (int a = 1; a < 3; ++a) {
+                axis_in = t_near[a] > line_in ? a : axis_in;
+                line_in = std::max(line_in, t_near[a]);
+                axis_out = t_far[a] < line_out ? a : axis_out;
+                line_out = std::min(line_out, t_far[a]);
+            }
+        } else {
+            for (int a = 0; a < 3; ++a) {
+                if (step[a] == 0) continue;
+                float t_lo = (node.lo[a] - org[a]) * inv[a], t_hi = (node.hi[a] - org[a]) * inv[a];
+                if (step[a] < 0) std::swap(t_lo, t_hi);
+                if (t_lo > line_in) line_in = t_lo, axis_in = a;
+                if (t_hi < line_out) line_out = t_hi, axis_out = a;
+            }
+        }
+        const float t0 = std::max(line_in, rays_.tnear[l]), t1 = std::min(line_out, rays_.tfar[l]);
+        if (!(t0 <= t1)) return kNoShaft;
+        int first[3];
+        for (int a = 0; a < 3; ++a) {
+            const float f = (org[a] + t0 * dir[a] - node.lo[a]) * node.inv_cell[a];
+            first[a] = int(std::clamp(f, 0.0f, float(tree_.n - 1)));
+        }
+        const std::uint32_t index = std::uint32_t(&node - tree_.nodes.data());
+        if (NTree::is_occupied(tree_.occupancy_of(index), cell_index(tree_.n, first[0], first[1], first[2])))
+            return kNoShaft;
+        const int face_in = face_of(axis_in, step[axis_in] > 0 ? 0 : 1);
+        const int face_out = face_of(axis_out, step[axis_out] > 0 ? 1 : 0);
+        if (face_in == face_out) return kNoShaft;
+        return shaft_of_segment(tree_.n, face_in, line_in, face_out, line_out, org, dir, node.lo, node.inv_cell);
+    }
+
+    const NTreeView& view_;
+    const NTree& tree_;
+    const LineSpaces* ls_;
+    const PacketRays& rays_;
+    const Ray* own_;  ///< ray l as given
+    Leaves* const* leaves_;
+    TraceCounters& counters_;
+    const float eps_;
+    Mask live_ = 0;  ///< rays still walking (any hit: not yet occluded)
+    alignas(32) float best_[W];  ///< closest hit: each ray's best t so far
+};
+
+/// The rays of a chunk a packet could not take, traced one by one by the single-ray walk
+/// after the packets: copied together so that one call traces them.
+struct AloneRays {
+    std::vector<Ray> rays;
+    std::vector<std::uint32_t> index;
+    void add(const Ray& r, std::uint32_t i) { rays.push_back(r), index.push_back(i); }
+    void clear() { rays.clear(), index.clear(); }
+};
+
+/// Traces rays[first, first + count) (count <= W): the ones that walk together as one
+/// packet, the others into `alone`. `answer(l, leaves)` stores ray first + l's answer.
+template <bool kLineSpace, bool kDense, class Leaves, class Answer>
+void trace_packet(const NTreeView& view, const LeafData& leaf, std::span<const Ray> rays, std::size_t first,
+                  int count, std::vector<PartTally>* tallies, TraceCounters& sum, AloneRays& alone, Answer&& answer) {
+    const Scene& scene = *view.scene;
+    const Ray* r = rays.data() + first;
+    PacketRays packet;
+    const Mask lanes = choose_lanes(scene, *view.tree, r, count, packet.major, packet.sign);
+    for (int l = 0; l < count; ++l)
+        if (!((lanes >> l) & 1u)) alone.add(r[l], std::uint32_t(first) + std::uint32_t(l));
+    if (!lanes) return;
+    fill_packet(*view.tree, r, lanes, packet);
+    std::optional<PreparedRay> prepared[W];
+    std::optional<Leaves> storage[W];
+    Leaves* leaves[W] = {};
+    for_lanes(lanes, [&](int l) {
+        PartTally* tally = nullptr;
+        if constexpr (Leaves::kCounting) tally = &(*tallies)[std::size_t(l)], tally->begin_ray();
+        prepared[l].emplace(scene, r[l]);
+        storage[l].emplace(scene, leaf, *prepared[l], tally);
+        leaves[l] = &*storage[l];
+    });
+    PacketWalk<kLineSpace, kDense, Leaves>(view, packet, r, leaves, sum).run(lanes);
+    for_lanes(lanes, [&](int l) {
+        if constexpr (Leaves::kCounting) sum.prim_tests += leaves[l]->prim_tests();
+        answer(l, *leaves[l]);
+    });
+    if constexpr (Leaves::kCounting) ++sum.packets, sum.packet_rays += std::uint64_t(std::popcount(lanes));
+}
+
+/// Packets of W consecutive rays, then the single-ray walk for the rays no packet took.
+template <bool kLineSpace, bool kDense, class Leaves, class Answer, class Alone>
+void trace_packets(const NTreeView& view, std::span<const Ray> rays, TraceCounters* counters, Answer&& answer,
+                   Alone&& alone_walk) {
+    const LeafData leaf = view.tree->leaf_data();
+    TraceCounters sum;
+    std::vector<std::uintptr_t> lines[W];
+    std::vector<PartTally> tallies;
+    if constexpr (Leaves::kCounting)
+        for (auto& l : lines) tallies.emplace_back(*view.scene, l);
+    AloneRays alone;
+    for (std::size_t first = 0; first < rays.size(); first += W) {
+        const int count = int(std::min<std::size_t>(W, rays.size() - first));
+        trace_packet<kLineSpace, kDense, Leaves>(view, leaf, rays, first, count, &tallies, sum, alone,
+                                         [&](int l, const Leaves& lv) { answer(first + std::size_t(l), lv); });
+    }
+    if (!alone.rays.empty()) alone_walk(alone, counters);
+    if constexpr (Leaves::kCounting) sum.alone_rays += alone.rays.size(), *counters += sum;
+}
+
+template <bool kLineSpace, template <bool> class Leaves, class Trace>
+void with_layout(const NTreeView& view, TraceCounters* counters, Trace&& trace) {
+    const bool dense = view.tree->dense;
+    if (counters) dense ? trace.template operator()<kLineSpace, true, Leaves<true>>()
+                        : trace.template operator()<kLineSpace, false, Leaves<true>>();
+    else dense ? trace.template operator()<kLineSpace, true, Leaves<false>>()
+               : trace.template operator()<kLineSpace, false, Leaves<false>>();
+}
+
+/// Runs `trace<kLineSpace, kDense, Leaves>()` with the kernel of the view.
+template <template <bool> class Leaves, class Trace>
+void with_kernel(const NTreeView& view, TraceCounters* counters, Trace&& trace) {
+    if (view.table || view.expansion || view.approx_depth > 0)
+        throw std::logic_error("packet traversal: the shaft table, cell expansion and approx are not supported");
+    if (view.line_spaces) with_layout<true, Leaves>(view, counters, trace);
+    else with_layout<false, Leaves>(view, counters, trace);
+}
+
+}  // namespace
+
+void ntree_packet_intersect(const NTreeView& view, std::span<const Ray> rays, std::span<Hit> hits,
+                            TraceCounters* counters) {
+    with_kernel<ClosestHitLeaves>(view, counters, [&]<bool kLineSpace, bool kDense, class Leaves>() {
+        trace_packets<kLineSpace, kDense, Leaves>(
+            view, rays, counters, [&](std::size_t i, const Leaves& lv) { hits[i] = lv.hit(); },
+            [&](const AloneRays& alone, TraceCounters* c) {
+                std::vector<Hit> out(alone.rays.size());
+                ntree_intersect(view, alone.rays, out, c);
+                for (std::size_t j = 0; j < out.size(); ++j) hits[alone.index[j]] = out[j];
+            });
+    });
+}
+
+void ntree_packet_occluded(const NTreeView& view, std::span<const Ray> rays, std::span<std::uint8_t> occluded,
+                           TraceCounters* counters) {
+    with_kernel<AnyHitLeaves>(view, counters, [&]<bool kLineSpace, bool kDense, class Leaves>() {
+        trace_packets<kLineSpace, kDense, Leaves>(
+            view, rays, counters, [&](std::size_t i, const Leaves& lv) { occluded[i] = lv.occluded() ? 1 : 0; },
+            [&](const AloneRays& alone, TraceCounters* c) {
+                std::vector<std::uint8_t> out(alone.rays.size());
+                ntree_occluded(view, alone.rays, out, c);
+                for (std::size_t j = 0; j < out.size(); ++j) occluded[alone.index[j]] = out[j];
+            });
+    });
+}
+
+}  // namespace lsb

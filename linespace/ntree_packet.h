@@ -1,0 +1,48 @@
+#pragma once
+/// Packet traversal of the N-tree (`ntree:...,packet=8`, `linespace:...,packet=8`): 8
+/// consecutive rays of a chunk walk the tree together, slice by slice, as coherent grid
+/// traversal does (Wald et al. 2006). At every inner node the packet steps along its major
+/// axis; per slice each ray's footprint (the child cells its segment in the slice can touch)
+/// is computed in lanes, their union is visited once for the packet, and a non-empty child is
+/// handed to the rays whose footprint holds it: a leaf to each ray's own leaf loop
+/// (core/leaf_loop.h), an inner child to the packet walk again with those rays. The answers
+/// are bit for bit those of ntree_traversal.h (DESIGN.md, "Packet traversal").
+///
+/// A packet is walked together only when its rays are near (not far rays), share the sign of
+/// the major direction and point within kPacketCone of each other; the other rays of the
+/// chunk are traced one by one, and the counters say how many (packet_rays, alone_rays).
+/// With line spaces, every ray entering a node asks its own shaft, as the single-ray walk
+/// does; shared_shafts counts the node entries at which all the packet's rays asked the same
+/// shaft (where one lookup would have decided the node for the packet).
+#include <cstdint>
+#include <span>
+#include <string>
+
+#include "core/accel.h"
+#include "linespace/ntree_traversal.h"
+
+namespace lsb {
+
+inline constexpr int kNTreePacketWidth = 8;
+/// Cells of a child node's face grid a packet's entry points may span for the packet to walk
+/// it together; beyond, each ray walks that subtree on its own.
+inline constexpr int kPacketSpread = 4;
+/// Fewest rays of a packet that walk it together; fewer, and all walk alone.
+inline constexpr int kPacketMinRays = 4;
+/// Largest angle between a packet's rays that it walks together, as a cosine: about 18 degrees.
+inline constexpr float kPacketCone = 0.95f;
+
+/// What accel_settings records of a packet structure: the width and the cone.
+inline std::string ntree_packet_settings() {
+    return "packet_width=" + std::to_string(kNTreePacketWidth) + ",packet_cone=" + std::to_string(kPacketCone).substr(0, 4);
+}
+
+/// Closest hit per ray, packets of kNTreePacketWidth consecutive rays. view.table,
+/// view.expansion and view.approx_depth are not supported (std::logic_error).
+void ntree_packet_intersect(const NTreeView& view, std::span<const Ray> rays, std::span<Hit> hits,
+                            TraceCounters* counters);
+/// Any hit per ray in [tnear, tfar], packets of kNTreePacketWidth consecutive rays.
+void ntree_packet_occluded(const NTreeView& view, std::span<const Ray> rays, std::span<std::uint8_t> occluded,
+                           TraceCounters* counters);
+
+}  // namespace lsb

@@ -1,0 +1,197 @@
+// Packet traversal (packet=8, linespace/ntree_packet.h): on coherent packets (camera rays,
+// rays to a point light, parallel beams along and off the axes, rays starting inside and cut
+// short) and on incoherent ones, every answer is bit for bit the single-ray walk's and the
+// brute force's; the counters show the packets were really walked together (or the rays
+// alone); the keys go only where they are supported. Adversarial rays are the conformance
+// suite's (test_conformance.cpp).
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <random>
+#include <string>
+#include <vector>
+
+#include "baselines/bruteforce_accel.h"
+#include "core/error.h"
+#include "harness/registry.h"
+#include "tests/support/bit_exact.h"
+#include "tests/support/test_scenes.h"
+
+namespace lsb {
+namespace {
+
+using namespace lsb::testing;
+
+/// A pinhole camera's rays over the scene, row by row (the recorded order of primary rays).
+std::vector<Ray> camera_rays(const Scene& scene, Vec3 eye, int res) {
+    const Vec3 centre = scene.bounds.center();
+    const Vec3 forward = normalize(centre - eye);
+    const Vec3 right = normalize(cross(forward, std::fabs(forward.y) < 0.9f ? Vec3(0, 1, 0) : Vec3(1, 0, 0)));
+    const Vec3 up = cross(right, forward);
+    std::vector<Ray> rays;
+    for (int y = 0; y < res; ++y)
+        for (int x = 0; x < res; ++x) {
+            const float u = (float(x) + 0.5f) / float(res) - 0.5f, v = (float(y) + 0.5f) / float(res) - 0.5f;
+            Ray r;
+            r.org = eye;
+            r.dir = forward + right * (0.8f * u) + up * (0.8f * v);
+            rays.push_back(r);
+        }
+    return rays;
+}
+
+/// Segments from points near the surface toward a point light: any-hit's coherent batch.
+std::vector<Ray> rays_to_light(const std::vector<Ray>& primary, const Answers& hits, Vec3 light) {
+    std::vector<Ray> rays;
+    for (std::size_t i = 0; i < primary.size(); ++i) {
+        if (!hits.hits[i].found()) continue;
+        Ray r;
+        r.org = primary[i].org + primary[i].dir * (hits.hits[i].t * 0.999f);
+        r.dir = light - r.org;
+        r.tnear = 1e-4f;
+        r.tfar = 1.0f;
+        rays.push_back(r);
+    }
+    return rays;
+}
+
+/// A beam: a grid of origins on a plane across `dir`, every ray with that direction.
+std::vector<Ray> beam(Vec3 dir, Vec3 origin, Vec3 du, Vec3 dv, int side, float tnear = 0.0f, float tfar = 1e30f) {
+    std::vector<Ray> rays;
+    for (int j = 0; j < side; ++j)
+        for (int i = 0; i < side; ++i) {
+            Ray r;
+            r.org = origin + du * float(i) + dv * float(j);
+            r.dir = dir;
+            r.tnear = tnear;
+            r.tfar = tfar;
+            rays.push_back(r);
+        }
+    return rays;
+}
+
+struct Batch {
+    std::string name;
+    std::vector<Ray> rays;
+};
+
+std::vector<Batch> coherent_batches(const Scene& scene) {
+    const Vec3 c = scene.bounds.center();
+    const float r = scene.bounds.diagonal();
+    std::vector<Batch> out;
+    out.push_back({"camera", camera_rays(scene, c + Vec3(0.3f, 0.4f, 1.2f) * r, 48)});
+    out.push_back({"camera down an axis", camera_rays(scene, c + Vec3(0.0f, 0.0f, -1.5f) * r, 32)});
+    out.push_back({"camera inside", camera_rays(scene, c + Vec3(0.05f, -0.02f, 0.03f) * r, 32)});
+    const float step = r / 200.0f;
+    const Vec3 corner = scene.bounds.lo - Vec3(r * 0.1f);
+    out.push_back({"beam along x", beam(Vec3(1, 0, 0), corner, Vec3(0, step, 0), Vec3(0, 0, step), 48)});
+    out.push_back({"beam along -y, cut short",
+                   beam(Vec3(0, -1, 0), scene.bounds.hi + Vec3(r * 0.1f), Vec3(-step, 0, 0), Vec3(0, 0, -step), 48,
+                        0.3f * r, 0.9f * r)});
+    out.push_back({"beam off the axes",
+                   beam(Vec3(0.7f, 0.2f, -0.3f), corner + Vec3(0, 0, r), Vec3(0, step, 0), Vec3(step, 0, step), 48)});
+    out.push_back({"beam on split planes",
+                   beam(Vec3(0, 0, 1), Vec3(c.x, c.y, scene.bounds.lo.z - r * 0.1f), Vec3(step * 0.5f, 0, 0),
+                        Vec3(0, step * 0.5f, 0), 32)});
+    return out;
+}
+
+const char* const kPacketSpecs[] = {
+    "ntree:N=8,d=3,packet=8",         "ntree:N=4,d=4,leaf=2,packet=8",  "ntree:N=3,d=3,leaf=2,dense=1,packet=8",
+    "linespace:N=6,d=3,packet=8",     "linespace:N=5,d=3,share=10,packet=8", "linespace:N=6,d=5,auto=1,packet=8",
+    "ntree:N=12,d=6,auto=1,packet=8",
+};
+
+std::string without_packet(std::string spec) { return spec.erase(spec.find(",packet=8"), 9); }
+
+/// On every coherent batch, packets answer bit for bit as the single-ray walk and the brute
+/// force do, and most rays are walked in packets.
+void expect_packets_exact(const Scene& scene, const std::string& what) {
+    const std::vector<Batch> batches = coherent_batches(scene);
+    const auto brute = make_bruteforce_accel();
+    brute->build(scene, {});
+    for (const char* spec : kPacketSpecs) {
+        const auto packet = make_accel(parse_accel_spec(spec));
+        const auto single = make_accel(parse_accel_spec(without_packet(spec)));
+        packet->build(scene, {});
+        single->build(scene, {});
+        std::uint64_t hits = 0;
+        for (const Batch& b : batches) {
+            const std::string label = what + " " + spec + " " + b.name;
+            TraceCounters counters;
+            const Answers got = trace_answers(*packet, b.rays, &counters);
+            EXPECT_EQ(expect_bit_exact(trace_answers(*single, b.rays), got, b.rays, label + " vs single-ray"), 0);
+            EXPECT_EQ(expect_bit_exact(trace_answers(*brute, b.rays), got, b.rays, label + " vs brute force"), 0);
+            EXPECT_EQ(expect_bit_exact(got, trace_answers(*packet, b.rays), b.rays, label + " counted"), 0);
+            // Every ray is answered once per query (closest and any hit), in a packet or alone.
+            EXPECT_EQ(counters.packet_rays + counters.alone_rays, 2 * b.rays.size()) << label;
+            EXPECT_GT(counters.packet_rays, b.rays.size()) << label << ": most rays should walk in packets";
+            hits += std::uint64_t(hit_count(got));
+        }
+        EXPECT_GT(hits, 0u) << what << " " << spec;
+        // Rays to a light from the camera's hits: the shadow batch.
+        const std::vector<Ray>& cam = batches[0].rays;
+        const std::vector<Ray> shadow = rays_to_light(cam, trace_answers(*brute, cam), scene.bounds.hi * 2.0f);
+        ASSERT_FALSE(shadow.empty());
+        EXPECT_EQ(expect_bit_exact(trace_answers(*brute, shadow), trace_answers(*packet, shadow), shadow,
+                                   what + " " + spec + " shadow"),
+                  0);
+    }
+}
+
+TEST(NTreePacket, TrianglesAnswerAsTheSingleRayWalk) {
+    expect_packets_exact(triangle_soup(7, 3000, 0.15f), "soup");
+    expect_packets_exact(subdivided_cube(6, Vec3(-1.0f), Vec3(1.0f)), "cube");
+}
+
+TEST(NTreePacket, SpheresAndMixedScenesAnswerAsTheSingleRayWalk) {
+    expect_packets_exact(random_spheres(3, 800, 0.08f), "spheres");
+    expect_packets_exact(mixed_scene(11), "mixed");
+}
+
+TEST(NTreePacket, IncoherentRaysAreAnsweredAloneAndExactly) {
+    const Scene scene = mixed_scene(5);
+    const std::vector<Ray> rays = random_rays(9, 4000);
+    for (const char* spec : kPacketSpecs) {
+        const auto packet = make_accel(parse_accel_spec(spec));
+        packet->build(scene, {});
+        TraceCounters counters;
+        const Answers got = trace_answers(*packet, rays, &counters);
+        const auto brute = make_bruteforce_accel();
+        brute->build(scene, {});
+        EXPECT_EQ(expect_bit_exact(trace_answers(*brute, rays), got, rays, spec), 0);
+        EXPECT_EQ(counters.packet_rays + counters.alone_rays, 2 * rays.size()) << spec;
+        EXPECT_GT(counters.alone_rays, counters.packet_rays) << spec << ": random rays should walk alone";
+    }
+}
+
+TEST(NTreePacket, LineSpacePacketsCountTheirLookups) {
+    const Scene scene = random_spheres(3, 300, 0.02f);  // small spheres with empty space between
+    const auto accel = make_accel(parse_accel_spec("linespace:N=6,d=3,leaf=2,packet=8"));
+    accel->build(scene, {});
+    const std::vector<Ray> rays = camera_rays(scene, scene.bounds.center() + Vec3(0.2f, 0.3f, 1.5f) * scene.bounds.diagonal(), 48);
+    TraceCounters c;
+    trace_answers(*accel, rays, &c);
+    EXPECT_GT(c.ls_lookups, 0u);
+    EXPECT_GT(c.ls_skips, 0u);
+    EXPECT_LE(c.ls_skips, c.ls_lookups);
+    EXPECT_GT(c.shaft_groups, 0u);
+    EXPECT_LE(c.shared_shafts, c.shaft_groups);
+}
+
+TEST(NTreePacket, KeysGoWhereTheyAreSupported) {
+    EXPECT_EQ(make_accel(parse_accel_spec("ntree:N=8,d=3,packet=8"))->spec(), "ntree:N=8,d=3,packet=8");
+    EXPECT_EQ(make_accel(parse_accel_spec("linespace:N=6,d=3,auto=1,packet=8"))->spec(),
+              "linespace:N=6,d=3,auto=1,packet=8");
+    EXPECT_EQ(make_accel(parse_accel_spec("ntree:N=8,d=3,packet=0"))->spec(), "ntree:N=8,d=3");
+    for (const char* bad : {"ntree:packet=4", "ntree:packet=7", "ntree:expand=1,packet=8",
+                            "linespace:mode=table,packet=8", "linespace:approx=2,packet=8"})
+        EXPECT_THROW(make_accel(parse_accel_spec(bad)), InputError) << bad;
+    const auto accel = make_accel(parse_accel_spec("ntree:N=8,d=3,packet=8"));
+    accel->build(mixed_scene(2), {});
+    EXPECT_NE(accel->settings().find("packet_width=8"), std::string::npos) << accel->settings();
+    EXPECT_FALSE(accel->counter_support().parts);
+}
+
+}  // namespace
+}  // namespace lsb
