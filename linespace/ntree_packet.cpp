@@ -43,31 +43,37 @@ struct PacketRays {
 };
 
 /// Which of rays [0, count) walk together (bit i: ray i); 0 when fewer than kPacketMinRays
-/// can. They must be near, start within one root cell of the first near ray (max norm) and
-/// point within kPacketCone of it, with the sign of its major axis along it (tested on the
-/// rays before any is prepared, so that an incoherent chunk costs little more than its
-/// single-ray walk).
+/// can. They must be near, start within one root cell of a reference ray (max norm) and point
+/// within kPacketCone of it, with the sign of its major axis along it. The reference is the
+/// one of the first three candidates that gathers the most rays (a group of shadow rays to
+/// several lights takes the rays to one of them). Tested on the rays before any is prepared,
+/// so that an incoherent group costs little more than its single-ray walk.
 Mask choose_lanes(const Scene& scene, const NTree& tree, const Ray* rays, int count, int& major, int& sign) {
     const float reach = max_component(tree.root_box.extent()) / float(tree.n);
-    int ref = -1;
-    Mask lanes = 0;
-    for (int l = 0; l < count; ++l) {
-        const Ray& r = rays[l];
-        if (scene.far_rays.is_far(r)) continue;
-        if (ref < 0) {
-            ref = l;
-            const Vec3 a = abs(r.dir);
-            major = a.x >= a.y && a.x >= a.z ? 0 : (a.y >= a.z ? 1 : 2);
-            sign = r.dir[major] > 0.0f ? 1 : -1;
-        }
-        const Vec3 d = r.dir, e = rays[ref].dir;
-        const float de = dot(d, e);
-        const bool along = std::fabs(d[major]) > negligible_component(d) && (d[major] > 0.0f) == (sign > 0);
-        const bool close = max_component(abs(r.org - rays[ref].org)) <= reach;
-        if (along && close && de > 0.0f && de * de >= kPacketCone * kPacketCone * dot(d, d) * dot(e, e))
-            lanes |= Mask(1) << l;
+    Mask near = 0;
+    for (int l = 0; l < count; ++l) near |= Mask(!scene.far_rays.is_far(rays[l])) << l;
+    Mask best = 0, tried = 0;
+    for (int attempt = 0; attempt < 3; ++attempt) {
+        const Mask candidates = near & ~tried & ~best;
+        if (std::popcount(candidates) < kPacketMinRays) break;
+        const Ray& ref = rays[std::countr_zero(candidates)];
+        tried |= candidates & (~candidates + 1);
+        const Vec3 e = ref.dir, ae = abs(e);
+        const int axis = ae.x >= ae.y && ae.x >= ae.z ? 0 : (ae.y >= ae.z ? 1 : 2);
+        const bool up = e[axis] > 0.0f;
+        const float ee = dot(e, e);
+        Mask lanes = 0;
+        for_lanes(near, [&](int l) {
+            const Vec3 d = rays[l].dir;
+            const float de = dot(d, e);
+            const bool along = std::fabs(d[axis]) > negligible_component(d) && (d[axis] > 0.0f) == up;
+            const bool close = max_component(abs(rays[l].org - ref.org)) <= reach;
+            if (along && close && de > 0.0f && de * de >= kPacketCone * kPacketCone * dot(d, d) * ee)
+                lanes |= Mask(1) << l;
+        });
+        if (std::popcount(lanes) > std::popcount(best)) best = lanes, major = axis, sign = up ? 1 : -1;
     }
-    return std::popcount(lanes) < kPacketMinRays ? 0 : lanes;
+    return std::popcount(best) < kPacketMinRays ? 0 : best;
 }
 
 /// The lanes of `p` from the rays of `lanes` (the other lanes copy a walked one).
@@ -80,10 +86,11 @@ void fill_packet(const NTree& tree, const Ray* rays, Mask lanes, PacketRays& p) 
             const bool parallel = std::fabs(r.dir[a]) <= negligible;
             p.org[a][l] = r.org[a];
             p.dir[a][l] = parallel ? 0.0f : r.dir[a];
-            p.inv[a][l] = parallel ? 0.0f : 1.0f / r.dir[a];  // unused where parallel
+            const float inv = 1.0f / r.dir[a];
+            p.inv[a][l] = parallel ? 0.0f : inv;  // unused where parallel
             p.parallel[a][l] = parallel ? -1 : 0;
             p.line_dir[a][l] = r.dir[a];
-            p.line_inv[a][l] = 1.0f / r.dir[a];
+            p.line_inv[a][l] = inv;
             p.step[a][l] = parallel ? 0 : (r.dir[a] > 0.0f ? 1 : -1);
         }
         p.tnear[l] = r.tnear;
@@ -130,15 +137,32 @@ VI slices_of(VF o, VF d, VF t, float lo, float inv_cell, int n) {
     const VF f = (o + t * d - lo) * inv_cell;
     return __builtin_convertvector(vmin(vmax(f, VF{} + 0.0f), VF{} + float(n - 1)), VI);
 }
+/// The smallest and largest lane, by shuffles (AVX2) or a loop.
 int hmin(VI v) {
+#if defined(__AVX2__)
+    __m256i x = __m256i(v);
+    x = _mm256_min_epi32(x, _mm256_permute2x128_si256(x, x, 1));
+    x = _mm256_min_epi32(x, _mm256_shuffle_epi32(x, 0x4e));
+    x = _mm256_min_epi32(x, _mm256_shuffle_epi32(x, 0xb1));
+    return _mm256_cvtsi256_si32(x);
+#else
     int m = v[0];
     for (int l = 1; l < W; ++l) m = std::min(m, int(v[l]));
     return m;
+#endif
 }
 int hmax(VI v) {
+#if defined(__AVX2__)
+    __m256i x = __m256i(v);
+    x = _mm256_max_epi32(x, _mm256_permute2x128_si256(x, x, 1));
+    x = _mm256_max_epi32(x, _mm256_shuffle_epi32(x, 0x4e));
+    x = _mm256_max_epi32(x, _mm256_shuffle_epi32(x, 0xb1));
+    return _mm256_cvtsi256_si32(x);
+#else
     int m = v[0];
     for (int l = 1; l < W; ++l) m = std::max(m, int(v[l]));
     return m;
+#endif
 }
 
 /// One packet's walk down the tree; leaves[l] (core/leaf_loop.h) tests the leaves of ray l.
@@ -191,7 +215,7 @@ private:
         const NTreeNode& node = tree_.nodes[index];
         VF t0, t1;
         mask = clip(node.lo, node.hi, mask & live_, t0, t1);
-        if (index != 0 && mask && spread(node, mask, t0) > kPacketSpread) return alone(index, mask);
+        if (mask && spread(node, mask, t0) > kPacketSpread) return alone(index, mask);
         if constexpr (kLineSpace)
             if (mask) mask = line_space(index, node, mask);
         if (!mask) return;
@@ -204,7 +228,10 @@ private:
     /// holds it. A ray leaves the walk once its best t is at or before the end of its slice.
     // long by design: the packet's hot loop, read top to bottom (STYLE.md).
     void walk_slices(std::uint32_t index, const NTreeNode& node, Mask mask, VF t0, VF t1) {
-        const int n = tree_.n, m = rays_.major, b = (m + 1) % 3, c = (m + 2) % 3, s = rays_.sign;
+        // Across the major axis m, b is x where it can be, so that a row of cells along b is a
+        // run of occupancy bits.
+        const int n = tree_.n, m = rays_.major, b = m == 0 ? 1 : 0, c = 3 - m - b, s = rays_.sign;
+        const int stride[3] = {1, n, n * n};
         const OccupancyWord* occ = tree_.occupancy_of(index);
         const VF om = load(rays_.org[m]), dm = load(rays_.dir[m]), inv_m = load(rays_.inv[m]);
         const VF ob = load(rays_.org[b]), db = load(rays_.dir[b]), oc = load(rays_.org[c]), dc = load(rays_.dir[c]);
@@ -214,6 +241,11 @@ private:
         const VI walked = vector_of(mask);
         const int start = s > 0 ? hmin(walked ? k_first : VI{} + n) : hmax(walked ? k_first : VI{} - 1);
         const int end = s > 0 ? hmax(walked ? k_last : VI{} - 1) : hmin(walked ? k_last : VI{} + n);
+        // A ray's cells where it leaves a slice are its cells where it enters the next (the
+        // same float plane t); in its first slice, its cells at t0.
+        VI ua = slices_of(ob, db, t0, node.lo[b], node.inv_cell[b], n);
+        VI va = slices_of(oc, dc, t0, node.lo[c], node.inv_cell[c], n);
+        const VI u_first = ua, v_first = va;
         for (int k = start; mask && (s > 0 ? k <= end : k >= end); k += s) {
             // Each ray's footprint in slice k: the cells between its points where it enters
             // and leaves the slice (clipped to its range in the node).
@@ -221,36 +253,44 @@ private:
             const VF ta = vmax(t0, base + float(s > 0 ? k : k + 1) * delta);
             const VF tb = vmin(t1, base + float(s > 0 ? k + 1 : k) * delta);
             if constexpr (!Leaves::kAnyHit) mask &= ~lanes_of(load(best_) <= ta);  // done
+            const VI starts = k_first == k;
             const Mask in_slice = mask & lanes_of(s > 0 ? k_first <= k : k_first >= k);
             if (!in_slice) continue;
-            const VI ua = slices_of(ob, db, ta, node.lo[b], node.inv_cell[b], n);
+            ua = starts ? u_first : ua;
+            va = starts ? v_first : va;
             const VI ub = slices_of(ob, db, tb, node.lo[b], node.inv_cell[b], n);
-            const VI va = slices_of(oc, dc, ta, node.lo[c], node.inv_cell[c], n);
             const VI vb = slices_of(oc, dc, tb, node.lo[c], node.inv_cell[c], n);
             const VI u0 = vmin(ua, ub), u1 = vmax(ua, ub), v0 = vmin(va, vb), v1 = vmax(va, vb);
+            ua = ub;
+            va = vb;
             const VI on = vector_of(in_slice);
             const int fu0 = hmin(on ? u0 : VI{} + n), fu1 = hmax(on ? u1 : VI{} - 1);
             const int fv0 = hmin(on ? v0 : VI{} + n), fv1 = hmax(on ? v1 : VI{} - 1);
+            if constexpr (kCount) counters_.node_visits += std::uint64_t((fu1 - fu0 + 1) * (fv1 - fv0 + 1));
             // The footprint in the direction of the first ray, for an early best t.
             const int first = std::countr_zero(in_slice);
             const bool u_up = rays_.dir[b][first] >= 0.0f, v_up = rays_.dir[c][first] >= 0.0f;
-            int cell[3];
-            cell[m] = k;
             for (int vi = 0; vi <= fv1 - fv0; ++vi) {
                 const int v = v_up ? fv0 + vi : fv1 - vi;
-                cell[c] = v;
+                const std::uint32_t row = std::uint32_t(k * stride[m] + v * stride[c] + fu0 * stride[b]);
+                std::uint32_t run = occupied_run(occ, row, stride[b], fu1 - fu0 + 1);
+                if (!run) continue;
                 const VI in_v = (v0 <= v) & (v1 >= v);
-                for (int ui = 0; ui <= fu1 - fu0; ++ui) {
-                    const int u = u_up ? fu0 + ui : fu1 - ui;
-                    cell[b] = u;
-                    const std::uint32_t idx = cell_index(n, cell[0], cell[1], cell[2]);
-                    if constexpr (kCount) ++counters_.node_visits;
-                    if (!NTree::is_occupied(occ, idx)) continue;
+                while (run) {  // the occupied cells of the row, in the ray's direction along b
+                    const int ui = u_up ? std::countr_zero(run) : 31 - std::countl_zero(run);
+                    run &= ~(std::uint32_t(1) << ui);
+                    const int u = fu0 + ui;
                     const Mask rays = in_slice & live_ & lanes_of(in_v & (u0 <= u) & (u1 >= u));
                     if (!rays) continue;
+                    const std::uint32_t idx = row + std::uint32_t(ui * stride[b]);
                     const NTreeChild child = tree_.children[tree_.slot_of(node, occ, idx)];
-                    if (child.count == kInnerChild) visit(child.first, rays);
-                    else leaf(node, cell, child, rays);
+                    if (child.count == kInnerChild) {
+                        visit(child.first, rays);
+                    } else {
+                        int cell[3];
+                        cell[m] = k, cell[b] = u, cell[c] = v;
+                        leaf(node, cell, child, rays);
+                    }
                 }
             }
             if constexpr (Leaves::kAnyHit) mask &= live_;
@@ -258,9 +298,22 @@ private:
         }
     }
 
+    /// Bit i: cell first + i * stride of the node is occupied, for i < count (count <= 16).
+    static std::uint32_t occupied_run(const OccupancyWord* occ, std::uint32_t first, int stride, int count) {
+        if (stride == 1) {  // one or two occupancy words
+            const std::uint32_t word = first >> 6, shift = first & 63u;
+            std::uint64_t bits = occ[word].bits >> shift;
+            if (shift + std::uint32_t(count) > 64u) bits |= occ[word + 1].bits << (64u - shift);
+            return std::uint32_t(bits) & ((std::uint32_t(1) << count) - 1u);
+        }
+        std::uint32_t run = 0;
+        for (int i = 0; i < count; ++i) run |= std::uint32_t(NTree::is_occupied(occ, first + std::uint32_t(i * stride))) << i;
+        return run;
+    }
+
     /// The cells of the node's face grid (across the major axis) the rays' entry points span.
     int spread(const NTreeNode& node, Mask mask, VF t0) const {
-        const int n = tree_.n, b = (rays_.major + 1) % 3, c = (rays_.major + 2) % 3;
+        const int n = tree_.n, b = (rays_.major + 1) % 3, c = 3 - rays_.major - b;
         const VI on = vector_of(mask);
         const VI u = slices_of(load(rays_.org[b]), load(rays_.dir[b]), t0, node.lo[b], node.inv_cell[b], n);
         const VI v = slices_of(load(rays_.org[c]), load(rays_.dir[c]), t0, node.lo[c], node.inv_cell[c], n);
