@@ -85,6 +85,7 @@ struct CounterSupport {
     bool parts = false;       ///< empty_cells .. misses_16m and node_entries
     bool skip_bound = false;  ///< skippable_cells, skippable_walks, tail_cells
     bool expansion = false;   ///< expansion_jumps
+    bool packets = false;     ///< packets .. shared_shafts (packet traversal)
 };
 
 /// Bytes the structure itself holds (not the scene), by part.

@@ -67,6 +67,10 @@ void set_counters(ResultRow& row, const CounterSupport& support, const TraceCoun
     row.skippable_walks_per_ray = per_ray(support.skip_bound, counters.skippable_walks, traced);
     row.tail_cells_per_ray = per_ray(support.skip_bound, counters.tail_cells, traced);
     row.jumps_per_ray = per_ray(support.expansion, counters.expansion_jumps, traced);
+    row.packet_ray_share = per_ray(support.packets, counters.packet_rays, traced);
+    row.shared_shaft_share = support.packets && support.linespace && counters.shaft_groups > 0
+                                 ? std::optional<double>(double(counters.shared_shafts) / double(counters.shaft_groups))
+                                 : std::nullopt;
     row.node_entries_per_ray.clear();
     int deepest = -1;
     for (int d = 0; d < kEntryDepths; ++d)

@@ -98,7 +98,8 @@ const std::vector<std::string>& result_columns() {
         "accel_settings", "order", "false_occlusions", "false_visibilities", "round_mrays_per_s", "timing_group",
         "ci_halfwidth", "empty_cells_per_ray", "leaf_visits_per_ray", "blocks_per_ray", "lanes_kept_per_ray",
         "exact_tests_per_ray", "sphere_blocks_per_ray", "sphere_exact_tests_per_ray", "cache_lines_per_ray", "misses_32k_per_ray", "misses_512k_per_ray", "misses_16m_per_ray", "node_entries_per_ray", "skippable_cells_per_ray",
-        "skippable_walks_per_ray", "tail_cells_per_ray", "cache", "jumps_per_ray"};
+        "skippable_walks_per_ray", "tail_cells_per_ray", "cache", "jumps_per_ray", "packet_ray_share",
+        "shared_shaft_share"};
     return cols;
 }
 
@@ -120,7 +121,7 @@ std::string csv_line(const ResultRow& r) {
         opt(r.sphere_exact_tests_per_ray), opt(r.cache_lines_per_ray), opt(r.misses_32k_per_ray), opt(r.misses_512k_per_ray), opt(r.misses_16m_per_ray),
         joined_numbers(r.node_entries_per_ray),
         opt(r.skippable_cells_per_ray), opt(r.skippable_walks_per_ray), opt(r.tail_cells_per_ray),
-        quote(r.cache), opt(r.jumps_per_ray)};
+        quote(r.cache), opt(r.jumps_per_ray), opt(r.packet_ray_share), opt(r.shared_shaft_share)};
     return joined_fields(f);
 }
 

@@ -50,6 +50,9 @@ struct ResultRow {
     std::vector<double> node_entries_per_ray;  ///< by depth, root first, up to the deepest entered
     std::string cache = "warm";  ///< the cache state timed and counted: warm or cold (cache_state.h)
     std::optional<double> jumps_per_ray;  ///< cell expansion's jumps (expand=1 only)
+    /// packet=8 only: the share of the traced rays walked in packets, and of the node entries
+    /// where 2+ rays of a packet asked a line space, the share where they all asked one shaft.
+    std::optional<double> packet_ray_share, shared_shaft_share;
 };
 
 /// Column names, in order.

@@ -122,7 +122,7 @@ public:
     }
 
     CounterSupport counter_support() const override {
-        if (config_.packet) return {true, true, config_.with_linespace, false, false, false};  // parts are per ray
+        if (config_.packet) return {true, true, config_.with_linespace, false, false, false, true};  // parts are per ray
         return {true, true, config_.with_linespace, true, true, config_.expand};
     }
     bool approximate() const override { return config_.approx_depth > 0; }
