@@ -1,0 +1,58 @@
+"""scripts/packet-table: the packet walks over their single-ray walks and over Embree's modes,
+the shares, and the targets' geometric means, on a synthetic sweep whose per-round rates make
+the ratios known."""
+import csv
+import os
+import subprocess
+import sys
+import tempfile
+import unittest
+
+ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
+SCRIPT = os.path.join(ROOT, "scripts", "packet-table")
+COLUMNS = ("scene", "structure", "params", "batch", "view", "threads", "rays", "round_mrays_per_s", "status",
+           "git_sha", "cache", "packet_ray_share", "shared_shaft_share")
+
+
+def rows():
+    """Two scenes, 6 rounds, 1000 rays per batch. Rates (Mrays/s): Embree single 10, packet8 12;
+    the N-tree 5 single-ray and 8 in packets on primary (6 and 4.5 on random: packets cost a
+    quarter there); the line space 4 and 6. On the second scene everything is twice as fast, so
+    every ratio is the same there."""
+    rates = {("embree", ""): (10, 10), ("embree", "mode=packet8"): (12, 12), ("ntree", "N=9,d=3"): (5, 6),
+             ("ntree", "N=9,d=3,packet=8"): (8, 4.5), ("linespace", "N=9,d=3"): (4, 4),
+             ("linespace", "N=9,d=3,packet=8"): (6, 4)}
+    out = []
+    for scene, scale in (("bunny", 1), ("dragon", 2)):
+        for (structure, params), (primary, random) in rates.items():
+            for batch, rate in (("primary", primary), ("random", random)):
+                rounds = ";".join(str(scale * rate * f) for f in (1.0, 0.9, 1.1, 0.8, 1.0, 0.95))
+                packet = "packet=8" in params
+                out.append(dict(scene=scene, structure=structure, params=params, batch=batch, view="0", threads="1",
+                                rays="1000", round_mrays_per_s=rounds, status="ok", git_sha="abc", cache="warm",
+                                packet_ray_share=("1" if batch == "primary" else "0.1") if packet else "",
+                                shared_shaft_share="0.25" if packet and structure == "linespace" else ""))
+    return out
+
+
+class PacketTable(unittest.TestCase):
+    def test_ratios_shares_and_targets(self):
+        with tempfile.TemporaryDirectory() as d:
+            with open(os.path.join(d, "results.csv"), "w", newline="") as f:
+                w = csv.DictWriter(f, COLUMNS)
+                w.writeheader()
+                w.writerows(rows())
+            out = subprocess.run([sys.executable, SCRIPT, d], capture_output=True, text=True, check=True).stdout
+        # primary: packets 8 / 5 = 1.6 over the single-ray walk, 6 / 4 for the line space, 0.8 of
+        # Embree single, 8 / 12 of packet8; random: 4.5 / 6 = 0.75.
+        self.assertIn("| primary | 1.600 [1.600, 1.600] | 1.500 [1.500, 1.500] | 0.800 [0.800, 0.800] | "
+                      "0.667 [0.667, 0.667] | 1.00 | 0.25 |", out)
+        self.assertIn("| random | 0.750 [0.750, 0.750] | 1.000 [1.000, 1.000] |", out)
+        self.assertIn("## dragon (N=9,d=3,packet=8)", out)
+        self.assertIn("- primary rays at >= 1.0x Embree single: 0.800 over 2 scenes (not met", out)
+        self.assertIn("- primary rays at >= 0.7x Embree packet8: 0.667 over 2 scenes (not met", out)
+        self.assertIn("- random rays cost at most 10 % over the single-ray walk: 0.750 over 2 scenes (not met", out)
+
+
+if __name__ == "__main__":
+    unittest.main()
