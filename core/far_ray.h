@@ -42,6 +42,8 @@ public:
     }
 
     bool is_far(const Ray& r) const { return max_component(abs(r.org)) > threshold_; }
+    /// An origin whose largest |coordinate| is above this is far.
+    float threshold() const { return threshold_; }
 
     /// The frame of a far ray, or nullopt when its segment misses the scene's box (nothing
     /// can be hit). In double: the float inputs are exact there.

@@ -37,67 +37,10 @@ struct PacketRays {
     alignas(32) float org[3][W], dir[3][W], inv[3][W], line_dir[3][W], line_inv[3][W];
     alignas(32) float tnear[W], tfar[W], scale[W];
     alignas(32) std::int32_t parallel[3][W];  ///< -1 where the walk treats the axis as parallel
-    int step[3][W];
+    alignas(32) std::int32_t step[3][W];
     int major = 0;  ///< the axis the packet steps along
     int sign = 1;   ///< every walked ray's direction along it has this sign
 };
-
-/// Which of rays [0, count) walk together (bit i: ray i); 0 when fewer than kPacketMinRays
-/// can. They must be near, start within one root cell of a reference ray (max norm) and point
-/// within kPacketCone of it, with the sign of its major axis along it. The reference is the
-/// one of the first three candidates that gathers the most rays (a group of shadow rays to
-/// several lights takes the rays to one of them). Tested on the rays before any is prepared,
-/// so that an incoherent group costs little more than its single-ray walk.
-Mask choose_lanes(const Scene& scene, const NTree& tree, const Ray* rays, int count, int& major, int& sign) {
-    const float reach = max_component(tree.root_box.extent()) / float(tree.n);
-    Mask near = 0;
-    for (int l = 0; l < count; ++l) near |= Mask(!scene.far_rays.is_far(rays[l])) << l;
-    Mask best = 0, tried = 0;
-    for (int attempt = 0; attempt < 3; ++attempt) {
-        const Mask candidates = near & ~tried & ~best;
-        if (std::popcount(candidates) < kPacketMinRays) break;
-        const Ray& ref = rays[std::countr_zero(candidates)];
-        tried |= candidates & (~candidates + 1);
-        const Vec3 e = ref.dir, ae = abs(e);
-        const int axis = ae.x >= ae.y && ae.x >= ae.z ? 0 : (ae.y >= ae.z ? 1 : 2);
-        const bool up = e[axis] > 0.0f;
-        const float ee = dot(e, e);
-        Mask lanes = 0;
-        for_lanes(near, [&](int l) {
-            const Vec3 d = rays[l].dir;
-            const float de = dot(d, e);
-            const bool along = std::fabs(d[axis]) > negligible_component(d) && (d[axis] > 0.0f) == up;
-            const bool close = max_component(abs(rays[l].org - ref.org)) <= reach;
-            if (along && close && de > 0.0f && de * de >= kPacketCone * kPacketCone * dot(d, d) * ee)
-                lanes |= Mask(1) << l;
-        });
-        if (std::popcount(lanes) > std::popcount(best)) best = lanes, major = axis, sign = up ? 1 : -1;
-    }
-    return std::popcount(best) < kPacketMinRays ? 0 : best;
-}
-
-/// The lanes of `p` from the rays of `lanes` (the other lanes copy a walked one).
-void fill_packet(const NTree& tree, const Ray* rays, Mask lanes, PacketRays& p) {
-    const int any = std::countr_zero(lanes);
-    for (int l = 0; l < W; ++l) {
-        const Ray& r = rays[(lanes >> l) & 1u ? l : any];
-        const float negligible = negligible_component(r.dir);
-        for (int a = 0; a < 3; ++a) {
-            const bool parallel = std::fabs(r.dir[a]) <= negligible;
-            p.org[a][l] = r.org[a];
-            p.dir[a][l] = parallel ? 0.0f : r.dir[a];
-            const float inv = 1.0f / r.dir[a];
-            p.inv[a][l] = parallel ? 0.0f : inv;  // unused where parallel
-            p.parallel[a][l] = parallel ? -1 : 0;
-            p.line_dir[a][l] = r.dir[a];
-            p.line_inv[a][l] = inv;
-            p.step[a][l] = parallel ? 0 : (r.dir[a] > 0.0f ? 1 : -1);
-        }
-        p.tnear[l] = r.tnear;
-        p.tfar[l] = r.tfar;
-        p.scale[l] = max_component(abs(r.org)) + tree.root_max_abs;
-    }
-}
 
 /// Eight lanes, as GCC's vector extensions (AVX2 where the ISA pin has it).
 using VF = float __attribute__((vector_size(4 * W)));
@@ -163,6 +106,118 @@ int hmax(VI v) {
     for (int l = 1; l < W; ++l) m = std::max(m, int(v[l]));
     return m;
 #endif
+}
+
+/// The rays of a group as lanes: what a Ray holds, one vector per field (rays past the group's
+/// count copy its first).
+struct GroupLanes {
+    VF org[3], tnear, dir[3], tfar;
+};
+
+GroupLanes transpose(const Ray* rays, int count) {
+    static_assert(sizeof(Ray) == 8 * sizeof(float) && W == 8, "a Ray is one row of eight floats");
+    GroupLanes g;
+#if defined(__AVX2__)
+    // The 8 x 8 transpose of the rays' rows (org.xyz, tnear, dir.xyz, tfar) into columns.
+    __m256 r[W];
+    for (int l = 0; l < W; ++l) r[l] = _mm256_loadu_ps(&rays[l < count ? l : 0].org.x);
+    __m256 t[W], u[W];
+    for (int i = 0; i < W; i += 2) t[i] = _mm256_unpacklo_ps(r[i], r[i + 1]), t[i + 1] = _mm256_unpackhi_ps(r[i], r[i + 1]);
+    for (int i = 0; i < W; i += 4)
+        for (int j = 0; j < 2; ++j) {
+            u[i + j] = _mm256_shuffle_ps(t[i + j], t[i + j + 2], 0x44);
+            u[i + j + 2] = _mm256_shuffle_ps(t[i + j], t[i + j + 2], 0xee);
+        }
+    // u[0], u[2], u[1], u[3] hold fields 0, 1, 2, 3 of rays 0-3 in their low halves and fields
+    // 4, 5, 6, 7 in their high halves; u[4..7] the same of rays 4-7, joined by the last step.
+    const int order[4] = {0, 2, 1, 3};
+    VF col[W];
+    for (int f = 0; f < 4; ++f) {
+        col[f] = VF(_mm256_permute2f128_ps(u[order[f]], u[order[f] + 4], 0x20));
+        col[f + 4] = VF(_mm256_permute2f128_ps(u[order[f]], u[order[f] + 4], 0x31));
+    }
+#else
+    VF col[W];
+    for (int l = 0; l < W; ++l) {
+        float f[W];
+        std::memcpy(f, &rays[l < count ? l : 0], sizeof f);
+        for (int k = 0; k < W; ++k) col[k][l] = f[k];
+    }
+#endif
+    for (int a = 0; a < 3; ++a) g.org[a] = col[a], g.dir[a] = col[4 + a];
+    g.tnear = col[3];
+    g.tfar = col[7];
+    return g;
+}
+
+VF vabs(VF x) { return x < 0.0f ? -x : x; }
+VF max_abs(const VF* v) { return vmax(vabs(v[0]), vmax(vabs(v[1]), vabs(v[2]))); }
+
+/// Which rays of a group of `count` walk together (bit i: ray i); 0 when fewer than
+/// kPacketMinRays can. They must be near, start within one root cell of a reference ray (max
+/// norm) and point within kPacketCone of it, with the sign of its major axis along it. The
+/// reference is the one of the first three candidates that gathers the most (a group of shadow
+/// rays to several lights takes the rays to one of them); a reference that gathers only itself
+/// ends the search (an incoherent group). In lanes, on the rays before any is
+/// prepared, so that an incoherent group costs little more than its single-ray walk.
+Mask choose_lanes(const Scene& scene, const NTree& tree, const GroupLanes& g, int count, int& major, int& sign) {
+    const float reach = max_component(tree.root_box.extent()) / float(tree.n);
+    const Mask valid = (Mask(1) << count) - 1u;
+    const Mask near = valid & lanes_of(max_abs(g.org) <= scene.far_rays.threshold());
+    const VF dd = g.dir[0] * g.dir[0] + g.dir[1] * g.dir[1] + g.dir[2] * g.dir[2];
+    const VF negligible = max_abs(g.dir) * 0x1p-40f;
+    Mask best = 0, tried = 0;
+    bool lonely = false;
+    for (int attempt = 0; attempt < 3 && !lonely; ++attempt) {
+        const Mask candidates = near & ~tried & ~best;
+        if (std::popcount(candidates) < kPacketMinRays) break;
+        const int ref = std::countr_zero(candidates);
+        tried |= Mask(1) << ref;
+        const float e[3] = {g.dir[0][ref], g.dir[1][ref], g.dir[2][ref]};
+        const float ae[3] = {std::fabs(e[0]), std::fabs(e[1]), std::fabs(e[2])};
+        const int axis = ae[0] >= ae[1] && ae[0] >= ae[2] ? 0 : (ae[1] >= ae[2] ? 1 : 2);
+        const bool up = e[axis] > 0.0f;
+        const float ee = e[0] * e[0] + e[1] * e[1] + e[2] * e[2];
+        const VF de = g.dir[0] * e[0] + g.dir[1] * e[1] + g.dir[2] * e[2];
+        const VF d_axis = g.dir[axis];
+        const VI along = (vabs(d_axis) > negligible) & (up ? d_axis > 0.0f : d_axis <= 0.0f);
+        const VF gap = vmax(vabs(g.org[0] - g.org[0][ref]),
+                            vmax(vabs(g.org[1] - g.org[1][ref]), vabs(g.org[2] - g.org[2][ref])));
+        const VI cone = (de > 0.0f) & (de * de >= (kPacketCone * kPacketCone) * dd * ee);
+        const Mask lanes = near & lanes_of(along & (gap <= reach) & cone);
+        lonely = std::popcount(lanes) <= 1;
+        if (std::popcount(lanes) > std::popcount(best)) best = lanes, major = axis, sign = up ? 1 : -1;
+    }
+    return std::popcount(best) < kPacketMinRays ? 0 : best;
+}
+
+/// The packet's lanes from the group's (the lanes outside `lanes` copy a walked one).
+void fill_packet(const NTree& tree, const GroupLanes& g, Mask lanes, PacketRays& p) {
+    const int any = std::countr_zero(lanes);
+    const VI walked = vector_of(lanes);
+    const auto keep = [&](VF v) { return walked ? v : VF{} + v[any]; };
+    const VF negligible = max_abs(g.dir) * 0x1p-40f;
+    VF org[3];
+    for (int a = 0; a < 3; ++a) {
+        org[a] = keep(g.org[a]);
+        const VF d = keep(g.dir[a]);
+        const VI parallel = vabs(d) <= keep(negligible);
+        const VF inv = 1.0f / d;
+        const VF zero = VF{};
+        std::memcpy(p.org[a], &org[a], sizeof(VF));
+        const VF dir = parallel ? zero : d, walk_inv = parallel ? zero : inv;  // walk_inv unused where parallel
+        std::memcpy(p.dir[a], &dir, sizeof(VF));
+        std::memcpy(p.inv[a], &walk_inv, sizeof(VF));
+        std::memcpy(p.parallel[a], &parallel, sizeof(VI));
+        std::memcpy(p.line_dir[a], &d, sizeof(VF));
+        std::memcpy(p.line_inv[a], &inv, sizeof(VF));
+        const VI step = parallel ? VI{} : (d > 0.0f ? VI{} + 1 : VI{} - 1);
+        std::memcpy(p.step[a], &step, sizeof(VI));
+    }
+    const VF tnear = keep(g.tnear), tfar = keep(g.tfar), scale = max_abs(org) + tree.root_max_abs;
+    std::memcpy(p.tnear, &tnear, sizeof(VF));
+    std::memcpy(p.tfar, &tfar, sizeof(VF));
+    std::memcpy(p.scale, &scale, sizeof(VF));
 }
 
 /// One packet's walk down the tree; leaves[l] (core/leaf_loop.h) tests the leaves of ray l.
@@ -448,19 +503,28 @@ struct AloneRays {
     void clear() { rays.clear(), index.clear(); }
 };
 
-/// Traces rays[first, first + count) (count <= W): the ones that walk together as one
-/// packet, the others into `alone`. `answer(l, leaves)` stores ray first + l's answer.
+/// A group's choice: the rays that walk together and the packet's major axis and sign.
+struct Choice {
+    Mask lanes = 0;
+    int major = 0, sign = 1;
+};
+
+/// Traces the packet of rays[first, first + count) (count <= W) that `choice` names; the
+/// group's other rays go into `alone`. `answer(l, leaves)` stores ray first + l's answer.
 template <bool kLineSpace, bool kDense, class Leaves, class Answer>
 void trace_packet(const NTreeView& view, const LeafData& leaf, std::span<const Ray> rays, std::size_t first,
-                  int count, std::vector<PartTally>* tallies, TraceCounters& sum, AloneRays& alone, Answer&& answer) {
+                  int count, const Choice& choice, std::vector<PartTally>* tallies, TraceCounters& sum,
+                  AloneRays& alone, Answer&& answer) {
     const Scene& scene = *view.scene;
     const Ray* r = rays.data() + first;
-    PacketRays packet;
-    const Mask lanes = choose_lanes(scene, *view.tree, r, count, packet.major, packet.sign);
+    const Mask lanes = choice.lanes;
     for (int l = 0; l < count; ++l)
         if (!((lanes >> l) & 1u)) alone.add(r[l], std::uint32_t(first) + std::uint32_t(l));
     if (!lanes) return;
-    fill_packet(*view.tree, r, lanes, packet);
+    PacketRays packet;
+    packet.major = choice.major;
+    packet.sign = choice.sign;
+    fill_packet(*view.tree, transpose(r, count), lanes, packet);
     std::optional<PreparedRay> prepared[W];
     std::optional<Leaves> storage[W];
     Leaves* leaves[W] = {};
@@ -479,23 +543,42 @@ void trace_packet(const NTreeView& view, const LeafData& leaf, std::span<const R
     if constexpr (Leaves::kCounting) ++sum.packets, sum.packet_rays += std::uint64_t(std::popcount(lanes));
 }
 
-/// Packets of W consecutive rays, then the single-ray walk for the rays no packet took.
+/// Packets of W consecutive rays, then the single-ray walk for the rays no packet took (all
+/// of them in place, with no copy, when no group formed a packet).
 template <bool kLineSpace, bool kDense, class Leaves, class Answer, class Alone>
 void trace_packets(const NTreeView& view, std::span<const Ray> rays, TraceCounters* counters, Answer&& answer,
                    Alone&& alone_walk) {
-    const LeafData leaf = view.tree->leaf_data();
+    const std::size_t groups = (rays.size() + W - 1) / W;
+    std::vector<Choice> choices(groups);
+    bool any = false;
+    for (std::size_t g = 0; g < groups; ++g) {
+        const std::size_t first = g * W;
+        const int count = int(std::min<std::size_t>(W, rays.size() - first));
+        Choice& c = choices[g];
+        c.lanes = choose_lanes(*view.scene, *view.tree, transpose(rays.data() + first, count), count, c.major, c.sign);
+        any = any || c.lanes != 0;
+    }
     TraceCounters sum;
+    if (!any) {
+        alone_walk(nullptr, counters);
+        if constexpr (Leaves::kCounting) sum.alone_rays += rays.size(), *counters += sum;
+        return;
+    }
+    const LeafData leaf = view.tree->leaf_data();
     std::vector<std::uintptr_t> lines[W];
     std::vector<PartTally> tallies;
     if constexpr (Leaves::kCounting)
         for (auto& l : lines) tallies.emplace_back(*view.scene, l);
     AloneRays alone;
-    for (std::size_t first = 0; first < rays.size(); first += W) {
+    alone.rays.reserve(rays.size());
+    alone.index.reserve(rays.size());
+    for (std::size_t g = 0; g < groups; ++g) {
+        const std::size_t first = g * W;
         const int count = int(std::min<std::size_t>(W, rays.size() - first));
-        trace_packet<kLineSpace, kDense, Leaves>(view, leaf, rays, first, count, &tallies, sum, alone,
-                                         [&](int l, const Leaves& lv) { answer(first + std::size_t(l), lv); });
+        trace_packet<kLineSpace, kDense, Leaves>(view, leaf, rays, first, count, choices[g], &tallies, sum, alone,
+                                                 [&](int l, const Leaves& lv) { answer(first + std::size_t(l), lv); });
     }
-    if (!alone.rays.empty()) alone_walk(alone, counters);
+    if (!alone.rays.empty()) alone_walk(&alone, counters);
     if constexpr (Leaves::kCounting) sum.alone_rays += alone.rays.size(), *counters += sum;
 }
 
@@ -524,10 +607,11 @@ void ntree_packet_intersect(const NTreeView& view, std::span<const Ray> rays, st
     with_kernel<ClosestHitLeaves>(view, counters, [&]<bool kLineSpace, bool kDense, class Leaves>() {
         trace_packets<kLineSpace, kDense, Leaves>(
             view, rays, counters, [&](std::size_t i, const Leaves& lv) { hits[i] = lv.hit(); },
-            [&](const AloneRays& alone, TraceCounters* c) {
-                std::vector<Hit> out(alone.rays.size());
-                ntree_intersect(view, alone.rays, out, c);
-                for (std::size_t j = 0; j < out.size(); ++j) hits[alone.index[j]] = out[j];
+            [&](const AloneRays* alone, TraceCounters* c) {
+                if (!alone) return ntree_intersect(view, rays, hits, c);
+                std::vector<Hit> out(alone->rays.size());
+                ntree_intersect(view, alone->rays, out, c);
+                for (std::size_t j = 0; j < out.size(); ++j) hits[alone->index[j]] = out[j];
             });
     });
 }
@@ -537,10 +621,11 @@ void ntree_packet_occluded(const NTreeView& view, std::span<const Ray> rays, std
     with_kernel<AnyHitLeaves>(view, counters, [&]<bool kLineSpace, bool kDense, class Leaves>() {
         trace_packets<kLineSpace, kDense, Leaves>(
             view, rays, counters, [&](std::size_t i, const Leaves& lv) { occluded[i] = lv.occluded() ? 1 : 0; },
-            [&](const AloneRays& alone, TraceCounters* c) {
-                std::vector<std::uint8_t> out(alone.rays.size());
-                ntree_occluded(view, alone.rays, out, c);
-                for (std::size_t j = 0; j < out.size(); ++j) occluded[alone.index[j]] = out[j];
+            [&](const AloneRays* alone, TraceCounters* c) {
+                if (!alone) return ntree_occluded(view, rays, occluded, c);
+                std::vector<std::uint8_t> out(alone->rays.size());
+                ntree_occluded(view, alone->rays, out, c);
+                for (std::size_t j = 0; j < out.size(); ++j) occluded[alone->index[j]] = out[j];
             });
     });
 }
