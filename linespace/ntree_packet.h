@@ -24,9 +24,11 @@
 namespace lsb {
 
 inline constexpr int kNTreePacketWidth = 8;
-/// Cells of a child node's face grid a packet's entry points may span for the packet to walk
-/// it together; beyond, each ray walks that subtree on its own.
-inline constexpr int kPacketSpread = 4;
+/// Cells of a node's face grid a packet's entry points may span for the packet to walk it
+/// together; beyond, each ray walks that subtree on its own. 16: about where the union of the
+/// footprints (16+ cells a slice) costs what the rays' own walks (about 2 cells a slice each)
+/// do; 4 and 9 measured slower on every tree tried (DESIGN.md, "Packet traversal").
+inline constexpr int kPacketSpread = 16;
 /// Fewest rays of a packet that walk it together; fewer, and all walk alone.
 inline constexpr int kPacketMinRays = 4;
 /// Largest angle between a packet's rays that it walks together, as a cosine: about 18 degrees.

@@ -45,13 +45,19 @@ class PacketTable(unittest.TestCase):
             out = subprocess.run([sys.executable, SCRIPT, d], capture_output=True, text=True, check=True).stdout
         # primary: packets 8 / 5 = 1.6 over the single-ray walk, 6 / 4 for the line space, 0.8 of
         # Embree single, 8 / 12 of packet8; random: 4.5 / 6 = 0.75.
-        self.assertIn("| primary | 1.600 [1.600, 1.600] | 1.500 [1.500, 1.500] | 0.800 [0.800, 0.800] | "
-                      "0.667 [0.667, 0.667] | 1.00 | 0.25 |", out)
+        self.assertIn("| primary | 1.600 [1.600, 1.600] | 1.500 [1.500, 1.500] |", out)
         self.assertIn("| random | 0.750 [0.750, 0.750] | 1.000 [1.000, 1.000] |", out)
-        self.assertIn("## dragon (N=9,d=3,packet=8)", out)
-        self.assertIn("- primary rays at >= 1.0x Embree single: 0.800 over 2 scenes (not met", out)
+        self.assertIn("| primary | ntree:N=9,d=3,packet=8 | 0.800 [0.800, 0.800] | 0.667 [0.667, 0.667] | 1.00 | - |", out)
+        self.assertIn("| primary | linespace:N=9,d=3,packet=8 | 0.600 [0.600, 0.600] | 0.500 [0.500, 0.500] | 1.00 | 0.25 |",
+                      out)
+        self.assertIn("## dragon", out)
+        # The speed targets take each scene's best packet structure (the N-tree on primary rays),
+        # the cost bound its worst (the N-tree on random rays, not the line space at 1.0).
+        self.assertIn("- primary rays at >= 1.0x Embree single: 0.800 over 2 scenes (not met; "
+                      "bunny 0.800 (ntree:N=9,d=3,packet=8)", out)
         self.assertIn("- primary rays at >= 0.7x Embree packet8: 0.667 over 2 scenes (not met", out)
-        self.assertIn("- random rays cost at most 10 % over the single-ray walk: 0.750 over 2 scenes (not met", out)
+        self.assertIn("- random rays cost at most 10 % over the single-ray walk (the worst structure): 0.750 over 2 "
+                      "scenes (not met", out)
 
 
 if __name__ == "__main__":
