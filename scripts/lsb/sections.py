@@ -10,6 +10,7 @@ from lsb.paper_sections import (equal_resolution_section, future_work_section, s
                                 table2_section)
 from lsb.readme import reproduction_block
 from lsb.results import kind_of, label_of, number, ratio
+from lsb.packets import has_packets, packet_tables
 from lsb.skips import has_expansion, skip_tables
 from lsb.tables import fmt, fmt_ft, fmt_mb, fmt_ratio, names_list, table
 
@@ -177,6 +178,17 @@ def skips_section(an, out):
         skip_tables(rows, heading="###")
 
 
+def packets_section(an, out):
+    """Packet traversal: only where the results hold a packet=8 row."""
+    rows = all_rows(an)
+    if not has_packets(rows):
+        return []
+    return ["## Packet traversal\n",
+            "The N-tree-family structures in packets of 8 rays (`packet=8`) over their single-ray walks and over "
+            "Embree's single-ray and packet8 modes: paired per-round ratios, median [95 % interval], 1 thread "
+            "(`scripts/packet-table`).\n"] + packet_tables(rows, heading="###")
+
+
 def rounds_section(an, out):
     """Per results folder, scene and view: the timing groups, the rounds they ran and the widest
     paired interval their rows reached (`ci_halfwidth`)."""
@@ -222,8 +234,8 @@ def counters_section(an, out):
 
 
 SECTIONS = (heading_section, not_ok_section, reproduction_section, rounds_section, throughput_section,
-            frame_time_section, coherence_section, line_space_section, skips_section, memory_section,
-            counters_section,
+            frame_time_section, coherence_section, line_space_section, skips_section, packets_section,
+            memory_section, counters_section,
             explain_section, table1_section,
             equal_resolution_section, search_section, table2_section, future_work_section)
 

@@ -1,0 +1,113 @@
+"""Packet traversal (issue 22): per scene and batch, every N-tree-family structure's time one ray
+at a time over its time with packet=8, each packet structure's speed over Embree's single-ray
+and packet8 modes with the shares of rays in packets and of shared shafts, and the issue's
+targets as geometric means over the scenes. Used by scripts/packet-table and by the report's
+section "Packet traversal" (present where the results hold a packet=8 row). Python 3 standard
+library only."""
+import math
+
+from lsb import results as lsbresults
+from lsb.paired import paired_ratio
+from lsb.skips import batch_order, by_structure, fmt, round_seconds
+
+PACKET = ",packet=8"
+# The issue's targets: (what, batch kinds, the packet structure over which structure, at least,
+# which packet structure of a scene: the best for a speed target, the worst for a cost bound).
+TARGETS = (("primary rays at >= 1.0x Embree single", ("primary",), ("embree", ""), 1.0, max),
+           ("primary rays at >= 0.7x Embree packet8", ("primary",), ("embree", "mode=packet8"), 0.7, max),
+           ("ao rays at >= 0.7x Embree single", ("ao",), ("embree", ""), 0.7, max),
+           ("shadow rays at >= 0.7x Embree single", ("shadow",), ("embree", ""), 0.7, max),
+           ("random rays cost at most 10 % over the single-ray walk (the worst structure)", ("random",), "single",
+            1 / 1.1, min))
+
+
+def speedup(slow, fast, batch):
+    """T_slow / T_fast of one batch, paired by rounds (> 1: `fast` is faster), or None."""
+    if batch not in slow or batch not in fast:
+        return None
+    return paired_ratio(round_seconds(slow[batch]), round_seconds(fast[batch]))
+
+
+def share(rows, batch, column):
+    cell = (rows.get(batch) or {}).get(column) or ""
+    return "%.2f" % float(cell) if cell else "-"
+
+
+def pairs(structures):
+    """[(single-ray key, packet key)] of the N-tree-family structures that ran both ways."""
+    out = []
+    for key in structures:
+        if key[0] in ("ntree", "linespace") and key[1].endswith(PACKET):
+            single = (key[0], key[1][: -len(PACKET)])
+            if single in structures:
+                out.append((single, key))
+    return out
+
+
+def label(key):
+    return "%s:%s" % key
+
+
+def scene_table(scene, structures, heading="##"):
+    """The Markdown of one scene under a heading of that level and {target index: (ratio,
+    structure)} of its best packet structure per target (its worst for a cost bound), or
+    (None, {})."""
+    found = pairs(structures)
+    if not found:
+        return None, {}
+    embree, packet8 = structures.get(("embree", "")), structures.get(("embree", "mode=packet8"))
+    batches = sorted(structures[found[0][1]], key=batch_order)
+    lines = ["%s %s" % (heading, scene), "", "Speed ratios, > 1: the packet walk is faster.", "",
+             "| batch | " + " | ".join("%s packet / single" % label(s) for s, _ in found) + " |",
+             "|---|" + "---|" * len(found)]
+    for b in batches:
+        lines.append("| %s | %s |" % (b, " | ".join(fmt(speedup(structures[s], structures[p], b)) for s, p in found)))
+    lines += ["", "Each packet structure over Embree's modes; `in packets`: share of its rays walked in packets; "
+              "`shared`: of its node entries where 2+ rays of a packet asked a line space, the share that asked one "
+              "shaft.", "", "| batch | structure | over Embree single | over Embree packet8 | in packets | shared |",
+              "|---|---|---|---|---|---|"]
+    for b in batches:
+        for _, p in found:
+            rows = structures[p]
+            lines.append("| %s | %s | %s | %s | %s | %s |" % (
+                b, label(p), fmt(speedup(embree or {}, rows, b)), fmt(speedup(packet8 or {}, rows, b)),
+                share(rows, b, "packet_ray_share"), share(rows, b, "shared_shaft_share")))
+    met = {}
+    for i, (_, kinds, over, _, pick) in enumerate(TARGETS):
+        for single, p in found:
+            base = structures[single] if over == "single" else structures.get(over)
+            for b in batches:
+                if lsbresults.kind_of(b) not in kinds or base is None:
+                    continue
+                r = speedup(base, structures[p], b)
+                if r is not None and (i not in met or pick(r.value, met[i][0]) == r.value):
+                    met[i] = (r.value, label(p))
+    return "\n".join(lines) + "\n", met
+
+
+def has_packets(rows):
+    """Whether the rows hold a structure traced in packets."""
+    return any(PACKET in (r.get("params") or "") for r in rows)
+
+
+def packet_tables(rows, heading="##"):
+    """The Markdown of every scene with a structure run both ways, then the targets' lines."""
+    parts, per_target = [], {}
+    for scene, structures in by_structure(rows).items():
+        table, met = scene_table(scene, structures, heading)
+        if table:
+            parts.append(table)
+        for i, (v, which) in met.items():
+            per_target.setdefault(i, []).append((scene, v, which))
+    if per_target:
+        parts += ["%s Targets (geometric mean over the scenes of the median ratios)" % heading, ""]
+        for i, (what, _, _, least, _) in enumerate(TARGETS):
+            values = per_target.get(i)
+            if not values:
+                continue
+            g = math.exp(sum(math.log(v) for _, v, _ in values) / len(values))
+            parts.append("- %s: %.3f over %d scenes (%s; %s)" % (
+                what, g, len(values), "met" if g >= least else "not met",
+                ", ".join("%s %.3f (%s)" % sv for sv in values)))
+        parts.append("")
+    return parts
