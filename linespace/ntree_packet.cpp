@@ -6,7 +6,8 @@
 #include <cstring>
 #include <cmath>
 #include <limits>
-#include <optional>
+#include <new>
+#include <type_traits>
 #include <stdexcept>
 #include <vector>
 
@@ -525,15 +526,17 @@ void trace_packet(const NTreeView& view, const LeafData& leaf, std::span<const R
     packet.major = choice.major;
     packet.sign = choice.sign;
     fill_packet(*view.tree, transpose(r, count), lanes, packet);
-    std::optional<PreparedRay> prepared[W];
-    std::optional<Leaves> storage[W];
+    // Raw storage, constructed lane by lane: an array of std::optional was cleared whole
+    // (a memset of kilobytes per packet).
+    static_assert(std::is_trivially_destructible_v<PreparedRay> && std::is_trivially_destructible_v<Leaves>);
+    alignas(PreparedRay) unsigned char prepared[W][sizeof(PreparedRay)];
+    alignas(Leaves) unsigned char storage[W][sizeof(Leaves)];
     Leaves* leaves[W] = {};
     for_lanes(lanes, [&](int l) {
         PartTally* tally = nullptr;
         if constexpr (Leaves::kCounting) tally = &(*tallies)[std::size_t(l)], tally->begin_ray();
-        prepared[l].emplace(scene, r[l]);
-        storage[l].emplace(scene, leaf, *prepared[l], tally);
-        leaves[l] = &*storage[l];
+        const PreparedRay* pr = new (prepared[l]) PreparedRay(scene, r[l]);
+        leaves[l] = new (storage[l]) Leaves(scene, leaf, *pr, tally);
     });
     PacketWalk<kLineSpace, kDense, Leaves>(view, packet, r, leaves, sum).run(lanes);
     for_lanes(lanes, [&](int l) {
