@@ -81,7 +81,7 @@ VI slices_of(VF o, VF d, VF t, float lo, float inv_cell, int n) {
     const VF f = (o + t * d - lo) * inv_cell;
     return __builtin_convertvector(vmin(vmax(f, VF{} + 0.0f), VF{} + float(n - 1)), VI);
 }
-/// The smallest and largest lane, by shuffles (AVX2) or a loop.
+/// The smallest lane, by shuffles (AVX2) or a loop; the largest is the smallest of the negated.
 int hmin(VI v) {
 #if defined(__AVX2__)
     __m256i x = __m256i(v);
@@ -95,19 +95,7 @@ int hmin(VI v) {
     return m;
 #endif
 }
-int hmax(VI v) {
-#if defined(__AVX2__)
-    __m256i x = __m256i(v);
-    x = _mm256_max_epi32(x, _mm256_permute2x128_si256(x, x, 1));
-    x = _mm256_max_epi32(x, _mm256_shuffle_epi32(x, 0x4e));
-    x = _mm256_max_epi32(x, _mm256_shuffle_epi32(x, 0xb1));
-    return _mm256_cvtsi256_si32(x);
-#else
-    int m = v[0];
-    for (int l = 1; l < W; ++l) m = std::max(m, int(v[l]));
-    return m;
-#endif
-}
+int hmax(VI v) { return -hmin(-v); }  // lanes are cell indices, -1 or n: no overflow
 
 /// The rays of a group as lanes: what a Ray holds, one vector per field (rays past the group's
 /// count copy its first).
@@ -441,32 +429,10 @@ private:
         for (int a = 0; a < 3; ++a)
             org[a] = rays_.org[a][l], dir[a] = rays_.line_dir[a][l], inv[a] = rays_.line_inv[a][l],
             step[a] = rays_.step[a][l];
-        float line_in = -kInf, line_out = kInf;
-        int axis_in = 0, axis_out = 0;
-        if (step[0] != 0 && step[1] != 0 && step[2] != 0) {
-            float t_near[3], t_far[3];
-            for (int a = 0; a < 3; ++a) {
-                const float t_lo = (node.lo[a] - org[a]) * inv[a], t_hi = (node.hi[a] - org[a]) * inv[a];
-                t_near[a] = std::min(t_lo, t_hi);
-                t_far[a] = std::max(t_lo, t_hi);
-            }
-            line_in = t_near[0];
-            line_out = t_far[0];
-            for (int a = 1; a < 3; ++a) {
-                axis_in = t_near[a] > line_in ? a : axis_in;
-                line_in = std::max(line_in, t_near[a]);
-                axis_out = t_far[a] < line_out ? a : axis_out;
-                line_out = std::min(line_out, t_far[a]);
-            }
-        } else {
-            for (int a = 0; a < 3; ++a) {
-                if (step[a] == 0) continue;
-                float t_lo = (node.lo[a] - org[a]) * inv[a], t_hi = (node.hi[a] - org[a]) * inv[a];
-                if (step[a] < 0) std::swap(t_lo, t_hi);
-                if (t_lo > line_in) line_in = t_lo, axis_in = a;
-                if (t_hi < line_out) line_out = t_hi, axis_out = a;
-            }
-        }
+        const ntree_walk::LineClip line =
+            ntree_walk::clip_line(node, org, inv, step, step[0] == 0 || step[1] == 0 || step[2] == 0);
+        const float line_in = line.in, line_out = line.out;
+        const int axis_in = line.axis_in, axis_out = line.axis_out;
         const float t0 = std::max(line_in, rays_.tnear[l]), t1 = std::min(line_out, rays_.tfar[l]);
         if (!(t0 <= t1)) return kNoShaft;
         int first[3];

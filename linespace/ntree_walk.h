@@ -17,6 +17,49 @@ namespace lsb::ntree_walk {
 
 constexpr float kInf = std::numeric_limits<float>::infinity();
 
+/// Where a ray's line enters and leaves a node's box, and through which slab axes: the slab
+/// test of the walk's entry (and of the packet walk's line-space lookup, which must ask the
+/// same shaft). A parallel axis (step 0) is skipped; without one, the test runs without
+/// branches: with a finite 1/d the lower plane's t is the smaller one when d > 0 and the
+/// larger when d < 0 (rounding is monotone).
+struct LineClip {
+    float in, out;
+    int axis_in, axis_out;
+};
+
+// Forced inline: as a call, the single-ray walk's entry measured 3-4 % slower (bunny).
+[[gnu::always_inline]] inline LineClip clip_line(const NTreeNode& node, const Vec3& org, const Vec3& inv_dir,
+                                                 const int* step, bool any_parallel) {
+    LineClip c{-kInf, kInf, 0, 0};
+    if (!any_parallel) {
+        float t_near[3], t_far[3];
+        for (int a = 0; a < 3; ++a) {
+            const float t_lo = (node.lo[a] - org[a]) * inv_dir[a];
+            const float t_hi = (node.hi[a] - org[a]) * inv_dir[a];
+            t_near[a] = std::min(t_lo, t_hi);
+            t_far[a] = std::max(t_lo, t_hi);
+        }
+        c.in = t_near[0];
+        c.out = t_far[0];
+        for (int a = 1; a < 3; ++a) {
+            c.axis_in = t_near[a] > c.in ? a : c.axis_in;
+            c.in = std::max(c.in, t_near[a]);
+            c.axis_out = t_far[a] < c.out ? a : c.axis_out;
+            c.out = std::min(c.out, t_far[a]);
+        }
+        return c;
+    }
+    for (int a = 0; a < 3; ++a) {
+        if (step[a] == 0) continue;
+        float t_lo = (node.lo[a] - org[a]) * inv_dir[a];
+        float t_hi = (node.hi[a] - org[a]) * inv_dir[a];
+        if (step[a] < 0) std::swap(t_lo, t_hi);
+        if (t_lo > c.in) c.in = t_lo, c.axis_in = a;
+        if (t_hi < c.out) c.out = t_hi, c.axis_out = a;
+    }
+    return c;
+}
+
 /// The 3D-DDA over one inner node's child grid (Algorithm 1, line 7). The crossing of the
 /// plane k of axis a is t_base[a] + k * t_delta[a], evaluated afresh at every step (no
 /// accumulated rounding); a parallel axis has t_base = inf and t_delta = 0.
@@ -302,42 +345,15 @@ private:
     bool enter(std::uint32_t index) {
         const NTreeNode& node = tree_.nodes[index];
         if constexpr (kCount) leaves_.touch(&node, sizeof node);
-        float line_in = -kInf, line_out = kInf;
-        int axis_in = 0, axis_out = 0;
-        if (!ray_.any_parallel) {
-            // The slab test without branches: with a finite 1/d, the lower plane's t is the
-            // smaller one when d > 0 and the larger one when d < 0 (rounding is monotone).
-            float t_near[3], t_far[3];
-            for (int a = 0; a < 3; ++a) {
-                const float t_lo = (node.lo[a] - ray_.org[a]) * ray_.inv_dir[a];
-                const float t_hi = (node.hi[a] - ray_.org[a]) * ray_.inv_dir[a];
-                t_near[a] = std::min(t_lo, t_hi);
-                t_far[a] = std::max(t_lo, t_hi);
-            }
-            line_in = t_near[0];
-            line_out = t_far[0];
-            for (int a = 1; a < 3; ++a) {
-                axis_in = t_near[a] > line_in ? a : axis_in;
-                line_in = std::max(line_in, t_near[a]);
-                axis_out = t_far[a] < line_out ? a : axis_out;
-                line_out = std::min(line_out, t_far[a]);
-            }
-        } else {
-            for (int a = 0; a < 3; ++a) {
-                if (ray_.step[a] == 0) {
-                    // Parallel: inside the closed slab or a miss. Only the root decides this: a
-                    // child was chosen by its parent's walk, and a ray lying on a split plane may
-                    // sit an ulp outside the child's rounded box while its hits are in the child.
-                    if (index == 0 && (ray_.org[a] < node.lo[a] || ray_.org[a] > node.hi[a])) return false;
-                    continue;
-                }
-                float t_lo = (node.lo[a] - ray_.org[a]) * ray_.inv_dir[a];
-                float t_hi = (node.hi[a] - ray_.org[a]) * ray_.inv_dir[a];
-                if (ray_.step[a] < 0) std::swap(t_lo, t_hi);
-                if (t_lo > line_in) line_in = t_lo, axis_in = a;
-                if (t_hi < line_out) line_out = t_hi, axis_out = a;
-            }
-        }
+        // Parallel: inside the closed slab or a miss. Only the root decides this: a child was
+        // chosen by its parent's walk, and a ray lying on a split plane may sit an ulp outside
+        // the child's rounded box while its hits are in the child.
+        if (index == 0 && ray_.any_parallel)
+            for (int a = 0; a < 3; ++a)
+                if (ray_.step[a] == 0 && (ray_.org[a] < node.lo[a] || ray_.org[a] > node.hi[a])) return false;
+        const LineClip line = clip_line(node, ray_.org, ray_.inv_dir, ray_.step, ray_.any_parallel);
+        const float line_in = line.in, line_out = line.out;
+        const int axis_in = line.axis_in, axis_out = line.axis_out;
         const float t0 = std::max(line_in, ray_.tnear), t1 = std::min(line_out, ray_.tfar);
         if (!(t0 <= t1)) return false;
         if constexpr (kCount) counters_.node_visits += index == 0;  // other nodes count as cells of their parent

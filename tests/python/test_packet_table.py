@@ -1,17 +1,15 @@
 """scripts/packet-table: the packet walks over their single-ray walks and over Embree's modes,
 the shares, and the targets' geometric means, on a synthetic sweep whose per-round rates make
 the ratios known."""
-import csv
 import os
 import subprocess
 import sys
 import tempfile
 import unittest
 
-ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
-SCRIPT = os.path.join(ROOT, "scripts", "packet-table")
-COLUMNS = ("scene", "structure", "params", "batch", "view", "threads", "rays", "round_mrays_per_s", "status",
-           "git_sha", "cache", "packet_ray_share", "shared_shaft_share")
+from fixtures import SCRIPTS, write_csv
+
+SCRIPT = os.path.join(SCRIPTS, "packet-table")
 
 
 def rows():
@@ -38,10 +36,7 @@ def rows():
 class PacketTable(unittest.TestCase):
     def test_ratios_shares_and_targets(self):
         with tempfile.TemporaryDirectory() as d:
-            with open(os.path.join(d, "results.csv"), "w", newline="") as f:
-                w = csv.DictWriter(f, COLUMNS)
-                w.writeheader()
-                w.writerows(rows())
+            write_csv(os.path.join(d, "results.csv"), rows())
             out = subprocess.run([sys.executable, SCRIPT, d], capture_output=True, text=True, check=True).stdout
         # primary: packets 8 / 5 = 1.6 over the single-ray walk, 6 / 4 for the line space, 0.8 of
         # Embree single, 8 / 12 of packet8; random: 4.5 / 6 = 0.75.
