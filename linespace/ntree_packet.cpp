@@ -1,7 +1,6 @@
 #include "linespace/ntree_packet.h"
 
 #include <algorithm>
-#include <array>
 #include <bit>
 #include <cstring>
 #include <cmath>
@@ -405,7 +404,7 @@ private:
         bool same = true;
         for_lanes(mask, [&](int l) {
             if (!(rays_.scale[l] <= max_scale)) return;
-            const std::uint32_t shaft = shaft_of_ray(node, l);
+            const std::uint32_t shaft = shaft_of_ray(index, node, l);
             if (shaft == kNoShaft) return;
             same = same && (asked == 0 || shaft == shared);
             shared = shaft;
@@ -422,8 +421,8 @@ private:
 
     /// The shaft ray l looks up on entering the node, or kNoShaft where the single-ray walk
     /// makes no lookup (it misses the exact box, its first cell is not empty, or it enters and
-    /// leaves through one face): ntree_traversal.cpp, Traversal::enter, lane by lane.
-    std::uint32_t shaft_of_ray(const NTreeNode& node, int l) const {
+    /// leaves through one face): ntree_walk.h, Traversal::enter, lane by lane.
+    std::uint32_t shaft_of_ray(std::uint32_t index, const NTreeNode& node, int l) const {
         Vec3 org, dir, inv;
         int step[3];
         for (int a = 0; a < 3; ++a)
@@ -431,22 +430,19 @@ private:
             step[a] = rays_.step[a][l];
         const ntree_walk::LineClip line =
             ntree_walk::clip_line(node, org, inv, step, step[0] == 0 || step[1] == 0 || step[2] == 0);
-        const float line_in = line.in, line_out = line.out;
-        const int axis_in = line.axis_in, axis_out = line.axis_out;
-        const float t0 = std::max(line_in, rays_.tnear[l]), t1 = std::min(line_out, rays_.tfar[l]);
+        const float t0 = std::max(line.in, rays_.tnear[l]), t1 = std::min(line.out, rays_.tfar[l]);
         if (!(t0 <= t1)) return kNoShaft;
         int first[3];
         for (int a = 0; a < 3; ++a) {
             const float f = (org[a] + t0 * dir[a] - node.lo[a]) * node.inv_cell[a];
             first[a] = int(std::clamp(f, 0.0f, float(tree_.n - 1)));
         }
-        const std::uint32_t index = std::uint32_t(&node - tree_.nodes.data());
         if (NTree::is_occupied(tree_.occupancy_of(index), cell_index(tree_.n, first[0], first[1], first[2])))
             return kNoShaft;
-        const int face_in = face_of(axis_in, step[axis_in] > 0 ? 0 : 1);
-        const int face_out = face_of(axis_out, step[axis_out] > 0 ? 1 : 0);
+        const int face_in = face_of(line.axis_in, step[line.axis_in] > 0 ? 0 : 1);
+        const int face_out = face_of(line.axis_out, step[line.axis_out] > 0 ? 1 : 0);
         if (face_in == face_out) return kNoShaft;
-        return shaft_of_segment(tree_.n, face_in, line_in, face_out, line_out, org, dir, node.lo, node.inv_cell);
+        return shaft_of_segment(tree_.n, face_in, line.in, face_out, line.out, org, dir, node.lo, node.inv_cell);
     }
 
     const NTreeView& view_;
@@ -467,7 +463,6 @@ struct AloneRays {
     std::vector<Ray> rays;
     std::vector<std::uint32_t> index;
     void add(const Ray& r, std::uint32_t i) { rays.push_back(r), index.push_back(i); }
-    void clear() { rays.clear(), index.clear(); }
 };
 
 /// A group's choice: the rays that walk together and the packet's major axis and sign.
