@@ -63,6 +63,7 @@ NTreeAccelConfig ntree_config(const std::map<std::string, int>& p, bool with_lin
         c.mode = LineSpaceMode(p.at("mode"));
         c.table_resolution = p.at("M");
         c.approx_depth = p.at("approx");
+        c.packet_lookup = PacketLookup(p.at("lookup"));
         c.counting = p.at("count") != 0;
     }
     return c;
@@ -132,7 +133,11 @@ std::vector<StructureDef>& structures() {
            "mode=paper: any-hit answered from the line-space bits from this depth on, no primitive test below "
            "(approximate shadows; closest hit refused); 0 = exact",
            false},
-          kExpandKey, kAutoKey, kPacketKey},
+          kExpandKey, kAutoKey, kPacketKey,
+          choice("lookup", {kPacketLookupNames[0], kPacketLookupNames[1]}, 0,
+                 "with packet=8: ray: each ray looks up its own shaft; packet: the rays' shafts in lanes, one "
+                 "lookup where they are one shaft",
+                 false)},
          "N-tree with line-space skips (paper 3.2-3.4)",
          [](auto& p) { return make_ntree_accel(ntree_config(p, true)); }},
         {"bruteforce", {}, "every primitive per ray (tests, small scenes)", [](auto&) { return make_bruteforce_accel(); }},

@@ -40,7 +40,9 @@ public:
         if (c.approx_depth != 0) s += ",approx=" + std::to_string(c.approx_depth);
         if (c.expand) s += ",expand=1";
         if (c.auto_params) s += ",auto=1";
-        return s + packet;
+        const std::string lookup =
+            c.packet_lookup != PacketLookup::kRay ? std::string(",lookup=") + kPacketLookupNames[int(c.packet_lookup)] : "";
+        return s + packet + lookup;
     }
 
     void build(const Scene& scene, const BuildOptions& options) override {
@@ -93,12 +95,12 @@ public:
 
     void intersect(std::span<const Ray> rays, std::span<Hit> hits, TraceCounters* counters) const override {
         if (approximate()) throw std::logic_error(spec() + " answers any-hit queries only");
-        if (config_.packet) ntree_packet_intersect(view(), rays, hits, counters);
+        if (config_.packet) ntree_packet_intersect(view(), rays, hits, counters, config_.packet_lookup);
         else ntree_intersect(view(), rays, hits, counters);
     }
 
     void occluded(std::span<const Ray> rays, std::span<std::uint8_t> occluded, TraceCounters* counters) const override {
-        if (config_.packet) ntree_packet_occluded(view(), rays, occluded, counters);
+        if (config_.packet) ntree_packet_occluded(view(), rays, occluded, counters, config_.packet_lookup);
         else ntree_occluded(view(), rays, occluded, counters);
     }
 
@@ -242,6 +244,9 @@ std::unique_ptr<Accel> make_ntree_accel(const NTreeAccelConfig& c) {
     if (c.packet != 0 && (c.expand || c.approx_depth != 0 || (c.with_linespace && c.mode == LineSpaceMode::kTable)))
         throw InputError("structure '" + name + "': packet=" + std::to_string(c.packet) +
                          " goes with the plain N-tree and the paper's line space (not expand, approx or mode=table)");
+    if (c.packet_lookup != PacketLookup::kRay && (c.packet == 0 || !c.with_linespace))
+        throw InputError("structure '" + name + "': lookup=" + kPacketLookupNames[int(c.packet_lookup)] +
+                         " goes with packet=" + std::to_string(kNTreePacketWidth) + " (how a packet asks the line space)");
     if (c.table_resolution == 1)
         throw InputError("structure '" + name + "': M=1 gives one patch per face: use M=2..N or 0 (automatic)");
     return std::make_unique<NTreeAccel>(c);

@@ -12,6 +12,7 @@
 #include <memory>
 
 #include "core/accel.h"
+#include "linespace/ntree_packet.h"
 #include "linespace/ntree_builder.h"
 
 namespace lsb {
@@ -37,6 +38,7 @@ struct NTreeAccelConfig {
     bool counting = false;     ///< mode=paper, share 0: counters per shaft, a dense tree, updates in place
     bool expand = false;       ///< cell expansion (cell_expansion.h), with or without a line space
     int packet = 0;            ///< 8: packets of 8 consecutive rays walk together (ntree_packet.h); 0: one ray at a time
+    PacketLookup packet_lookup = PacketLookup::kRay;  ///< with packet and a line space: per ray, or per packet
     bool auto_params = false;  ///< auto=1: N (up to n) and where to stop (down to max_depth) by the cost model (ntree_auto.h)
 };
 

@@ -96,6 +96,16 @@ int hmin(VI v) {
 }
 int hmax(VI v) { return -hmin(-v); }  // lanes are cell indices, -1 or n: no overflow
 
+/// shaft_of_faces (shaft.h) in every lane, where face_a != face_b.
+VI shafts_of_faces(int n, VI face_a, VI local_a, VI face_b, VI local_b) {
+    const VI swap = face_a > face_b;  // the lower face first
+    const VI fa = swap ? face_b : face_a, fb = swap ? face_a : face_b;
+    const VI la = swap ? local_b : local_a, lb = swap ? local_a : local_b;
+    const VI pair = 5 * fa - ((fa * (fa - 1)) >> 1) + (fb - fa - 1);  // face_pair_index
+    const VI n2 = VI{} + n * n;
+    return (pair * n2 + la) * n2 + lb;
+}
+
 /// The rays of a group as lanes: what a Ray holds, one vector per field (rays past the group's
 /// count copy its first).
 struct GroupLanes {
@@ -217,10 +227,10 @@ public:
     using Alone = ntree_walk::Traversal<kLineSpace ? ntree_walk::Mode::kPaper : ntree_walk::Mode::kPlain, kDense, false,
                                         Leaves>;
 
-    PacketWalk(const NTreeView& view, const PacketRays& rays, const Ray* own, Leaves* const* leaves,
-               TraceCounters& counters)
+    PacketWalk(const NTreeView& view, PacketLookup lookup, const PacketRays& rays, const Ray* own,
+               Leaves* const* leaves, TraceCounters& counters)
         : view_(view), tree_(*view.tree), ls_(view.line_spaces), rays_(rays), own_(own), leaves_(leaves),
-          counters_(counters), eps_(0.25f * view.tree->margin) {
+          counters_(counters), eps_(0.25f * view.tree->margin), lookup_(lookup) {
         for (int l = 0; l < W; ++l) best_[l] = kInf;
     }
 
@@ -399,6 +409,7 @@ private:
         const std::uint64_t* bits = ls_->of(index);
         if (!bits) return mask;
         const float max_scale = ls_->max_ray_scale[node.depth];
+        if (lookup_ == PacketLookup::kPacket) return packet_lookup(index, node, mask, bits, max_scale);
         std::uint32_t shared = kNoShaft;
         int asked = 0;
         bool same = true;
@@ -417,6 +428,96 @@ private:
         if constexpr (kCount)
             if (asked >= 2) ++counters_.shaft_groups, counters_.shared_shafts += same;
         return mask;
+    }
+
+    /// lookup=packet: every ray's shaft in lanes (shafts_in_lanes); where all the rays that ask
+    /// ask one shaft, one lookup decides the node for them, else each reads its own bit. The
+    /// same shafts, so the same skips, as the per-ray lookups.
+    Mask packet_lookup(std::uint32_t index, const NTreeNode& node, Mask mask, const std::uint64_t* bits,
+                       float max_scale) {
+        const Mask ask = mask & lanes_of(load(rays_.scale) <= max_scale);
+        if (!ask) return mask;
+        alignas(32) std::int32_t shaft[W];
+        const Mask asked = shafts_in_lanes(index, node, ask, shaft);
+        if (!asked) return mask;
+        const int first = std::countr_zero(asked);
+        const Mask same = asked & lanes_of(load(shaft) == shaft[first]);
+        const int count = std::popcount(asked);
+        if constexpr (kCount)
+            if (count >= 2) ++counters_.shaft_groups, counters_.shared_shafts += same == asked;
+        Mask empty = 0;
+        if (same == asked) {
+            if constexpr (kCount) ++counters_.ls_lookups;
+            if (!shaft_bit(bits, std::uint32_t(shaft[first]))) empty = asked;
+        } else {
+            if constexpr (kCount) counters_.ls_lookups += std::uint64_t(count);
+            for_lanes(asked, [&](int l) { empty |= Mask(!shaft_bit(bits, std::uint32_t(shaft[l]))) << l; });
+        }
+        if constexpr (kCount) counters_.ls_skips += std::uint64_t(std::popcount(empty));
+        return mask & ~empty;
+    }
+
+    /// shaft_of_ray for the lanes of `mask` at once: shaft[l] for the returned lanes, the
+    /// others make no lookup. The same float operations in the same order as clip_line and
+    /// shaft_of_ray (std::min and std::max as b < a and a < b; the build contracts nothing,
+    /// CMakeLists.txt), so every shaft is bit for bit the single-ray walk's. A lane with an
+    /// axis the walk treats as parallel takes shaft_of_ray itself.
+    Mask shafts_in_lanes(std::uint32_t index, const NTreeNode& node, Mask mask, std::int32_t* shaft) const {
+        const auto smin = [](VF a, VF b) { return b < a ? b : a; };
+        const auto smax = [](VF a, VF b) { return a < b ? b : a; };
+        const int n = tree_.n;
+        VF org[3], dir[3], t_near[3], t_far[3];
+        VI step[3];
+        VI parallel = VI{};
+        for (int a = 0; a < 3; ++a) {
+            org[a] = load(rays_.org[a]), dir[a] = load(rays_.line_dir[a]), step[a] = load(rays_.step[a]);
+            const VF inv = load(rays_.line_inv[a]);
+            const VF t_lo = (node.lo[a] - org[a]) * inv, t_hi = (node.hi[a] - org[a]) * inv;
+            t_near[a] = smin(t_lo, t_hi), t_far[a] = smax(t_lo, t_hi);
+            parallel |= step[a] == 0;
+        }
+        VF in = t_near[0], out = t_far[0];
+        VI axis_in = VI{}, axis_out = VI{};
+        for (int a = 1; a < 3; ++a) {
+            axis_in = t_near[a] > in ? VI{} + a : axis_in;
+            in = smax(in, t_near[a]);
+            axis_out = t_far[a] < out ? VI{} + a : axis_out;
+            out = smin(out, t_far[a]);
+        }
+        const VF t0 = smax(in, load(rays_.tnear)), t1 = smin(out, load(rays_.tfar));
+        const float top = float(n - 1);
+        const auto slice = [&](VF x, int a) {  // slice_of, and Traversal::enter's first cell
+            const VF f = (x - node.lo[a]) * node.inv_cell[a];
+            return __builtin_convertvector(f < 0.0f ? VF{} : (top < f ? VF{} + top : f), VI);
+        };
+        VI cell[3], patch_in[3], patch_out[3];
+        for (int a = 0; a < 3; ++a) {
+            cell[a] = slice(org[a] + t0 * dir[a], a);
+            patch_in[a] = slice(org[a] + in * dir[a], a);
+            patch_out[a] = slice(org[a] + out * dir[a], a);
+        }
+        const auto pick = [](const VI* v, VI axis) { return axis == 0 ? v[0] : (axis == 1 ? v[1] : v[2]); };
+        const auto local = [&](const VI* v, VI axis) {  // patch_of_point: u along (a + 1) % 3, v along (a + 2) % 3
+            const VI u = axis == 0 ? v[1] : (axis == 1 ? v[2] : v[0]);
+            const VI w = axis == 0 ? v[2] : (axis == 1 ? v[0] : v[1]);
+            return u * n + w;
+        };
+        const VI face_a = 2 * axis_in + (pick(step, axis_in) > 0 ? VI{} : VI{} + 1);
+        const VI face_b = 2 * axis_out + (pick(step, axis_out) > 0 ? VI{} + 1 : VI{});
+        const VI lanes_shaft = shafts_of_faces(n, face_a, local(patch_in, axis_in), face_b, local(patch_out, axis_out));
+        std::memcpy(shaft, &lanes_shaft, sizeof(VI));
+        alignas(32) std::int32_t first[W];
+        const VI first_cell = cell[0] + n * (cell[1] + n * cell[2]);  // cell_index
+        std::memcpy(first, &first_cell, sizeof(VI));
+        const Mask simd = mask & ~lanes_of(parallel);
+        Mask asked = simd & lanes_of((t0 <= t1) & (face_a != face_b));
+        const OccupancyWord* occ = tree_.occupancy_of(index);
+        for_lanes(asked, [&](int l) { asked &= ~(Mask(NTree::is_occupied(occ, std::uint32_t(first[l]))) << l); });
+        for_lanes(mask & ~simd, [&](int l) {
+            const std::uint32_t s = shaft_of_ray(index, node, l);
+            if (s != kNoShaft) shaft[l] = std::int32_t(s), asked |= Mask(1) << l;
+        });
+        return asked;
     }
 
     /// The shaft ray l looks up on entering the node, or kNoShaft where the single-ray walk
@@ -453,6 +554,7 @@ private:
     Leaves* const* leaves_;
     TraceCounters& counters_;
     const float eps_;
+    const PacketLookup lookup_;
     Mask live_ = 0;  ///< rays still walking (any hit: not yet occluded)
     alignas(32) float best_[W];  ///< closest hit: each ray's best t so far
 };
@@ -474,9 +576,9 @@ struct Choice {
 /// Traces the packet of rays[first, first + count) (count <= W) that `choice` names; the
 /// group's other rays go into `alone`. `answer(l, leaves)` stores ray first + l's answer.
 template <bool kLineSpace, bool kDense, class Leaves, class Answer>
-void trace_packet(const NTreeView& view, const LeafData& leaf, std::span<const Ray> rays, std::size_t first,
-                  int count, const Choice& choice, std::vector<PartTally>* tallies, TraceCounters& sum,
-                  AloneRays& alone, Answer&& answer) {
+void trace_packet(const NTreeView& view, PacketLookup lookup, const LeafData& leaf, std::span<const Ray> rays,
+                  std::size_t first, int count, const Choice& choice, std::vector<PartTally>* tallies,
+                  TraceCounters& sum, AloneRays& alone, Answer&& answer) {
     const Scene& scene = *view.scene;
     const Ray* r = rays.data() + first;
     const Mask lanes = choice.lanes;
@@ -499,7 +601,7 @@ void trace_packet(const NTreeView& view, const LeafData& leaf, std::span<const R
         const PreparedRay* pr = new (prepared[l]) PreparedRay(scene, r[l]);
         leaves[l] = new (storage[l]) Leaves(scene, leaf, *pr, tally);
     });
-    PacketWalk<kLineSpace, kDense, Leaves>(view, packet, r, leaves, sum).run(lanes);
+    PacketWalk<kLineSpace, kDense, Leaves>(view, lookup, packet, r, leaves, sum).run(lanes);
     for_lanes(lanes, [&](int l) {
         if constexpr (Leaves::kCounting) sum.prim_tests += leaves[l]->prim_tests();
         answer(l, *leaves[l]);
@@ -510,8 +612,8 @@ void trace_packet(const NTreeView& view, const LeafData& leaf, std::span<const R
 /// Packets of W consecutive rays, then the single-ray walk for the rays no packet took (all
 /// of them in place, with no copy, when no group formed a packet).
 template <bool kLineSpace, bool kDense, class Leaves, class Answer, class Alone>
-void trace_packets(const NTreeView& view, std::span<const Ray> rays, TraceCounters* counters, Answer&& answer,
-                   Alone&& alone_walk) {
+void trace_packets(const NTreeView& view, PacketLookup lookup, std::span<const Ray> rays, TraceCounters* counters,
+                   Answer&& answer, Alone&& alone_walk) {
     const std::size_t groups = (rays.size() + W - 1) / W;
     std::vector<Choice> choices(groups);
     bool any = false;
@@ -539,8 +641,8 @@ void trace_packets(const NTreeView& view, std::span<const Ray> rays, TraceCounte
     for (std::size_t g = 0; g < groups; ++g) {
         const std::size_t first = g * W;
         const int count = int(std::min<std::size_t>(W, rays.size() - first));
-        trace_packet<kLineSpace, kDense, Leaves>(view, leaf, rays, first, count, choices[g], &tallies, sum, alone,
-                                                 [&](int l, const Leaves& lv) { answer(first + std::size_t(l), lv); });
+        trace_packet<kLineSpace, kDense, Leaves>(view, lookup, leaf, rays, first, count, choices[g], &tallies, sum,
+                                                 alone, [&](int l, const Leaves& lv) { answer(first + std::size_t(l), lv); });
     }
     if (!alone.rays.empty()) alone_walk(&alone, counters);
     if constexpr (Leaves::kCounting) sum.alone_rays += alone.rays.size(), *counters += sum;
@@ -567,10 +669,10 @@ void with_kernel(const NTreeView& view, TraceCounters* counters, Trace&& trace) 
 }  // namespace
 
 void ntree_packet_intersect(const NTreeView& view, std::span<const Ray> rays, std::span<Hit> hits,
-                            TraceCounters* counters) {
+                            TraceCounters* counters, PacketLookup lookup) {
     with_kernel<ClosestHitLeaves>(view, counters, [&]<bool kLineSpace, bool kDense, class Leaves>() {
         trace_packets<kLineSpace, kDense, Leaves>(
-            view, rays, counters, [&](std::size_t i, const Leaves& lv) { hits[i] = lv.hit(); },
+            view, lookup, rays, counters, [&](std::size_t i, const Leaves& lv) { hits[i] = lv.hit(); },
             [&](const AloneRays* alone, TraceCounters* c) {
                 if (!alone) return ntree_intersect(view, rays, hits, c);
                 std::vector<Hit> out(alone->rays.size());
@@ -581,10 +683,10 @@ void ntree_packet_intersect(const NTreeView& view, std::span<const Ray> rays, st
 }
 
 void ntree_packet_occluded(const NTreeView& view, std::span<const Ray> rays, std::span<std::uint8_t> occluded,
-                           TraceCounters* counters) {
+                           TraceCounters* counters, PacketLookup lookup) {
     with_kernel<AnyHitLeaves>(view, counters, [&]<bool kLineSpace, bool kDense, class Leaves>() {
         trace_packets<kLineSpace, kDense, Leaves>(
-            view, rays, counters, [&](std::size_t i, const Leaves& lv) { occluded[i] = lv.occluded() ? 1 : 0; },
+            view, lookup, rays, counters, [&](std::size_t i, const Leaves& lv) { occluded[i] = lv.occluded() ? 1 : 0; },
             [&](const AloneRays* alone, TraceCounters* c) {
                 if (!alone) return ntree_occluded(view, rays, occluded, c);
                 std::vector<std::uint8_t> out(alone->rays.size());

@@ -12,8 +12,9 @@
 /// the major direction and point within kPacketCone of each other; the other rays of the
 /// chunk are traced one by one, and the counters say how many (packet_rays, alone_rays).
 /// With line spaces, every ray entering a node asks its own shaft, as the single-ray walk
-/// does; shared_shafts counts the node entries at which all the packet's rays asked the same
-/// shaft (where one lookup would have decided the node for the packet).
+/// does (lookup=ray), or the packet computes all its rays' shafts in lanes and makes one lookup
+/// where they are the same (lookup=packet); shared_shafts counts the node entries at which all
+/// the packet's rays asked the same shaft.
 #include <cstdint>
 #include <span>
 #include <string>
@@ -39,12 +40,18 @@ inline std::string ntree_packet_settings() {
     return "packet_width=" + std::to_string(kNTreePacketWidth) + ",packet_cone=" + std::to_string(kPacketCone).substr(0, 4);
 }
 
+/// How a packet asks a node's line space (`lookup=ray|packet`): each ray its own shaft in
+/// turn, or all the rays' shafts at once in lanes and one lookup where they are one shaft.
+/// Both make the same skips; the counters say how many lookups each made.
+enum class PacketLookup { kRay, kPacket };
+inline const char* const kPacketLookupNames[] = {"ray", "packet"};
+
 /// Closest hit per ray, packets of kNTreePacketWidth consecutive rays. view.table,
 /// view.expansion and view.approx_depth are not supported (std::logic_error).
 void ntree_packet_intersect(const NTreeView& view, std::span<const Ray> rays, std::span<Hit> hits,
-                            TraceCounters* counters);
+                            TraceCounters* counters, PacketLookup lookup = PacketLookup::kRay);
 /// Any hit per ray in [tnear, tfar], packets of kNTreePacketWidth consecutive rays.
 void ntree_packet_occluded(const NTreeView& view, std::span<const Ray> rays, std::span<std::uint8_t> occluded,
-                           TraceCounters* counters);
+                           TraceCounters* counters, PacketLookup lookup = PacketLookup::kRay);
 
 }  // namespace lsb

@@ -46,6 +46,7 @@ const char* const kSpecs[] = {
     // Packets of 8 rays (the adversarial rays mostly walk alone; test_ntree_packet.cpp has coherent ones).
     "ntree:N=4,d=3,packet=8",        "ntree:N=2,d=3,leaf=1,packet=8", "ntree:N=3,d=3,leaf=2,dense=1,packet=8",
     "linespace:N=5,d=3,packet=8",    "linespace:N=4,d=3,leaf=4,dense=1,packet=8", "linespace:N=6,d=5,auto=1,packet=8",
+    "linespace:N=5,d=3,packet=8,lookup=packet", "linespace:N=4,d=3,leaf=4,dense=1,packet=8,lookup=packet",
 };
 
 /// Structures the suite does not cover: the reference itself, and Embree (not bit-exact).

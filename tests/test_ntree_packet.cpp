@@ -90,6 +90,10 @@ std::vector<Batch> coherent_batches(const Scene& scene) {
                         0.3f * r, 0.9f * r)});
     out.push_back({"beam off the axes",
                    beam(Vec3(0.7f, 0.2f, -0.3f), corner + Vec3(0, 0, r), Vec3(0, step, 0), Vec3(step, 0, step), 48)});
+    // Every other ray tilted off x: packets whose lanes mix parallel axes and none.
+    std::vector<Ray> mixed = beam(Vec3(1, 0, 0), corner, Vec3(0, step, 0), Vec3(0, 0, step), 32);
+    for (std::size_t i = 1; i < mixed.size(); i += 2) mixed[i].dir = Vec3(1.0f, 0.01f, -0.02f);
+    out.push_back({"beam along x, every other ray tilted", std::move(mixed)});
     out.push_back({"beam on split planes",
                    beam(Vec3(0, 0, 1), Vec3(c.x, c.y, scene.bounds.lo.z - r * 0.1f), Vec3(step * 0.5f, 0, 0),
                         Vec3(0, step * 0.5f, 0), 32)});
@@ -99,10 +103,15 @@ std::vector<Batch> coherent_batches(const Scene& scene) {
 const char* const kPacketSpecs[] = {
     "ntree:N=8,d=3,packet=8",         "ntree:N=4,d=4,leaf=2,packet=8",  "ntree:N=3,d=3,leaf=2,dense=1,packet=8",
     "linespace:N=6,d=3,packet=8",     "linespace:N=5,d=3,share=10,packet=8", "linespace:N=6,d=5,auto=1,packet=8",
-    "ntree:N=12,d=6,auto=1,packet=8",
+    "ntree:N=12,d=6,auto=1,packet=8", "linespace:N=6,d=3,packet=8,lookup=packet",
+    "linespace:N=5,d=4,leaf=2,share=10,packet=8,lookup=packet",
 };
 
-std::string without_packet(std::string spec) { return spec.erase(spec.find(",packet=8"), 9); }
+std::string without_packet(std::string spec) {
+    spec.erase(spec.find(",packet=8"), 9);
+    if (const auto at = spec.find(",lookup=packet"); at != std::string::npos) spec.erase(at, 14);
+    return spec;
+}
 
 /// On every coherent batch, packets answer bit for bit as the single-ray walk and the brute
 /// force do, and most rays are walked in packets.
@@ -179,13 +188,44 @@ TEST(NTreePacket, LineSpacePacketsCountTheirLookups) {
     EXPECT_LE(c.shared_shafts, c.shaft_groups);
 }
 
+/// lookup=packet computes the same shafts in lanes as lookup=ray does ray by ray: the same
+/// skips, cells and primitive tests, one lookup where the rays asking share a shaft.
+TEST(NTreePacket, PacketLookupsMakeTheSameSkipsWithFewerLookups) {
+    for (const Scene& scene : {random_spheres(3, 300, 0.02f), triangle_soup(4, 600, 0.05f)}) {
+        const auto per_ray = make_accel(parse_accel_spec("linespace:N=6,d=3,leaf=2,packet=8"));
+        const auto per_packet = make_accel(parse_accel_spec("linespace:N=6,d=3,leaf=2,packet=8,lookup=packet"));
+        per_ray->build(scene, {});
+        per_packet->build(scene, {});
+        TraceCounters ray_sum, packet_sum;
+        for (const Batch& b : coherent_batches(scene)) {
+            TraceCounters r, p;
+            const Answers a = trace_answers(*per_ray, b.rays, &r);
+            EXPECT_EQ(expect_bit_exact(a, trace_answers(*per_packet, b.rays, &p), b.rays, b.name), 0);
+            EXPECT_EQ(p.ls_skips, r.ls_skips) << b.name;
+            EXPECT_EQ(p.node_visits, r.node_visits) << b.name;
+            EXPECT_EQ(p.prim_tests, r.prim_tests) << b.name;
+            EXPECT_EQ(p.shaft_groups, r.shaft_groups) << b.name;
+            EXPECT_EQ(p.shared_shafts, r.shared_shafts) << b.name;
+            EXPECT_LE(p.ls_lookups, r.ls_lookups) << b.name;
+            ray_sum += r, packet_sum += p;
+        }
+        EXPECT_GT(ray_sum.ls_skips, 0u);
+        ASSERT_GT(ray_sum.shared_shafts, 0u);
+        EXPECT_LT(packet_sum.ls_lookups, ray_sum.ls_lookups);
+    }
+}
+
 TEST(NTreePacket, KeysGoWhereTheyAreSupported) {
     EXPECT_EQ(make_accel(parse_accel_spec("ntree:N=8,d=3,packet=8"))->spec(), "ntree:N=8,d=3,packet=8");
     EXPECT_EQ(make_accel(parse_accel_spec("linespace:N=6,d=3,auto=1,packet=8"))->spec(),
               "linespace:N=6,d=3,auto=1,packet=8");
     EXPECT_EQ(make_accel(parse_accel_spec("ntree:N=8,d=3,packet=0"))->spec(), "ntree:N=8,d=3");
+    EXPECT_EQ(make_accel(parse_accel_spec("linespace:N=6,d=3,packet=8,lookup=packet"))->spec(),
+              "linespace:N=6,d=3,packet=8,lookup=packet");
+    EXPECT_EQ(make_accel(parse_accel_spec("linespace:N=6,d=3,packet=8,lookup=ray"))->spec(), "linespace:N=6,d=3,packet=8");
     for (const char* bad : {"ntree:packet=4", "ntree:packet=7", "ntree:expand=1,packet=8",
-                            "linespace:mode=table,packet=8", "linespace:approx=2,packet=8"})
+                            "linespace:mode=table,packet=8", "linespace:approx=2,packet=8",
+                            "linespace:lookup=packet"})
         EXPECT_THROW(make_accel(parse_accel_spec(bad)), InputError) << bad;
     const auto accel = make_accel(parse_accel_spec("ntree:N=8,d=3,packet=8"));
     accel->build(mixed_scene(2), {});

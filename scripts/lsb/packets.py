@@ -11,6 +11,7 @@ from lsb.paired import paired_ratio
 from lsb.skips import batch_order, by_structure, fmt, round_seconds
 
 PACKET = ",packet=8"
+LOOKUP = ",lookup=packet"  # the line space looked up once per packet where its rays share a shaft
 # The issue's targets: (what, batch kinds, the packet structure over which structure, at least,
 # which packet structure of a scene: the best for a speed target, the worst for a cost bound).
 TARGETS = (("primary rays at >= 1.0x Embree single", ("primary",), ("embree", ""), 1.0, max),
@@ -34,14 +35,22 @@ def share(rows, batch, column):
 
 
 def pairs(structures):
-    """[(single-ray key, packet key)] of the N-tree-family structures that ran both ways."""
+    """[(single-ray key, packet key)] of the N-tree-family structures that ran both ways (a
+    packet key with lookup=packet pairs with the same single-ray structure)."""
     out = []
     for key in structures:
-        if key[0] in ("ntree", "linespace") and key[1].endswith(PACKET):
-            single = (key[0], key[1][: -len(PACKET)])
+        params = key[1][: -len(LOOKUP)] if key[1].endswith(LOOKUP) else key[1]
+        if key[0] in ("ntree", "linespace") and params.endswith(PACKET):
+            single = (key[0], params[: -len(PACKET)])
             if single in structures:
                 out.append((single, key))
     return out
+
+
+def lookup_pairs(structures):
+    """[(per-ray lookups key, per-packet lookups key)] of the line spaces that ran both ways."""
+    return [((k[0], k[1][: -len(LOOKUP)]), k) for k in structures
+            if k[0] == "linespace" and k[1].endswith(PACKET + LOOKUP) and (k[0], k[1][: -len(LOOKUP)]) in structures]
 
 
 def label(key):
@@ -62,6 +71,16 @@ def scene_table(scene, structures, heading="##"):
              "|---|" + "---|" * len(found)]
     for b in batches:
         lines.append("| %s | %s |" % (b, " | ".join(fmt(speedup(structures[s], structures[p], b)) for s, p in found)))
+    looked = lookup_pairs(structures)
+    if looked:
+        lines += ["", "The line space looked up once per packet where its rays share a shaft (`lookup=packet`) over "
+                  "each ray looking up its own (the same skips), > 1: the lookup per packet is faster; `shared` as "
+                  "below.", "", "| batch | " + " | ".join("%s / %s" % (label(p), label(r)) for r, p in looked) +
+                  " | shared |", "|---|" + "---|" * (len(looked) + 1)]
+        for b in batches:
+            lines.append("| %s | %s | %s |" % (b, " | ".join(fmt(speedup(structures[r], structures[p], b))
+                                                              for r, p in looked),
+                                               share(structures[looked[0][1]], b, "shared_shaft_share")))
     lines += ["", "Each packet structure over Embree's modes; `in packets`: share of its rays walked in packets; "
               "`shared`: of its node entries where 2+ rays of a packet asked a line space, the share that asked one "
               "shaft.", "", "| batch | structure | over Embree single | over Embree packet8 | in packets | shared |",

@@ -137,9 +137,10 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     lsb::NTreeAccelConfig chosen;  // auto=1: N up to 4..6 and the leaves by the cost model, deeper caps
     chosen.n = 4 + int(size % 3), chosen.max_depth = d + 2, chosen.auto_params = true;
     chosen.with_linespace = size % 4 < 2;
-    lsb::NTreeAccelConfig packet;  // packets of 8 on a tree of small leaves, with or without the line space
+    lsb::NTreeAccelConfig packet;  // packets of 8, small leaves, with or without the line space (looked up per ray or packet)
     packet.n = n, packet.max_depth = d + 1, packet.max_leaf_prims = 1 + std::uint32_t(size % 4), packet.packet = 8;
     packet.with_linespace = size % 2 == 1, packet.dense = size % 5 == 0;
+    if (packet.with_linespace && size % 3 != 0) packet.packet_lookup = lsb::PacketLookup::kPacket;
     const std::unique_ptr<lsb::Accel> structures[] = {lsb::make_ntree_accel(n, d, false), lsb::make_ntree_accel(n, d, true),
                                                       lsb::make_ntree_accel(n, d, true, 2),  // tiny leaves: deep trees
                                                       lsb::make_ntree_accel(expand), lsb::make_ntree_accel(chosen),

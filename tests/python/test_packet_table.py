@@ -12,14 +12,17 @@ from fixtures import SCRIPTS, write_csv
 SCRIPT = os.path.join(SCRIPTS, "packet-table")
 
 
-def rows():
+def rows(lookup=False):
     """Two scenes, 6 rounds, 1000 rays per batch. Rates (Mrays/s): Embree single 10, packet8 12;
     the N-tree 5 single-ray and 8 in packets on primary (6 and 4.5 on random: packets cost a
     quarter there); the line space 4 and 6. On the second scene everything is twice as fast, so
-    every ratio is the same there."""
+    every ratio is the same there. lookup: the line space also with lookup=packet, 7.5 on primary
+    and 4 on random."""
     rates = {("embree", ""): (10, 10), ("embree", "mode=packet8"): (12, 12), ("ntree", "N=9,d=3"): (5, 6),
              ("ntree", "N=9,d=3,packet=8"): (8, 4.5), ("linespace", "N=9,d=3"): (4, 4),
              ("linespace", "N=9,d=3,packet=8"): (6, 4)}
+    if lookup:
+        rates[("linespace", "N=9,d=3,packet=8,lookup=packet")] = (7.5, 4)
     out = []
     for scene, scale in (("bunny", 1), ("dragon", 2)):
         for (structure, params), (primary, random) in rates.items():
@@ -33,11 +36,16 @@ def rows():
     return out
 
 
+def table(sweep_rows):
+    with tempfile.TemporaryDirectory() as d:
+        write_csv(os.path.join(d, "results.csv"), sweep_rows)
+        return subprocess.run([sys.executable, SCRIPT, d], capture_output=True, text=True, check=True).stdout
+
+
 class PacketTable(unittest.TestCase):
     def test_ratios_shares_and_targets(self):
-        with tempfile.TemporaryDirectory() as d:
-            write_csv(os.path.join(d, "results.csv"), rows())
-            out = subprocess.run([sys.executable, SCRIPT, d], capture_output=True, text=True, check=True).stdout
+        out = table(rows())
+        self.assertNotIn("lookup=packet", out)
         # primary: packets 8 / 5 = 1.6 over the single-ray walk, 6 / 4 for the line space, 0.8 of
         # Embree single, 8 / 12 of packet8; random: 4.5 / 6 = 0.75.
         self.assertIn("| primary | 1.600 [1.600, 1.600] | 1.500 [1.500, 1.500] |", out)
@@ -53,6 +61,17 @@ class PacketTable(unittest.TestCase):
         self.assertIn("- primary rays at >= 0.7x Embree packet8: 0.667 over 2 scenes (not met", out)
         self.assertIn("- random rays cost at most 10 % over the single-ray walk (the worst structure): 0.750 over 2 "
                       "scenes (not met", out)
+
+    def test_lookup_per_packet_over_per_ray_lookups(self):
+        out = table(rows(lookup=True))
+        # 7.5 / 6 on primary, 4 / 4 on random; the per-packet lookup is also a packet structure
+        # over its single-ray walk (7.5 / 4) and over Embree (0.75).
+        self.assertIn("| batch | linespace:N=9,d=3,packet=8,lookup=packet / linespace:N=9,d=3,packet=8 | shared |", out)
+        self.assertIn("| primary | 1.250 [1.250, 1.250] | 0.25 |", out)
+        self.assertIn("| random | 1.000 [1.000, 1.000] | 0.25 |", out)
+        self.assertIn("| primary | 1.600 [1.600, 1.600] | 1.500 [1.500, 1.500] | 1.875 [1.875, 1.875] |", out)
+        self.assertIn("| primary | linespace:N=9,d=3,packet=8,lookup=packet | 0.750 [0.750, 0.750] |", out)
+        self.assertIn("- primary rays at >= 1.0x Embree single: 0.800 over 2 scenes", out)
 
 
 if __name__ == "__main__":
