@@ -47,6 +47,17 @@ def pairs(structures):
     return out
 
 
+def over_ntree_pairs(structures):
+    """[(N-tree packet key, line-space packet key)] on the same parameters: the paper's question
+    (does the line space pay over the plain tree?) asked of packets."""
+    out = []
+    for k in structures:
+        params = k[1][: -len(LOOKUP)] if k[1].endswith(LOOKUP) else k[1]
+        if k[0] == "linespace" and params.endswith(PACKET) and ("ntree", params) in structures:
+            out.append((("ntree", params), k))
+    return out
+
+
 def lookup_pairs(structures):
     """[(per-ray lookups key, per-packet lookups key)] of the line spaces that ran both ways."""
     return [((k[0], k[1][: -len(LOOKUP)]), k) for k in structures
@@ -67,7 +78,7 @@ def scene_table(scene, structures, heading="##"):
     embree, packet8 = structures.get(("embree", "")), structures.get(("embree", "mode=packet8"))
     batches = sorted(structures[found[0][1]], key=batch_order)
     lines = ["%s %s" % (heading, scene), "", "Speed ratios, > 1: the packet walk is faster.", "",
-             "| batch | " + " | ".join("%s packet / single" % label(s) for s, _ in found) + " |",
+             "| batch | " + " | ".join("%s / single" % label(p) for _, p in found) + " |",
              "|---|" + "---|" * len(found)]
     for b in batches:
         lines.append("| %s | %s |" % (b, " | ".join(fmt(speedup(structures[s], structures[p], b)) for s, p in found)))
@@ -81,6 +92,14 @@ def scene_table(scene, structures, heading="##"):
             lines.append("| %s | %s | %s |" % (b, " | ".join(fmt(speedup(structures[r], structures[p], b))
                                                               for r, p in looked),
                                                share(structures[looked[0][1]], b, "shared_shaft_share")))
+    over_ntree = over_ntree_pairs(structures)
+    if over_ntree:
+        lines += ["", "The line space over the N-tree of the same parameters, both in packets, > 1: the line space is "
+                  "faster.", "", "| batch | " + " | ".join("%s / %s" % (label(p), label(t)) for t, p in over_ntree) +
+                  " |", "|---|" + "---|" * len(over_ntree)]
+        for b in batches:
+            lines.append("| %s | %s |" % (b, " | ".join(fmt(speedup(structures[t], structures[p], b))
+                                                         for t, p in over_ntree)))
     lines += ["", "Each packet structure over Embree's modes; `in packets`: share of its rays walked in packets; "
               "`shared`: of its node entries where 2+ rays of a packet asked a line space, the share that asked one "
               "shaft.", "", "| batch | structure | over Embree single | over Embree packet8 | in packets | shared |",

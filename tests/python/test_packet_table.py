@@ -72,6 +72,10 @@ class PacketTable(unittest.TestCase):
         self.assertIn("| primary | 1.600 [1.600, 1.600] | 1.500 [1.500, 1.500] | 1.875 [1.875, 1.875] |", out)
         self.assertIn("| primary | linespace:N=9,d=3,packet=8,lookup=packet | 0.750 [0.750, 0.750] |", out)
         self.assertIn("- primary rays at >= 1.0x Embree single: 0.800 over 2 scenes", out)
+        # The line space over the N-tree, both in packets: 6 / 8 and 7.5 / 8 on primary.
+        self.assertIn("| batch | linespace:N=9,d=3,packet=8 / ntree:N=9,d=3,packet=8 | "
+                      "linespace:N=9,d=3,packet=8,lookup=packet / ntree:N=9,d=3,packet=8 |", out)
+        self.assertIn("| primary | 0.750 [0.750, 0.750] | 0.938 [0.938, 0.938] |", out)
 
 
 if __name__ == "__main__":
