@@ -141,6 +141,23 @@ class PerfTable(unittest.TestCase):
         self.assertIn("| bunny | ntree:N=12,d=6,auto=1 | N=7 | 0.90 | 0.45 |", section)
         self.assertIn("| bunny | linespace:N=4,d=3,mode=table | M=3 |", section)
 
+    def test_the_strongest_family_member_per_scene_and_kind(self):
+        text = self.table(perf_rows())
+        section = self.section(text, "## 8.")
+        # bunny: share=10 (1.5x the N-tree) is the best everywhere: ao 12 / 16; dragon: mode=table
+        # (1.2x) on primary, 18 / 20, the paper's structure (1.3x) on random, 1.3 / 4.
+        self.assertIn("| bunny |", section)
+        self.assertIn("0.75 linespace:N=4,d=3,share=10 |", section)
+        self.assertIn("| dragon | 0.90 linespace:N=4,d=3,mode=table |", section)
+        self.assertIn("0.33 linespace:N=4,d=3 |", section)
+        # random: the geometric mean of 1.5 / 4 and 1.3 / 4 is 0.349; primary's is above 1.
+        self.assertIn("**0.35** ✗ |", section)
+        self.assertIn("- geomean >= 0.6 on every kind: not reached (lowest: 0.35)", section)
+        self.assertIn("- >= 1.0 on a scene and kind: reached (highest: 1.1", section)
+        self.assertIn("bunny primary)", section)
+        self.assertNotIn("sphereflake >=", section.split("\n\n", 2)[2], "no sphereflake rows, no sphereflake line")
+        self.assertIn("| 8. strongest N-tree family over Embree", text)
+
     def test_variants_over_the_ntree(self):
         section = self.section(self.table(perf_rows()), "## 2.")
         # (its lowest batch is 1.5 too, on any of its batches)
