@@ -486,9 +486,11 @@ private:
         }
         const VF t0 = smax(in, load(rays_.tnear)), t1 = smin(out, load(rays_.tfar));
         const float top = float(n - 1);
-        const auto slice = [&](VF x, int a) {  // slice_of, and Traversal::enter's first cell
+        // slice_of, and Traversal::enter's first cell: std::clamp where f is a number; 0 where it
+        // is NaN (only in lanes that ask nothing), so that no lane's index arithmetic overflows.
+        const auto slice = [&](VF x, int a) {
             const VF f = (x - node.lo[a]) * node.inv_cell[a];
-            return __builtin_convertvector(f < 0.0f ? VF{} : (top < f ? VF{} + top : f), VI);
+            return __builtin_convertvector(f >= 0.0f ? (top < f ? VF{} + top : f) : VF{}, VI);
         };
         VI cell[3], patch_in[3], patch_out[3];
         for (int a = 0; a < 3; ++a) {
