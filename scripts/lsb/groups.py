@@ -1,5 +1,5 @@
 """The report's view of results folders: one Source per folder or CSV, one Group per scene of
-it (its ok rows at the folder's largest thread count), and how a structure's run is found in a
+it (its ok rows at the folder's main thread count), and how a structure's run is found in a
 group (our lean and the paper-faithful N-tree and line space told apart)."""
 import os
 from collections import defaultdict
@@ -12,8 +12,9 @@ FAITHFUL_PARAMS = {"leaf": "10", "dense": "1"}
 
 
 class Group:
-    """The ok rows of one scene in one results folder, at the folder's largest thread count (a
-    perf run also has 1-thread rows, for scaling: scripts/perf-table compares those)."""
+    """The ok rows of one scene in one results folder, at the folder's main thread count: the one
+    most of its rows have, the largest on a tie (a perf run is mostly 1-thread rows with a few at
+    2 threads for scaling, which scripts/perf-table compares)."""
 
     def __init__(self, source, scene):
         self.source, self.scene, self.name = source, scene, scene
@@ -81,10 +82,14 @@ class Source:
 
 
 def aggregate(sources, rate_column):
-    """[Group] over the sources, in file order; each folder's rows at its largest thread count."""
+    """[Group] over the sources, in file order; each folder's rows at its main thread count."""
     groups = []
     for src in sources:
-        top = max((int(r["threads"]) for r in src.rows if r.get("threads")), default=0)
+        counts = defaultdict(int)
+        for r in src.rows:
+            if r.get("threads"):
+                counts[int(r["threads"])] += 1
+        top = max(counts, key=lambda t: (counts[t], t), default=0)
         mine = {}
         for r in src.rows:
             if r["status"] != "ok" or (r.get("threads") and int(r["threads"]) != top):

@@ -177,6 +177,24 @@ class RayWeightedRates(unittest.TestCase):
         self.assertIsNone(run.mrays_over(set()))
 
 
+class ReportThreads(unittest.TestCase):
+    """The report's groups take each folder's main thread count: the one most rows have."""
+
+    def groups(self, threads):
+        from lsb import groups as lsbgroups
+        src = lsbgroups.Source(os.path.join("x", "results.csv"), 0)
+        src.rows = [row(structure=s, params="", threads=t) for s, t in threads]
+        return lsbgroups.aggregate([src], "mrays_per_s")
+
+    def test_a_perf_run_reports_its_one_thread_rows_not_its_scaling_pair(self):
+        (g,) = self.groups([("embree", 1), ("grid", 1), ("octree", 1), ("embree", 2)])
+        self.assertEqual(list(g.runs), ["embree", "grid", "octree"])
+
+    def test_a_tie_takes_the_largest_thread_count(self):
+        (g,) = self.groups([("embree", 1), ("grid", 2)])
+        self.assertEqual(list(g.runs), ["grid"])
+
+
 class RateColumns(unittest.TestCase):
     def test_rate_of_a_column_falls_back_to_the_mean(self):
         r = new_row(mrays_per_s=2, mrays_per_s_max=3, mrays_per_s_median="")
