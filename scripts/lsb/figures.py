@@ -23,6 +23,19 @@ def grid_of(n):
     return (n + cols - 1) // cols, cols
 
 
+def series_style(i):
+    """(marker, colour) of a figure's i-th series: no two of the first 100 alike (the colour
+    cycle and the markers both have 10, so the colour shifts by one every 10 series)."""
+    return MARKERS[i % 10], "C%d" % ((i + i // 10) % 10)
+
+
+def legend_below(ax, entries, y, fontsize):
+    """The legend under a panel; in two columns and at most 6 points past 9 entries, so that long
+    structure names stay within the panel's width instead of running into the next legend."""
+    ax.legend(fontsize=min(fontsize, 6) if entries > 9 else fontsize, loc="upper center", bbox_to_anchor=(0.5, y),
+              ncol=2 if entries > 9 else 3, frameon=False)
+
+
 def finish(fig, path, title, tight=True):
     """Titles the figure, saves it to `path` (laid out tight, or cropped tight) and closes it."""
     fig.suptitle(title)
@@ -52,12 +65,13 @@ def plot_throughput(groups, path, kinds):
         width = 0.8 / max(1, len(labels))
         for i, label in enumerate(labels):
             values = [g.runs[label].mrays(k) or 0 for k in kinds]
-            ax.bar([x + i * width for x in range(len(kinds))], values, width, label=label)
+            ax.bar([x + i * width for x in range(len(kinds))], values, width, label=label,
+                   color=series_style(i)[1], hatch="//" if i >= 10 else None)
         ax.set_xticks([x + 0.4 - width / 2 for x in range(len(kinds))], kinds)
         ax.set_yscale("log")
         ax.set_ylabel("Mrays/s")
         ax.set_title(g.name)
-        ax.legend(fontsize=6, loc="upper center", bbox_to_anchor=(0.5, -0.08), ncol=3, frameon=False)
+        legend_below(ax, len(labels), -0.08, 6)
 
 
 def plot_frame_times(groups, path):
@@ -89,15 +103,16 @@ def plot_coherence(groups, path):
         for i, (label, s) in enumerate(g.runs.items()):
             points = [(s.batch_coherence[b], s.batch_rate[b]) for b in s.batch_rate if b in s.batch_coherence]
             if points:
+                marker, colour = series_style(i)
                 ax.scatter([x for x, _ in points], [y for _, y in points], s=20, alpha=0.8, label=label,
-                           marker=MARKERS[i % 10])
+                           marker=marker, color=colour)
         ax.set_yscale("log")
         ax.set_xlim(-0.02, 1.02)
         ax.set_xlabel("coherence of the batch")
         ax.set_ylabel("Mrays/s")
         ax.set_title(g.name)
         ax.grid(True, which="both", linewidth=0.3, alpha=0.5)
-        ax.legend(fontsize=7, loc="upper center", bbox_to_anchor=(0.5, -0.12), ncol=3, frameon=False)
+        legend_below(ax, len(g.runs), -0.12, 7)
 
 
 def plot_memory(groups, path):
