@@ -485,18 +485,14 @@ private:
             out = smin(out, t_far[a]);
         }
         const VF t0 = smax(in, load(rays_.tnear)), t1 = smin(out, load(rays_.tfar));
-        const float top = float(n - 1);
-        // slice_of, and Traversal::enter's first cell: std::clamp where f is a number; 0 where it
-        // is NaN (only in lanes that ask nothing), so that no lane's index arithmetic overflows.
-        const auto slice = [&](VF x, int a) {
-            const VF f = (x - node.lo[a]) * node.inv_cell[a];
-            return __builtin_convertvector(f >= 0.0f ? (top < f ? VF{} + top : f) : VF{}, VI);
-        };
+        // slices_of gives slice_of's and Traversal::enter's cells for every number (its clamp
+        // differs from std::clamp only on -0, which truncates to the same 0), and 0 for NaN (only
+        // in lanes that ask nothing), so that no lane's index arithmetic overflows.
         VI cell[3], patch_in[3], patch_out[3];
         for (int a = 0; a < 3; ++a) {
-            cell[a] = slice(org[a] + t0 * dir[a], a);
-            patch_in[a] = slice(org[a] + in * dir[a], a);
-            patch_out[a] = slice(org[a] + out * dir[a], a);
+            cell[a] = slices_of(org[a], dir[a], t0, node.lo[a], node.inv_cell[a], n);
+            patch_in[a] = slices_of(org[a], dir[a], in, node.lo[a], node.inv_cell[a], n);
+            patch_out[a] = slices_of(org[a], dir[a], out, node.lo[a], node.inv_cell[a], n);
         }
         const auto pick = [](const VI* v, VI axis) { return axis == 0 ? v[0] : (axis == 1 ? v[1] : v[2]); };
         const auto local = [&](const VI* v, VI axis) {  // patch_of_point: u along (a + 1) % 3, v along (a + 2) % 3

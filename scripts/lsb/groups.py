@@ -2,7 +2,7 @@
 it (its ok rows at the folder's main thread count), and how a structure's run is found in a
 group (our lean and the paper-faithful N-tree and line space told apart)."""
 import os
-from collections import defaultdict
+from collections import Counter, defaultdict
 
 from lsb.results import StructureRun, label_of, params_dict, results_path, time_ratio, view_order
 
@@ -85,10 +85,7 @@ def aggregate(sources, rate_column):
     """[Group] over the sources, in file order; each folder's rows at its main thread count."""
     groups = []
     for src in sources:
-        counts = defaultdict(int)
-        for r in src.rows:
-            if r.get("threads"):
-                counts[int(r["threads"])] += 1
+        counts = Counter(int(r["threads"]) for r in src.rows if r.get("threads"))
         top = max(counts, key=lambda t: (counts[t], t), default=0)
         mine = {}
         for r in src.rows:

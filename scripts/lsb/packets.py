@@ -34,12 +34,17 @@ def share(rows, batch, column):
     return "%.2f" % float(cell) if cell else "-"
 
 
+def without_lookup(params):
+    """The params of the same structure with per-ray lookups."""
+    return params[: -len(LOOKUP)] if params.endswith(LOOKUP) else params
+
+
 def pairs(structures):
     """[(single-ray key, packet key)] of the N-tree-family structures that ran both ways (a
     packet key with lookup=packet pairs with the same single-ray structure)."""
     out = []
     for key in structures:
-        params = key[1][: -len(LOOKUP)] if key[1].endswith(LOOKUP) else key[1]
+        params = without_lookup(key[1])
         if key[0] in ("ntree", "linespace") and params.endswith(PACKET):
             single = (key[0], params[: -len(PACKET)])
             if single in structures:
@@ -52,7 +57,7 @@ def over_ntree_pairs(structures):
     (does the line space pay over the plain tree?) asked of packets."""
     out = []
     for k in structures:
-        params = k[1][: -len(LOOKUP)] if k[1].endswith(LOOKUP) else k[1]
+        params = without_lookup(k[1])
         if k[0] == "linespace" and params.endswith(PACKET) and ("ntree", params) in structures:
             out.append((("ntree", params), k))
     return out
@@ -60,12 +65,25 @@ def over_ntree_pairs(structures):
 
 def lookup_pairs(structures):
     """[(per-ray lookups key, per-packet lookups key)] of the line spaces that ran both ways."""
-    return [((k[0], k[1][: -len(LOOKUP)]), k) for k in structures
-            if k[0] == "linespace" and k[1].endswith(PACKET + LOOKUP) and (k[0], k[1][: -len(LOOKUP)]) in structures]
+    return [((k[0], without_lookup(k[1])), k) for k in structures
+            if k[0] == "linespace" and k[1].endswith(PACKET + LOOKUP) and (k[0], without_lookup(k[1])) in structures]
 
 
 def label(key):
     return "%s:%s" % key
+
+
+def ratio_lines(structures, batches, columns, shared=None):
+    """A table's lines: per batch, each (slow, fast, heading) column's paired speedup; `shared`:
+    the structure whose shared_shaft_share closes each row, under its own column."""
+    lines = ["| batch | " + " | ".join(h for _, _, h in columns) + (" | shared" if shared else "") + " |",
+             "|---|" + "---|" * (len(columns) + (1 if shared else 0))]
+    for b in batches:
+        cells = [fmt(speedup(structures[slow], structures[fast], b)) for slow, fast, _ in columns]
+        if shared:
+            cells.append(share(structures[shared], b, "shared_shaft_share"))
+        lines.append("| %s | %s |" % (b, " | ".join(cells)))
+    return lines
 
 
 def scene_table(scene, structures, heading="##"):
@@ -77,29 +95,20 @@ def scene_table(scene, structures, heading="##"):
         return None, {}
     embree, packet8 = structures.get(("embree", "")), structures.get(("embree", "mode=packet8"))
     batches = sorted(structures[found[0][1]], key=batch_order)
-    lines = ["%s %s" % (heading, scene), "", "Speed ratios, > 1: the packet walk is faster.", "",
-             "| batch | " + " | ".join("%s / single" % label(p) for _, p in found) + " |",
-             "|---|" + "---|" * len(found)]
-    for b in batches:
-        lines.append("| %s | %s |" % (b, " | ".join(fmt(speedup(structures[s], structures[p], b)) for s, p in found)))
+    lines = ["%s %s" % (heading, scene), "", "Speed ratios, > 1: the packet walk is faster.", ""]
+    lines += ratio_lines(structures, batches, [(s, p, "%s / single" % label(p)) for s, p in found])
     looked = lookup_pairs(structures)
     if looked:
         lines += ["", "The line space looked up once per packet where its rays share a shaft (`lookup=packet`) over "
                   "each ray looking up its own (the same skips), > 1: the lookup per packet is faster; `shared` as "
-                  "below.", "", "| batch | " + " | ".join("%s / %s" % (label(p), label(r)) for r, p in looked) +
-                  " | shared |", "|---|" + "---|" * (len(looked) + 1)]
-        for b in batches:
-            lines.append("| %s | %s | %s |" % (b, " | ".join(fmt(speedup(structures[r], structures[p], b))
-                                                              for r, p in looked),
-                                               share(structures[looked[0][1]], b, "shared_shaft_share")))
+                  "below.", ""]
+        lines += ratio_lines(structures, batches, [(r, p, "%s / %s" % (label(p), label(r))) for r, p in looked],
+                             shared=looked[0][1])
     over_ntree = over_ntree_pairs(structures)
     if over_ntree:
         lines += ["", "The line space over the N-tree of the same parameters, both in packets, > 1: the line space is "
-                  "faster.", "", "| batch | " + " | ".join("%s / %s" % (label(p), label(t)) for t, p in over_ntree) +
-                  " |", "|---|" + "---|" * len(over_ntree)]
-        for b in batches:
-            lines.append("| %s | %s |" % (b, " | ".join(fmt(speedup(structures[t], structures[p], b))
-                                                         for t, p in over_ntree)))
+                  "faster.", ""]
+        lines += ratio_lines(structures, batches, [(t, p, "%s / %s" % (label(p), label(t))) for t, p in over_ntree])
     lines += ["", "Each packet structure over Embree's modes; `in packets`: share of its rays walked in packets; "
               "`shared`: of its node entries where 2+ rays of a packet asked a line space, the share that asked one "
               "shaft.", "", "| batch | structure | over Embree single | over Embree packet8 | in packets | shared |",
