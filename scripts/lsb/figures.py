@@ -242,3 +242,49 @@ def plot_approx_error_speed(entries, path):
     ax.legend(fontsize=8)
     finish(fig, path, "Approximate shadows: error against speed-up (> 1: the approximation is faster)")
 
+
+
+def forest_panel(ax, rows, band, title):
+    """One tree's forest: a line per (scene, kind), top to bottom, its 95 % interval as a bar."""
+    for y, r in enumerate(rows):
+        ratio = r.ratio
+        if ratio.decides:
+            ax.plot([ratio.low, ratio.high], [y, y], color="tab:blue", lw=2, solid_capstyle="butt")
+        ax.plot([ratio.value], [y], "o", color="tab:blue", ms=4, mfc="tab:blue" if ratio.decides else "white")
+        if r.paper is not None:
+            ax.plot([r.paper], [y], "D", color="tab:orange", ms=5)
+        if r.bound is not None:
+            ax.plot([r.bound], [y], "^", color="tab:green", ms=5)
+    for y in range(1, len(rows)):
+        if rows[y].scene != rows[y - 1].scene:
+            ax.axhline(y - 0.5, color="grey", lw=0.5, alpha=0.5)
+    ax.axvspan(band[0], band[1], color="tab:orange", alpha=0.12, lw=0)
+    ax.axvline(1.0, color="black", lw=0.8)
+    ax.set_ylim(len(rows) - 0.5, -0.5)
+    ax.set_title(title, fontsize=9)
+    ax.set_xlabel("T_ntree / T_LS (> 1: the line space is faster)", fontsize=8)
+    ax.tick_params(labelsize=7)
+    ax.grid(axis="x", alpha=0.3)
+
+
+def plot_forest(rows, path, band):
+    """T_ntree/T_LS per scene and batch kind with its paired 95 % interval, the paper's value, the
+    paper's range shaded, 1.0 and the bound of a perfect node skip; lean and faithful side by side."""
+    variants = [v for v in VARIANTS if any(r.variant == v for r in rows)]
+    per = {v: [r for r in rows if r.variant == v] for v in variants}
+    n = max(len(p) for p in per.values())
+    fig, axes = plt.subplots(1, len(variants), figsize=(4.6 * len(variants), 0.2 * n + 1.6), squeeze=False,
+                             sharex=True)
+    for ax, v in zip(axes[0], variants):
+        forest_panel(ax, per[v], band, "%s tree" % v)
+        ax.set_yticks(range(len(per[v])), ["%s %s" % (r.scene, r.kind) if r.kind == "frame" else r.kind
+                                           for r in per[v]])
+    handles = [plt.Line2D([], [], color="tab:blue", marker="o", lw=2, label="ours, 95 % paired interval"),
+               plt.Line2D([], [], color="tab:orange", marker="D", lw=0, label="paper (frame)"),
+               plt.Line2D([], [], color="tab:green", marker="^", lw=0, label="a perfect node skip at most"),
+               Patch(color="tab:orange", alpha=0.12, label="paper's range %.2f-%.2f" % band)]
+    fig.legend(handles=handles, loc="lower center", ncol=4, fontsize=7, frameon=False)
+    fig.suptitle("The line space over its N-tree, per scene and batch kind", fontsize=10)
+    fig.tight_layout(rect=(0, 0.05, 1, 1))
+    fig.savefig(path, dpi=DPI)
+    plt.close(fig)

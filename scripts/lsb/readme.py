@@ -1,45 +1,47 @@
-"""The README's reproduction block: the verdicts (lsb.verdicts) with the folders, update CSVs
-and commits they come from, written between the markers of a README, the rest byte for byte."""
+"""The README's answer block and results/VERDICTS.md: the same verdict records (lsb.answer) as the
+answer table with the forest plot, written between the README's markers (the rest byte for byte)
+and, with every claim's section, into VERDICTS.md."""
 import os
 
-from lsb.explain import explain_sources, gain_summary
-from lsb.results import view_order
-from lsb.tables import names_list
-from lsb.verdicts import future_verdicts, verdict_line, verdicts
+from lsb.answer import answer_table, claim_sections, sources_line
+from lsb.forest import PAPER_BAND, forest_rows
 
 BEGIN, END = "<!-- reproduction:begin -->", "<!-- reproduction:end -->"
-FUTURE_WORK = "The paper's future work (measured; the paper gives no figures to hold them against):"
+FOREST = "forest.png"
 
 
-def sources_line(an, relative_to=None):
-    def where(src):
-        path = src.folder if os.path.basename(src.path) == "results.csv" else os.path.abspath(src.path)
-        path = os.path.relpath(path, relative_to if relative_to is not None else os.getcwd())
-        path = path.replace(os.sep, "/")
-        return "`%s%s`" % (path, "/" if os.path.basename(src.path) == "results.csv" else "")
-
-    def parts(sources):
-        return ["%s (commit %s)" % (where(s), ", ".join(c[:12] for c in s.commits()) or "unknown") for s in sources]
-
-    views = sorted({v for g in an.groups for v in g.views()}, key=view_order)
-    updates = " Updates in place from %s." % names_list(parts(an.update_sources)) if an.update_sources else ""
-    return ("From %s; time per frame at the %s rate over the repetitions, %s; ratios are medians of paired "
-            "per-round ratios with their 95 %% intervals in brackets where the rows were timed in the same rounds "
-            "(HARNESS.md, \"Paired ratios\"); lean = our default N-tree, faithful = `leaf=10,dense=1`.%s"
-            % (names_list(parts(an.sources)), an.rate, ("averaged over views %s" % names_list(views)) if len(views) > 1
-               else "on view %s" % (views[0] if views else "-"), updates))
+def relative(path, folder):
+    return os.path.relpath(path, folder).replace(os.sep, "/")
 
 
-GAIN = ("Where the paper's gain went, from %s: `lsbench explain` prices each 1-thread row by its counts and unit "
-        "costs calibrated on generated workloads, none of these rows (report, \"Where the paper's gain went\"):")
+def reproduction_block(an, readme_dir, verdicts_path):
+    """The README's block: where the verdicts come from, the answer table linking each claim to its
+    section of VERDICTS.md, and the forest plot drawn beside VERDICTS.md."""
+    link = relative(verdicts_path, readme_dir)
+    lines = [sources_line(an, readme_dir), "", answer_table(an, link)]
+    if os.path.exists(os.path.join(os.path.dirname(verdicts_path), FOREST)):
+        lines.append("![T_ntree/T_LS per scene and batch kind, with the paper's values](%s)"
+                     % relative(os.path.join(os.path.dirname(verdicts_path), FOREST), readme_dir))
+    return "\n".join(lines)
 
 
-def reproduction_block(an, relative_to=None):
-    gain = gain_summary(an)
-    where = explain_sources(an, relative_to if relative_to is not None else os.getcwd())
-    return "\n".join([sources_line(an, relative_to), ""] + [verdict_line(v) for v in verdicts(an)]
-                     + (["", GAIN % where, ""] + gain if gain else [])
-                     + ["", FUTURE_WORK, ""] + [verdict_line(v) for v in future_verdicts(an)])
+def write_verdicts(an, path, plots):
+    """VERDICTS.md at `path`, with forest.png beside it: the answer table, the plot, every claim."""
+    folder = os.path.dirname(os.path.abspath(path))
+    os.makedirs(folder, exist_ok=True)
+    md = ["# What holds of the paper's claims\n",
+          "Written by `scripts/report` from the committed runs below; not edited by hand. A claim on time holds or "
+          "does not hold only where paired intervals exclude the other side, corrected for the number of rows it is "
+          "judged over (HARNESS.md, \"Verdicts\"); lean is our default N-tree, faithful `leaf=10,dense=1`.\n",
+          sources_line(an, folder) + "\n", answer_table(an)]
+    rows = forest_rows(an)
+    if rows:
+        plots.plot_forest(rows, os.path.join(folder, FOREST), PAPER_BAND)
+        md.append("![T_ntree/T_LS per scene and batch kind](%s)\n" % FOREST)
+    md += ["## The paper's claims\n"] + claim_sections(an, folder)
+    with open(path, "w") as f:
+        f.write("\n".join(md))
+    return path
 
 
 def replace_readme(path, block):

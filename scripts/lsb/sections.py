@@ -8,7 +8,8 @@ from dataclasses import dataclass
 from lsb.explain import explain_section
 from lsb.paper_sections import (equal_resolution_section, future_work_section, search_section, table1_section,
                                 table2_section)
-from lsb.readme import reproduction_block
+from lsb.answer import answer_table, claim_sections
+from lsb.forest import PAPER_BAND, forest_rows
 from lsb.results import kind_of, label_of, number, ratio
 from lsb.packets import has_packets, packet_tables
 from lsb.skips import has_expansion, skip_tables
@@ -73,10 +74,20 @@ def source_paragraph(an):
                meta("threads"), (dates[0] + " .. " + dates[-1]) if dates else "-"))
 
 
+def answer_section(an, out):
+    """The report opens with the answer: the claims' table from its own rows, then the forest plot."""
+    md = ["# lsbench report\n", answer_table(an)]
+    rows = forest_rows(an)
+    if rows:
+        out.plots.plot_forest(rows, out.path("forest.png"), PAPER_BAND)
+        md.append("![T_ntree/T_LS per scene and batch kind](forest.png)\n")
+    return md
+
+
 def heading_section(an, out):
     fell_back = sum(1 for r in all_rows(an) if r["status"] == "ok" and number(r.get(an.rate_column)) is None
                     and number(r.get("mrays_per_s")) is not None)
-    return ["# lsbench report\n", source_paragraph(an),
+    return ["## These results\n", source_paragraph(an),
             "Rates are each row's `%s` (`--rate %s`) over the repetitions of Google Benchmark's rate (real time, the "
             "shared trace loop, counters off)%s. A kind (bounce, frame) sums rays and times of its batches. The time "
             "per frame of a structure is, per view, the sum over its batches of traced rays / rate, averaged over "
@@ -101,7 +112,7 @@ def not_ok_section(an, out):
 
 
 def reproduction_section(an, out):
-    return ["## Reproduction of the paper's claims\n", reproduction_block(an) + "\n"]
+    return ["## The paper's claims, one by one\n"] + claim_sections(an, out.folder)
 
 
 def throughput_section(an, out):
@@ -233,7 +244,7 @@ def counters_section(an, out):
                    for g in an.groups for s in g.runs.values()])]
 
 
-SECTIONS = (heading_section, not_ok_section, reproduction_section, rounds_section, throughput_section,
+SECTIONS = (answer_section, heading_section, not_ok_section, reproduction_section, rounds_section, throughput_section,
             frame_time_section, coherence_section, line_space_section, skips_section, packets_section,
             memory_section, counters_section,
             explain_section, table1_section,

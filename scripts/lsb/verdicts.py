@@ -1,122 +1,35 @@
-"""One verdict per claim of the paper (a-h) and per future-work idea it names (i, j): holds /
-does not hold / not decided / holds only for the paper-faithful tree / not measured (or
-measured), with our number and its 95 % interval beside the paper's, from an
-lsb.analysis.Analysis. A claim on time holds or fails only by paired intervals that exclude the
-other side (HARNESS.md, "Paired ratios"); otherwise it is not decided, with the rows in the way
-and the rounds they would need at the noise measured."""
+"""One verdict per claim of the paper (a-h) and per future-work idea it names (i, j), from an
+lsb.analysis.Analysis: its status (lsb.decide), the claim in a few words, the paper's figure and
+ours with its 95 % interval (the answer table), one sentence of why, and a table of its rows
+(results/VERDICTS.md). This file: the claims on the line space against its N-tree (a, b), on
+memory (e, f) and the list; lsb.verdicts_search has c, d, g, h, lsb.verdicts_future i and j."""
 import math
-from collections import defaultdict, namedtuple
+from collections import namedtuple
 
-from lsb.future_work import batch_order, is_counting
+from lsb.decide import (DOES_NOT_HOLD, HOLDS, HOLM_NOTE, NOT_MEASURED, as_outcome, combine, family_outcomes,
+                        family_rounds_text, interval_text, judge, span_text, tested_count)
+from lsb.explain import bound, cells, read_explained
 from lsb.groups import VARIANTS, nd_of
-from lsb.paper import BIG_SCENES, NAME, OPTIMAL_D, OPTIMAL_N, SMALL_SCENES
-from lsb.tables import fmt_fraction, fmt_mb, fmt_nd, fmt_pct, fmt_s, names_list
+from lsb.tables import fmt, fmt_mb, fmt_nd, fmt_pct
 
-HOLDS, DOES_NOT_HOLD, FAITHFUL_ONLY, NOT_MEASURED = ("holds", "does not hold", "holds only for the paper-faithful tree",
-                                                     "not measured")
-NOT_DECIDED = "not decided"
-# An outcome of one tree: True (holds), False (does not), UNDECIDED, or None (not measured).
-UNDECIDED = "undecided"
-# Where the rounds a decision needs would pass any run's cap.
-MAX_ROUNDS = 1000
-# The paper's future work claims nothing numeric: its verdicts are facts we measured, or not.
-MEASURED = "measured"
-
-Verdict = namedtuple("Verdict", "key claim status ours paper why note")
+# key: "a".."j"; claim: the paper's claim in full; short: in at most 60 characters; status: lsb.decide's;
+# paper, ours: the figures side by side (ours with its 95 % interval); reason: one sentence of why;
+# header, rows: the table of the rows it rests on; note: how it was judged; sources: [lsb.groups.Source].
+Verdict = namedtuple("Verdict", "key claim short status paper ours reason header rows note sources")
 
 
-def combine(lean, faithful):
-    """A claim's status from its outcome for the lean and the paper-faithful tree (True, False,
-    UNDECIDED; None: not measured for that tree)."""
-    if lean is None and faithful is None:
-        return NOT_MEASURED
-    if faithful is False or (faithful is None and lean is False):
-        return DOES_NOT_HOLD
-    if lean is False and faithful is True:
-        return FAITHFUL_ONLY
-    if UNDECIDED in (lean, faithful) or lean is False:
-        return NOT_DECIDED
-    return HOLDS
-
-
-def judge(outcomes):
-    """False if a measured outcome is False, else UNDECIDED if one is, else True; None when none
-    is measured."""
-    measured = [o for o in outcomes if o is not None]
-    if not measured:
-        return None
-    if False in measured:
-        return False
-    return UNDECIDED if UNDECIDED in measured else True
-
-
-def outcome_of(r, threshold=1.0):
-    """Of a ratio T_a / T_b against a threshold: "faster" (b: its whole paired interval above the
-    threshold), "slower" (whole interval below), "within noise" (the interval holds it), "not
-    decided" (no paired interval: too few rounds, or rows not timed in the same rounds)."""
-    if r is None:
-        return None
-    if not r.decides:
-        return "not decided"
-    if r.low > threshold:
-        return "faster"
-    return "slower" if r.high < threshold else "within noise"
-
-
-def as_outcome(outcome):
-    """True for "faster", False for "slower", UNDECIDED otherwise (None stays None)."""
-    return None if outcome is None else {"faster": True, "slower": False}.get(outcome, UNDECIDED)
-
-
-def rounds_to_decide(r, threshold=1.0):
-    """"~N rounds" that would make the paired interval of r exclude the threshold at the noise
-    its rounds show (lsb.paired.PairedRatio.rounds_needed); why not where it cannot be said."""
-    if r is None or r.paired is None:
-        return "no rounds to pair"
-    width = abs(1 - threshold / r.value)
-    if len(r.paired.ratios) < 3:
-        return "%d rounds: a 95 %% interval needs 6" % r.rounds
-    needed = r.paired.rounds_needed(width, MAX_ROUNDS) if width > 0 else None
-    if needed is None:
-        return "more than %d rounds: the ratio is too close to %.2f" % (MAX_ROUNDS, threshold)
-    return "~%d rounds at this noise (%d run)" % (needed, r.rounds)
-
-
-def interval_text(r):
-    """"0.98 [0.95, 1.01]" (paired), "0.98 (4 rounds, no interval)" or "0.98 (no interval)"."""
-    if r.decides:
-        return "%.2f [%.2f, %.2f]" % (r.value, r.low, r.high)
-    if r.paired is not None:
-        return "%.2f (%d rounds, no interval)" % (r.value, r.rounds)
-    return "%.2f (no interval)" % r.value
-
-
-def ls_rows(an, variant):
-    """[(name, TimeRatio or None)] of every Table 1 and Table 2 row: T_ntree / T_LS."""
-    rows = [(e.scene, e.ours[variant].ratio["ntree"]) for e in an.t1]
-    rows += [("Table 2 %s" % fmt_nd((e.N, e.d)), e.ours[variant].ratio) for e in an.t2.rows]
-    return rows
-
-
-def row_values(items, threshold=None):
-    """"bunny 1.03 [1.01, 1.05], dragon 0.90 [...], Table 2 N=5,d=3 ..., N=6,d=3 ..." from [(name,
-    TimeRatio)]; with a threshold, each with the rounds that would decide it."""
-    out, said_table2 = [], False
-    for name, r in items:
-        if name.startswith("Table 2 "):
-            name = name if not said_table2 else name[len("Table 2 "):]
-            said_table2 = True
-        if r.paired is None:  # nothing to pair: the value alone (the verdict's note says why)
-            out.append("%s %.2f" % (name, r.value))
-            continue
-        out.append("%s %s%s" % (name, interval_text(r), "" if threshold is None else
-                                " (%s)" % rounds_to_decide(r, threshold)))
-    return ", ".join(out)
+def sources_of(groups):
+    """The Sources of some groups, once each, in order."""
+    out = []
+    for g in groups:
+        if g is not None and g.source not in out:
+            out.append(g.source)
+    return out
 
 
 def counter_ratio(a, b):
     """T_a / T_b as the counters predict it, at a unit cost per node visit, primitive test and
-    line-space lookup (the explain work will measure the costs); None without counters."""
+    line-space lookup; None without counters."""
     def work(run):
         if run is None:
             return None
@@ -126,365 +39,162 @@ def counter_ratio(a, b):
     return None if not wa or not wb else wa / wb
 
 
-def verdict_a(an):
-    parts, why, oks = [], [], {}
-    for v in VARIANTS:
-        rows = [(n, r) for n, r in ls_rows(an, v) if r is not None]
-        total = len(ls_rows(an, v))
-        if not rows:
-            oks[v] = None
+def skip_bounds(an):
+    """{(scene, N-tree params): the frame's bound of a free and perfect node skip} from the explain
+    rows the report reads (lsbench explain's skip_bound_ns); {} without them."""
+    out = {}
+    for (scene, structure, params, kind), c in cells(read_explained(an)).items():
+        if structure == "ntree" and kind == "frame":
+            out[(scene, params)] = bound(c, "skip_bound_ns")
+    return out
+
+
+def ls_items(an, variant):
+    """[(name, params, TimeRatio, N-tree run, line-space run, paper ratio)] of every Table 1 and
+    Table 2 row of a variant: T_ntree / T_LS."""
+    rows = []
+    for e in an.t1:
+        o = e.ours[variant]
+        rows.append((e.scene, e.paper.params["linespace"], o.ratio["ntree"], o.runs.get("ntree"),
+                     o.runs.get("linespace"), e.paper.ratio["ntree"]))
+    for e in an.t2.rows:
+        o = e.ours[variant]
+        rows.append(("bunny (Table 2)", fmt_nd((e.N, e.d)), o.ratio, o.ntree, o.linespace, e.paper.ratio))
+    return rows
+
+
+def ratio_rows(an, items, outcomes, variant, threshold):
+    """The table rows of a/b: place, parameters, tree, ours, paper, counters, bound, outcome."""
+    m = tested_count([(n, r) for n, _, r, _, _, _ in items])
+    bounds = skip_bounds(an) if variant == "lean" else {}
+    out = []
+    for name, params, r, nt, ls, paper in items:
+        if r is None:
             continue
-        by = defaultdict(list)
-        for n, r in rows:
-            by[outcome_of(r)].append((n, r))
-        oks[v] = judge([as_outcome(outcome_of(r)) for _, r in rows])
-        values = [r.value for _, r in rows]
-        parts.append("%s faster beyond its interval on %d, slower beyond it on %d, undecided on %d of %d%s rows "
-                     "(T_ntree/T_LS %.2f-%.2f)"
-                     % (v, len(by["faster"]), len(by["slower"]), len(by["within noise"]) + len(by["not decided"]),
-                        len(rows), "" if len(rows) == total else " measured (of %d)" % total, min(values), max(values)))
-        bits = []
-        if by["slower"]:
-            bits.append("slower on %d of %d (%s)" % (len(by["slower"]), len(rows), row_values(by["slower"])))
-        if by["within noise"]:
-            bits.append("interval holds 1.00 on %d of %d (%s)" % (len(by["within noise"]), len(rows),
-                                                                 row_values(by["within noise"], 1.0)))
-        if by["not decided"]:
-            bits.append("no paired interval on %d of %d (%s)" % (len(by["not decided"]), len(rows),
-                                                          row_values(by["not decided"], 1.0)))
-        if bits:
-            why.append("%s: %s" % (v, "; ".join(bits)))
+        b = bounds.get((name, params))
+        outcome = family_rounds_text(r, outcomes.get((name, params), "-"), threshold, m)
+        out.append([name, params, variant, interval_text(r), "%.2f" % paper, fmt(counter_ratio(nt, ls), 2),
+                    fmt(b, 2), outcome])
+    return out
+
+
+RATIO_HEADER = ["scene", "parameters", "tree", "T_ntree/T_LS [95 %]", "paper", "counters predict",
+                "perfect skip at most", "outcome"]
+
+
+def every_row_faster(an):
+    """(a): every Table 1 and Table 2 row's line space faster than its N-tree, each tree a family."""
+    oks, rows, counts, ratios, tested = {}, [], {}, [], []
+    for v in VARIANTS:
+        items = [it for it in ls_items(an, v) if it[2] is not None]
+        outcomes = family_outcomes([((n, p), r) for n, p, r, _, _, _ in items])
+        oks[v] = judge([as_outcome(o) for o in outcomes.values()])
+        counts[v] = (sum(o == "faster" for o in outcomes.values()), sum(o == "slower" for o in outcomes.values()),
+                     len(items))
+        tested.append(tested_count([(n, r) for n, _, r, _, _, _ in items]))
+        ratios += [r for _, _, r, _, _, _ in items]
+        rows += ratio_rows(an, items, outcomes, v, 1.0)
+    status = combine(oks["lean"], oks["faithful"])
     paper = [e.paper.ratio["ntree"] for e in an.t1] + [e.paper.ratio for e in an.t2.rows] or [math.nan]
-    return Verdict("a", "The line space is beneficial in all cases: every Table 1 and Table 2 row faster than its N-tree",
-                   combine(oks["lean"], oks["faithful"]), "; ".join(parts) or "no Table 1 or 2 row measured",
-                   "faster on all %d rows (T_ntree/T_LS %.2f-%.2f)" % (len(an.t1) + len(an.t2.rows), min(paper),
-                                                                      max(paper)),
-                   "; ".join(why), "refuted only by a row slower beyond its 95 % interval; holds only if every row "
-                   "is faster beyond it; no rounds to pair: rows from before round_mrays_per_s, or not timed in the "
-                   "same rounds")
+    faster, slower, total = (sum(c[i] for c in counts.values()) for i in range(3))
+    reason = {HOLDS: "every row's line space is faster than its N-tree beyond the family-wise interval",
+              DOES_NOT_HOLD: "%d of %d rows are slower than their N-tree beyond the family-wise interval, none "
+                             "faster by more than it" % (slower, total) if not faster else
+                             "%d of %d rows are slower beyond the family-wise interval" % (slower, total),
+              NOT_MEASURED: "no Table 1 or Table 2 row was measured"}.get(
+        status, "no row is slower beyond the family-wise interval, but %d of %d are not faster beyond it"
+        % (total - faster, total))
+    return Verdict("a", "The line space is beneficial in all cases: every Table 1 and Table 2 row faster than its "
+                   "N-tree", "Faster than its N-tree on every row of Tables 1 and 2", status,
+                   "%d of %d rows faster, %.2f-%.2f" % (len(paper), len(paper), min(paper), max(paper)),
+                   "%d faster, %d slower of %d: %s" % (faster, slower, total, span_text(ratios)) if total else "-",
+                   reason, RATIO_HEADER, rows, HOLM_NOTE % max(tested or [0]) + ", per tree",
+                   sources_of([e.group for e in an.t1] + [an.t2.group]))
 
 
-def verdict_b(an):
+def table1_gain(an):
+    """(b): T_ntree/T_LS at Table 1's parameters above the paper's smallest gain on every scene."""
     paper = {e.scene: e.paper.ratio["ntree"] for e in an.t1}
     lo, hi = round(min(paper.values(), default=1.17), 2), round(max(paper.values(), default=1.39), 2)
-    parts, why, oks = [], [], {}
+    oks, rows, ratios, tested = {}, [], [], []
     for v in VARIANTS:
-        rows = [(e.scene, e.ours[v].ratio["ntree"], e.ours[v].runs) for e in an.t1 if e.ours[v].ratio["ntree"]]
-        if not rows:
-            oks[v] = None
-            continue
-        outcomes = {n: outcome_of(r, lo) for n, r, _ in rows}
+        items = [it for it in ls_items(an, v)[:len(an.t1)] if it[2] is not None]
+        outcomes = family_outcomes([((n, p), r) for n, p, r, _, _, _ in items], lo)
         oks[v] = judge([as_outcome(o) for o in outcomes.values()])
-        cells = []
-        for n, r, runs in rows:
-            predicted = counter_ratio(runs.get("ntree"), runs.get("linespace"))
-            cells.append("%s %s%s" % (n, interval_text(r), "" if predicted is None else ", counters %.2f" % predicted))
-        parts.append("%s %s" % (v, "; ".join(cells)))
-        short = [(n, r) for n, r, _ in rows if outcomes[n] == "slower"]
-        open_ = [(n, r) for n, r, _ in rows if outcomes[n] in ("within noise", "not decided")]
-        if short:
-            why.append("%s below %.2f beyond its interval on %s" % (v, lo, row_values(short)))
-        if open_:
-            why.append("%s not decided against %.2f on %s" % (v, lo, row_values(open_, lo)))
+        tested.append(tested_count([(n, r) for n, _, r, _, _, _ in items]))
+        ratios += [r for _, _, r, _, _, _ in items]
+        rows += ratio_rows(an, items, outcomes, v, lo)
+    status = combine(oks["lean"], oks["faithful"])
+    below = sum(1 for r in rows if r[-1] == "slower")
+    reason = {HOLDS: "every scene's gain lies above %.2f beyond the family-wise interval" % lo,
+              DOES_NOT_HOLD: "%d of %d scene and tree rows lie below %.2f beyond the family-wise interval"
+                             % (below, len(rows), lo),
+              NOT_MEASURED: "no Table 1 row was measured"}.get(status, "no row lies below %.2f beyond the "
+                                                                       "family-wise interval" % lo)
     return Verdict("b", "The line space is %.2f-%.2fx faster than the N-tree at Table 1's parameters" % (lo, hi),
-                   combine(oks["lean"], oks["faithful"]), "; ".join(parts) or "no Table 1 row measured",
-                   ", ".join("%s %.2f" % kv for kv in paper.items()), "; ".join(why),
-                   "T_ntree/T_LS [95 %% interval]; holds where the interval lies above the paper's smallest, %.2f, on "
-                   "every scene, does not hold where one lies below it; \"counters\": the ratio node visits + "
-                   "primitive tests + lookups per ray predict at unit costs, a second opinion free of noise" % lo)
+                   "%.2f-%.2fx over the N-tree at Table 1's parameters" % (lo, hi), status,
+                   "%.2f-%.2f" % (lo, hi), span_text(ratios), reason, RATIO_HEADER[:-1] + ["outcome against %.2f" % lo],
+                   rows, HOLM_NOTE % max(tested or [0]) + ", per tree; \"counters predict\": node visits + primitive "
+                   "tests + lookups per ray at unit costs; \"perfect skip at most\": lsbench explain's bound of a free "
+                   "and perfect node skip for that N-tree (results/explain/, 256x256)",
+                   sources_of([e.group for e in an.t1]))
 
 
-def optimum_items(an, variant):
-    """[(where, structure, best run, search entry)] of the best-parameter search (lean only) and of
-    Table 2's rows."""
-    items = []
-    if variant == "lean":
-        for s in an.search:
-            for st in ("ntree", "linespace"):
-                if st in s.structures:
-                    items.append((s.scene, st, s.structures[st].best, s.structures[st]))
-    for st in ("ntree", "linespace"):
-        e = an.t2.best.get((variant, st))
-        if e:
-            items.append(("Table 2 bunny", st, e.best, e))
-    return items
-
-
-def verdict_c(an):
-    parts, why, oks, tried = [], [], {}, set()
-    for v in VARIANTS:
-        items = optimum_items(an, v)
-        if not items:
-            oks[v] = None
-            continue
-        bad = []
-        where = {}
-        for place, st, run, entry in items:
-            nd = nd_of(run)
-            where.setdefault(place, []).append("%s %s" % (NAME[st], fmt_nd(nd)))
-            tried |= {nd_of(r) for r, _ in entry.ranked}
-            if not (OPTIMAL_N[0] <= nd[0] <= OPTIMAL_N[1] and OPTIMAL_D[0] <= nd[1] <= OPTIMAL_D[1]):
-                bad.append("%s %s on %s" % (NAME[st], fmt_nd(nd), place))
-        oks[v] = not bad
-        parts.append("%s best %s" % (v, "; ".join("%s: %s" % (p, ", ".join(w)) for p, w in where.items())))
-        if bad:
-            why.append("%s: %s outside N %d-%d, d %d-%d" % (v, names_list(bad), OPTIMAL_N[0], OPTIMAL_N[1],
-                                                            OPTIMAL_D[0], OPTIMAL_D[1]))
-    note = ""
-    if tried:
-        ns, ds = sorted({n for n, _ in tried}), sorted({d for _, d in tried})
-        note = "we tried N %s and d %s" % (", ".join(map(str, ns)), ", ".join(map(str, ds)))
-    return Verdict("c", "The optimal N is 6-10 and the optimal d 3-4", combine(oks["lean"], oks["faithful"]),
-                   "; ".join(parts) or "no parameter search measured",
-                   "N between 6 and 10, d mostly 3 or 4 (Table 1: N 7-10, d 3-4)", "; ".join(why), note)
-
-
-# How the structure in a ratio's denominator compares, by outcome_of, in the verdicts' words.
-RELATION = {"slower": "slower than", "within noise": "within its interval of"}
-
-
-def verdict_d(an):
-    by_scene = {e.scene: e for e in an.t1}
-    oks, parts, why = {}, [], []
-    big_ok, big_parts, big_why = [], [], []
-    for scene in BIG_SCENES:
-        e = by_scene.get(scene)
-        if not e or not e.group:
-            big_ok.append(None)
-            continue
-        o = e.ours["lean"]
-        r = e.group.pair(o.runs["grid"], o.runs["octree"])  # T_grid / T_octree
-        if r is None:
-            big_ok.append(None)
-            continue
-        big_ok.append(as_outcome(outcome_of(r)))
-        big_parts.append("%s octree %s s, grid %s s" % (scene, fmt_s(o.time["octree"] and o.time["octree"].seconds),
-                                                        fmt_s(o.time["grid"] and o.time["grid"].seconds)))
-        if outcome_of(r) != "faster":
-            big_why.append("the octree is %s the grid on %s (T_grid/T_octree %s)" % (RELATION.get(
-                outcome_of(r), "not decided against"), scene, interval_text(r)))
-    for v in VARIANTS:
-        small_ok, small_parts = [], []
-        for scene in SMALL_SCENES:
-            e = by_scene.get(scene)
-            if not e or not e.group:
-                small_ok.append(None)
-                continue
-            o = e.ours[v]
-            rs = {x: e.group.pair(o.runs[x], o.runs["grid"]) for x in ("octree", "ntree")}  # T_x / T_grid
-            if any(r is None for r in rs.values()):
-                small_ok.append(None)
-                continue
-            fine = judge([as_outcome(outcome_of(r)) for r in rs.values()])
-            small_ok.append(fine)
-            small_parts.append("%s grid %s s, octree %s s, N-tree %s s" % (
-                scene, fmt_s(o.time["grid"].seconds), fmt_s(o.time["octree"].seconds),
-                fmt_s(o.time["ntree"].seconds)))
-            if fine is not True:
-                beaten = ["the %s (T_%s/T_grid %s)" % (NAME[x], x, interval_text(r)) for x, r in rs.items()
-                          if outcome_of(r) != "faster"]
-                why.append("%s on %s: the grid is %s %s" % (v, scene, "not faster than" if fine is False else
-                                                             "not decided against", names_list(beaten)))
-        if v == "lean":
-            parts.extend(small_parts + big_parts)
-        elif small_parts:
-            parts.append("faithful N-tree %s" % ", ".join(
-                "%s %s s" % (s, fmt_s(by_scene[s].ours[v].time["ntree"].seconds)) for s in SMALL_SCENES
-                if s in by_scene and by_scene[s].ours[v].time["ntree"] is not None))
-        # The big scenes do not depend on the tree: a tree not measured on the small ones is not measured.
-        oks[v] = None if judge(small_ok) is None and v != "lean" else judge(small_ok + big_ok)
-    why = why + big_why
-    pt = {s: by_scene[s].paper.time for s in SMALL_SCENES + BIG_SCENES if s in by_scene}
-    paper = "; ".join("%s grid %.3f s, octree %.3f s, N-tree %.3f s" % (s, t["grid"], t["octree"], t["ntree"])
-                      for s, t in pt.items())
-    contra = [s for s in BIG_SCENES if s in pt and pt[s]["octree"] >= pt[s]["grid"]]
-    note = ("the paper's own Table 1 has the grid ahead of the octree on %s" % names_list(
-        ["%s (%.3f against %.3f s)" % (s, pt[s]["grid"], pt[s]["octree"]) for s in contra])) if contra else ""
-    return Verdict("d", "The grid is best in small scenes (bunny, sponza: faster than the octree and the N-tree), the "
-                   "octree better than the grid in big ones (dragon, conference)", combine(oks["lean"], oks["faithful"]),
-                   "; ".join(parts) or "no Table 1 row measured", paper, "; ".join(why), note)
-
-
-def verdict_e(an):
+def memory_overhead(an):
+    """(e): the line space's memory over its N-tree's within the paper's range on every scene."""
     paper = {e.scene: e.paper.mem_ratio for e in an.t1}
     lo, hi = round(100 * (min(paper.values(), default=1.06) - 1)), round(100 * (max(paper.values(), default=1.34) - 1))
-    oks, parts, why = {}, [], []
+    oks, rows, values = {}, [], []
     for v in VARIANTS:
-        rows = [e for e in an.t1 if e.ours[v].mem_ratio is not None]
-        if not rows:
-            oks[v] = None
-            continue
-        out = [e for e in rows if not (lo <= round(100 * (e.ours[v].mem_ratio - 1)) <= hi)]
-        oks[v] = not out
-        parts.append("%s %s" % (v, ", ".join("%s %s" % (e.scene, fmt_pct(e.ours[v].mem_ratio)) for e in rows)))
-        if out:
-            worst = max(out, key=lambda e: abs(math.log(e.ours[v].mem_ratio / e.paper.mem_ratio)))
-            o, p = worst.ours[v].mem, worst.paper.mem
-            lean_small = v == "lean" and o["ntree"] < p["ntree"]
-            why.append("%s: %son %s our N-tree is %s MB against the paper's %s MB and its line spaces add %s MB against "
-                       "the paper's %s MB (%s of %d scenes outside)"
-                       % (v, "our lean tree stores only non-empty children: " if lean_small else "", worst.scene,
-                          fmt_mb(o["ntree"]), fmt_mb(p["ntree"]), fmt_mb(o["linespace"] - o["ntree"]),
-                          fmt_mb(p["linespace"] - p["ntree"]), len(out), len(rows)))
+        measured = [e for e in an.t1 if e.ours[v].mem_ratio is not None]
+        oks[v] = None if not measured else all(lo <= round(100 * (e.ours[v].mem_ratio - 1)) <= hi for e in measured)
+        for e in measured:
+            o, p = e.ours[v], e.paper
+            values.append(o.mem_ratio)
+            rows.append([e.scene, e.paper.params["linespace"], v, fmt_pct(o.mem_ratio), fmt_pct(p.mem_ratio),
+                         fmt_mb(o.mem["ntree"]), fmt_mb(p.mem["ntree"]), fmt_mb(o.mem["linespace"] - o.mem["ntree"]),
+                         fmt_mb(p.mem["linespace"] - p.mem["ntree"]),
+                         "inside" if lo <= round(100 * (o.mem_ratio - 1)) <= hi else "outside"])
+    status = combine(oks["lean"], oks["faithful"])
+    outside = sum(1 for r in rows if r[-1] == "outside")
+    reason = ("every scene's line space adds %d-%d %% to its N-tree, as the paper's" % (lo, hi) if status == HOLDS else
+              "%d of %d scene and tree rows lie outside +%d-%d %%: our trees are built otherwise (lean: only "
+              "non-empty children)" % (outside, len(rows), lo, hi) if rows else "no Table 1 row was measured")
+    ours = "%s-%s %%" % (fmt_pct(min(values))[:-2], fmt_pct(max(values))[1:-2]) if values else "-"
     return Verdict("e", "The line space costs +%d-%d %% memory over the N-tree (Table 1)" % (lo, hi),
-                   combine(oks["lean"], oks["faithful"]), "; ".join(parts) or "no Table 1 row measured",
-                   ", ".join("%s %s" % (s, fmt_pct(r)) for s, r in paper.items()), "; ".join(why), "")
+                   "The line space adds %d-%d %% memory to the N-tree" % (lo, hi), status, "+%d-%d %%" % (lo, hi), ours,
+                   reason, ["scene", "parameters", "tree", "line space over N-tree", "paper", "N-tree MB", "paper",
+                            "line spaces add MB", "paper", "in the paper's range"],
+                   rows, "memory is deterministic: no interval", sources_of([e.group for e in an.t1]))
 
 
-def verdict_f(an):
-    runs = [(g, s) for g in an.groups for s in g.runs.values()]
-    nds = [nd_of(s) for _, s in runs if s.structure in ("ntree", "linespace") and nd_of(s)]
-    sized = [(g, s) for g, s in runs if s.memory_bytes is not None]
-    big = [(g, s) for g, s in runs if s.structure in ("ntree", "linespace") and nd_of(s)
-           and (nd_of(s)[0] > 10 or nd_of(s)[1] > 5)]
-    if sized:
-        g, s = max(sized, key=lambda gs: gs[1].memory_bytes)
-        ours = "not measured by these plans: the largest N and d we ran are N %s and d %s; the largest structure we " \
-               "measured is %s on %s, %s MB" % (max(n for n, _ in nds) if nds else "-", max(d for _, d in nds) if nds else "-",
-                                                s.label, g.name, fmt_mb(s.memory_mb))
-    else:
-        ours = "not measured by these plans"
-    if big:
-        ours += "; beyond: " + ", ".join("%s on %s %s MB" % (s.label, g.name, fmt_mb(s.memory_mb)) for g, s in big)
+def memory_limit(an):
+    """(f): N > 10 or d > 5 too memory consuming; measured by a build-only sweep, which these
+    results do not hold: the largest trees they have are listed."""
+    runs = [(g, s) for g in an.groups for s in g.runs.values() if s.structure in ("ntree", "linespace") and nd_of(s)]
+    big = sorted(runs, key=lambda gs: -(gs[1].memory_bytes or 0))[:5]
+    rows = [[g.name, s.label, "%d, %d" % nd_of(s), fmt_mb(s.memory_mb)] for g, s in big]
     t2 = an.t2.rows
     largest = max(t2, key=lambda e: e.paper.ls_mb) if t2 else None
-    paper = "too memory consuming and therefore not usable" + (
-        " (Table 2's largest: %s, %.1f MB)" % (fmt_nd((largest.N, largest.d)), largest.paper.ls_mb)
-        if largest else "")
-    return Verdict("f", "N > 10 or d > 5 is too memory consuming", NOT_MEASURED, ours, paper, "", "")
-
-
-def verdict_g(an):
-    ok, parts, why = [], [], []
-    for e in an.eqres:
-        t, m = e.time, e.mem
-        nt = "N-tree N 8, d 3"
-        if t[nt] is None or t["grid 512³"] is None or t["octree d 9"] is None:
-            ok.append(None)
-            continue
-        g = e.group
-        rs = {k: g.pair(e.runs[k], e.runs[nt], [e.view]) for k in ("grid 512³", "octree d 9")}
-        slower = [k for k, r in rs.items() if outcome_of(r) != "faster"]
-        bigger = [k for k in rs if m[k] is not None and m[nt] is not None and m[nt] >= m[k]]
-        ok.append(False if bigger else judge([as_outcome(outcome_of(r)) for r in rs.values()]))
-        parts.append("%s N-tree %s s / %s MB, grid %s s / %s MB, octree %s s / %s MB" % (
-            e.scene, fmt_s(t[nt].seconds), fmt_mb(m[nt]), fmt_s(t["grid 512³"].seconds), fmt_mb(m["grid 512³"]),
-            fmt_s(t["octree d 9"].seconds), fmt_mb(m["octree d 9"])))
-        for k in slower:
-            why.append("%s: the %s is %s (T_%s/T_ntree %s)" % (
-                e.scene, k, {"slower": "faster", "within noise": "as fast within the interval"}.get(
-                    outcome_of(rs[k]), "not decided against it"), k.split()[0], interval_text(rs[k])))
-        for k in bigger:
-            why.append("%s: the %s is smaller (%s against %s MB)" % (e.scene, k, fmt_mb(m[k]), fmt_mb(m[nt])))
-    lean = judge(ok)
-    return Verdict("g", "At equal resolution (grid 512³, octree d 9, N-tree N 8 d 3) the N-tree is far better than the "
-                   "grid and the octree in memory and time", combine(lean, None),
-                   "; ".join(parts) or "no equal-resolution rows measured",
-                   "\"way better\" in size and traversal (no figures given)", "; ".join(why),
-                   "view %s, lean tree only" % an.eqres[0].view if an.eqres else "")
-
-
-def verdict_h(an):
-    oks, parts, why = {}, [], []
-    for v in VARIANTS:
-        places = defaultdict(dict)
-        for place, st, run, entry in optimum_items(an, v):
-            places[place][st] = (run, entry)
-        rows = []
-        for place, per in places.items():
-            if "ntree" not in per or "linespace" not in per:
-                continue
-            nt_best, ls_entry = nd_of(per["ntree"][0]), per["linespace"][1]
-            ls_best = nd_of(ls_entry.best)
-            if nt_best == ls_best:
-                rows.append((place, True, fmt_nd(nt_best)))
-                continue
-            g = an.t2.group if place.startswith("Table 2") else next(s.group for s in an.search if s.scene == place)
-            same = next((r for r, _ in ls_entry.ranked if nd_of(r) == nt_best), None)
-            views = None if place.startswith("Table 2") else [g.first_view()]
-            r = g.pair(same, ls_entry.best, views) if same else None
-            o = outcome_of(r)
-            noise = o == "within noise"
-            same_ok = True if noise else (UNDECIDED if o == "not decided" else False)
-            rows.append((place, same_ok, "N-tree %s, line space %s%s" % (
-                fmt_nd(nt_best), fmt_nd(ls_best), (" (%s)" % interval_text(r)) if r else "")))
-            if same_ok is UNDECIDED:
-                why.append("%s on %s: N-tree best %s, line space best %s, not decided (%s)"
-                           % (v, place, fmt_nd(nt_best), fmt_nd(ls_best), rounds_to_decide(r)))
-            elif not noise:
-                why.append("%s on %s: N-tree best %s, line space best %s" % (v, place, fmt_nd(nt_best), fmt_nd(ls_best)))
-        oks[v] = judge([ok for _, ok, _ in rows])
-        if rows:
-            parts.append("%s: the same on %d of %d (%s)" % (v, sum(1 for _, ok, _ in rows if ok is True), len(rows),
-                                                            "; ".join("%s %s" % (p, t) for p, _, t in rows)))
-    return Verdict("h", "The line space's optimal parameters are the N-tree's", combine(oks["lean"], oks["faithful"]),
-                   "; ".join(parts) or "no parameter search measured", "the same in all test scenes", "; ".join(why), "")
+    paper = "too memory consuming"
+    if largest:
+        rows.append(["bunny (paper, Table 2's largest)", "linespace", "%d, %d" % (largest.N, largest.d),
+                     "%.1f" % largest.paper.ls_mb])
+    ours = ("largest measured %s, %s MB" % (big[0][1].label, fmt_mb(big[0][1].memory_mb))) if big else "-"
+    return Verdict("f", "N > 10 or d > 5 is too memory consuming", "N > 10 or d > 5 is too memory consuming",
+                   NOT_MEASURED, paper, ours, "these results hold no build-only sweep over N and d up to the "
+                   "memory budget", ["scene", "structure", "N, d", "MB"], rows,
+                   "the largest N-trees and line spaces of these results", sources_of([g for g, _ in big]))
 
 
 def verdicts(an):
-    return [f(an) for f in (verdict_a, verdict_b, verdict_c, verdict_d, verdict_e, verdict_f, verdict_g, verdict_h)]
+    """The paper's claims a-h, in order."""
+    from lsb.verdicts_search import equal_resolution, grid_and_octree, optimal_parameters, same_optimum
+    return [every_row_faster(an), table1_gain(an), optimal_parameters(an), grid_and_octree(an), memory_overhead(an),
+            memory_limit(an), equal_resolution(an), same_optimum(an)]
 
 
-def span(values, form, unit=""):
-    """"1.20-3.40x" (or "1.20x" when the ends agree at that precision) over the numbers given; None for none."""
-    values = [v for v in values if v is not None]
-    if not values:
-        return None
-    lo, hi = form % min(values), form % max(values)
-    return (lo if lo == hi else "%s-%s" % (lo, hi)) + unit
-
-
-def verdict_i(an):
-    claim = "Approximate shadows (`linespace:...,approx=A`): any-hit rays answered from the line-space bits from depth A on"
-    paper = "future work, no figures"
-    es = an.approx
-    if not es:
-        return Verdict("i", claim, NOT_MEASURED, "no approximate line-space rows in these results", paper, "", "")
-    batches = names_list(sorted({e.batch for e in es}, key=batch_order))
-    parts = ["false occlusions %s of the %s rays traced" % (span([e.occlusions for e in es], "%.2f", " %"), batches),
-             "false visibilities %s (0 is the design: the bits are conservative)"
-             % span([e.visibilities for e in es], "%.2f", " %")]
-    for key, what in (("exact", "the exact line space"), ("embree", "Embree")):
-        speed_ups = [getattr(e, key).value if getattr(e, key) else None for e in es]
-        parts.append("speed-up over %s %s" % (what, span(speed_ups, "%.2f", "x") or "not measured"))
-    where = sorted({(e.group.name, e.A) for e in es})
-    seen = [e for e in es if e.visibilities]
-    note = ("false visibilities above 0 on %s" % names_list(["%s %s %s" % (e.group.name, e.run.label, e.batch)
-                                                              for e in seen])) if seen else ""
-    return Verdict("i", claim, MEASURED, "%s (%s)" % (", ".join(parts), ", ".join("%s A=%s" % w for w in where)),
-                   paper, "", note)
-
-
-def verdict_j(an):
-    claim = "A counting line space (`linespace:...,count=1`) updated in place after primitives move instead of rebuilt"
-    paper = "future work, no figures"
-    es = [e for e in an.updates if is_counting(e.run.label)]
-    if not es:
-        return Verdict("j", claim, NOT_MEASURED, "no counting line space in the update CSVs (`--update`)"
-                       if an.update_sources else "no update CSVs (`--update`)", paper, "", "")
-    after = span([e.after for e in es], "%d")
-    ours = ("update %s faster than a rebuild of the same structure and %s than Embree's rebuild (median over the "
-            "steps), %d mismatches, %d rebuild differences, throughput after %s steps %s the rebuilt one"
-            % (span([e.rebuild_ratio for e in es], "%.2f", "x") or "-",
-               span([e.embree_ratio for e in es], "%.2f", "x") or "-", sum(e.mismatches or 0 for e in es),
-               sum(e.differences or 0 for e in es), after or "-",
-               span([e.throughput for e in es], "%.2f", "x") or "not measured"))
-    where = sorted({(e.run.name, float(e.run.fraction)) for e in es})
-    refit = span([e.embree_ratio for e in an.updates if e.run.label == "embree:refit=1"], "%.2f", "x")
-    note = "Embree's refit is %s faster than Embree's rebuild" % refit if refit else ""
-    moving = ", ".join("%s moving %s" % (n, fmt_fraction(f)) for n, f in where)
-    return Verdict("j", claim, MEASURED, "%s (%s)" % (ours, moving), paper, "", note)
-
-
-def future_verdicts(an):
-    return [verdict_i(an), verdict_j(an)]
-
-
-def verdict_line(v):
-    line = "- (%s) %s: **%s**. Ours: %s. Paper: %s." % (v.key, v.claim, v.status, v.ours, v.paper)
-    if v.why:
-        line += " Why: %s." % v.why
-    if v.note:
-        line += " Note: %s." % v.note
-    return line
-
+def all_verdicts(an):
+    """Every claim a-j: the paper's and its future work's."""
+    from lsb.verdicts_future import future_verdicts
+    return verdicts(an) + future_verdicts(an)

@@ -20,7 +20,8 @@ def invocations():
     return [
         ("readme", ["scripts/report", "results/paper-table1-512", "results/paper-table1-params-512",
                     "results/paper-table2-512", "results/future",
-                    "--update"] + updates + ["--readme", "README.md", "--out", "out/readme"]),
+                    "--update"] + updates + ["--explain", "results/explain", "--readme", "README.md", "--verdicts",
+                                             "results/VERDICTS.md", "--out", "out/readme"]),
         ("perf-report", ["scripts/report", "results/perf-256", "--out", "out/perf-report"]),
         ("perf-table", ["scripts/perf-table", "results/perf-256", "--out", "out/perf-table/perf.md"]),
     ]
@@ -30,7 +31,11 @@ def produce(work):
     """Runs every invocation in `work` with this interpreter (scripts/report finds matplotlib
     itself). Returns {golden file name: produced text} and {figure path: sha256}; raises
     RuntimeError naming the command that failed."""
-    os.symlink(os.path.join(ROOT, "results"), os.path.join(work, "results"))
+    # results/ of links to the committed folders: VERDICTS.md and forest.png are written into the work folder
+    os.makedirs(os.path.join(work, "results"))
+    for name in os.listdir(os.path.join(ROOT, "results")):
+        if os.path.isdir(os.path.join(ROOT, "results", name)):
+            os.symlink(os.path.join(ROOT, "results", name), os.path.join(work, "results", name))
     with open(os.path.join(ROOT, "README.md"), "rb") as f:
         readme = f.read()
     with open(os.path.join(work, "README.md"), "wb") as f:
@@ -45,8 +50,12 @@ def produce(work):
         if done.returncode != 0:
             raise RuntimeError("%s exited %d: %s" % (" ".join(args), done.returncode, done.stderr.strip()))
     texts = {"report.md": read(work, "out/readme/report.md"), "perf-report.md": read(work, "out/perf-report/report.md"),
-             "perf.md": read(work, "out/perf-table/perf.md"), "readme-block.md": readme_block(read(work, "README.md"))}
-    return texts, figures(os.path.join(work, "out"))
+             "perf.md": read(work, "out/perf-table/perf.md"), "readme-block.md": readme_block(read(work, "README.md")),
+             "VERDICTS.md": read(work, "results/VERDICTS.md")}
+    shas = figures(os.path.join(work, "out"))
+    with open(os.path.join(work, "results", "forest.png"), "rb") as f:
+        shas["results/forest.png"] = hashlib.sha256(f.read()).hexdigest()
+    return texts, shas
 
 
 def read(work, path):

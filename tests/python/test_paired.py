@@ -1,5 +1,5 @@
 """Paired ratios (scripts/lsb/paired.py, HARNESS.md "Paired ratios") and the three-way verdicts
-built on them (scripts/lsb/verdicts.py): the order-statistic ranks, made-up timing streams of
+built on them (scripts/lsb/decide.py, scripts/lsb/verdicts.py): the order-statistic ranks, made-up timing streams of
 known ratio with drift, outliers and a neighbour's burst, whose intervals must hold the truth
 about 95 % of the time, and verdicts that never call "does not hold" when the truth meets the
 claim."""
@@ -11,7 +11,7 @@ import unittest
 
 ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
 sys.path.insert(0, os.path.join(ROOT, "scripts"))
-from lsb import verdicts  # noqa: E402
+from lsb import decide, verdicts  # noqa: E402
 from lsb.paired import median_interval_ranks, paired_ratio, parse_rounds  # noqa: E402
 from lsb.results import FrameTime, StructureRun, time_ratio  # noqa: E402
 
@@ -88,35 +88,35 @@ class ThreeWayVerdicts(unittest.TestCase):
         # it, a 95 % interval lies wholly below it at most 2.5 % of the time (one side).
         rng = random.Random(7)
         for truth, most in ((1.17, 0.035), (1.22, 0.0), (1.39, 0.0)):
-            refuted = sum(verdicts.outcome_of(time_ratio(*(frame(s) for s in stream(rng, truth, 9))), 1.17) == "slower"
+            refuted = sum(decide.outcome_of(time_ratio(*(frame(s) for s in stream(rng, truth, 9))), 1.17) == "slower"
                           for _ in range(2000))
             self.assertLessEqual(refuted / 2000, most, "refuted at a true %.2f" % truth)
 
     def test_a_true_loss_is_refuted_and_a_tie_is_not_decided(self):
         rng = random.Random(11)
-        loss = [verdicts.outcome_of(time_ratio(*(frame(s) for s in stream(rng, 0.8, 15, False))), 1.17)
+        loss = [decide.outcome_of(time_ratio(*(frame(s) for s in stream(rng, 0.8, 15, False))), 1.17)
                 for _ in range(200)]
         self.assertGreater(loss.count("slower") / len(loss), 0.95, "0.8 against 1.17 at 4 % noise decides")
         tie = time_ratio(*(frame(s) for s in stream(rng, 1.0, 9, False)))
-        self.assertEqual(verdicts.outcome_of(tie), "within noise")
-        self.assertIn("rounds", verdicts.rounds_to_decide(tie))
+        self.assertEqual(decide.outcome_of(tie), "within noise")
+        self.assertIn("rounds", decide.rounds_to_decide(tie))
         few = time_ratio(frame([1.0] * 3), frame([1.1] * 3))
-        self.assertEqual(verdicts.outcome_of(few), "not decided")
-        self.assertIn("~6 rounds", verdicts.rounds_to_decide(few))
+        self.assertEqual(decide.outcome_of(few), "not decided")
+        self.assertIn("~6 rounds", decide.rounds_to_decide(few))
         two = time_ratio(frame([1.0] * 2), frame([1.1] * 2))
-        self.assertIn("needs 6", verdicts.rounds_to_decide(two))
+        self.assertIn("needs 6", decide.rounds_to_decide(two))
 
     def test_combine_is_three_way(self):
-        U = verdicts.UNDECIDED
-        self.assertEqual(verdicts.combine(True, True), verdicts.HOLDS)
-        self.assertEqual(verdicts.combine(True, U), verdicts.NOT_DECIDED)
-        self.assertEqual(verdicts.combine(U, None), verdicts.NOT_DECIDED)
-        self.assertEqual(verdicts.combine(False, U), verdicts.NOT_DECIDED)
-        self.assertEqual(verdicts.combine(U, False), verdicts.DOES_NOT_HOLD)
-        self.assertEqual(verdicts.combine(False, True), verdicts.FAITHFUL_ONLY)
-        self.assertEqual(verdicts.combine(None, None), verdicts.NOT_MEASURED)
-        self.assertEqual(verdicts.judge([True, U, None]), U)
-        self.assertIs(verdicts.judge([True, U, False]), False)
+        U = decide.UNDECIDED
+        self.assertEqual(decide.combine(True, True), decide.HOLDS)
+        self.assertEqual(decide.combine(True, U), decide.NOT_DECIDED)
+        self.assertEqual(decide.combine(U, None), decide.NOT_DECIDED)
+        self.assertEqual(decide.combine(False, U), decide.NOT_DECIDED)
+        self.assertEqual(decide.combine(U, False), decide.DOES_NOT_HOLD)
+        self.assertEqual(decide.combine(False, True), decide.FAITHFUL_ONLY)
+        self.assertEqual(decide.combine(None, None), decide.NOT_MEASURED)
+        self.assertEqual(decide.judge([True, U, None]), U)
+        self.assertIs(decide.judge([True, U, False]), False)
 
 
 class CounterOpinion(unittest.TestCase):

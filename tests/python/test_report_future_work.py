@@ -12,7 +12,7 @@ import unittest
 from test_report_paper import REPORT, ROOT, SCRIPTS, have_matplotlib, lsbresults
 
 from fixtures import COLUMNS, write_csv
-from lsb import analysis, groups, paper_sections, readme, verdicts
+from lsb import analysis, answer, groups, paper_sections, readme, verdicts_future
 
 SPREAD = 0.02  # min and max rates 2 % below and above the median
 
@@ -116,7 +116,7 @@ class FutureWork(unittest.TestCase):
         return next(e for e in an.updates if e.run.label == label and e.run.fraction == fraction)
 
     def verdict_line(self, an, key):
-        return verdicts.verdict_line(next(v for v in verdicts.future_verdicts(an) if v.key == key))
+        return answer.verdict_line(next(v for v in verdicts_future.future_verdicts(an) if v.key == key))
 
     # ---- approximate shadows ----
 
@@ -158,12 +158,10 @@ class FutureWork(unittest.TestCase):
     def test_the_approx_verdict(self):
         line = self.verdict_line(self.analysis(), "i")
         self.assertIn("**measured**", line)
-        self.assertIn("false occlusions 1.00-12.00 % of the shadow and ao rays traced", line)
-        self.assertIn("false visibilities 0.00-0.20 % (0 is the design", line)
-        self.assertIn("speed-up over the exact line space 2.00-2.50x", line)
-        self.assertIn("speed-up over Embree 0.50-1.25x", line)
-        self.assertIn("(bunny A=1, bunny A=2, dragon A=2)", line)
-        self.assertIn("Note: false visibilities above 0 on dragon linespace:N=9,d=3,approx=2 shadow.", line)
+        self.assertIn("Ours: false occlusions 1-12 %, 2.00-2.50x over exact.", line)
+        self.assertIn("bunny linespace:N=9,d=3,approx=2 shadow 5.00 % 0.00 % 2.50 1.25", line)
+        self.assertIn("bunny linespace:N=8,d=3,approx=1 ao 8.00 % 0.00 % — 0.75", line)
+        self.assertIn("Why: false visibilities on dragon linespace:N=9,d=3,approx=2 shadow.", line)
 
     # ---- the counting line space updated in place ----
 
@@ -193,11 +191,10 @@ class FutureWork(unittest.TestCase):
     def test_the_update_verdict(self):
         line = self.verdict_line(self.analysis(), "j")
         self.assertIn("**measured**", line)
-        self.assertIn("update 2.00-11.71x faster than a rebuild of the same structure and 0.70-4.00x than Embree's "
-                      "rebuild", line)
-        self.assertIn("1 mismatches, 2 rebuild differences, throughput after 2-4 steps 0.50-1.06x the rebuilt one", line)
-        self.assertIn("(bunny moving 1 %, bunny moving 10 %)", line)  # the counting line space only
-        self.assertIn("Note: Embree's refit is 14.00x faster than Embree's rebuild.", line)
+        self.assertIn("Ours: 2.0-11.7x faster than a rebuild, 1 mismatches.", line)
+        self.assertIn("bunny linespace:N=6,d=3,count=1 1 % 4 1.75 20.5 11.71 1 2 1.06", line)
+        self.assertNotIn("embree:refit=1 1 %", line)  # the counting line space only
+        self.assertIn("Embree's refit is 14.00x faster than Embree's rebuild.", line)
 
     # ---- without data ----
 
@@ -205,23 +202,22 @@ class FutureWork(unittest.TestCase):
         exact_only = [r for r in APPROX_ROWS if "approx" not in r[1]]
         an = self.analysis(exact_only, updates=False)
         self.assertEqual(an.approx, [])
-        self.assertIn("**not measured**. Ours: no approximate line-space rows in these results", self.verdict_line(an, "i"))
-        self.assertIn("**not measured**. Ours: no update CSVs (`--update`)", self.verdict_line(an, "j"))
-        block = readme.reproduction_block(an)
-        self.assertIn(readme.FUTURE_WORK, block)
-        self.assertNotIn("Updates in place from", block)
+        self.assertIn("**not measured**. Ours: -. Paper: future work, no figures. Why: these results have no approximate "
+                      "line-space rows", self.verdict_line(an, "i"))
+        self.assertIn("**not measured**. Ours: -. Paper: future work, no figures. Why: these results have no update CSVs "
+                      "(`--update`)", self.verdict_line(an, "j"))
+        table = answer.answer_table(an)
+        self.assertIn("- (i): decided in `results/future/` (`scripts/future-work DIR`).", table)
         self.assertIn("(not in these results", "\n".join(paper_sections.approx_markdown(an)))
 
-    def test_the_block_has_the_future_work_after_the_claims(self):
-        block = readme.reproduction_block(self.analysis(), self.dir)
-        keys = [line[3] for line in block.splitlines() if line.startswith("- (")]
-        self.assertEqual(keys, list("abcdefghij"))
-        claims, future = block.split(readme.FUTURE_WORK)
-        self.assertNotIn("- (i)", claims)
-        self.assertIn("- (i) Approximate shadows", future)
-        self.assertIn("- (j) A counting line space", future)
-        self.assertIn("From `approx/` (commit apxsha)", block)
-        self.assertIn("Updates in place from `update.csv` (commit updsha).", block)
+    def test_the_sections_have_the_future_work_after_the_claims(self):
+        md = "\n".join(answer.claim_sections(self.analysis(), self.dir))
+        claims, future = md.split("### The paper's future work")
+        self.assertNotIn("(i) Approximate", claims)
+        self.assertIn('<a id="claim-i"></a>(i) Approximate shadows', future)
+        self.assertIn('<a id="claim-j"></a>(j) A counting line space', future)
+        self.assertIn("- `approx/` (commit apxsha)", future)
+        self.assertIn("- `update.csv` (commit updsha)", future)
 
     def test_update_columns_are_the_harness_contract(self):
         with open(os.path.join(ROOT, "HARNESS.md")) as f:
@@ -244,7 +240,9 @@ class FutureWork(unittest.TestCase):
         path = self.path("README.md")
         with open(path, "w", newline="") as f:
             f.write(original)
-        p = self.run_report("approx", "--out", self.path("out"), "--readme", path, "--update", "update.csv")
+        args = ("approx", "--out", self.path("out"), "--readme", path, "--update", "update.csv", "--verdicts",
+                self.path("VERDICTS.md"))
+        p = self.run_report(*args)
         self.assertEqual(p.returncode, 0, p.stdout + p.stderr)
         with open(path, newline="") as f:
             text = f.read()
@@ -252,16 +250,15 @@ class FutureWork(unittest.TestCase):
         block, after = rest.split(readme.END)
         self.assertEqual(before, original.split(readme.BEGIN)[0])
         self.assertEqual(after, original.split(readme.END)[1])
-        self.assertIn(readme.FUTURE_WORK, block)
-        self.assertIn("Updates in place from `update.csv` (commit updsha).", block)
-        self.assertIn("- (j) A counting line space", block)
+        self.assertIn("| [(j)](VERDICTS.md#claim-j) | A counting line space updated in place, not rebuilt |", block)
+        self.assertIn("| **measured** |", block)
         with open(self.path("out", "report.md")) as f:
             md = f.read()
         self.assertIn("## The paper's future work", md)
         self.assertIn("![approximate shadows: error against speed-up](approx_error_speed.png)", md)
         self.assertTrue(os.path.getsize(self.path("out", "approx_error_speed.png")) > 0)
         # again: the block is replaced, not added to
-        p = self.run_report("approx", "--out", self.path("out"), "--readme", path, "--update", "update.csv")
+        p = self.run_report(*args)
         self.assertEqual(p.returncode, 0, p.stdout + p.stderr)
         with open(path, newline="") as f:
             self.assertEqual(f.read(), text)

@@ -13,7 +13,7 @@ ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__)
 SCRIPTS = os.path.join(ROOT, "scripts")
 REPORT = os.path.join(SCRIPTS, "report")
 sys.path.insert(0, SCRIPTS)
-from lsb import analysis, groups, paper_sections, readme, tables, verdicts  # noqa: E402
+from lsb import analysis, answer, decide, groups, paper_sections, readme, tables, verdicts  # noqa: E402
 from lsb import results as lsbresults  # noqa: E402
 from fixtures import COLUMNS, OLD_COLUMNS, write_csv  # noqa: E402
 
@@ -326,79 +326,86 @@ class Tables(Synthetic):
 class Verdicts(Synthetic):
     def assertVerdict(self, an, key, status, *phrases):
         v = self.verdict(an, key)
-        line = verdicts.verdict_line(v)
+        line = answer.verdict_line(v)
         self.assertEqual(v.status, status, line)
         self.assertIn("**%s**" % status, line)
         for p in phrases:
             self.assertIn(p, line)
+        self.assertLessEqual(len(v.short), 60, v.short)  # the answer table's claim
         return line
 
     def test_combine(self):
-        c = verdicts.combine
-        self.assertEqual(c(True, True), verdicts.HOLDS)
-        self.assertEqual(c(True, None), verdicts.HOLDS)
-        self.assertEqual(c(None, True), verdicts.HOLDS)
+        c = decide.combine
+        self.assertEqual(c(True, True), decide.HOLDS)
+        self.assertEqual(c(True, None), decide.HOLDS)
+        self.assertEqual(c(None, True), decide.HOLDS)
         self.assertEqual(c(False, True), "holds only for the paper-faithful tree")
         self.assertEqual(c(True, False), "does not hold")
         self.assertEqual(c(False, None), "does not hold")
         self.assertEqual(c(None, None), "not measured")
 
     def test_a_beneficial_in_all_cases(self):
-        self.assertVerdict(self.analysis(), "a", "holds", "lean faster beyond its interval on 5, slower beyond it on 0, "
-                           "undecided on 0 of 5 measured (of 16) rows", "Paper: faster on all 16 rows (T_ntree/T_LS 1.03-1.48)")
-        line = self.assertVerdict(self.analysis(holds=False), "a", "holds only for the paper-faithful tree",
-                                  "faithful faster beyond its interval on 5")
-        self.assertIn("lean: slower on 1 of 5 (dragon 0.90 [", line)
+        self.assertVerdict(self.analysis(), "a", "holds", "10 faster, 0 slower of 10", "bunny N=9,d=3 lean 1.33 [1.31, "
+                           "1.36] 1.22", "Paper: 16 of 16 rows faster, 1.03-1.48", "Holm-Bonferroni")
+        # 6 rounds all below 1 cannot refute at a family-wise 5 % over 5 rows: 1/64 > 0.05/5
+        line = self.assertVerdict(self.analysis(holds=False), "a", "not decided", "9 faster, 0 slower of 10")
+        self.assertIn("dragon N=7,d=4 lean 0.90 [0.88, 0.92] 1.17 - - within noise (slower alone; at the family's "
+                      "level needs 7 rounds all below)", line)
         # Rounds 5 % apart: the bunny's 1.03 is inside its interval, with the rounds that would decide it
-        line = self.assertVerdict(self.analysis(holds=False, spread=0.05), "a", "holds only for the paper-faithful tree")
-        self.assertRegex(line, r"interval holds 1\.00 on 1 of 5 \(bunny 1\.03 \[0\.\d\d, 1\.\d\d\] \(~\d+ rounds")
+        line = self.assertVerdict(self.analysis(holds=False, spread=0.05), "a", "not decided")
+        self.assertRegex(line, r"bunny N=9,d=3 lean 1\.03 \[0\.\d\d, 1\.\d\d\] 1\.22 - - within noise \(~\d+ rounds")
         # Without rounds to pair, nothing on time is decided, and the verdict says why
-        line = self.assertVerdict(self.analysis(columns=UNPAIRED), "a", "not decided", "undecided on 5 of 5")
-        self.assertIn("no paired interval on 5 of 5 (bunny 1.33, dragon 1.25", line)
+        line = self.assertVerdict(self.analysis(columns=UNPAIRED), "a", "not decided", "0 faster, 0 slower of 10")
+        self.assertIn("bunny N=9,d=3 lean 1.33 (no interval) 1.22 - - not decided (no rounds to pair)", line)
 
     def test_b_speed_up_over_the_ntree(self):
         self.assertVerdict(self.analysis(), "b", "holds", "The line space is 1.17-1.39x faster",
-                           "lean bunny 1.33 [1.31, 1.36]; dragon 1.25 [1.23, 1.28]", "Paper: bunny 1.22, dragon 1.17")
-        line = self.assertVerdict(self.analysis(holds=False), "b", "does not hold")
-        self.assertIn("lean below 1.17 beyond its interval on bunny 1.03 [", line)
-        self.assertIn("faithful below 1.17 beyond its interval on dragon 1.10 [", line)
-        self.assertVerdict(self.analysis(columns=UNPAIRED), "b", "not decided", "bunny 1.33 (no interval)")
+                           "bunny N=9,d=3 lean 1.33 [1.31, 1.36] 1.22 - - faster", "Ours: 1.22-1.33 [1.20, 1.36]")
+        line = self.assertVerdict(self.analysis(holds=False), "b", "does not hold", "3 of 4 scene and tree rows lie "
+                                  "below 1.17")
+        self.assertIn("bunny N=9,d=3 lean 1.03 [1.01, 1.05] 1.22 - - slower", line)
+        self.assertIn("dragon N=7,d=4 faithful 1.10 [1.08, 1.12] 1.17 - - slower", line)
+        self.assertVerdict(self.analysis(columns=UNPAIRED), "b", "not decided", "bunny N=9,d=3 lean 1.33 (no interval)")
 
     def test_c_optimal_n_and_d(self):
-        line = self.assertVerdict(self.analysis(), "c", "holds", "bunny: N-tree N=9,d=3, line space N=9,d=3")
+        line = self.assertVerdict(self.analysis(), "c", "holds", "bunny N-tree lean N=9,d=3 2 inside", "best N 9, d 3")
         self.assertIn("we tried N 5, 8, 9 and d 3, 4", line)
-        line = self.assertVerdict(self.analysis(holds=False), "c", "does not hold")
-        self.assertIn("N-tree N=5,d=4 on Table 2 bunny", line)
+        line = self.assertVerdict(self.analysis(holds=False), "c", "does not hold", "best N 5-9, d 3-4")
+        self.assertIn("bunny (Table 2) N-tree lean N=5,d=4 3 outside", line)
         self.assertIn("outside N 6-10, d 3-4", line)
 
     def test_d_grid_and_octree(self):
-        line = self.assertVerdict(self.analysis(), "d", "holds", "dragon octree 0.00169 s, grid 0.00211 s")
-        self.assertIn("the paper's own Table 1 has the grid ahead of the octree on dragon (0.327 against 0.332 s)", line)
+        line = self.assertVerdict(self.analysis(), "d", "holds", "dragon big lean octree over the grid 1.25 [1.23, 1.28] "
+                                  "faster", "5 of 5 on the claim's side")
+        self.assertIn("the paper's own Table 1 has the grid ahead of the octree on dragon", line)
         line = self.assertVerdict(self.analysis(holds=False), "d", "does not hold")
-        self.assertIn("lean on bunny: the grid is not faster than the octree (T_octree/T_grid 0.91 [0.89, 0.93])", line)
+        self.assertIn("bunny small lean grid over the octree 0.91 [0.89, 0.93] slower", line)
+        self.assertIn("slower on bunny (grid over the octree, lean tree)", line)
 
     def test_e_memory_over_the_ntree(self):
-        self.assertVerdict(self.analysis(), "e", "holds", "+6-34 % memory", "lean bunny +25 %, dragon +12 %",
-                           "faithful bunny +29 %")
-        line = self.assertVerdict(self.analysis(holds=False), "e", "does not hold", "lean bunny +840 %")
-        self.assertIn("our lean tree stores only non-empty children: on bunny our N-tree is 2.0 MB against the "
-                      "paper's 82.5 MB and its line spaces add 16.8 MB against the paper's 24.2 MB", line)
+        self.assertVerdict(self.analysis(), "e", "holds", "+6-34 % memory", "bunny N=9,d=3 lean +25 % +29 %",
+                           "bunny N=9,d=3 faithful +29 %", "Ours: +12-29 %")
+        line = self.assertVerdict(self.analysis(holds=False), "e", "does not hold", "bunny N=9,d=3 lean +840 %")
+        self.assertIn("2 of 4 scene and tree rows lie outside +6-34 %", line)
+        self.assertIn("+840 % +29 % 2.0 82.5 16.8 24.2 outside", line)
 
     def test_f_is_not_measured(self):
-        self.assertVerdict(self.analysis(), "f", "not measured", "not measured by these plans",
-                           "the largest N and d we ran are N 9 and d 4",
-                           "linespace:N=7,d=4,leaf=10,dense=1 on dragon, 925.0 MB")
+        self.assertVerdict(self.analysis(), "f", "not measured", "no build-only sweep",
+                           "largest measured linespace:N=7,d=4,leaf=10,dense=1, 925.0 MB",
+                           "bunny (paper, Table 2's largest) linespace 10, 3 172.8")
 
     def test_g_equal_resolution(self):
-        self.assertVerdict(self.analysis(), "g", "holds", "bunny N-tree 0.00132 s / 10.0 MB, grid 0.00225 s / 600.0 MB")
+        self.assertVerdict(self.analysis(), "g", "holds", "bunny grid 512³ 0.00225 0.00132 1.70 [1.67, 1.73] faster "
+                           "600.0 10.0 yes")
         line = self.assertVerdict(self.analysis(holds=False), "g", "does not hold")
-        self.assertIn("bunny: the grid 512³ is faster (T_grid/T_ntree 0.85 [0.83, 0.87])", line)
+        self.assertIn("bunny grid 512³ 0.00113 0.00132 0.85 [0.83, 0.87] slower", line)
+        self.assertIn("the N-tree is slower than the grid 512³ on bunny", line)
 
     def test_h_same_optimum(self):
-        self.assertVerdict(self.analysis(), "h", "holds", "lean: the same on 2 of 2")
+        self.assertVerdict(self.analysis(), "h", "holds", "the same on 3 of 3")
         line = self.assertVerdict(self.analysis(holds=False), "h", "does not hold")
-        self.assertIn("lean on bunny: N-tree best N=9,d=3, line space best N=8,d=3", line)
-        self.assertIn("faithful on Table 2 bunny: N-tree best N=5,d=4, line space best N=8,d=3", line)
+        self.assertIn("bunny lean N=9,d=3 N=8,d=3 1.40 [1.36, 1.46] different", line)
+        self.assertIn("bunny (Table 2) faithful N=5,d=4 N=8,d=3 1.25 [1.23, 1.28] different", line)
 
     def test_without_table2_rows_the_table2_parts_are_not_measured(self):
         an = self.analysis(table2=False)
@@ -406,8 +413,18 @@ class Verdicts(Synthetic):
         rows = {(e.N, e.d): e for e in an.t2.rows}
         self.assertIsNotNone(rows[(9, 3)].ours["lean"].ratio)
         self.assertIsNone(rows[(5, 4)].ours["lean"].ratio)
-        self.assertVerdict(an, "a", "holds", "lean faster beyond its interval on 4, slower beyond it on 0, undecided on 0 "
-                           "of 4 measured (of 16) rows", "faithful faster beyond its interval on 3")
+        self.assertVerdict(an, "a", "holds", "7 faster, 0 slower of 7")
+
+    def test_the_answer_table_has_a_row_per_claim_linked_to_its_section(self):
+        an = self.analysis()
+        md = answer.answer_table(an, "VERDICTS.md")
+        rows = [line for line in md.splitlines() if line.startswith("| [(")]
+        self.assertEqual([line[4] for line in rows], list("abcdefghij"))
+        self.assertIn("| [(a)](VERDICTS.md#claim-a) | Faster than its N-tree on every row of Tables 1 and 2 |", md)
+        self.assertIn("- (f): no committed run decides it yet", md)  # named where it is decided, not bare
+        sections = "\n".join(answer.claim_sections(an, self.dir))
+        for key in "abcdefghij":
+            self.assertIn('<a id="claim-%s"></a>(%s)' % (key, key), sections)
 
 
 class Readme(Synthetic):
@@ -444,7 +461,9 @@ class Readme(Synthetic):
         path = self.path("README.md")
         with open(path, "w", newline="") as f:
             f.write(self.README)
-        p = self.run_report("results/t1", "results/t2", "--out", self.path("out"), "--readme", path)
+        args = ("results/t1", "results/t2", "--out", self.path("out"), "--readme", path, "--verdicts",
+                self.path("results", "VERDICTS.md"))
+        p = self.run_report(*args)
         self.assertEqual(p.returncode, 0, p.stdout + p.stderr)
         with open(path, newline="") as f:
             text = f.read()
@@ -452,20 +471,28 @@ class Readme(Synthetic):
         block, after = rest.split(readme.END)
         self.assertEqual(before, self.README.split(readme.BEGIN)[0])
         self.assertEqual(after, self.README.split(readme.END)[1])
-        self.assertIn("From `results/t1/` (commit t1sha) and `results/t2/` (commit t2sha)", block)
-        lines = [line for line in block.splitlines() if line.startswith("- (")]
-        self.assertEqual([line[3] for line in lines], list("abcdefghij"))  # (i), (j): the paper's future work
-        self.assertIn("- (a) The line space is beneficial in all cases", block)
-        self.assertIn("**holds only for the paper-faithful tree**", block)
+        self.assertIn("From `results/t1/` (commit t1sha),\n`results/t2/` (commit t2sha);", block)
+        lines = [line for line in block.splitlines() if line.startswith("| [(")]
+        self.assertEqual([line[4] for line in lines], list("abcdefghij"))  # (i), (j): the paper's future work
+        self.assertIn("| [(a)](results/VERDICTS.md#claim-a) |", block)
+        self.assertIn("![T_ntree/T_LS per scene and batch kind, with the paper's values](results/forest.png)", block)
+        with open(self.path("results", "VERDICTS.md")) as f:
+            verdicts_md = f.read()
+        self.assertIn('### <a id="claim-a"></a>(a) The line space is beneficial in all cases', verdicts_md)
+        self.assertIn("- `t1/` (commit t1sha)", verdicts_md)  # the evidence, relative to VERDICTS.md
         with open(self.path("out", "report.md")) as f:
             md = f.read()
-        self.assertIn("## Reproduction of the paper's claims", md)
+        head = md.splitlines()[:30]  # the report opens with the answer and the forest plot
+        self.assertEqual(sum(1 for line in head if line.startswith("| [(")), 10)
+        self.assertIn("![T_ntree/T_LS per scene and batch kind](forest.png)", head)
+        self.assertIn("## The paper's claims, one by one", md)
         self.assertRegex(md, r"1\.03 \[0\.\d\d, 1\.\d\d\] \(within noise\)")
-        for png in ("paper_table1.png", "paper_table2.png", "frame_time.png", "table2_gain.png"):
+        for png in ("paper_table1.png", "paper_table2.png", "frame_time.png", "table2_gain.png", "forest.png"):
             self.assertTrue(os.path.getsize(self.path("out", png)) > 0, png)
+        self.assertTrue(os.path.getsize(self.path("results", "forest.png")) > 0)
 
         # again: the block is replaced, not added to
-        p = self.run_report("results/t1", "results/t2", "--out", self.path("out"), "--readme", path)
+        p = self.run_report(*args)
         self.assertEqual(p.returncode, 0, p.stdout + p.stderr)
         with open(path, newline="") as f:
             self.assertEqual(f.read(), text)
@@ -476,9 +503,13 @@ class Readme(Synthetic):
         path = self.path("README.md")
         with open(path, "w") as f:
             f.write("# no markers\n")
-        p = self.run_report("results/t1", "--out", self.path("out"), "--readme", path)
+        p = self.run_report("results/t1", "--out", self.path("out"), "--readme", path, "--verdicts",
+                            self.path("VERDICTS.md"))
         self.assertEqual(p.returncode, 2, p.stdout + p.stderr)
         self.assertIn("lacks the markers", p.stderr)
+        p = self.run_report("results/t1", "--out", self.path("out"), "--readme", path)
+        self.assertEqual(p.returncode, 2, p.stdout + p.stderr)
+        self.assertIn("--readme needs --verdicts", p.stderr)
         with open(path) as f:
             self.assertEqual(f.read(), "# no markers\n")
         self.assertFalse(os.path.exists(self.path("out", "report.md")))
@@ -498,7 +529,9 @@ class OldResults(unittest.TestCase):
             self.assertIn("## The paper's Table 1 and ours", md)
             self.assertIn("no noise marking", md)
             self.assertNotIn("(within noise)", md)
-            self.assertIn("- (c) The optimal N is 6-10 and the optimal d 3-4: **not measured**", md)
+            self.assertIn("| [(c)](#claim-c) | The optimal N is 6-10 and d 3-4 | N 6-10, d 3-4 | - | not measured here |",
+                          md)
+            self.assertIn("- (c): decided in `results/paper-table1-512/` (`scripts/reproduce`)", md)
         finally:
             shutil.rmtree(out)
 
