@@ -1,4 +1,4 @@
-// The registry is the one home of the structures' keys: README's structure table and HARNESS.md's
+// The registry is the one home of the structures' keys: docs/tour.md's structure table and HARNESS.md's
 // key table must name exactly its structures and keys, with its values and defaults.
 #include <gtest/gtest.h>
 
@@ -114,23 +114,23 @@ TEST(RegistryDocs, HarnessKeyTableIsTheRegistrys) {
     EXPECT_EQ(documented.size(), keys) << "HARNESS.md names a key the registry does not have";
 }
 
-TEST(RegistryDocs, ReadmeTableNamesEveryStructureAndKey) {
-    const std::string readme = read_doc("README.md");
+TEST(RegistryDocs, TourTableNamesEveryStructureAndKey) {
+    const std::string readme = read_doc("docs/tour.md");
     const auto at = readme.find("- **Structures**");
-    ASSERT_NE(at, std::string::npos) << "README.md: no Structures item";
+    ASSERT_NE(at, std::string::npos) << "docs/tour.md: no Structures item";
     const auto rows = structure_rows(readme.substr(at, readme.find("\n- **", at + 1) - at));
     std::map<std::string, std::vector<std::string>> keys_of;
     for (const auto& row : rows) {
-        ASSERT_EQ(row.size(), 4u) << "README's structure table: structure | what | keys | see";
+        ASSERT_EQ(row.size(), 4u) << "docs/tour.md's structure table: structure | what | keys | see";
         keys_of[quoted(row[0]).at(0)] = quoted(row[2]);
     }
     const auto infos = structure_infos();
-    EXPECT_EQ(keys_of.size(), infos.size()) << "README's structure table and the registry differ in structures";
+    EXPECT_EQ(keys_of.size(), infos.size()) << "docs/tour.md's structure table and the registry differ in structures";
     for (const auto& s : infos) {
-        ASSERT_TRUE(keys_of.count(s.name)) << s.name << " is not in README's structure table";
+        ASSERT_TRUE(keys_of.count(s.name)) << s.name << " is not in docs/tour.md's structure table";
         std::vector<std::string> expected;
         for (const auto& k : s.keys) expected.push_back(k.key);
-        EXPECT_EQ(keys_of[s.name], expected) << s.name << ": README's keys, in the registry's order";
+        EXPECT_EQ(keys_of[s.name], expected) << s.name << ": docs/tour.md's keys, in the registry's order";
     }
 }
 
