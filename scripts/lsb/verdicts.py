@@ -160,7 +160,8 @@ def memory_overhead(an):
     reason = ("every scene's line space adds %d-%d %% to its N-tree, as the paper's" % (lo, hi) if status == HOLDS else
               "%d of %d scene and tree rows lie outside +%d-%d %%: our trees are built otherwise (lean: only "
               "non-empty children)" % (outside, len(rows), lo, hi) if rows else "no Table 1 row was measured")
-    ours = "%s-%s %%" % (fmt_pct(min(values))[:-2], fmt_pct(max(values))[1:-2]) if values else "-"
+    lo_v, hi_v = (fmt_pct(min(values))[:-2], fmt_pct(max(values))[1:-2]) if values else ("", "")
+    ours = ("%s %%" % lo_v if lo_v[1:] == hi_v else "%s-%s %%" % (lo_v, hi_v)) if values else "-"
     return Verdict("e", "The line space costs +%d-%d %% memory over the N-tree (Table 1)" % (lo, hi),
                    "The line space adds %d-%d %% memory to the N-tree" % (lo, hi), status, "+%d-%d %%" % (lo, hi), ours,
                    reason, ["scene", "parameters", "tree", "line space over N-tree", "paper", "N-tree MB", "paper",

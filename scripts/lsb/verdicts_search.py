@@ -68,36 +68,39 @@ def optimal_parameters(an):
 
 def size_items(an, variant):
     """[(name, TimeRatio, scene, what)] of (d), each > 1 where the claim's side is faster: on the small
-    scenes T_octree/T_grid and T_ntree/T_grid, on the big ones T_grid/T_octree (lean trees)."""
+    scenes T_octree/T_grid and T_ntree/T_grid of a tree (none where that tree was not measured), on
+    the big ones (variant None: they do not depend on the tree) T_grid/T_octree."""
     by_scene = {e.scene: e for e in an.t1}
     out = []
-    for scene in SMALL_SCENES:
+    for scene in SMALL_SCENES if variant else BIG_SCENES:
         e = by_scene.get(scene)
-        if e and e.group:
-            o = e.ours[variant]
-            for x in ("octree", "ntree"):
-                out.append(("%s T_%s/T_grid" % (scene, x), e.group.pair(o.runs[x], o.runs["grid"]), scene,
-                            "grid over the %s" % NAME[x]))
-    for scene in BIG_SCENES if variant == "lean" else ():
-        e = by_scene.get(scene)
-        if e and e.group:
-            o = e.ours["lean"]
-            out.append(("%s T_grid/T_octree" % scene, e.group.pair(o.runs["grid"], o.runs["octree"]), scene,
-                        "octree over the grid"))
+        if not e or not e.group or (variant and not e.ours[variant].runs.get("ntree")):
+            continue
+        o = e.ours[variant or "lean"]
+        pairs = [("octree", "grid"), ("ntree", "grid")] if variant else [("grid", "octree")]
+        for x, y in pairs:
+            what = "grid over the %s" % NAME[x] if variant else "octree over the grid"
+            out.append(("%s T_%s/T_%s" % (scene, x, y), e.group.pair(o.runs[x], o.runs[y]), scene, what))
     return [it for it in out if it[1] is not None]
 
 
 def grid_and_octree(an):
     """(d): the grid fastest in the small scenes, the octree faster than the grid in the big ones."""
-    oks, rows, tested = {}, [], []
-    for v in VARIANTS:
-        items = size_items(an, v)
-        outcomes = family_outcomes([(n, r) for n, r, _, _ in items])
-        oks[v] = judge([as_outcome(o) for o in outcomes.values()])
-        tested.append(tested_count([(n, r) for n, r, _, _ in items]))
+    oks, rows, tested, first = {}, [], [], None
+    big = size_items(an, None)
+    for v in VARIANTS + (None,):
+        items = size_items(an, v) if v else big
+        family = items + big if v else (first or big)  # the big scenes are shown as the first tree judged them
+        outcomes = family_outcomes([(n, r) for n, r, _, _ in family])
+        if v:
+            oks[v] = judge([as_outcome(o) for o in outcomes.values()]) if items else None
+            first = first or (family if items else None)
+        tested.append(tested_count([(n, r) for n, r, _, _ in family]))
         for name, r, scene, what in items:
-            rows.append([scene, "small" if scene in SMALL_SCENES else "big", v, what, interval_text(r),
+            rows.append([scene, "small" if scene in SMALL_SCENES else "big", v or "either", what, interval_text(r),
                          family_rounds_text(r, outcomes[name], 1.0, tested[-1])])
+    if oks["lean"] is None and big:  # the big scenes alone still judge the claim
+        oks["lean"] = judge([as_outcome(o) for o in family_outcomes([(n, r) for n, r, _, _ in big]).values()])
     status = combine(oks["lean"], oks["faithful"])
     against = [r for r in rows if r[-1] == "slower"]
     reason = ("the grid wins the small scenes and the octree beats it in the big ones" if status == HOLDS else

@@ -375,7 +375,7 @@ class Verdicts(Synthetic):
         self.assertIn("outside N 6-10, d 3-4", line)
 
     def test_d_grid_and_octree(self):
-        line = self.assertVerdict(self.analysis(), "d", "holds", "dragon big lean octree over the grid 1.25 [1.23, 1.28] "
+        line = self.assertVerdict(self.analysis(), "d", "holds", "dragon big either octree over the grid 1.25 [1.23, 1.28] "
                                   "faster", "5 of 5 on the claim's side")
         self.assertIn("the paper's own Table 1 has the grid ahead of the octree on dragon", line)
         line = self.assertVerdict(self.analysis(holds=False), "d", "does not hold")
