@@ -197,6 +197,10 @@ void add_explain(CLI::App& app, lsb::ExplainOptions& o) {
     c->add_option("--results", o.results, "comparison CSV (lsbench bench or sweep) with the walk's counters")->required();
     c->add_option("--calibration", o.calibration, "file written by 'lsbench calibrate'")->required();
     c->add_option("--csv", o.csv, "append the priced rows to this CSV file (HARNESS.md, \"Cost model\")");
+    c->add_option("--what-if", o.what_if,
+                  "PART=F[,PART=F...]: also price every row with those parts' unit costs times F (e.g. "
+                  "leaf=0.5,block=0.5,exact=0.5: a leaf stage twice as fast), with T_ntree/T_LS and the bound of a "
+                  "perfect skip under it");
 }
 
 /// The options of every subcommand; parsing fills those of the one argv names.

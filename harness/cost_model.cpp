@@ -1,6 +1,7 @@
 #include "harness/cost_model.h"
 
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 
 #include <algorithm>
 #include <cmath>
@@ -86,6 +87,38 @@ double predicted_ns(const Calibration& cal, const PartCounts& counts) {
     double sum = 0;
     for (double t : predicted_terms(cal, counts)) sum += t;
     return sum;
+}
+
+PartCounts parse_what_if(const std::string& text) {
+    PartCounts factors;
+    factors.fill(1.0);
+    std::array<bool, kParts> named{};
+    std::stringstream in(text);
+    for (std::string item; std::getline(in, item, ',');) {
+        const std::size_t eq = item.find('=');
+        const std::string part = item.substr(0, eq);
+        const auto* at = std::find_if(std::begin(kPartNames), std::end(kPartNames),
+                                      [&](const char* n) { return part == n; });
+        if (eq == std::string::npos || at == std::end(kPartNames))
+            throw InputError("--what-if: '" + item + "' is not PART=FACTOR with a part of the cost model (" +
+                             fmt::format("{}", fmt::join(kPartNames, ", ")) + ")");
+        const int p = int(at - std::begin(kPartNames));
+        char* end = nullptr;
+        const double f = std::strtod(item.c_str() + eq + 1, &end);
+        if (end == item.c_str() + eq + 1 || *end != '\0' || !std::isfinite(f) || f < 0)
+            throw InputError("--what-if: the factor of '" + part + "' must be a finite number >= 0, not '" +
+                             item.substr(eq + 1) + "'");
+        if (named[p]) throw InputError("--what-if: '" + part + "' is named twice");
+        named[p] = true;
+        factors[p] = f;
+    }
+    return factors;
+}
+
+Calibration scaled(const Calibration& cal, const PartCounts& factors) {
+    Calibration out = cal;
+    for (int p = 0; p < kParts; ++p) out.ns[p] *= factors[p];
+    return out;
 }
 
 PartCounts fit_unit_costs(const std::vector<PartCounts>& counts, const std::vector<double>& ns) {

@@ -62,6 +62,13 @@ struct Calibration {
 double predicted_ns(const Calibration& cal, const PartCounts& counts);
 PartCounts predicted_terms(const Calibration& cal, const PartCounts& counts);
 
+/// What-if factors (`lsbench explain --what-if`): "leaf=0.5,block=0.5" scales those parts' unit
+/// costs, every part not named keeps factor 1. Throws InputError on an unknown part, a part named
+/// twice, or a factor that is not a finite number >= 0.
+PartCounts parse_what_if(const std::string& text);
+/// The calibration with each part's unit cost times its factor.
+Calibration scaled(const Calibration& cal, const PartCounts& factors);
+
 /// Non-negative least squares on relative error: unit costs x >= 0 minimising
 /// sum_i ((counts_i . x - ns_i) / ns_i)^2 (coordinate descent; the system is tiny).
 PartCounts fit_unit_costs(const std::vector<PartCounts>& counts, const std::vector<double>& ns);

@@ -3,6 +3,7 @@
 // explain` prices a bench CSV's rows as counts x unit costs, summed.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <fstream>
 #include <random>
@@ -169,6 +170,82 @@ TEST(ExplainCommand, PricesEveryOneThreadRowAsCountsTimesUnitCosts) {
     const lsb::testing::CliResult missing = lsb::testing::lsbench("explain --results " + b.csv + " --calibration /nonexistent");
     EXPECT_EQ(missing.status, 2);
     EXPECT_NE(missing.err.find("calibration"), std::string::npos) << missing.err;
+}
+
+TEST(CostModel, AWhatIfScalesTheNamedPartsOnly) {
+    const PartCounts ones = parse_what_if("");
+    for (double f : ones) EXPECT_EQ(f, 1.0);
+    const PartCounts f = parse_what_if("leaf=0.5,block=0.25,exact=0");
+    Calibration cal;
+    cal.ns = known_costs();
+    const Calibration s = scaled(cal, f);
+    for (int p = 0; p < kParts; ++p) {
+        const double want = p == int(Part::leaf) ? 0.5 : p == int(Part::block) ? 0.25 : p == int(Part::exact) ? 0 : 1;
+        EXPECT_EQ(s.ns[p], cal.ns[p] * want) << kPartNames[p];
+    }
+    const PartCounts counts = random_counts(1)[0];
+    EXPECT_EQ(predicted_ns(scaled(cal, ones), counts), predicted_ns(cal, counts));
+    for (const char* bad : {"leaves=0.5", "leaf", "leaf=-1", "leaf=x", "leaf=0.5,leaf=0.5", "leaf=inf", "leaf=0.5x"})
+        EXPECT_THROW(parse_what_if(bad), InputError) << bad;
+}
+
+/// The explain CSV's rows of `results` with `what_if` (and the plain columns).
+std::vector<CsvRow> explained_with(const std::string& results, const std::string& calibration, const std::string& csv,
+                                   const std::string& what_if) {
+    ExplainOptions e{results, calibration, csv, what_if};
+    EXPECT_EQ(run_explain(e), 0);
+    std::string header;
+    std::getline(std::ifstream(csv) >> std::ws, header);
+    return read_rows(csv, header);
+}
+
+TEST(ExplainCommand, AWhatIfOfOneIsThePlainPredictionAndAnUnusedPartChangesNothing) {
+    lsb::testing::TempDir dir("lsb_test_what_if");
+    RecordOptions r;
+    r.scene = "sphereflake:1", r.out = (dir / "rays").string(), r.resolution = 16, r.bounces = 1;
+    ASSERT_EQ(run_record(r), 0);
+    BenchOptions b;
+    b.scene = r.scene, b.rays = r.out, b.csv = (dir / "bench.csv").string(), b.threads = 1;
+    b.repetitions = 1, b.min_time_s = 0.01, b.accels = {"ntree:N=4,d=2", "linespace:N=4,d=2"};
+    ASSERT_EQ(run_bench(b), 0);
+    Calibration cal;
+    cal.ns = known_costs();
+    const std::string cal_path = (dir / "cal.csv").string();
+    write_calibration(cal_path, cal);
+    // A part these rows never use (its term is 0 in every row), scaled, changes nothing either.
+    const std::vector<CsvRow> plain = explained_with(b.csv, cal_path, (dir / "plain.csv").string(), "cell=1");
+    std::string unused;
+    for (const char* p : kPartNames)
+        if (unused.empty() && std::all_of(plain.begin(), plain.end(), [&](const CsvRow& x) {
+                return std::stod(x.at(std::string("ns_") + p)) == 0.0;
+            }))
+            unused = p;
+    ASSERT_FALSE(unused.empty()) << "every part is used by these rows";
+    for (const std::string what_if : {std::string("cell=1,leaf=1"), unused + "=0.5"}) {
+        const std::vector<CsvRow> rows = explained_with(b.csv, cal_path, (dir / (what_if + ".csv")).string(), what_if);
+        ASSERT_EQ(rows.size(), 6u);
+        for (const CsvRow& x : rows) {
+            EXPECT_EQ(x.at("what_if"), what_if);
+            EXPECT_EQ(x.at("what_if_predicted_ns"), x.at("predicted_ns")) << what_if;
+            EXPECT_NEAR(std::stod(x.at("what_if_time_ns")), std::stod(x.at("measured_ns")), 1e-5 * std::stod(x.at("measured_ns")));
+            EXPECT_EQ(x.at("what_if_skip_bound_ns"), x.at("skip_bound_ns")) << what_if;
+        }
+    }
+    // Leaves twice as cheap: every row's prediction falls by half its leaf terms, and the walk's
+    // share, so the perfect skip's bound, rises.
+    const std::vector<CsvRow> rows = explained_with(b.csv, cal_path, (dir / "half.csv").string(),
+                                                    "leaf=0.5,sphere_block=0.5,sphere_exact=0.5");
+    for (const CsvRow& x : rows) {
+        const double leaves = std::stod(x.at("ns_leaf")) + std::stod(x.at("ns_sphere_block")) + std::stod(x.at("ns_sphere_exact"));
+        EXPECT_NEAR(std::stod(x.at("what_if_predicted_ns")), std::stod(x.at("predicted_ns")) - leaves / 2,
+                    1e-4 * std::stod(x.at("predicted_ns")));
+        const double t = std::stod(x.at("measured_ns")), tw = std::stod(x.at("what_if_time_ns"));
+        EXPECT_GE(tw / (tw - std::stod(x.at("what_if_skip_bound_ns"))), t / (t - std::stod(x.at("skip_bound_ns"))));
+    }
+    const lsb::testing::CliResult bad =
+        lsb::testing::lsbench("explain --results " + b.csv + " --calibration " + cal_path + " --what-if leaves=0.5");
+    EXPECT_EQ(bad.status, 2);
+    EXPECT_NE(bad.err.find("not PART=FACTOR"), std::string::npos) << bad.err;
 }
 
 /// The counts per ray of a calibration workload.
