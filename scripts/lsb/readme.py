@@ -5,6 +5,7 @@ import os
 
 from lsb.answer import answer_table, claim_sections, sources_line
 from lsb.forest import PAPER_BAND, forest_rows
+from lsb.what_if import ANCHOR, what_if_lines, what_if_section
 
 BEGIN, END = "<!-- reproduction:begin -->", "<!-- reproduction:end -->"
 FOREST = "forest.png"
@@ -22,6 +23,11 @@ def reproduction_block(an, readme_dir, verdicts_path):
     if os.path.exists(os.path.join(os.path.dirname(verdicts_path), FOREST)):
         lines.append("![T_ntree/T_LS per scene and batch kind, with the paper's values](%s)"
                      % relative(os.path.join(os.path.dirname(verdicts_path), FOREST), readme_dir))
+    skeptic = what_if_lines(an, getattr(an, "what_if_files", []))
+    if skeptic:
+        lines += ["", "Were our leaves or our walk faster (the cost model's estimate over the five scenes,",
+                  "[the skeptic's question](%s#%s)):" % (link, ANCHOR), ""]
+        lines += ["- " + line for line in skeptic]
     return "\n".join(lines)
 
 
@@ -39,6 +45,7 @@ def write_verdicts(an, path, plots):
         plots.plot_forest(rows, os.path.join(folder, FOREST), PAPER_BAND)
         md.append("![T_ntree/T_LS per scene and batch kind](%s)\n" % FOREST)
     md += ["## The paper's claims\n"] + claim_sections(an, folder)
+    md += what_if_section(an, getattr(an, "what_if_files", []), folder)
     with open(path, "w") as f:
         f.write("\n".join(md))
     return path

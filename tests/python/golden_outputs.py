@@ -20,7 +20,8 @@ def invocations():
     return [
         ("readme", ["scripts/report", "results/paper-table1-512", "results/paper-table1-params-512",
                     "results/paper-table2-512", "results/future",
-                    "--update"] + updates + ["--explain", "results/explain", "--readme", "README.md", "--verdicts",
+                    "--update"] + updates + ["--explain", "results/explain", "--what-if", "results/what-if/leaves.csv",
+                                             "results/what-if/walk.csv", "--readme", "README.md", "--verdicts",
                                              "results/VERDICTS.md", "--out", "out/readme"]),
         ("perf-report", ["scripts/report", "results/perf-256", "--out", "out/perf-report"]),
         ("perf-table", ["scripts/perf-table", "results/perf-256", "--out", "out/perf-table/perf.md"]),
