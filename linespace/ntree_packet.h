@@ -15,6 +15,10 @@
 /// does (lookup=ray), or the packet computes all its rays' shafts in lanes and makes one lookup
 /// where they are the same (lookup=packet); shared_shafts counts the node entries at which all
 /// the packet's rays asked the same shaft.
+///
+/// The parts, each a header of ntree_packet.cpp: the lanes (ntree_packet_lanes.h), packet
+/// formation (ntree_packet_form.h), the walk (ntree_packet_walk.h) and the line-space lookup
+/// at node entry (ntree_packet_lookup.h).
 #include <cstdint>
 #include <span>
 #include <string>
