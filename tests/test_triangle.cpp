@@ -1,24 +1,27 @@
-// The shared intersectors and the tie rule: what every in-house structure's exactness rests on.
+// core/triangle.h: the watertight ray-triangle test (interior, edges, vertices, shared edges,
+// zero area, rays in the plane, the inclusive interval) and rays from inside a closed mesh.
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <limits>
+#include <random>
+#include <vector>
 
 #include "baselines/bruteforce_accel.h"
 #include "core/primitive.h"
-#include "harness/trace.h"
+#include "core/triangle.h"
 #include "tests/support/test_scenes.h"
 
-using namespace lsb;
+namespace lsb {
+namespace {
+
 using namespace lsb::testing;
 
-namespace {
 constexpr float kInf = std::numeric_limits<float>::infinity();
 
 bool hit_triangle(const Triangle& tri, Ray r, float& t) { return intersect_triangle(WatertightRay(r), tri, t); }
 Ray ray(Vec3 o, Vec3 d) { return {o, 0.0f, d, kInf}; }
 const Triangle kTri{{0, 0, 0}, {1, 0, 0}, {0, 1, 0}};
-}  // namespace
 
 TEST(Triangle, HitsInteriorWithExactT) {
     float t = 0;
@@ -106,61 +109,6 @@ TEST(Triangle, IntervalIsInclusive) {
     EXPECT_FALSE(intersect_primitive(s, 0, pr, 2.001f, kInf, t));
 }
 
-TEST(Ray, UntraceableRaysAreRecognised) {
-    const float nan = std::numeric_limits<float>::quiet_NaN();
-    EXPECT_TRUE(is_traceable(ray({0, 0, 0}, {0, 0, 1})));
-    EXPECT_FALSE(is_traceable(ray({0, 0, 0}, {0, 0, 0})));
-    EXPECT_FALSE(is_traceable(ray({0, 0, 0}, {nan, 0, 1})));
-    EXPECT_FALSE(is_traceable(ray({kInf, 0, 0}, {0, 0, 1})));
-    EXPECT_FALSE(is_traceable({{0, 0, 0}, 2.0f, {0, 0, 1}, 1.0f}));
-    EXPECT_FALSE(is_traceable({{0, 0, 0}, nan, {0, 0, 1}, 1.0f}));
-    EXPECT_FALSE(is_traceable({{0, 0, 0}, -1.0f, {0, 0, 1}, 1.0f}));
-}
-
-TEST(Sphere, OutsideInsideTangentBehind) {
-    const Sphere s{{0, 0, 0}, 1.0f};
-    float t;
-    ASSERT_TRUE(intersect_sphere(ray({0, 0, -5}, {0, 0, 1}), s, 0, kInf, t));
-    EXPECT_FLOAT_EQ(t, 4.0f);
-    ASSERT_TRUE(intersect_sphere(ray({0, 0, 0}, {0, 0, 1}), s, 0, kInf, t));  // inside: far side
-    EXPECT_FLOAT_EQ(t, 1.0f);
-    EXPECT_FALSE(intersect_sphere(ray({0, 0, 5}, {0, 0, 1}), s, 0, kInf, t));  // behind
-    EXPECT_FALSE(intersect_sphere(ray({0, 1.001f, -5}, {0, 0, 1}), s, 0, kInf, t));
-    ASSERT_TRUE(intersect_sphere(ray({0, 0, -5}, {0, 0, 2}), s, 0, kInf, t));  // unnormalised direction
-    EXPECT_FLOAT_EQ(t, 2.0f);
-    ASSERT_TRUE(intersect_sphere(ray({0, 0, -5}, {0, 0, 1}), s, 4.5f, kInf, t));  // tnear past the front
-    EXPECT_FLOAT_EQ(t, 6.0f);
-}
-
-TEST(Sphere, SmallSphereFarAwayIsStable) {
-    // Sphereflake level 6 has radius 0.5 / 3^6; the stable form keeps t accurate far away.
-    const Sphere s{{0.3f, 0.2f, 0.1f}, 0.5f / 729.0f};
-    const Vec3 org(30.0f, 20.0f, 10.0f);
-    float t;
-    ASSERT_TRUE(intersect_sphere(ray(org, normalize(s.center - org)), s, 0, kInf, t));
-    EXPECT_NEAR(t, length(s.center - org) - s.radius, 1e-4f);
-}
-
-TEST(TieRule, EqualTGoesToSmallerId) {
-    Hit h{1.0f, 7};
-    EXPECT_TRUE(is_closer(1.0f, 3, h));
-    EXPECT_FALSE(is_closer(1.0f, 9, h));
-    EXPECT_TRUE(is_closer(0.5f, 9, h));
-    // Two coincident triangles: the smaller id wins whatever the test order.
-    Scene s;
-    s.vertices = {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}};
-    s.indices = {0, 1, 2, 0, 1, 2};
-    s.finalize();
-    const PreparedRay pr(ray({0.2f, 0.2f, 1}, {0, 0, -1}));
-    Hit a, b;
-    update_closest(s, 1, pr, a);
-    update_closest(s, 0, pr, a);
-    update_closest(s, 0, pr, b);
-    update_closest(s, 1, pr, b);
-    EXPECT_EQ(a.prim, 0u);
-    EXPECT_EQ(b.prim, 0u);
-}
-
 TEST(Watertight, RaysFromInsideAClosedMeshAlwaysHit) {
     const Scene sphere = icosphere(3, Vec3(0.1f, -0.2f, 0.3f), 1.0f);
     auto bf = make_bruteforce_accel();
@@ -181,40 +129,5 @@ TEST(Watertight, RaysFromInsideAClosedMeshAlwaysHit) {
     EXPECT_EQ(missed, 0);
 }
 
-TEST(Scene, RejectsBadIndicesAndNaN) {
-    Scene s;
-    s.vertices = {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}};
-    s.indices = {0, 1, 3};
-    EXPECT_THROW(s.finalize(), std::runtime_error);
-    s.indices = {0, 1, 2};
-    s.vertices[1].x = std::numeric_limits<float>::quiet_NaN();
-    EXPECT_THROW(s.finalize(), std::runtime_error);
-}
-
-TEST(Scene, PrimitiveIdsPutTrianglesFirst) {
-    Scene s = triangle_soup(1, 10, 0.1f, kUnitCube);
-    append(s, random_spheres(2, 5, 0.1f, kUnitCube));
-    s.finalize();
-    EXPECT_EQ(s.prim_count(), 15u);
-    EXPECT_FALSE(s.is_sphere(9));
-    EXPECT_TRUE(s.is_sphere(10));
-    EXPECT_EQ(&s.sphere(10), &s.spheres[0]);
-}
-
-TEST(TraceLoop, SameAnswersForOneAndTwoThreads) {
-    Scene s = triangle_soup(3, 300, 0.08f, kUnitCube);
-    append(s, random_spheres(4, 50, 0.05f, kUnitCube));
-    s.finalize();
-    auto bf = make_bruteforce_accel();
-    bf->build(s, {});
-    const auto rays = select_traceable(random_rays(6, 3000));
-    std::vector<Hit> one, two;
-    TraceCounters c1, c2;
-    trace_closest(*bf, rays, 1, one, &c1);
-    trace_closest(*bf, rays, 2, two, &c2);
-    for (std::size_t i = 0; i < one.size(); ++i) {
-        EXPECT_EQ(one[i].prim, two[i].prim);
-        EXPECT_EQ(one[i].t, two[i].t);
-    }
-    EXPECT_EQ(c1.prim_tests, c2.prim_tests);
-}
+}  // namespace
+}  // namespace lsb
