@@ -8,7 +8,8 @@ add_executable(lsbench_faulty support/faulty_lsbench.cpp)
 target_link_libraries(lsbench_faulty PRIVATE lsb_harness)
 
 add_library(lsb_test_support STATIC support/test_scenes.cpp support/bit_exact.cpp support/temp_files.cpp
-            support/lsbench_process.cpp support/mesh_files.cpp support/ntree_cases.cpp)
+            support/lsbench_process.cpp support/mesh_files.cpp support/ntree_cases.cpp
+            support/scene_checks.cpp)
 target_link_libraries(lsb_test_support PUBLIC lsb_core lsb_baselines lsb_linespace GTest::gtest ZLIB::ZLIB)
 target_compile_definitions(lsb_test_support PUBLIC LSB_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
                            LSB_LSBENCH="$<TARGET_FILE:lsbench>" LSB_LSBENCH_FAULTY="$<TARGET_FILE:lsbench_faulty>")

@@ -19,6 +19,14 @@ void append_binary(std::string& out, T value, bool big_endian = false) {
 
 }  // namespace
 
+void expect_quad_and_triangle(const Scene& scene) {
+    ASSERT_EQ(scene.vertices.size(), 5u);
+    EXPECT_EQ(scene.vertices[2], Vec3(1, 1, 0));
+    EXPECT_EQ(scene.vertices[4], Vec3(0.5f, 0.5f, 1.25f));
+    // The quad is fanned from its first corner.
+    EXPECT_EQ(scene.indices, (std::vector<std::uint32_t>{0, 1, 2, 0, 2, 3, 0, 1, 4}));
+}
+
 const char* const kRichAsciiPly =
     "ply\n"
     "format ascii 1.0\n"

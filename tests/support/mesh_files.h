@@ -3,6 +3,8 @@
 // and binary PLY (extra properties, lists, a quad and a triangle), a plain PLY and an OBJ.
 #include <string>
 
+#include "core/scene.h"
+
 namespace lsb::testing {
 
 /// A quad and a triangle over five vertices, with extra vertex, face and element properties to
@@ -18,6 +20,10 @@ std::string plain_binary_ply(float first_x = 0.0f);
 
 /// A quad over four vertices.
 extern const char* const kQuadObj;
+
+/// The mesh of kRichAsciiPly, rich_binary_ply and kPlainPly, loaded: its five vertices and the
+/// quad fanned from its first corner, then the triangle.
+void expect_quad_and_triangle(const Scene& scene);
 
 /// `s` with the first `from` replaced by `to`; a test failure when `from` is not in `s`.
 std::string replaced(std::string s, const std::string& from, const std::string& to);
