@@ -1,4 +1,5 @@
-# One GoogleTest binary per area (tests/test_<area>.cpp), all run through CTest, sharing the
+# One GoogleTest binary per test file (tests/test_<module>.cpp, named after the module it tests;
+# tests/MODULES.csv gives every module its test file), all run through CTest, sharing the
 # helpers of tests/support/.
 include(GoogleTest)
 

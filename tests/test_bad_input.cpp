@@ -1,6 +1,6 @@
 // Every bad input, seen from the command line: lsbench exits with status 2 and
 // one error line that says what is wrong and where. Bad scene files and scene arguments are
-// test_bad_scene_files.cpp's, by one rule; test_batch.cpp covers the batch reader through the
+// test_bad_scene_files.cpp's, by one rule; test_batch_file.cpp covers the batch reader through the
 // library; test_cli.cpp covers missing files, unknown structures and keys, bad options, foreign,
 // corrupt and truncated batches. This file adds the rest at the CLI level: batch headers that
 // lie, structures over the memory budget, outputs that cannot be written.

@@ -6,10 +6,12 @@
 
 #include <cmath>
 #include <filesystem>
+#include <limits>
 #include <string>
 #include <vector>
 
 #include "baselines/embree_accel.h"
+#include "baselines/embree_queries.h"
 #include "harness/commands/commands.h"
 #include "harness/registry.h"
 #include "harness/trace.h"
@@ -105,6 +107,32 @@ void expect_modes_match_single(const std::string& scene_name, bool exact) {
             }
         }
     }
+}
+
+
+/// baselines/embree_queries.h's shared pieces: Embree's ids become the scene's (triangles mapped
+/// past the degenerate ones left out, spheres after them), a ray is handed over field by field,
+/// and an occluded ray is the one whose tfar Embree set to -inf.
+TEST(EmbreeQueries, IdsRaysAndTheOcclusionMarkAreTranslatedBothWays) {
+    EmbreeIds ids;
+    ids.triangle_geom = 0;
+    ids.sphere_base = 10;
+    EXPECT_EQ(ids.hit(2.0f, 0, 3).prim, 3u) << "no map: the same triangle";
+    ids.triangle_map = {0, 2, 5};
+    EXPECT_EQ(ids.hit(2.0f, 0, 2).prim, 5u);
+    EXPECT_EQ(ids.hit(2.0f, 0, 2).t, 2.0f);
+    EXPECT_EQ(ids.hit(1.5f, 1, 4).prim, 14u) << "a sphere: after the triangles";
+    EXPECT_FALSE(ids.hit(1.0f, RTC_INVALID_GEOMETRY_ID, 0).found());
+    const Ray src{Vec3(1, 2, 3), 0.25f, Vec3(-4, 5, -6), 7.5f};
+    RTCRay r;
+    set_embree_ray(src, r);
+    EXPECT_EQ(Vec3(r.org_x, r.org_y, r.org_z), src.org);
+    EXPECT_EQ(Vec3(r.dir_x, r.dir_y, r.dir_z), src.dir);
+    EXPECT_EQ(r.tnear, src.tnear);
+    EXPECT_EQ(r.tfar, src.tfar);
+    EXPECT_EQ(r.mask, 0xffffffffu);
+    EXPECT_TRUE(embree_occluded(-std::numeric_limits<float>::infinity()));
+    EXPECT_FALSE(embree_occluded(src.tfar));
 }
 
 }  // namespace

@@ -1,7 +1,8 @@
 // Far cameras: recorded rays moved back along their direction by 10 to 10,000 scene diagonals
 // are still answered as Embree answers them (the exactness rule's tolerance scales with the
 // magnitudes involved) and, by every in-house structure, bit for bit as the brute force answers
-// them (far rays are computed from near the scene: DESIGN.md, "Far rays").
+// them (far rays are computed from near the scene: DESIGN.md, "Far rays"; each structure walks
+// from the near frame through core/near_walk.h, the frame itself is test_far_ray.cpp's).
 #include <gtest/gtest.h>
 
 #include <bit>

@@ -3,9 +3,11 @@
 
 #include <random>
 
+#include "baselines/bruteforce_accel.h"
 #include "baselines/grid.h"
 #include "baselines/grid_accel.h"
 #include "baselines/grid_builder.h"
+#include "baselines/grid_traversal.h"
 #include "core/leaf_loop.h"
 #include "core/error.h"
 #include "tests/support/bit_exact.h"
@@ -198,6 +200,37 @@ TEST(Grid, BuildIsDeterministicAcrossThreadCounts) {
     const UniformGrid a = build_uniform_grid(s, 13, one), b = build_uniform_grid(s, 13, two);
     EXPECT_EQ(a.cell_begin, b.cell_begin);
     EXPECT_EQ(a.prim_ids, b.prim_ids);
+}
+
+
+/// The traversal's own entry points (grid_traversal.h), without the Accel around them: both answers,
+/// with and without counters, bit for bit the brute force's.
+TEST(GridTraversal, AnswersAsTheBruteForceWithAndWithoutCounters) {
+    const Scene scene = mixed_scene(11);
+    const UniformGrid structure = build_uniform_grid(scene, 12, BuildOptions{});
+    auto brute = make_bruteforce_accel();
+    brute->build(scene, {});
+    const std::vector<Ray> rays = aimed_rays(scene, 12, 2000);
+    std::vector<Hit> want(rays.size());
+    std::vector<std::uint8_t> want_occluded(rays.size());
+    brute->intersect(rays, want, nullptr);
+    brute->occluded(rays, want_occluded, nullptr);
+    for (bool counting : {false, true}) {
+        TraceCounters counters;
+        std::vector<Hit> hits(rays.size());
+        std::vector<std::uint8_t> occluded(rays.size(), 9);
+        grid_intersect(structure, scene, rays, hits, counting ? &counters : nullptr);
+        grid_occluded(structure, scene, rays, occluded, counting ? &counters : nullptr);
+        int hit = 0;
+        for (std::size_t i = 0; i < rays.size(); ++i) {
+            ASSERT_EQ(hits[i].prim, want[i].prim) << "ray " << i;
+            ASSERT_EQ(hits[i].t, want[i].t) << "ray " << i;
+            ASSERT_EQ(occluded[i], want_occluded[i]) << "ray " << i;
+            hit += hits[i].found();
+        }
+        EXPECT_GT(hit, 200) << "the rays must hit something: the test tests little";
+        EXPECT_EQ(counters.node_visits > 0, counting);
+    }
 }
 
 }  // namespace

@@ -2,8 +2,10 @@
 // rays to a point light, parallel beams along and off the axes, rays starting inside and cut
 // short) and on incoherent ones, every answer is bit for bit the single-ray walk's and the
 // brute force's; the counters show the packets were really walked together (or the rays
-// alone); the keys go only where they are supported. Adversarial rays are the conformance
-// suite's (test_conformance.cpp).
+// alone); the keys go only where they are supported. The walk (linespace/ntree_packet_walk.h)
+// and its line-space lookup per ray and per packet (linespace/ntree_packet_lookup.h) are tested
+// here through the structure; packet formation and the lanes in test_ntree_packet_form.cpp.
+// Adversarial rays are the conformance suite's (test_conformance.cpp).
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -14,6 +16,7 @@
 #include "baselines/bruteforce_accel.h"
 #include "core/error.h"
 #include "harness/registry.h"
+#include "linespace/ntree_packet.h"
 #include "tests/support/bit_exact.h"
 #include "tests/support/test_scenes.h"
 
@@ -231,6 +234,13 @@ TEST(NTreePacket, KeysGoWhereTheyAreSupported) {
     accel->build(mixed_scene(2), {});
     EXPECT_NE(accel->settings().find("packet_width=8"), std::string::npos) << accel->settings();
     EXPECT_FALSE(accel->counter_support().parts);
+}
+
+
+TEST(NTreePacket, SettingsRecordTheWidthAndTheCone) {
+    EXPECT_EQ(ntree_packet_settings(), "packet_width=8,packet_cone=0.95");
+    EXPECT_EQ(std::string(kPacketLookupNames[int(PacketLookup::kPacket)]), "packet");
+    EXPECT_EQ(std::string(kPacketLookupNames[int(PacketLookup::kRay)]), "ray");
 }
 
 }  // namespace

@@ -1,10 +1,13 @@
 // io/obj_reader.h: OBJ files load (positions, fan-triangulated faces, gzip), with long exponents
-// and every valid number form. The number forms refused: test_bad_scene_files.cpp.
+// and every valid number form, and the mesh they produce (io/indexed_mesh.h). The number forms
+// refused: test_bad_scene_files.cpp.
 #include <gtest/gtest.h>
 
+#include <cstdint>
 #include <string>
 #include <vector>
 
+#include "io/indexed_mesh.h"
 #include "io/obj_reader.h"
 #include "io/scene_loader.h"
 #include "tests/support/mesh_files.h"
@@ -57,6 +60,19 @@ TEST(ObjReader, EveryValidNumberFormStillLoads) {
     EXPECT_EQ(mesh.triangle_count(), 5u);
     EXPECT_EQ(mesh.vertices[0], Vec3(0, 1, 0.5f));
     EXPECT_EQ(mesh.vertices[4], Vec3(0, 0, 0));
+}
+
+
+/// io/indexed_mesh.h, what the readers produce: a polygon is fanned from its first corner
+/// (the triangulation scenes/SOURCES.md's counts assume); fewer than 3 corners add nothing.
+TEST(IndexedMesh, FansAPolygonFromItsFirstCorner) {
+    IndexedMesh mesh;
+    const std::uint32_t pentagon[] = {4, 7, 1, 9, 2}, edge[] = {3, 5};
+    mesh.add_polygon(pentagon);
+    mesh.add_polygon(edge);
+    mesh.add_polygon({});
+    EXPECT_EQ(mesh.indices, (std::vector<std::uint32_t>{4, 7, 1, 4, 1, 9, 4, 9, 2}));
+    EXPECT_EQ(mesh.triangle_count(), 3u);
 }
 
 }  // namespace

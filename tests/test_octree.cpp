@@ -4,9 +4,11 @@
 #include <algorithm>
 #include <random>
 
+#include "baselines/bruteforce_accel.h"
 #include "baselines/octree.h"
 #include "baselines/octree_accel.h"
 #include "baselines/octree_builder.h"
+#include "baselines/octree_traversal.h"
 #include "core/error.h"
 #include "tests/support/bit_exact.h"
 #include "tests/support/test_scenes.h"
@@ -200,6 +202,37 @@ TEST(Octree, BuildIsDeterministicAcrossThreadCounts) {
     for (std::size_t i = 0; i < a.nodes.size(); ++i)
         ASSERT_TRUE(a.nodes[i].first == b.nodes[i].first && a.nodes[i].count == b.nodes[i].count) << i;
     EXPECT_EQ(a.prim_ids, b.prim_ids);
+}
+
+
+/// The traversal's own entry points (octree_traversal.h), without the Accel around them: both answers,
+/// with and without counters, bit for bit the brute force's.
+TEST(OctreeTraversal, AnswersAsTheBruteForceWithAndWithoutCounters) {
+    const Scene scene = mixed_scene(11);
+    const Octree structure = build_octree(scene, {5, 4}, BuildOptions{});
+    auto brute = make_bruteforce_accel();
+    brute->build(scene, {});
+    const std::vector<Ray> rays = aimed_rays(scene, 12, 2000);
+    std::vector<Hit> want(rays.size());
+    std::vector<std::uint8_t> want_occluded(rays.size());
+    brute->intersect(rays, want, nullptr);
+    brute->occluded(rays, want_occluded, nullptr);
+    for (bool counting : {false, true}) {
+        TraceCounters counters;
+        std::vector<Hit> hits(rays.size());
+        std::vector<std::uint8_t> occluded(rays.size(), 9);
+        octree_intersect(structure, scene, rays, hits, counting ? &counters : nullptr);
+        octree_occluded(structure, scene, rays, occluded, counting ? &counters : nullptr);
+        int hit = 0;
+        for (std::size_t i = 0; i < rays.size(); ++i) {
+            ASSERT_EQ(hits[i].prim, want[i].prim) << "ray " << i;
+            ASSERT_EQ(hits[i].t, want[i].t) << "ray " << i;
+            ASSERT_EQ(occluded[i], want_occluded[i]) << "ray " << i;
+            hit += hits[i].found();
+        }
+        EXPECT_GT(hit, 200) << "the rays must hit something: the test tests little";
+        EXPECT_EQ(counters.node_visits > 0, counting);
+    }
 }
 
 }  // namespace

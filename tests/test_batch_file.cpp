@@ -1,4 +1,5 @@
-// Ray batch files: round trip, and every way a file can be wrong is a clear InputError.
+// rays/batch_file.h, ray batch files: round trip, and every way a file can be wrong is a clear
+// InputError.
 #include <gtest/gtest.h>
 #include <zlib.h>
 
