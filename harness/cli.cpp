@@ -10,6 +10,7 @@
 #include "core/error.h"
 #include "harness/commands/commands.h"
 #include "harness/registry.h"
+#include "harness/result_columns.h"
 
 namespace {
 
@@ -218,6 +219,12 @@ struct CommandOptions {
     lsb::ExplainOptions explain;
 };
 
+/// `lsbench columns`, left out of --help: prints the comparison CSV's column table as HARNESS.md
+/// holds it (harness/result_columns.h), so the document is remade from, and checked against, it.
+void add_columns(CLI::App& app) {
+    app.add_subcommand("columns", "Print the comparison CSV's columns with their meanings (a Markdown table)")->group("");
+}
+
 void add_commands(CLI::App& app, CommandOptions& o) {
     app.footer("Structures (--accel / --tracer):\n" + lsb::accel_help() +
                "Exit status: 0 success, 1 a mismatch against Embree, 2 bad input.");
@@ -233,6 +240,7 @@ void add_commands(CLI::App& app, CommandOptions& o) {
     add_update(app, o.update);
     add_calibrate(app, o.calibrate);
     add_explain(app, o.explain);
+    add_columns(app);
 }
 
 /// False (with the error printed) when argv[1] is neither an option nor a subcommand.
@@ -259,6 +267,7 @@ int run_command(const CLI::App& app, const CommandOptions& o) {
     if (app.got_subcommand("update")) return lsb::run_update(o.update);
     if (app.got_subcommand("calibrate")) return lsb::run_calibrate(o.calibrate);
     if (app.got_subcommand("explain")) return lsb::run_explain(o.explain);
+    if (app.got_subcommand("columns")) return fmt::print("{}", lsb::result_columns_markdown()), 0;
     return 2;
 }
 

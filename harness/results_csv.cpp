@@ -13,6 +13,7 @@
 #include <memory>
 
 #include "core/error.h"
+#include "harness/result_columns.h"
 
 #ifndef LSB_SOURCE_DIR
 #define LSB_SOURCE_DIR "."
@@ -51,13 +52,6 @@ std::string opt(const std::optional<T>& v) {
     else return fmt::format("{}", *v);
 }
 
-/// Numbers joined by ';' (a list in one cell), 6 significant digits each.
-std::string joined_numbers(const std::vector<double>& values) {
-    std::string out;
-    for (std::size_t i = 0; i < values.size(); ++i) out += fmt::format("{}{:.6g}", i ? ";" : "", values[i]);
-    return out;
-}
-
 /// The update CSV's columns (HARNESS.md, "Update CSV"; tests/python reads this list).
 const char* const kUpdateColumns[] = {
     "scene", "prims", "structure", "params", "accel_settings", "threads", "step", "move_fraction",
@@ -90,39 +84,20 @@ RunContext RunContext::current() {
 }
 
 const std::vector<std::string>& result_columns() {
-    static const std::vector<std::string> cols = {
-        "scene", "prims", "structure", "params", "batch", "rays", "threads", "build_s", "memory_bytes",
-        "mrays_per_s", "node_visits_per_ray", "prim_tests_per_ray", "ls_lookups_per_ray", "ls_skips_per_ray",
-        "mismatches", "ties", "git_sha", "cpu", "date", "view", "mrays_per_s_stddev", "repetitions",
-        "peak_rss_bytes", "untraceable", "status", "mrays_per_s_median", "mrays_per_s_min", "mrays_per_s_max", "coherence", "shape",
-        "accel_settings", "order", "false_occlusions", "false_visibilities", "round_mrays_per_s", "timing_group",
-        "ci_halfwidth", "empty_cells_per_ray", "leaf_visits_per_ray", "blocks_per_ray", "lanes_kept_per_ray",
-        "exact_tests_per_ray", "sphere_blocks_per_ray", "sphere_exact_tests_per_ray", "cache_lines_per_ray", "misses_32k_per_ray", "misses_512k_per_ray", "misses_16m_per_ray", "node_entries_per_ray", "skippable_cells_per_ray",
-        "skippable_walks_per_ray", "tail_cells_per_ray", "cache", "jumps_per_ray", "packet_ray_share",
-        "shared_shaft_share"};
+    static const std::vector<std::string> cols = [] {
+        std::vector<std::string> names;
+        for (const ResultColumn& c : result_column_table()) names.emplace_back(c.name);
+        return names;
+    }();
     return cols;
 }
 
 std::string csv_header() { return joined_fields(result_columns()); }
 
 std::string csv_line(const ResultRow& r) {
-    const std::vector<std::string> f = {
-        quote(r.scene), fmt::format("{}", r.prims), quote(r.structure), quote(r.params), quote(r.batch),
-        fmt::format("{}", r.rays), fmt::format("{}", r.threads), opt(r.build_s), opt(r.memory_bytes),
-        opt(r.mrays_per_s), opt(r.node_visits_per_ray), opt(r.prim_tests_per_ray), opt(r.ls_lookups_per_ray),
-        opt(r.ls_skips_per_ray), opt(r.mismatches), opt(r.ties), quote(r.context.git_sha), quote(r.context.cpu),
-        quote(r.context.date), fmt::format("{}", r.view), opt(r.mrays_per_s_stddev), opt(r.repetitions),
-        opt(r.peak_rss_bytes), fmt::format("{}", r.untraceable), quote(r.status), opt(r.mrays_per_s_median),
-        opt(r.mrays_per_s_min), opt(r.mrays_per_s_max), opt(r.coherence), quote(r.shape),
-        quote(r.accel_settings), quote(r.order), opt(r.false_occlusions), opt(r.false_visibilities),
-        joined_numbers(r.round_mrays_per_s), quote(r.timing_group), opt(r.ci_halfwidth),
-        opt(r.empty_cells_per_ray), opt(r.leaf_visits_per_ray), opt(r.blocks_per_ray), opt(r.lanes_kept_per_ray),
-        opt(r.exact_tests_per_ray), opt(r.sphere_blocks_per_ray),
-        opt(r.sphere_exact_tests_per_ray), opt(r.cache_lines_per_ray), opt(r.misses_32k_per_ray), opt(r.misses_512k_per_ray), opt(r.misses_16m_per_ray),
-        joined_numbers(r.node_entries_per_ray),
-        opt(r.skippable_cells_per_ray), opt(r.skippable_walks_per_ray), opt(r.tail_cells_per_ray),
-        quote(r.cache), opt(r.jumps_per_ray), opt(r.packet_ray_share), opt(r.shared_shaft_share)};
-    return joined_fields(f);
+    std::vector<std::string> fields;
+    for (const ResultColumn& c : result_column_table()) fields.push_back(c.cell(r));
+    return joined_fields(fields);
 }
 
 std::vector<std::string> split_csv_line(const std::string& line) {

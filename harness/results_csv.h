@@ -55,7 +55,7 @@ struct ResultRow {
     std::optional<double> packet_ray_share, shared_shaft_share;
 };
 
-/// Column names, in order.
+/// Column names, in order (the column table, result_columns.h).
 const std::vector<std::string>& result_columns();
 std::string csv_header();
 std::string csv_line(const ResultRow& row);

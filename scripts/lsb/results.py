@@ -10,6 +10,19 @@ from collections import defaultdict, namedtuple
 
 from lsb.paired import paired_ratio, parse_rounds
 
+# The columns `lsbench` writes, in order (harness/result_columns.cpp; HARNESS.md, "Comparison CSV";
+# tests/python/test_lsbresults.py checks this list against `lsbench columns`).
+RESULT_COLUMNS = ("scene", "prims", "structure", "params", "batch", "rays", "threads", "build_s", "memory_bytes",
+                  "mrays_per_s", "node_visits_per_ray", "prim_tests_per_ray", "ls_lookups_per_ray",
+                  "ls_skips_per_ray", "mismatches", "ties", "git_sha", "cpu", "date", "view", "mrays_per_s_stddev",
+                  "repetitions", "peak_rss_bytes", "untraceable", "status", "mrays_per_s_median", "mrays_per_s_min",
+                  "mrays_per_s_max", "coherence", "shape", "accel_settings", "order", "false_occlusions",
+                  "false_visibilities", "round_mrays_per_s", "timing_group", "ci_halfwidth", "empty_cells_per_ray",
+                  "leaf_visits_per_ray", "blocks_per_ray", "lanes_kept_per_ray", "exact_tests_per_ray",
+                  "sphere_blocks_per_ray", "sphere_exact_tests_per_ray", "cache_lines_per_ray", "misses_32k_per_ray",
+                  "misses_512k_per_ray", "misses_16m_per_ray", "node_entries_per_ray", "skippable_cells_per_ray",
+                  "skippable_walks_per_ray", "tail_cells_per_ray", "cache", "jumps_per_ray", "packet_ray_share",
+                  "shared_shaft_share")
 # What identifies a row; `lsbench sweep --resume` keys its finished rows the same way.
 KEY = ("scene", "structure", "params", "batch", "view", "threads")
 COUNTERS = ("node_visits_per_ray", "prim_tests_per_ray", "ls_lookups_per_ray", "ls_skips_per_ray")

@@ -1,22 +1,16 @@
-"""What the scripts' tests share: the results columns lsbench writes, read from their one
-definition (harness/results_csv.cpp, result_columns(); HARNESS.md "Comparison CSV" describes
-them), the older column sets results from before some columns have, and writing a CSV."""
+"""What the scripts' tests share: the results columns lsbench writes (lsb.results.RESULT_COLUMNS,
+which test_lsbresults.py checks against `lsbench columns`, the column table of
+harness/result_columns.cpp), the older column sets results from before some columns have, and
+writing a CSV."""
 import csv
 import os
-import re
+import sys
 
 ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
 SCRIPTS = os.path.join(ROOT, "scripts")
+sys.path.insert(0, SCRIPTS)
+from lsb.results import RESULT_COLUMNS as COLUMNS  # noqa: E402
 
-
-def result_columns():
-    """The columns of `lsbench sweep`'s results.csv, in the order lsbench writes them."""
-    with open(os.path.join(ROOT, "harness", "results_csv.cpp")) as f:
-        body = f.read().split("result_columns() {", 1)[1].split("};", 1)[0]
-    return tuple(re.findall(r'"([a-z_]+)"', body))
-
-
-COLUMNS = result_columns()
 # Results from before the repetitions' median, min and max (and everything after them).
 OLD_COLUMNS = COLUMNS[:COLUMNS.index("status") + 1]
 # Results from the incoherent workloads on, before the `shape` column.

@@ -92,6 +92,19 @@ class ReadRows(TempDir):
         self.assertIn("lacks the columns ['threads']", str(e.exception.code))
 
 
+LSBENCH = os.environ.get("LSBENCH", os.path.join(ROOT, "build", "harness", "lsbench"))
+
+
+@unittest.skipUnless(os.path.exists(LSBENCH), "no lsbench binary at " + LSBENCH)
+class ColumnList(unittest.TestCase):
+    def test_the_reader_lists_the_columns_lsbench_writes_in_order(self):
+        # `lsbench columns` prints the C++ column table (harness/result_columns.cpp) as Markdown.
+        out = subprocess.run([LSBENCH, "columns"], capture_output=True, text=True, check=True).stdout
+        names = tuple(line.split("`")[1] for line in out.splitlines() if line.startswith("| `"))
+        self.assertEqual(len(names), len(set(names)))
+        self.assertEqual(lsbresults.RESULT_COLUMNS, names)
+
+
 class KeysAndKinds(unittest.TestCase):
     def test_row_key_tells_thread_counts_apart(self):
         self.assertNotEqual(lsbresults.row_key(row(threads=1)), lsbresults.row_key(row(threads=2)))
