@@ -58,6 +58,7 @@ NTreeAccelConfig ntree_config(const std::map<std::string, int>& p, bool with_lin
     c.auto_params = p.at("auto") != 0;
     c.packet = p.at("packet");
     c.with_linespace = with_linespace;
+    c.spec = AccelSpec{with_linespace ? "linespace" : "ntree", p}.canonical();
     if (with_linespace) {
         c.share_percent = p.at("share");
         c.mode = LineSpaceMode(p.at("mode"));
@@ -68,6 +69,14 @@ NTreeAccelConfig ntree_config(const std::map<std::string, int>& p, bool with_lin
     }
     return c;
 }
+
+/// The keys the N-tree and the line space share, in the order both declare them: the tree's
+/// shape first, then how it is walked (the line space's own keys go between the two).
+const std::vector<ParamDef> kTreeKeys = {
+    {"N", kNTreeMinN, kNTreeMaxN, 8, "children per axis"},
+    {"d", kNTreeMinDepth, kNTreeMaxDepth, 3, "maximum depth"},
+    {"leaf", 1, kMaxNTreeLeaf, int(kDefaultMaxLeafPrims), "split nodes holding more primitives", false},
+    {"dense", 0, 1, 0, "1: every inner node stores all N^3 child records, as the paper's N-tree", false}};
 
 const ParamDef kExpandKey = {
     "expand", 0, 1, 0,
@@ -83,6 +92,38 @@ const ParamDef kPacketKey = {
     "packet", 0, 8, 0,
     "8: packets of 8 consecutive rays walk the tree together, slice by slice (plain tree and mode=paper); "
     "0 = one ray at a time", false};
+
+const std::vector<ParamDef> kWalkKeys = {kExpandKey, kAutoKey, kPacketKey};
+
+/// The line space's own keys, between the tree's and the walk's.
+const std::vector<ParamDef> kLineSpaceKeys = {
+    {"share", 0, kMaxLineSpaceShare, 0,
+     "mode=paper: line spaces only where they pay most, within this % of the tree's bytes; 0 = every inner node",
+     false},
+    choice("mode", {kLineSpaceModeNames[0], kLineSpaceModeNames[1]}, 0,
+           "paper: a line space per inner node, looked up at entry; table: one shared shaft table, looked up "
+           "at entry and for the rest of a walk",
+           false),
+    {"M", 0, kNTreeMaxN, 0, "mode=table: patches per face side, 2..N; 0 = the largest within 10 % of the tree", false},
+    {"count", 0, 1, 0,
+     "1: the counting line space (counters per shaft, a dense tree), updated in place by lsbench update", false},
+    {"approx", 0, kNTreeMaxDepth, 0,
+     "mode=paper: any-hit answered from the line-space bits from this depth on, no primitive test below "
+     "(approximate shadows; closest hit refused); 0 = exact",
+     false}};
+
+/// The line space's last key: how a packet asks it.
+const ParamDef kLookupKey = choice("lookup", {kPacketLookupNames[0], kPacketLookupNames[1]}, 0,
+                                   "with packet=8: ray: each ray looks up its own shaft; packet: the rays' shafts in "
+                                   "lanes, one lookup where they are one shaft",
+                                   false);
+
+/// The keys of `parts` one after another.
+std::vector<ParamDef> joined(std::initializer_list<std::vector<ParamDef>> parts) {
+    std::vector<ParamDef> out;
+    for (const auto& part : parts) out.insert(out.end(), part.begin(), part.end());
+    return out;
+}
 
 /// Not const only so that a test build can replace a factory (replace_structure_factory).
 std::vector<StructureDef>& structures() {
@@ -105,39 +146,9 @@ std::vector<StructureDef>& structures() {
           {"leaf", 1, kMaxOctreeLeaf, 8, "split leaves with more primitives"}},
          "octree, parametric top-down traversal",
          [](auto& p) { return make_octree_accel(p.at("depth"), p.at("leaf")); }},
-        {"ntree",
-         {{"N", kNTreeMinN, kNTreeMaxN, 8, "children per axis"},
-          {"d", kNTreeMinDepth, kNTreeMaxDepth, 3, "maximum depth"},
-          {"leaf", 1, kMaxNTreeLeaf, int(kDefaultMaxLeafPrims), "split nodes holding more primitives", false},
-          {"dense", 0, 1, 0, "1: every inner node stores all N^3 child records, as the paper's N-tree", false},
-          kExpandKey, kAutoKey, kPacketKey},
-         "N-tree (paper 3.1)",
+        {"ntree", joined({kTreeKeys, kWalkKeys}), "N-tree (paper 3.1)",
          [](auto& p) { return make_ntree_accel(ntree_config(p, false)); }},
-        {"linespace",
-         {{"N", kNTreeMinN, kNTreeMaxN, 8, "children per axis"},
-          {"d", kNTreeMinDepth, kNTreeMaxDepth, 3, "maximum depth"},
-          {"leaf", 1, kMaxNTreeLeaf, int(kDefaultMaxLeafPrims), "split nodes holding more primitives", false},
-          {"dense", 0, 1, 0, "1: every inner node stores all N^3 child records, as the paper's N-tree", false},
-          {"share", 0, kMaxLineSpaceShare, 0,
-           "mode=paper: line spaces only where they pay most, within this % of the tree's bytes; 0 = every inner node",
-           false},
-          choice("mode", {kLineSpaceModeNames[0], kLineSpaceModeNames[1]}, 0,
-                 "paper: a line space per inner node, looked up at entry; table: one shared shaft table, looked up "
-                 "at entry and for the rest of a walk",
-                 false),
-          {"M", 0, kNTreeMaxN, 0, "mode=table: patches per face side, 2..N; 0 = the largest within 10 % of the tree",
-           false},
-          {"count", 0, 1, 0,
-           "1: the counting line space (counters per shaft, a dense tree), updated in place by lsbench update", false},
-          {"approx", 0, kNTreeMaxDepth, 0,
-           "mode=paper: any-hit answered from the line-space bits from this depth on, no primitive test below "
-           "(approximate shadows; closest hit refused); 0 = exact",
-           false},
-          kExpandKey, kAutoKey, kPacketKey,
-          choice("lookup", {kPacketLookupNames[0], kPacketLookupNames[1]}, 0,
-                 "with packet=8: ray: each ray looks up its own shaft; packet: the rays' shafts in lanes, one "
-                 "lookup where they are one shaft",
-                 false)},
+        {"linespace", joined({kTreeKeys, kLineSpaceKeys, kWalkKeys, {kLookupKey}}),
          "N-tree with line-space skips (paper 3.2-3.4)",
          [](auto& p) { return make_ntree_accel(ntree_config(p, true)); }},
         {"bruteforce", {}, "every primitive per ray (tests, small scenes)", [](auto&) { return make_bruteforce_accel(); }},

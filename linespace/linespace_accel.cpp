@@ -23,26 +23,10 @@ class NTreeAccel final : public Accel {
 public:
     explicit NTreeAccel(const NTreeAccelConfig& config) : config_(config) {}
 
-    /// The registry's canonical form (harness/registry.cpp): keys in declaration order, the
-    /// ones that extend the paper's structure only away from their defaults.
+    /// The name it was made under (NTreeAccelConfig::spec): the registry's canonical form.
     std::string spec() const override {
-        const NTreeAccelConfig& c = config_;
-        std::string s = std::string(c.with_linespace ? "linespace" : "ntree") + ":N=" + std::to_string(c.n) +
-                        ",d=" + std::to_string(c.max_depth);
-        if (c.max_leaf_prims != kDefaultMaxLeafPrims) s += ",leaf=" + std::to_string(c.max_leaf_prims);
-        if (c.dense) s += ",dense=1";
-        const std::string packet = c.packet ? ",packet=" + std::to_string(c.packet) : "";
-        if (!c.with_linespace) return s + (c.expand ? ",expand=1" : "") + (c.auto_params ? ",auto=1" : "") + packet;
-        if (c.share_percent != 0) s += ",share=" + std::to_string(c.share_percent);
-        if (c.mode != LineSpaceMode::kPaper) s += std::string(",mode=") + kLineSpaceModeNames[int(c.mode)];
-        if (c.table_resolution != 0) s += ",M=" + std::to_string(c.table_resolution);
-        if (c.counting) s += ",count=1";
-        if (c.approx_depth != 0) s += ",approx=" + std::to_string(c.approx_depth);
-        if (c.expand) s += ",expand=1";
-        if (c.auto_params) s += ",auto=1";
-        const std::string lookup =
-            c.packet_lookup != PacketLookup::kRay ? std::string(",lookup=") + kPacketLookupNames[int(c.packet_lookup)] : "";
-        return s + packet + lookup;
+        if (!config_.spec.empty()) return config_.spec;
+        return config_.with_linespace ? "linespace" : "ntree";
     }
 
     void build(const Scene& scene, const BuildOptions& options) override {
@@ -261,6 +245,11 @@ std::unique_ptr<Accel> make_ntree_accel(int n, int max_depth, bool with_linespac
     c.with_linespace = with_linespace;
     c.share_percent = share_percent;
     if (!with_linespace && share_percent != 0) throw std::invalid_argument("make_ntree_accel: share without a line space");
+    // The canonical form of these four keys: leaf and share only away from their defaults.
+    c.spec = std::string(with_linespace ? "linespace" : "ntree") + ":N=" + std::to_string(n) + ",d=" +
+             std::to_string(max_depth) +
+             (max_leaf_prims != kDefaultMaxLeafPrims ? ",leaf=" + std::to_string(max_leaf_prims) : "") +
+             (share_percent != 0 ? ",share=" + std::to_string(share_percent) : "");
     return make_ntree_accel(c);
 }
 

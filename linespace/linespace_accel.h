@@ -10,6 +10,7 @@
 ///     (shaft_table.h), looked up at node entry and again after the ray leaves a non-empty
 ///     cell, for the rest of its walk through the node.
 #include <memory>
+#include <string>
 
 #include "core/accel.h"
 #include "linespace/ntree_packet.h"
@@ -40,13 +41,18 @@ struct NTreeAccelConfig {
     int packet = 0;            ///< 8: packets of 8 consecutive rays walk together (ntree_packet.h); 0: one ray at a time
     PacketLookup packet_lookup = PacketLookup::kRay;  ///< with packet and a line space: per ray, or per packet
     bool auto_params = false;  ///< auto=1: N (up to n) and where to stop (down to max_depth) by the cost model (ntree_auto.h)
+    /// The structure's spec(): the registry hands down AccelSpec::canonical() (harness/registry.cpp),
+    /// the one home of the keys' names and order. Empty (made without the registry, as tests do):
+    /// "ntree" or "linespace" alone.
+    std::string spec;
 };
 
 /// Ranges as the registry checks them (std::invalid_argument otherwise); a key that does not
 /// go with the others (share without the paper's mode, M without the table) is an InputError.
 std::unique_ptr<Accel> make_ntree_accel(const NTreeAccelConfig& config);
 
-/// The plain N-tree or the paper's line space with the given threshold and share (tests).
+/// The plain N-tree or the paper's line space with the given threshold and share (tests), named
+/// as the registry names it ("linespace:N=9,d=3,share=10").
 std::unique_ptr<Accel> make_ntree_accel(int n, int max_depth, bool with_linespace,
                                         std::uint32_t max_leaf_prims = kDefaultMaxLeafPrims, int share_percent = 0);
 }  // namespace lsb

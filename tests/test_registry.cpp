@@ -1,6 +1,11 @@
 // Structure arguments: defaults, canonical form, and clear errors that list what is accepted.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <memory>
+#include <string>
+#include <vector>
+
 #include "core/error.h"
 #include "harness/registry.h"
 
@@ -34,6 +39,58 @@ TEST(Registry, DefaultsAndCanonicalForm) {
     EXPECT_EQ(parse_accel_spec("ntree:N=9,d=3").canonical(), "ntree:N=9,d=3");
     EXPECT_EQ(parse_accel_spec("grid:res=128").params.at("res"), 128);
     EXPECT_EQ(parse_accel_spec("octree:depth=9").canonical(), "octree:depth=9,leaf=8");
+}
+
+/// Values of a key other than its default: every name of a choice, else both ends of its range.
+std::vector<std::string> other_values(const StructureKey& k) {
+    const std::string values = k.accepted.substr(k.accepted.find('=') + 1);
+    std::vector<std::string> out;
+    const auto dots = values.find("..");
+    if (dots != std::string::npos) out = {values.substr(0, dots), values.substr(dots + 2)};
+    else
+        for (std::size_t pos = 0; pos <= values.size();) {
+            const auto bar = std::min(values.find('|', pos), values.size());
+            out.push_back(values.substr(pos, bar - pos));
+            pos = bar + 1;
+        }
+    std::erase(out, k.default_value);
+    return out;
+}
+
+// Results name a structure by its spec(): it is the registry's canonical form for every key of
+// every built-in structure, at its defaults and with each key alone away from its default.
+TEST(Registry, EveryStructureIsNamedByItsCanonicalForm) {
+    int named = 0;
+    for (const StructureInfo& s : structure_infos()) {
+        std::vector<std::string> texts = {s.name};
+        for (const StructureKey& k : s.keys)
+            for (const std::string& v : other_values(k)) texts.push_back(s.name + ":" + k.key + "=" + v);
+        for (const std::string& text : texts) {
+            const AccelSpec spec = parse_accel_spec(text);
+            std::unique_ptr<Accel> accel;
+            try {
+                accel = make_accel(spec);
+            } catch (const InputError&) {
+                continue;  // a key that goes with another (M with mode=table, lookup with packet=8)
+            }
+            EXPECT_EQ(accel->spec(), spec.canonical()) << text;
+            ++named;
+        }
+    }
+    EXPECT_GE(named, 35);  // 39 today: the ones refused alone are few
+}
+
+// The keys the N-tree and the line space share keep their names and order (results' params).
+TEST(Registry, TheTreesKeysKeepTheirNamesAndOrder) {
+    const auto keys_of = [](const std::string& name) {
+        std::string out;
+        for (const StructureInfo& s : structure_infos())
+            if (s.name == name)
+                for (const StructureKey& k : s.keys) out += (out.empty() ? "" : ",") + k.key;
+        return out;
+    };
+    EXPECT_EQ(keys_of("ntree"), "N,d,leaf,dense,expand,auto,packet");
+    EXPECT_EQ(keys_of("linespace"), "N,d,leaf,dense,share,mode,M,count,approx,expand,auto,packet,lookup");
 }
 
 TEST(Registry, UnknownNameListsStructures) {
