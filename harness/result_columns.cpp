@@ -64,7 +64,9 @@ constexpr std::array kColumns = {
     ResultColumn{"git_sha", context<&RunContext::git_sha>,
                  "the commit of the source tree lsbench was built from, `-dirty` with uncommitted changes"},
     ResultColumn{"cpu", context<&RunContext::cpu>, "the CPU model"},
-    ResultColumn{"date", context<&RunContext::date>, "when the command started, UTC, `YYYY-MM-DDTHH:MM:SSZ`"},
+    ResultColumn{"date", context<&RunContext::date>, "when the row was measured, UTC, `YYYY-MM-DDTHH:MM:SSZ`: when its timing ended (a sweep: its "
+                 "timing group's rounds), or for a row not timed (`verify`, `check`, a `mismatch` or `failed` row) "
+                 "when it was verified or refused"},
     ResultColumn{"view", whole<&R::view>, "camera view of the batch"},
     ResultColumn{"mrays_per_s_stddev", optional<&R::mrays_per_s_stddev>,
                  "sample standard deviation of the rate over the repetitions"},
@@ -98,7 +100,7 @@ constexpr std::array kColumns = {
                  "the rate of every repetition in the order they ran, `;`-separated, so a ratio can pair rounds"},
     ResultColumn{"timing_group", text<&R::timing_group>,
                  "rows with the same value were timed in the same interleaved rounds of one sweep (a scene and ray "
-                 "folder), `DATE#K`; empty when not interleaved, as `bench`"},
+                 "folder), `START#K`: the sweep's start and the group's number; empty when not interleaved, as `bench`"},
     ResultColumn{"ci_halfwidth", optional<&R::ci_halfwidth>,
                  "a sweep row's widest relative half-width (0.05 = +-5 %) of the 95 % paired intervals of its frame "
                  "against the other rows of its timing group when timing stopped, max(high / median, median / low) - 1; "

@@ -76,6 +76,11 @@ RunContext RunContext::current() {
     else if (!run_command("git -C '" + dir + "' status --porcelain --untracked-files=no 2>/dev/null").empty())
         c.git_sha += "-dirty";
     c.cpu = cpu_model();
+    return c.now();
+}
+
+RunContext RunContext::now() const {
+    RunContext c = *this;
     const std::time_t now = std::time(nullptr);
     char buf[32];
     std::strftime(buf, sizeof buf, "%Y-%m-%dT%H:%M:%SZ", std::gmtime(&now));

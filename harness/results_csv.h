@@ -12,8 +12,10 @@ namespace lsb {
 
 /// Where and when a row was measured.
 struct RunContext {
-    std::string git_sha, cpu, date;
+    std::string git_sha, cpu, date;  ///< date: UTC, "YYYY-MM-DDTHH:MM:SSZ"
     static RunContext current();  ///< git commit of the source tree, CPU model, UTC now
+    /// The same commit and CPU, dated now: each row carries the time it was measured.
+    RunContext now() const;
 };
 
 struct ResultRow {

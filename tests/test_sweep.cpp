@@ -268,6 +268,38 @@ TEST_F(SweepRun, VerifiesTimesAndRecordsARefusedStructureAsFailed) {
     EXPECT_EQ(data_lines(dir_ / "out" / "results.csv"), rows.size());
 }
 
+/// UTC now as the `date` column writes it.
+std::string utc_now() {
+    return lsb::RunContext::current().date;
+}
+
+// A row's `date` is when it was timed, not when the sweep began: the sweep's start (its
+// timing groups' prefix) is a second or more before a group timed for 1.2 s ends, and the
+// second group's rows are timed a second or more after the first's.
+TEST_F(SweepRun, EachRowCarriesTheTimeItWasTimed) {
+    lsb::SweepOptions o;
+    o.plan = write_plan(row("embree", "primary", 0) + row("embree", "primary", 1) +
+                        row("embree", "shadow", 1, "1"));  // refused: a failed row
+    o.out = (dir_ / "out").string();
+    o.repetitions = 2;
+    o.min_time_s = 0.6;  // per round: each group is timed for 1.2 s or more
+    const std::string before = utc_now();
+    ASSERT_EQ(lsb::run_sweep(o), 0);
+    const std::string after = utc_now();
+    const std::vector<CsvRow> rows = read_rows(dir_ / "out" / "results.csv");
+    ASSERT_EQ(rows.size(), 3u);
+    // In the order written: view 0's row, view 1's refused row (written when it failed), view 1's.
+    const CsvRow &first = rows[0], &failed = rows[1], &second = rows[2];
+    ASSERT_EQ(failed.at("status"), "failed");
+    const std::string start = first.at("timing_group").substr(0, first.at("timing_group").find('#'));
+    EXPECT_LE(before, start);
+    EXPECT_GT(first.at("date"), start) << "the first group's timing ended 1.2 s or more after the start";
+    EXPECT_GT(second.at("date"), first.at("date")) << "the second group was timed 1.2 s or more after the first";
+    EXPECT_GE(failed.at("date"), first.at("date")) << "refused after the first group was timed";
+    EXPECT_NE(first.at("timing_group"), second.at("timing_group"));
+    for (const CsvRow& r : rows) EXPECT_LE(r.at("date"), after);
+}
+
 TEST_F(SweepRun, RowsRunWithTheirOwnThreadCountAndResumeByIt) {
     lsb::SweepOptions o;
     const std::string path = (dir_ / "plan.csv").string();

@@ -30,11 +30,12 @@ std::vector<ResultRow> bench_structure(const Scene& scene, const BuiltAccel& bui
                               (cache == CacheState::cold ? "/cold" : ""),
                           built.accel.get(), b, threads, -1, {}, cache});
     const std::vector<std::optional<Throughput>> times = timer.time(traces);
+    const RunContext timed = context.now();  // the rows' date: when their timing ended
     const CounterSupport support = built.accel->counter_support();
     std::vector<ResultRow> rows;
     for (std::size_t i = 0; i < batches.size(); ++i) {
         const LoadedBatch& b = *batches[i];
-        ResultRow row = batch_row(scene, built, b, threads, context);
+        ResultRow row = batch_row(scene, built, b, threads, timed);
         set_throughput(row, times[i]);
         set_counters(row, support, count_trace(*built.accel, b.traceable.rays, b.batch.kind, threads, cache),
                      b.traceable.rays.size());

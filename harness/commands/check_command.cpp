@@ -80,7 +80,7 @@ int run_check(const CheckOptions& o) {
         fmt::print("check {} {}: {} rays, {}\n", o.hits, batch_name(kind), records.size(),
                    tally_text(tally, records.size()));
         std::fflush(stdout);
-        if (csv) csv->write(hits_row(scene, o, loaded, tally, context));
+        if (csv) csv->write(hits_row(scene, o, loaded, tally, context.now()));
     }
     return any_mismatch ? 1 : 0;
 }

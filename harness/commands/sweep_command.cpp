@@ -223,10 +223,12 @@ private:
         // Unique over resumed runs too: the run's start and its count of timed groups.
         const std::string timing_group = fmt::format("{}#{}", context_.date, ++timed_groups_);
         const std::vector<std::optional<Throughput>> times = timer_.time(traces);
+        const RunContext timed = context_.now();  // the rows' date: when their rounds ended
         std::size_t k = 0;
         for (Pending& p : group)
             for (ResultRow& r : p.results) {
                 set_throughput(r, times[k++]);
+                r.context = timed;
                 r.timing_group = timing_group;
                 write(r);
                 fmt::print("sweep {} {}:{} {} ({} thread{}{}): {} rays, {}, {}\n", r.scene, r.structure, r.params,
@@ -307,7 +309,7 @@ private:
             verify_batch(scene, ExactnessRule::for_scene(scene, o_.relative_tolerance), batch.batch, batch.traceable,
                          *built.accel, *reference().accel, answers->second, threads(row), counters,
                          built.spec.canonical(), row.cache);
-        ResultRow out = batch_row(scene, built, batch, threads(row), context_);
+        ResultRow out = batch_row(scene, built, batch, threads(row), context_.now());  // redated when timed
         out.cache = cache_state_name(row.cache);
         set_counters(out, built.accel->counter_support(), counters, batch.traceable.rays.size());
         set_tally(out, tally);
@@ -335,7 +337,7 @@ private:
                 out.untraceable = b->second.traceable.untraceable();
             }
             out.threads = resolve_threads(threads(row));
-            out.context = context_;
+            out.context = context_.now();
             out.view = row.view;
             out.status = "failed";
             out.cache = cache_state_name(row.cache);

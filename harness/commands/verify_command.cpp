@@ -60,7 +60,7 @@ int run_verify(const VerifyOptions& o) {
                        tally_text(tally, batch.rays.size()));
             std::fflush(stdout);
             if (!csv) continue;
-            ResultRow row = batch_row(scene, b, loaded, o.threads, context);
+            ResultRow row = batch_row(scene, b, loaded, o.threads, context.now());
             set_counters(row, b.accel->counter_support(), counters, loaded.traceable.rays.size());
             set_tally(row, tally);
             csv->write(row);
