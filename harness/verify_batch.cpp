@@ -41,7 +41,8 @@ Tally compare_occluded_batch(const Scene& scene, const ExactnessRule& rule, cons
         if (v == Verdict::tie) ++tally.ties;
         if (v != Verdict::mismatch) continue;
         if (++tally.mismatches <= kReportedMismatches)
-            fmt::print(stderr, "  mismatch {} shadow ray {}: occluded {}, embree {}\n", who, i, int(ours[i]), int(ref[i]));
+            fmt::print(stderr, "  mismatch {} {} ray {}: occluded {}, embree {}\n", who, batch_name(batch.kind), i,
+                       int(ours[i]), int(ref[i]));
     }
     return tally;
 }

@@ -113,6 +113,28 @@ TEST_F(HitFiles, AWrongAnswerIsAMismatchNamingTheRay) {
     EXPECT_NE(r.err.find("shadow ray " + std::to_string(ray) + ": occluded 0, embree 1"), std::string::npos) << r.err;
 }
 
+// Every mismatch line names the batch it checks: an ao batch's, "ao", not "shadow" (issue 35).
+TEST_F(HitFiles, AMismatchInAnAoBatchNamesTheAoBatch) {
+    const std::string rays = (dir / "bunny-ao" / "rays").string();
+    ASSERT_EQ(lsbench("record --scene bunny --out " + rays + " --res 16 --workload diffuse --diffuse-bounces 1").status, 0);
+    const fs::path good = dir / "bunny-ao" / "hits-good";
+    ASSERT_EQ(lsbench("trace --scene bunny --rays " + rays + " --accel ntree:N=4,d=2 --out " + good.string()).status, 0);
+    const lsb::RayBatch ao = lsb::read_batch(lsb::batch_path(rays, lsb::BatchKind::ao));
+    const fs::path bad = copy_of(good, "ao-visible");
+    std::vector<lsb::HitRecord> hits = lsb::read_hits(lsb::hits_path(bad.string(), lsb::BatchKind::ao), ao);
+    std::size_t ray = 0;
+    while (ray < hits.size() && hits[ray].prim == lsb::kHitMiss) ++ray;
+    ASSERT_LT(ray, hits.size());
+    hits[ray] = {};  // an occluded ao ray said to be visible
+    lsb::write_hits(lsb::hits_path(bad.string(), lsb::BatchKind::ao), ao, hits);
+    const auto r = lsbench("check --scene bunny --rays " + rays + " --hits " + bad.string() + " --batch ao");
+    EXPECT_EQ(r.status, 1) << r.out << r.err;
+    EXPECT_NE(r.err.find("mismatch " + bad.string() + " ao ray " + std::to_string(ray) + ": occluded 0, embree 1"),
+              std::string::npos)
+        << r.err;
+    EXPECT_EQ(r.err.find("shadow"), std::string::npos) << r.err;
+}
+
 TEST_F(HitFiles, AFileThatDoesNotAnswerTheBatchIsRefused) {
     const fs::path good = dir / "flake" / "hits-good";
     ASSERT_EQ(lsbench("trace --scene sphereflake:1 --rays " + rays("sphereflake:1") + " --accel grid --out " + good.string()).status, 0);
