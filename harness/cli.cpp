@@ -122,6 +122,10 @@ void add_sweep(CLI::App& app, lsb::SweepOptions& o) {
     c->add_option("--tolerance", o.relative_tolerance, "t tolerance relative to the scene diagonal")->capture_default_str();
     c->add_option("--memory-budget", o.memory_budget_bytes,
                   "refuse structures above this many bytes (0: half the RAM; a plan's memory_budget column wins; Embree's reference keeps the default)");
+    c->add_option("--json", o.json,
+                  "also write Google Benchmark's JSON here: one entry per row and round, named "
+                  "scene/structure/batch/threads:T, real_time per trace of the batch, the row's counters as user "
+                  "counters (compare.py reads two)");
     c->add_option("--shard", o.shard,
                   "K/N: run plan rows K, K+N, K+2N, ... (1-based), e.g. one CI job per shard; scripts/merge joins the "
                   "shards' results");

@@ -55,12 +55,12 @@ constexpr std::array kColumns = {
     ResultColumn{"memory_bytes", optional<&R::memory_bytes>, "the structure's bytes once built, by its own count"},
     ResultColumn{"mrays_per_s", optional<&R::mrays_per_s>,
                  "millions of traceable rays per second, the mean over the repetitions; empty when not timed"},
-    ResultColumn{"node_visits_per_ray", optional<&R::node_visits_per_ray>, kCounter},
-    ResultColumn{"prim_tests_per_ray", optional<&R::prim_tests_per_ray>, kCounter},
-    ResultColumn{"ls_lookups_per_ray", optional<&R::ls_lookups_per_ray>, kCounter},
-    ResultColumn{"ls_skips_per_ray", optional<&R::ls_skips_per_ray>, kCounter},
-    ResultColumn{"mismatches", optional<&R::mismatches>, "rays whose answer Embree's does not match (\"Exactness\")"},
-    ResultColumn{"ties", optional<&R::ties>, "rays that match Embree's answer by a tie (\"Exactness\")"},
+    ResultColumn{"node_visits_per_ray", optional<&R::node_visits_per_ray>, kCounter, true},
+    ResultColumn{"prim_tests_per_ray", optional<&R::prim_tests_per_ray>, kCounter, true},
+    ResultColumn{"ls_lookups_per_ray", optional<&R::ls_lookups_per_ray>, kCounter, true},
+    ResultColumn{"ls_skips_per_ray", optional<&R::ls_skips_per_ray>, kCounter, true},
+    ResultColumn{"mismatches", optional<&R::mismatches>, "rays whose answer Embree's does not match (\"Exactness\")", true},
+    ResultColumn{"ties", optional<&R::ties>, "rays that match Embree's answer by a tie (\"Exactness\")", true},
     ResultColumn{"git_sha", context<&RunContext::git_sha>,
                  "the commit of the source tree lsbench was built from, `-dirty` with uncommitted changes"},
     ResultColumn{"cpu", context<&RunContext::cpu>, "the CPU model"},
@@ -93,9 +93,9 @@ constexpr std::array kColumns = {
                  "are `recorded`"},
     ResultColumn{"false_occlusions", optional<&R::false_occlusions>,
                  "`linespace:...,approx=A`: visible rays it calls occluded, counted instead of mismatches and ties "
-                 "(which stay empty); empty for exact structures"},
+                 "(which stay empty); empty for exact structures", true},
     ResultColumn{"false_visibilities", optional<&R::false_visibilities>,
-                 "`approx=A`: occluded rays it calls visible; empty for exact structures"},
+                 "`approx=A`: occluded rays it calls visible; empty for exact structures", true},
     ResultColumn{"round_mrays_per_s", numbers<&R::round_mrays_per_s>,
                  "the rate of every repetition in the order they ran, `;`-separated, so a ratio can pair rounds"},
     ResultColumn{"timing_group", text<&R::timing_group>,
@@ -105,36 +105,44 @@ constexpr std::array kColumns = {
                  "a sweep row's widest relative half-width (0.05 = +-5 %) of the 95 % paired intervals of its frame "
                  "against the other rows of its timing group when timing stopped, max(high / median, median / low) - 1; "
                  "empty below 6 rounds or alone in its group (\"Paired ratios\")"},
-    ResultColumn{"empty_cells_per_ray", optional<&R::empty_cells_per_ray>, kCounter},
-    ResultColumn{"leaf_visits_per_ray", optional<&R::leaf_visits_per_ray>, kCounter},
-    ResultColumn{"blocks_per_ray", optional<&R::blocks_per_ray>, kCounter},
-    ResultColumn{"lanes_kept_per_ray", optional<&R::lanes_kept_per_ray>, kCounter},
-    ResultColumn{"exact_tests_per_ray", optional<&R::exact_tests_per_ray>, kCounter},
-    ResultColumn{"sphere_blocks_per_ray", optional<&R::sphere_blocks_per_ray>, kCounter},
-    ResultColumn{"sphere_exact_tests_per_ray", optional<&R::sphere_exact_tests_per_ray>, kCounter},
-    ResultColumn{"cache_lines_per_ray", optional<&R::cache_lines_per_ray>, kCounter},
-    ResultColumn{"misses_32k_per_ray", optional<&R::misses_32k_per_ray>, kCounter},
-    ResultColumn{"misses_512k_per_ray", optional<&R::misses_512k_per_ray>, kCounter},
-    ResultColumn{"misses_16m_per_ray", optional<&R::misses_16m_per_ray>, kCounter},
+    ResultColumn{"empty_cells_per_ray", optional<&R::empty_cells_per_ray>, kCounter, true},
+    ResultColumn{"leaf_visits_per_ray", optional<&R::leaf_visits_per_ray>, kCounter, true},
+    ResultColumn{"blocks_per_ray", optional<&R::blocks_per_ray>, kCounter, true},
+    ResultColumn{"lanes_kept_per_ray", optional<&R::lanes_kept_per_ray>, kCounter, true},
+    ResultColumn{"exact_tests_per_ray", optional<&R::exact_tests_per_ray>, kCounter, true},
+    ResultColumn{"sphere_blocks_per_ray", optional<&R::sphere_blocks_per_ray>, kCounter, true},
+    ResultColumn{"sphere_exact_tests_per_ray", optional<&R::sphere_exact_tests_per_ray>, kCounter, true},
+    ResultColumn{"cache_lines_per_ray", optional<&R::cache_lines_per_ray>, kCounter, true},
+    ResultColumn{"misses_32k_per_ray", optional<&R::misses_32k_per_ray>, kCounter, true},
+    ResultColumn{"misses_512k_per_ray", optional<&R::misses_512k_per_ray>, kCounter, true},
+    ResultColumn{"misses_16m_per_ray", optional<&R::misses_16m_per_ray>, kCounter, true},
     ResultColumn{"node_entries_per_ray", numbers<&R::node_entries_per_ray>,
                  "per traced ray by depth, root first, `;`-separated, see \"Counters\""},
-    ResultColumn{"skippable_cells_per_ray", optional<&R::skippable_cells_per_ray>, kCounter},
-    ResultColumn{"skippable_walks_per_ray", optional<&R::skippable_walks_per_ray>, kCounter},
-    ResultColumn{"tail_cells_per_ray", optional<&R::tail_cells_per_ray>, kCounter},
+    ResultColumn{"skippable_cells_per_ray", optional<&R::skippable_cells_per_ray>, kCounter, true},
+    ResultColumn{"skippable_walks_per_ray", optional<&R::skippable_walks_per_ray>, kCounter, true},
+    ResultColumn{"tail_cells_per_ray", optional<&R::tail_cells_per_ray>, kCounter, true},
     ResultColumn{"cache", text<&R::cache>,
                  "`warm`, or `cold` from `bench --cold` or a plan's `cache` column (\"Cold caches\")"},
-    ResultColumn{"jumps_per_ray", optional<&R::jumps_per_ray>, "cell expansion's jumps, see \"Counters\""},
-    ResultColumn{"packet_ray_share", optional<&R::packet_ray_share>, "`packet=8`, see \"Counters\""},
-    ResultColumn{"shared_shaft_share", optional<&R::shared_shaft_share>, "`packet=8`, see \"Counters\""},
+    ResultColumn{"jumps_per_ray", optional<&R::jumps_per_ray>, "cell expansion's jumps, see \"Counters\"", true},
+    ResultColumn{"packet_ray_share", optional<&R::packet_ray_share>, "`packet=8`, see \"Counters\"", true},
+    ResultColumn{"shared_shaft_share", optional<&R::shared_shaft_share>, "`packet=8`, see \"Counters\"", true},
 };
 
 }  // namespace
 
 std::span<const ResultColumn> result_column_table() { return kColumns; }
 
+std::map<std::string, double> result_user_counters(const ResultRow& row) {
+    std::map<std::string, double> out;
+    for (const ResultColumn& c : kColumns)
+        if (const std::string cell = c.cell(row); c.user_counter && !cell.empty()) out[c.name] = std::stod(cell);
+    return out;
+}
+
 std::string result_columns_markdown() {
-    std::string out = "| column | meaning |\n|---|---|\n";
-    for (const ResultColumn& c : kColumns) out += fmt::format("| `{}` | {} |\n", c.name, c.meaning);
+    std::string out = "| column | meaning | JSON |\n|---|---|---|\n";
+    for (const ResultColumn& c : kColumns)
+        out += fmt::format("| `{}` | {} | {}|\n", c.name, c.meaning, c.user_counter ? "counter " : "");
     return out;
 }
 

@@ -27,8 +27,8 @@ constexpr const char* kRateCounter = "rays";
 class CollectingReporter final : public benchmark::BenchmarkReporter {
 public:
     CollectingReporter(const std::map<std::string, std::size_t>& index, std::vector<std::vector<double>>& rates,
-                       benchmark::BenchmarkReporter* json, bool& json_started)
-        : index_(index), rates_(rates), json_(json), json_started_(json_started) {}
+                       benchmark::BenchmarkReporter* json, bool& json_started, const std::vector<TimedTrace>& traces)
+        : index_(index), rates_(rates), json_(json), json_started_(json_started), traces_(traces) {}
 
     bool ReportContext(const Context& context) override {
         if (json_ && !json_started_) json_started_ = json_->ReportContext(context);
@@ -36,7 +36,7 @@ public:
     }
 
     void ReportRuns(const std::vector<Run>& runs) override {
-        if (json_) json_->ReportRuns(runs);
+        if (json_) json_->ReportRuns(as_json_entries(runs));
         for (const Run& run : runs) {
             if (run.run_type != Run::RT_Iteration) continue;  // aggregates: we compute our own
             const auto it = index_.find(run.run_name.function_name);
@@ -54,10 +54,28 @@ public:
     // Finalize is not forwarded: the timer closes the JSON once, after its last run.
 
 private:
+    /// The runs as the JSON lists them: an interleaved round ("NAME/round:K") is repetition K-1
+    /// of an entry named NAME alone, so that compare.py pairs a row's rounds across two files;
+    /// each with its trace's user counters.
+    std::vector<Run> as_json_entries(std::vector<Run> runs) const {
+        for (Run& run : runs) {
+            const auto it = index_.find(run.run_name.function_name);
+            if (it == index_.end()) continue;
+            for (const auto& [name, value] : traces_[it->second].user_counters) run.counters[name] = benchmark::Counter(value);
+            const std::string& name = run.run_name.function_name;
+            if (const auto round = name.rfind("/round:"); round != std::string::npos) {
+                run.repetition_index = std::stoll(name.substr(round + 7)) - 1;
+                run.run_name = {name.substr(0, round)};  // without Google's "/min_time:.../real_time" too
+            }
+        }
+        return runs;
+    }
+
     const std::map<std::string, std::size_t>& index_;
     std::vector<std::vector<double>>& rates_;
     benchmark::BenchmarkReporter* json_;
     bool& json_started_;
+    const std::vector<TimedTrace>& traces_;
 };
 
 std::optional<Throughput> throughput_of(const std::vector<double>& rates) {
@@ -199,6 +217,10 @@ TraceTimer::TraceTimer(const TimingSettings& settings, const std::string& json_p
     state_->json->SetErrorStream(&std::cerr);
 }
 
+void TraceTimer::add_context(const std::string& key, const std::string& value) {
+    if (state_->json) benchmark::AddCustomContext(key, value);
+}
+
 TraceTimer::~TraceTimer() {
     if (!state_->json) return;
     if (!state_->json_started) state_->json->ReportContext(benchmark::BenchmarkReporter::Context());
@@ -261,7 +283,7 @@ void TraceTimer::run_rounds(const std::vector<TimedTrace>& traces, int from, int
         }
     }
     if (index.empty()) return;
-    CollectingReporter reporter(index, rates.rates, state_->json.get(), state_->json_started);
+    CollectingReporter reporter(index, rates.rates, state_->json.get(), state_->json_started, traces);
     benchmark::RunSpecifiedBenchmarks(&reporter);
     benchmark::ClearRegisteredBenchmarks();
 }

@@ -1,6 +1,7 @@
 #pragma once
 /// The timed pass of 'lsbench bench', 'sweep' and 'update': Google Benchmark times the shared
 /// trace loop over a loaded batch with counters off, repetition by repetition.
+#include <map>
 #include <memory>
 #include <optional>
 #include <string>
@@ -60,6 +61,8 @@ struct TimedTrace {
     /// Cold: chunk by chunk on one thread, the caches flushed before each chunk, only the chunks
     /// timed (cache_state.h); `threads` must resolve to 1.
     CacheState cache = CacheState::warm;
+    /// Added to its entries in the JSON (the row's counters, result_user_counters); not timed.
+    std::map<std::string, double> user_counters;
 };
 /// scene/structure/batch, and "/sorted" for a batch traced in sorted order.
 std::string benchmark_name(const std::string& scene, const AccelSpec& spec, BatchKind kind,
@@ -80,6 +83,8 @@ public:
     /// traceable rays. Interleaved, the rounds run A B C A B C ..., with until_ci until the
     /// frames' paired intervals decide. Leaves no benchmark registered.
     std::vector<std::optional<Throughput>> time(const std::vector<TimedTrace>& traces);
+    /// With a JSON path: `key: value` in the JSON's context (before the first time()).
+    void add_context(const std::string& key, const std::string& value);
 
 private:
     /// Every trace's rates so far and whether it had its warm-up trace.

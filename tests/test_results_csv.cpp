@@ -64,13 +64,13 @@ TEST(ResultColumns, RowsAreWrittenInTheirFormatsByteForByte) {
     EXPECT_EQ(lsb::split_csv_line(lsb::csv_line(full_row())).size(), lsb::result_column_table().size());
 }
 
-/// HARNESS.md's column table: the lines from its `| column | meaning |` header to the next blank line.
+/// HARNESS.md's column table: the lines from its `| column | meaning | JSON |` header to the next blank line.
 std::string harness_md_column_table() {
     std::ifstream in(LSB_SOURCE_DIR "/HARNESS.md");
     std::string line, table;
     bool inside = false;
     while (std::getline(in, line)) {
-        if (line == "| column | meaning |") inside = true;
+        if (line == "| column | meaning | JSON |") inside = true;
         if (inside && line.empty()) break;
         if (inside) table += line + "\n";
     }
@@ -79,7 +79,7 @@ std::string harness_md_column_table() {
 
 TEST(ResultColumns, HarnessMdShowsTheTableAsLsbenchColumnsPrintsIt) {
     const std::string documented = harness_md_column_table();
-    ASSERT_FALSE(documented.empty()) << "no '| column | meaning |' table in HARNESS.md";
+    ASSERT_FALSE(documented.empty()) << "no '| column | meaning | JSON |' table in HARNESS.md";
     EXPECT_EQ(documented, lsb::result_columns_markdown())
         << "HARNESS.md's \"Comparison CSV\" table differs from harness/result_columns.cpp: paste `lsbench columns`";
 }

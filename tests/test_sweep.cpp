@@ -300,6 +300,44 @@ TEST_F(SweepRun, EachRowCarriesTheTimeItWasTimed) {
     for (const CsvRow& r : rows) EXPECT_LE(r.at("date"), after);
 }
 
+// `sweep --json`: Google Benchmark's JSON, which its own compare.py (Debian's libbenchmark-tools,
+// installed by scripts/setup) reads: one entry per row and round named scene/structure/batch/
+// threads:T, the rounds as repetitions (so the U-test pairs them), the commit in the context and
+// the row's counters as user counters.
+TEST_F(SweepRun, JsonOfTwoSweepsIsReadByGoogleBenchmarksCompare) {
+    const char* compare = "/usr/share/benchmark/compare.py";
+    if (!fs::exists(compare)) GTEST_SKIP() << "no " << compare << " (apt-get install libbenchmark-tools python3-scipy)";
+    lsb::SweepOptions o;
+    o.plan = write_plan(row("embree", "primary", 0) + row("\"ntree:N=3,d=2\"", "primary", 0));
+    o.repetitions = 3;
+    o.min_time_s = 0.01;
+    o.threads = 1;
+    for (const char* run : {"a", "b"}) {
+        o.out = (dir_ / run).string();
+        o.json = (dir_ / run).string() + ".json";
+        ASSERT_EQ(lsb::run_sweep(o), 0);
+    }
+    std::ifstream in(dir_ / "a.json");
+    const std::string json((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    EXPECT_NE(json.find("\"name\": \"box on ground/ntree:N=3,d=2/primary/threads:1\""), std::string::npos) << json;
+    EXPECT_EQ(json.find("round:"), std::string::npos) << "rounds are repetitions, not names";
+    EXPECT_NE(json.find("\"repetition_index\": 2"), std::string::npos);
+    EXPECT_NE(json.find("\"lsbench_git_sha\": "), std::string::npos);
+    EXPECT_NE(json.find("\"caches\": "), std::string::npos);
+    EXPECT_NE(json.find("\"node_visits_per_ray\": "), std::string::npos) << "the row's counters";
+    EXPECT_NE(json.find("\"mismatches\": 0"), std::string::npos);
+
+    const auto r = lsb::testing::run_command("/usr/bin/python3 " + std::string(compare) + " --no-color benchmarks " +
+                                             (dir_ / "a.json").string() + " " + (dir_ / "b.json").string());
+    ASSERT_EQ(r.status, 0) << r.out << r.err;
+    for (const char* name : {"box on ground/embree/primary/threads:1", "box on ground/ntree:N=3,d=2/primary/threads:1"}) {
+        EXPECT_NE(r.out.find(std::string(name) + "  "), std::string::npos) << r.out;
+        EXPECT_NE(r.out.find(std::string(name) + "_pvalue"), std::string::npos) << "a U-test over the rounds\n" << r.out;
+        EXPECT_NE(r.out.find("U Test, Repetitions: 3 vs 3"), std::string::npos) << r.out;
+    }
+    EXPECT_NE(r.out.find("OVERALL_GEOMEAN"), std::string::npos) << r.out;
+}
+
 TEST_F(SweepRun, RowsRunWithTheirOwnThreadCountAndResumeByIt) {
     lsb::SweepOptions o;
     const std::string path = (dir_ / "plan.csv").string();

@@ -82,6 +82,7 @@ struct SweepOptions {
     double until_ci = 0;                    ///< TimingSettings::until_ci
     int max_repetitions = 30;               ///< its cap
     std::string ci_pairs = "params";        ///< which rows until_ci pairs: "params" (same params) or "all"
+    std::string json;                       ///< also write Google Benchmark's JSON here (HARNESS.md, "Comparison CSV")
 };
 int run_sweep(const SweepOptions& o);
 

@@ -15,6 +15,7 @@
 #include "core/error.h"
 #include "harness/batch_set.h"
 #include "harness/commands/commands.h"
+#include "harness/result_columns.h"
 #include "harness/result_rows.h"
 #include "harness/results_csv.h"
 #include "harness/sweep_plan.h"
@@ -119,8 +120,10 @@ TimingSettings timing_settings(const SweepOptions& o) {
 class Sweep {
 public:
     Sweep(const SweepOptions& o, std::map<RowKey, std::string> finished)
-        : o_(o), finished_(std::move(finished)), timer_(timing_settings(o)),
-          csv_(o.out + "/results.csv"), context_(RunContext::current()) {}
+        : o_(o), finished_(std::move(finished)), timer_(timing_settings(o), o.json),
+          csv_(o.out + "/results.csv"), context_(RunContext::current()) {
+        timer_.add_context("lsbench_git_sha", context_.git_sha);
+    }
 
     /// Runs a group of plan rows on one scene and ray folder: builds each, verifies each of its
     /// pending batches against Embree, then times every verified (row, batch) in rounds, so that
@@ -209,7 +212,8 @@ private:
     void time_and_write(std::vector<Pending>& group) {
         std::vector<TimedTrace> traces;
         for (std::size_t f = 0; f < group.size(); ++f)  // a plan row's batches are one frame
-            for (const LoadedBatch* b : group[f].timed) {
+            for (std::size_t j = 0; j < group[f].timed.size(); ++j) {
+                const LoadedBatch* b = group[f].timed[j];
                 const PlanRow& row = *group[f].row;
                 const bool cold = row.cache == CacheState::cold;
                 // Cold frames pair with cold ones only (ci_pairs all: every frame of a state).
@@ -217,7 +221,8 @@ private:
                                         (o_.ci_pairs == "all" ? std::string() : "params:" + params_of(row.accel));
                 traces.push_back({benchmark_name(state_.scene->name, group[f].built->spec, b->batch.kind) +
                                       fmt::format("/threads:{}", resolve_threads(threads(row))) + (cold ? "/cold" : ""),
-                                  group[f].built->accel.get(), b, threads(row), int(f), key, row.cache});
+                                  group[f].built->accel.get(), b, threads(row), int(f), key, row.cache,
+                                  result_user_counters(group[f].results[j])});
             }
         if (traces.empty()) return;
         // Unique over resumed runs too: the run's start and its count of timed groups.
