@@ -1,6 +1,6 @@
-"""lsbench's ray batches and hit files from Python (standard library only), so that a tracer
-outside lsbench can be checked ray by ray against Embree (HARNESS.md, "Ray batches" and "Hit
-files"):
+"""lsbench's ray batches and hit files from Python (standard library; numpy when asked), so that
+a tracer outside lsbench can be checked ray by ray against Embree (HARNESS.md, "Ray batches" and
+"Hit files"):
 
     import lsbench_files as lf
     batch = lf.read_batch("rays/bunny/primary.rays")
@@ -11,6 +11,17 @@ files"):
 For an any-hit batch (batch.any_hit: shadow, ao) an answer is None when nothing blocks the
 segment, else (t, prim) of a primitive that blocks it. Primitive ids are the scene's: triangles
 in file order, then spheres.
+
+With numpy (Debian's python3-numpy, imported only when asked), no loop over the rays in Python:
+
+    batch = lf.read_batch("rays/bunny/primary.rays", numpy=True)
+    batch.rays["org"], batch.rays["dir"]       # (n, 3) float32; batch.rays["tnear"], ["tfar"]: (n,)
+    t, prim = my_gpu_tracer.closest(batch.rays)  # prim lf.MISS (or -1) for a miss
+    lf.write_hits("hits/bunny/primary.hits", batch, t=t, prim=prim)
+
+batch.rays is then a structured array of RAY_DTYPE over the file's records (the same header
+and CRC checks, the same errors); write_hits writes the same bytes as from the list of answers
+(a miss's t as +inf). numpy=True without numpy raises ImportError saying so.
 """
 import os
 import struct
@@ -22,6 +33,18 @@ _HIT = struct.Struct("<fI")
 _BATCH_V2 = struct.Struct("<8sIIQQII16sII")  # 64 bytes: ... params (16), payload_crc, header_crc
 _BATCH_V1 = struct.Struct("<8sIIQQIIII")  # 48 bytes
 _HITS = struct.Struct("<8sIIQQIIII")  # 48 bytes
+# A ray record as numpy sees it (read_batch(numpy=True)): 32 bytes, the layout of _RAY.
+RAY_DTYPE = [("org", "<f4", (3,)), ("tnear", "<f4"), ("dir", "<f4", (3,)), ("tfar", "<f4")]
+
+
+def _numpy(what):
+    """numpy, imported on first use only: the standard-library path never needs it."""
+    try:
+        import numpy
+    except ImportError:
+        raise ImportError("%s needs numpy (Debian: apt-get install python3-numpy, for /usr/bin/python3); "
+                          "without it, use the lists of the default path" % what) from None
+    return numpy
 
 
 def batch_name(kind):
@@ -39,7 +62,8 @@ def batch_name(kind):
 
 class Batch:
     """A ray batch: kind, name, scene_hash, view, resolution, rays_crc and rays, a list of
-    ((ox, oy, oz), tnear, (dx, dy, dz), tfar) in batch order."""
+    ((ox, oy, oz), tnear, (dx, dy, dz), tfar) in batch order (read with numpy=True: a numpy
+    structured array of RAY_DTYPE, one element per ray)."""
 
     def __init__(self, kind, scene_hash, view, resolution, rays_crc, rays):
         self.kind, self.scene_hash, self.view, self.resolution = kind, scene_hash, view, resolution
@@ -48,10 +72,12 @@ class Batch:
         self.any_hit = kind in (11, 22)
 
 
-def read_batch(path):
-    """Reads a batch file (versions 1 and 2); raises ValueError when it is not one or is corrupt."""
+def read_batch(path, numpy=False):
+    """Reads a batch file (versions 1 and 2); raises ValueError when it is not one or is corrupt.
+    numpy=True: .rays is a writable numpy structured array of RAY_DTYPE over the records."""
+    np = _numpy("read_batch(numpy=True)") if numpy else None
     with open(path, "rb") as f:
-        data = f.read()
+        data = bytearray(f.read())  # writable, so the numpy array over it is too
     if data[:8] != b"LSBRAYS\0":
         raise ValueError("%s: not an lsbench ray batch (bad magic)" % path)
     version = struct.unpack_from("<I", data, 8)[0]
@@ -67,20 +93,42 @@ def read_batch(path):
         raise ValueError("%s: corrupt header (checksum mismatch)" % path)
     if len(data) != header + count * _RAY.size:
         raise ValueError("%s: truncated or padded: %d rays, %d bytes" % (path, count, len(data)))
-    payload = data[header:]
+    payload = memoryview(data)[header:]
     if zlib.crc32(payload) != payload_crc:
         raise ValueError("%s: corrupt rays (checksum mismatch)" % path)
-    rays = [(v[0:3], v[3], v[4:7], v[7]) for v in _RAY.iter_unpack(payload)]
+    if np is not None:
+        rays = np.frombuffer(payload, dtype=np.dtype(RAY_DTYPE))
+    else:
+        rays = [(v[0:3], v[3], v[4:7], v[7]) for v in _RAY.iter_unpack(payload)]
     return Batch(kind, scene_hash, view, resolution, payload_crc, rays)
 
 
-def write_hits(path, batch, answers):
+def _hit_records(path, batch, t, prim):
+    """The records of arrays t (float) and prim (unsigned 32-bit, MISS or -1 for a miss, whose t
+    becomes +inf as a None answer's), without a loop over the rays in Python."""
+    np = _numpy("write_hits(t=, prim=)")
+    t, prim = np.asarray(t), np.asarray(prim)
+    if t.shape != (len(batch.rays),) or prim.shape != t.shape:
+        raise ValueError("%s: t %s and prim %s for %d rays" % (path, t.shape, prim.shape, len(batch.rays)))
+    records = np.empty(len(t), dtype=np.dtype([("t", "<f4"), ("prim", "<u4")]))
+    records["prim"] = prim.astype("<u4")
+    records["t"] = np.where(records["prim"] == MISS, np.float32(np.inf), t.astype("<f4"))
+    return records.tobytes()
+
+
+def write_hits(path, batch, answers=None, t=None, prim=None):
     """Writes one answer per ray of `batch`, in batch order: (t, prim), or None for a miss (no
-    occluder, for an any-hit batch). Written to a temporary name, then renamed into place."""
-    if len(answers) != len(batch.rays):
-        raise ValueError("%s: %d answers for %d rays" % (path, len(answers), len(batch.rays)))
-    payload = b"".join(_HIT.pack(float("inf"), MISS) if a is None else _HIT.pack(a[0], a[1]) for a in answers)
-    head = _HITS.pack(b"LSBHITS\0", 1, batch.kind, len(answers), batch.scene_hash, batch.rays_crc,
+    occluder, for an any-hit batch); or, with numpy, arrays t and prim, one element per ray (prim
+    MISS or -1 for a miss). Written to a temporary name, then renamed into place."""
+    if (answers is None) == (t is None or prim is None):
+        raise ValueError("%s: write_hits takes answers, or t and prim" % path)
+    if answers is not None:
+        if len(answers) != len(batch.rays):
+            raise ValueError("%s: %d answers for %d rays" % (path, len(answers), len(batch.rays)))
+        payload = b"".join(_HIT.pack(float("inf"), MISS) if a is None else _HIT.pack(a[0], a[1]) for a in answers)
+    else:
+        payload = _hit_records(path, batch, t, prim)
+    head = _HITS.pack(b"LSBHITS\0", 1, batch.kind, len(batch.rays), batch.scene_hash, batch.rays_crc,
                       zlib.crc32(payload), 0, 0)[:44]
     tmp = "%s.tmp.%d" % (path, os.getpid())
     with open(tmp, "wb") as f:
