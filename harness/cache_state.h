@@ -28,6 +28,8 @@ class CacheEvictor {
 public:
     CacheEvictor();
     void evict();
+    /// The buffer as the last evict() left it (tests: every line of all of it written).
+    std::span<const std::uint64_t> words() const { return buffer_; }
 
 private:
     std::vector<std::uint64_t> buffer_;

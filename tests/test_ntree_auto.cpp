@@ -1,11 +1,14 @@
 // auto=1 (linespace/ntree_auto.h; DESIGN.md, "auto=1: the cost model"): the model's price of
-// a tree, the split rule's direction, the choice of N, and the structure's keys and settings.
+// a tree, the split rule's direction, the choice of N, the structure's keys and settings, and
+// that the structure builds the tree it chose.
 // Exactness against the brute force is the conformance suite's (test_conformance.cpp).
 #include <gtest/gtest.h>
 
 #include <algorithm>
 #include <cmath>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include "core/error.h"
 #include "harness/registry.h"
@@ -116,6 +119,58 @@ TEST(NTreeAuto, TheStructureSaysWhatItChoseAndRefusesKeysTheModelDecides) {
               "linespace:N=6,d=4,mode=table,auto=1");
     for (const char* refused : {"ntree:leaf=16,auto=1", "linespace:mode=table,M=4,auto=1", "linespace:count=1,auto=1"})
         EXPECT_THROW(make_accel(parse_accel_spec(refused)), InputError) << refused;
+}
+
+namespace {
+
+/// The parts of Accel::memory() and the counts of Accel::shape() that the tree's N and its
+/// splits decide, computed from the tree itself.
+std::vector<std::pair<std::string, std::uint64_t>> layout_of(const NTree& t) {
+    return {{"nodes", t.node_bytes()},
+            {"primitive ids", t.prim_id_bytes()},
+            {"inner nodes", t.nodes.size()},
+            {"child records", t.children.size()}};
+}
+std::vector<std::pair<std::string, std::uint64_t>> layout_of(const Accel& accel) {
+    std::vector<std::pair<std::string, std::uint64_t>> out;
+    for (const auto& part : accel.memory().parts)
+        if (part.first == "nodes" || part.first == "primitive ids") out.push_back(part);
+    for (const auto& item : accel.shape())
+        if (item.first == "inner nodes" || item.first == "child records") out.push_back(item);
+    return out;
+}
+
+/// Builds `ntree:N=cap,d=d,auto=1` over the scene and expects the tree of the N the model chose,
+/// split by the model, as build_ntree makes it; returns that N.
+int expect_builds_its_choice(const Scene& scene, int cap, int d) {
+    const std::unique_ptr<Accel> accel =
+        make_accel(parse_accel_spec("ntree:N=" + std::to_string(cap) + ",d=" + std::to_string(d) + ",auto=1"));
+    accel->build(scene, {1, 0});
+    NTreeBuildConfig config = by_cost(cap, d);
+    config.n = choose_ntree_n(scene, config).n;
+    EXPECT_NE(accel->settings().find("auto_N=" + std::to_string(config.n) + ","), std::string::npos)
+        << accel->settings();
+    EXPECT_EQ(layout_of(*accel), layout_of(build_ntree(scene, config))) << "cap " << cap << ", chosen N=" << config.n;
+    return config.n;
+}
+
+}  // namespace
+
+TEST(NTreeAuto, TheStructureBuildsTheCandidateItsModelPricedCheapest) {
+    // The choice is the cheapest candidate (above); this is that the structure then builds
+    // that candidate over all the primitives, split by the model: neither the cap's N ...
+    const Scene soup = triangle_soup(9, 2000, 0.02f);
+    const int chosen = expect_builds_its_choice(soup, 10, 6);
+    ASSERT_NE(chosen, 10) << "the cap is the cheapest here: a build at the cap would pass";
+    NTreeBuildConfig config = by_cost(chosen, 6);
+    EXPECT_NE(layout_of(build_ntree(soup, by_cost(10, 6))), layout_of(build_ntree(soup, config)));
+    // ... nor the leaf threshold's splits (47 primitives a cell: the threshold splits nothing).
+    const Scene dense = triangle_soup(5, 3000, 0.01f);
+    ASSERT_EQ(expect_builds_its_choice(dense, 4, 8), 4);
+    config = by_cost(4, 8);
+    NTreeBuildConfig by_threshold = config;
+    by_threshold.by_cost = false;
+    EXPECT_NE(layout_of(build_ntree(dense, by_threshold)), layout_of(build_ntree(dense, config)));
 }
 
 }  // namespace lsb
