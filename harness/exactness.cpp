@@ -84,8 +84,10 @@ ExactnessRule ExactnessRule::for_scene(const Scene& scene, float relative) {
 
 bool grazes(const Scene& scene, const ExactnessRule& rule, const Ray& ray, std::uint32_t prim, float t) {
     const double tol = rule.at(ray, t), len = dir_length(ray);
-    if ((double(t) - ray.tnear) * len <= tol) return true;                                  // starts on it
-    if (std::isfinite(ray.tfar) && (double(ray.tfar) - t) * len <= tol) return true;  // ends on it
+    // Within tol of an end, on either side: a t far outside [tnear, tfar] is no graze (a hit
+    // file can name one; a tracer that ignores the interval does).
+    if (std::fabs(double(t) - ray.tnear) * len <= tol) return true;                                  // starts on it
+    if (std::isfinite(ray.tfar) && std::fabs(double(ray.tfar) - t) * len <= tol) return true;  // ends on it
     if (!scene.is_sphere(prim)) {
         // Whether the segment meets the triangle flips under a perturbation of at most tol
         // only where it passes within tol of an edge, wherever along it that is (at grazing

@@ -75,3 +75,17 @@ TEST(Exactness, OcclusionDisagreements) {
     const Ray to_light{{0.25f, 0.25f, 2}, 0, {0, 0, -1}, 1.0f};  // the occluder sits at tfar
     EXPECT_EQ(compare_occluded(s, rule, to_light, true, false, {1.0f, 2}), Verdict::tie);
 }
+
+TEST(Exactness, AnAnswerOutsideTheIntervalIsAMismatch) {
+    // A hit file may name a t outside [tnear, tfar]: that is no graze of the segment's ends.
+    const Scene s = two_triangles();
+    const auto rule = ExactnessRule::for_scene(s);
+    const Ray short_ray{{0.25f, 0.25f, 2}, 0, {0, 0, -1}, 0.9f};  // ends before triangle 2 (t = 1)
+    EXPECT_EQ(compare_closest(s, rule, short_ray, {1.0f, 2}, {}), Verdict::mismatch);
+    EXPECT_EQ(compare_occluded(s, rule, short_ray, true, false, {1.0f, 2}), Verdict::mismatch);
+    const Ray late_ray{{0.25f, 0.25f, 2}, 1.1f, {0, 0, -1}, 1e30f};  // starts past triangle 2
+    EXPECT_EQ(compare_closest(s, rule, late_ray, {1.0f, 2}, {2.0f, 0}), Verdict::mismatch);
+    EXPECT_EQ(compare_closest(s, rule, late_ray, {}, {2.0f, 0}), Verdict::mismatch);
+    const Ray just_short{{0.25f, 0.25f, 2}, 0, {0, 0, -1}, 1.0f - 1e-7f};  // within the tolerance
+    EXPECT_EQ(compare_closest(s, rule, just_short, {1.0f, 2}, {}), Verdict::tie);
+}
