@@ -39,3 +39,9 @@ add_test(NAME package.example_bvh2
                  ${CMAKE_CURRENT_BINARY_DIR}/package-example)
 set_tests_properties(package.example_bvh2 PROPERTIES ENVIRONMENT "LSB_SCENE_DIR=${PROJECT_SOURCE_DIR}/scenes"
                      TIMEOUT 600)
+# A tracer that is not lsbench's (CGAL's AABB tree), built on the package and judged by check.
+add_test(NAME package.example_cgal_tracer
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/package/example_cgal_tracer.sh ${PROJECT_BINARY_DIR}
+                 ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/package-cgal-tracer)
+set_tests_properties(package.example_cgal_tracer PROPERTIES ENVIRONMENT "LSB_SCENE_DIR=${PROJECT_SOURCE_DIR}/scenes"
+                     TIMEOUT 900)
