@@ -131,6 +131,13 @@ void add_sweep(CLI::App& app, lsb::SweepOptions& o) {
                   "shards' results");
 }
 
+void add_structures(CLI::App& app, lsb::StructuresOptions& o) {
+    auto* c = app.add_subcommand("structures",
+                                 "Print every structure with its keys, accepted values and defaults, and whether "
+                                 "its canonical name writes a key at its default");
+    c->add_flag("--json", o.json, "as JSON (for scripts: scripts/lsb/registry.py)");
+}
+
 void add_stats(CLI::App& app, lsb::StatsOptions& o) {
     auto* c = app.add_subcommand("stats", "Build structures and print their build time, memory by part and shape");
     c->add_option("--scene", o.scene, kSceneHelp)->required();
@@ -218,6 +225,7 @@ struct CommandOptions {
     lsb::SweepOptions sweep;
     lsb::RenderOptions render;
     lsb::StatsOptions stats;
+    lsb::StructuresOptions structures;
     lsb::UpdateOptions update;
     lsb::CalibrateOptions calibrate;
     lsb::ExplainOptions explain;
@@ -241,6 +249,7 @@ void add_commands(CLI::App& app, CommandOptions& o) {
     add_sweep(app, o.sweep);
     add_render(app, o.render);
     add_stats(app, o.stats);
+    add_structures(app, o.structures);
     add_update(app, o.update);
     add_calibrate(app, o.calibrate);
     add_explain(app, o.explain);
@@ -253,7 +262,7 @@ bool command_is_known(CLI::App& app, int argc, char** argv) {
     for (const CLI::App* sub : app.get_subcommands([](const CLI::App*) { return true; }))
         known |= argc > 1 && sub->get_name() == argv[1];
     if (!known)
-        fmt::print(stderr, "lsbench: error: unknown command '{}' (accepted: record, verify, trace, check, bench, sweep, render, stats, update, calibrate, explain)\n",
+        fmt::print(stderr, "lsbench: error: unknown command '{}' (accepted: record, verify, trace, check, bench, sweep, render, stats, structures, update, calibrate, explain)\n",
                    argv[1]);
     return known;
 }
@@ -268,6 +277,7 @@ int run_command(const CLI::App& app, const CommandOptions& o) {
     if (app.got_subcommand("sweep")) return lsb::run_sweep(o.sweep);
     if (app.got_subcommand("render")) return lsb::run_render(o.render);
     if (app.got_subcommand("stats")) return lsb::run_stats(o.stats);
+    if (app.got_subcommand("structures")) return lsb::run_structures(o.structures);
     if (app.got_subcommand("update")) return lsb::run_update(o.update);
     if (app.got_subcommand("calibrate")) return lsb::run_calibrate(o.calibrate);
     if (app.got_subcommand("explain")) return lsb::run_explain(o.explain);

@@ -95,6 +95,12 @@ struct StatsOptions {
 /// Builds each structure and prints its build time, its memory by part and its shape.
 int run_stats(const StatsOptions& o);
 
+struct StructuresOptions {
+    bool json = false;
+};
+/// Prints every registered structure with its keys, defaults and canonical naming (--json: as JSON).
+int run_structures(const StructuresOptions& o);
+
 struct UpdateOptions {
     std::string scene, rays, csv;
     std::vector<std::string> accels;
