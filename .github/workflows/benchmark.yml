@@ -61,7 +61,7 @@ jobs:
         run: python3 scripts/ci-gate --results merged
       - name: Report
         if: always()
-        run: python3 scripts/report merged
+        run: python3 scripts/lsb report merged
       - uses: actions/upload-artifact@v4
         if: always()
         with:

@@ -1,4 +1,4 @@
-"""The paper's side: its Table 1 and Table 2 (scripts/paper_tables.csv) and the parameters and
+"""The paper's side: its Table 1 and Table 2 (lsb/data/paper_tables.csv) and the parameters and
 scenes its claims name, the constants every comparison with it uses."""
 from lsb.results import params_dict
 

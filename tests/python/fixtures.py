@@ -8,6 +8,7 @@ import sys
 
 ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
 SCRIPTS = os.path.join(ROOT, "scripts")
+LSB = os.path.join(SCRIPTS, "lsb")  # the report-side tools: python3 LSB CMD ARGS...
 sys.path.insert(0, SCRIPTS)
 from lsb.results import RESULT_COLUMNS as COLUMNS  # noqa: E402
 

@@ -104,7 +104,7 @@ class FutureWork(unittest.TestCase):
             up = groups.Source(self.update, 0)
             up.rows = lsbresults.read_rows(up.path, lsbresults.UPDATE_COLUMNS)
             ups.append(up)
-        paper = lsbresults.read_rows(os.path.join(SCRIPTS, "paper_tables.csv"))
+        paper = lsbresults.read_rows(os.path.join(SCRIPTS, "lsb", "data", "paper_tables.csv"))
         return analysis.Analysis([src], paper, "median", ups)
 
     @staticmethod
@@ -231,7 +231,7 @@ class FutureWork(unittest.TestCase):
     # ---- the command line ----
 
     def run_report(self, *args):
-        return subprocess.run(["/usr/bin/python3", REPORT] + list(args), capture_output=True, text=True, cwd=self.dir)
+        return subprocess.run(["/usr/bin/python3", REPORT, "report"] + list(args), capture_output=True, text=True, cwd=self.dir)
 
     @unittest.skipUnless(have_matplotlib(), "scripts/report needs matplotlib for /usr/bin/python3")
     def test_readme_and_report_with_updates(self):

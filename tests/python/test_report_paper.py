@@ -11,7 +11,7 @@ import unittest
 
 ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
 SCRIPTS = os.path.join(ROOT, "scripts")
-REPORT = os.path.join(SCRIPTS, "report")
+REPORT = os.path.join(SCRIPTS, "lsb")  # with "report": python3 scripts/lsb report
 sys.path.insert(0, SCRIPTS)
 from lsb import analysis, answer, decide, groups, paper_sections, readme, tables, verdicts  # noqa: E402
 from lsb import results as lsbresults  # noqa: E402
@@ -153,7 +153,7 @@ class Synthetic(unittest.TestCase):
             src = groups.Source(f, len(sources))
             src.rows = lsbresults.read_rows(f)
             sources.append(src)
-        paper = lsbresults.read_rows(os.path.join(SCRIPTS, "paper_tables.csv"))
+        paper = lsbresults.read_rows(os.path.join(SCRIPTS, "lsb", "data", "paper_tables.csv"))
         return analysis.Analysis(sources, paper, rate)
 
     @staticmethod
@@ -261,7 +261,7 @@ class Tables(Synthetic):
             src = groups.Source(f, len(sources))
             src.rows = lsbresults.read_rows(f)
             sources.append(src)
-        an = analysis.Analysis(sources, lsbresults.read_rows(os.path.join(SCRIPTS, "paper_tables.csv")), "median")
+        an = analysis.Analysis(sources, lsbresults.read_rows(os.path.join(SCRIPTS, "lsb", "data", "paper_tables.csv")), "median")
         bunny = self.entry(an, "bunny")
         self.assertEqual(bunny.group.source.name, "t1p")
         self.assertTrue(bunny.ours["lean"].ratio["ntree"].decides)
@@ -432,7 +432,7 @@ class Readme(Synthetic):
               + "\n\n## After\n\ntrailing text without a final newline")
 
     def run_report(self, *args):
-        return subprocess.run(["/usr/bin/python3", REPORT] + list(args), capture_output=True, text=True, cwd=self.dir)
+        return subprocess.run(["/usr/bin/python3", REPORT, "report"] + list(args), capture_output=True, text=True, cwd=self.dir)
 
     def test_replace_readme_changes_only_the_block(self):
         path = self.path("README.md")
@@ -521,7 +521,7 @@ class OldResults(unittest.TestCase):
         """results/paper-table1-256: view 0 only, no min/max or shape columns, no faithful tree."""
         out = tempfile.mkdtemp(prefix="lsb_report_old_")
         try:
-            p = subprocess.run(["/usr/bin/python3", REPORT, os.path.join(ROOT, "results", "paper-table1-256"), "--out",
+            p = subprocess.run(["/usr/bin/python3", REPORT, "report", os.path.join(ROOT, "results", "paper-table1-256"), "--out",
                                 out], capture_output=True, text=True, cwd=ROOT)
             self.assertEqual(p.returncode, 0, p.stdout + p.stderr)
             with open(os.path.join(out, "report.md")) as f:

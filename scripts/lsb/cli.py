@@ -1,0 +1,28 @@
+"""The commands of `python3 scripts/lsb CMD ...`: one per report-side tool, each the `main(argv)`
+of its module; the entry points a person types (scripts/run, perf, reproduce, explain, ...) call
+them. Python 3 standard library only (the report's figures need matplotlib)."""
+import importlib
+import sys
+
+# name: (module, its function, what it does), in the order --help lists them.
+COMMANDS = {
+    "report": ("lsb.report", "main", "results folders into report.md with plots and the paper's verdicts"),
+}
+
+
+def usage():
+    width = max(len(n) for n in COMMANDS)
+    return "usage: python3 scripts/lsb CMD [ARGS...]   (CMD --help for its own)\n\n" + "\n".join(
+        "  %-*s  %s" % (width, name, what) for name, (_, _, what) in COMMANDS.items())
+
+
+def main(argv):
+    """Runs command argv[0] on argv[1:]; its exit status."""
+    if not argv or argv[0] in ("-h", "--help"):
+        print(usage())
+        return 0 if argv else 2
+    if argv[0] not in COMMANDS:
+        print("lsb: unknown command '%s'\n%s" % (argv[0], usage()), file=sys.stderr)
+        return 2
+    module, function, _ = COMMANDS[argv[0]]
+    return getattr(importlib.import_module(module), function)(argv[1:]) or 0
