@@ -7,6 +7,7 @@ import sys
 # name: (module, its function, what it does), in the order --help lists them.
 COMMANDS = {
     "report": ("lsb.report", "main", "results folders into report.md with plots and the paper's verdicts"),
+    "perf": ("lsb.perf", "main", "the performance targets of one perf sweep, a Markdown table per target"),
 }
 
 

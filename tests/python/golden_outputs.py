@@ -1,4 +1,4 @@
-"""The golden outputs: scripts/report and scripts/perf-table run over the committed results/, as
+"""The golden outputs: `scripts/lsb report` and `scripts/lsb perf` run over the committed results/, as
 README's Reproduction and results/*/README.md make them. One place for the invocations, shared by
 test_golden_reports.py (compares) and golden/regenerate (rewrites the goldens on purpose)."""
 import glob
@@ -18,18 +18,18 @@ def invocations():
     `results` is the committed results/ (so the Markdown names them as README.md does)."""
     updates = sorted(os.path.relpath(p, ROOT) for p in glob.glob(os.path.join(ROOT, "results", "future", "update", "*.csv")))
     return [
-        ("readme", ["scripts/report", "results/paper-table1-512", "results/paper-table1-params-512",
+        ("readme", ["scripts/lsb", "report", "results/paper-table1-512", "results/paper-table1-params-512",
                     "results/paper-table2-512", "results/future",
                     "--update"] + updates + ["--explain", "results/explain", "--what-if", "results/what-if/leaves.csv",
                                              "results/what-if/walk.csv", "--readme", "README.md", "--verdicts",
                                              "results/VERDICTS.md", "--out", "out/readme"]),
-        ("perf-report", ["scripts/report", "results/perf-256", "--out", "out/perf-report"]),
-        ("perf-table", ["scripts/perf-table", "results/perf-256", "--out", "out/perf-table/perf.md"]),
+        ("perf-report", ["scripts/lsb", "report", "results/perf-256", "--out", "out/perf-report"]),
+        ("perf-table", ["scripts/lsb", "perf", "results/perf-256", "--out", "out/perf-table/perf.md"]),
     ]
 
 
 def produce(work):
-    """Runs every invocation in `work` with this interpreter (scripts/report finds matplotlib
+    """Runs every invocation in `work` with this interpreter (the report finds matplotlib
     itself). Returns {golden file name: produced text} and {figure path: sha256}; raises
     RuntimeError naming the command that failed."""
     # results/ of links to the committed folders: VERDICTS.md and forest.png are written into the work folder
@@ -89,7 +89,7 @@ print(matplotlib.__version__, "freetype", matplotlib.ft2font.__freetype_version_
 
 
 def matplotlib_version():
-    """The matplotlib scripts/report plots with, with its FreeType and fonts (PLOTTER): this
+    """The matplotlib the report plots with, with its FreeType and fonts (PLOTTER): this
     interpreter's, else /usr/bin/python3's (where the report re-executes itself); None without one."""
     for python in (sys.executable, "/usr/bin/python3"):
         if not os.path.exists(python):

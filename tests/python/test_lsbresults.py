@@ -343,7 +343,7 @@ class ScriptsRun(TempDir):
     def test_perf_table_runs(self):
         write_csv(self.path("results.csv"), perf_run_rows())
         out = self.path("perf.md")
-        p = run_script(os.path.join(SCRIPTS, "perf-table"), self.dir, "--out", out)
+        p = run_script(os.path.join(SCRIPTS, "lsb"), "perf", self.dir, "--out", out)
         self.assertEqual(p.returncode, 0, p.stderr)
         with open(out) as f:
             text = f.read()
@@ -356,7 +356,7 @@ class ScriptsRun(TempDir):
     def test_report_runs(self):
         write_csv(self.path("results.csv"), perf_run_rows())
         out = self.path("report")
-        p = run_script(os.path.join(SCRIPTS, "report"), self.dir, "--out", out, python="/usr/bin/python3")
+        p = run_script(os.path.join(SCRIPTS, "lsb"), "report", self.dir, "--out", out, python="/usr/bin/python3")
         self.assertEqual(p.returncode, 0, p.stdout + p.stderr)
         with open(os.path.join(out, "report.md")) as f:
             text = f.read()
@@ -376,7 +376,7 @@ class ScriptsRun(TempDir):
                         mrays_per_s_max=rate, coherence=c) for s, rate in rates.items() for b, c in coherence.items()]
         write_csv(self.path("results.csv"), rows, columns=NEW_COLUMNS)
         out = self.path("report")
-        p = run_script(os.path.join(SCRIPTS, "report"), self.dir, "--out", out, python="/usr/bin/python3")
+        p = run_script(os.path.join(SCRIPTS, "lsb"), "report", self.dir, "--out", out, python="/usr/bin/python3")
         self.assertEqual(p.returncode, 0, p.stdout + p.stderr)
         with open(os.path.join(out, "report.md")) as f:
             text = f.read()

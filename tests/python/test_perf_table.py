@@ -1,4 +1,4 @@
-"""scripts/perf-table on a small synthetic perf run with hand-computed ratios: the targets over
+"""`scripts/lsb perf` (lsb/perf.py) on a small synthetic perf run with hand-computed ratios: the targets over
 Embree and over the N-tree, memory, build, the incoherent kinds, scaling, the --rate column, and
 results from before the new columns (mrays_per_s_median/_min/_max, coherence)."""
 import os
@@ -11,7 +11,7 @@ import unittest
 from fixtures import COHERENCE_COLUMNS, OLD_COLUMNS, write_csv
 
 ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
-PERF_TABLE = os.path.join(ROOT, "scripts", "perf-table")
+PERF_TABLE = [os.path.join(ROOT, "scripts", "lsb"), "perf"]
 
 # Results from before the repetitions' median, min and max, and those since the incoherent
 # workloads (HARNESS.md, "Comparison CSV").
@@ -99,7 +99,7 @@ class PerfTable(unittest.TestCase):
     def table(self, rows, columns=COLUMNS, *args):
         write_csv(os.path.join(self.dir, "results.csv"), rows, columns)
         out = os.path.join(self.dir, "perf.md")
-        p = subprocess.run([sys.executable, PERF_TABLE, self.dir, "--out", out] + list(args), capture_output=True,
+        p = subprocess.run([sys.executable, *PERF_TABLE, self.dir, "--out", out] + list(args), capture_output=True,
                            text=True, cwd=ROOT)
         self.assertEqual(p.returncode, 0, p.stdout + p.stderr)
         with open(out) as fh:
@@ -223,7 +223,7 @@ class PerfTable(unittest.TestCase):
 
     def test_the_committed_perf_run_still_reads(self):
         out = os.path.join(self.dir, "old.md")
-        p = subprocess.run([sys.executable, PERF_TABLE, os.path.join(ROOT, "results", "perf-256"), "--out", out],
+        p = subprocess.run([sys.executable, *PERF_TABLE, os.path.join(ROOT, "results", "perf-256"), "--out", out],
                            capture_output=True, text=True, cwd=ROOT)
         self.assertEqual(p.returncode, 0, p.stderr)
         with open(out) as fh:
