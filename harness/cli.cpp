@@ -127,7 +127,7 @@ void add_sweep(CLI::App& app, lsb::SweepOptions& o) {
                   "scene/structure/batch/threads:T, real_time per trace of the batch, the row's counters as user "
                   "counters (compare.py reads two)");
     c->add_option("--shard", o.shard,
-                  "K/N: run plan rows K, K+N, K+2N, ... (1-based), e.g. one CI job per shard; scripts/merge joins the "
+                  "K/N: run plan rows K, K+N, K+2N, ... (1-based), e.g. one CI job per shard; scripts/lsb merge joins the "
                   "shards' results");
 }
 

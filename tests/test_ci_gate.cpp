@@ -1,4 +1,4 @@
-// The CI gate (scripts/ci-gate) fails on a broken traversal, and says why: wrong line-space
+// The CI gate (scripts/lsb gate) fails on a broken traversal, and says why: wrong line-space
 // skips give mismatches against Embree, lost skips make the cost counters regress past the
 // baseline. The broken traversal is lsbench_faulty's (tests/support/faulty_lsbench.cpp); the
 // baseline and the healthy run are the shipped lsbench's.
@@ -26,12 +26,12 @@ struct CiGate : ::testing::Test {
     }
     static void TearDownTestSuite() { dir.reset(); }
 
-    /// scripts/ci-gate on the one-row plan with `lsbench` (the binary's path), in `environment`;
+    /// scripts/lsb gate on the one-row plan with `lsbench` (the binary's path), in `environment`;
     /// the sweep goes to a folder of its own in `dir` (a failing gate keeps it).
     static CliResult gate(const std::string& lsbench, const std::string& extra = "", const std::string& environment = "") {
         static int runs = 0;
         const std::string out = (*dir / ("sweep" + std::to_string(runs++))).string();
-        return run_command(environment + "python3 " LSB_SOURCE_DIR "/scripts/ci-gate --lsbench " + lsbench +
+        return run_command(environment + "python3 " LSB_SOURCE_DIR "/scripts/lsb gate --lsbench " + lsbench +
                            " --plan " + (*dir / "plan.csv").string() + " --baseline " +
                            (*dir / "baseline.csv").string() + " --out " + out + " --repetitions 1 --min-time 0.01 " +
                            extra);
@@ -69,7 +69,7 @@ TEST_F(CiGate, FailsWithACounterRegressionWhenSkipsAreLost) {
 namespace {
 /// The benchmark workflow's path (.github/workflows/benchmark.yml) on a two-row plan: each row
 /// swept as shard K/2 by `lsbench` (shard 2 by `second`, in `environment`), the shards joined by
-/// scripts/merge, the merged folder gated with --results.
+/// scripts/lsb merge, the merged folder gated with --results.
 CliResult sharded_gate(const std::string& name, const std::string& second, const std::string& environment) {
     const auto& dir = *CiGate::dir;
     const std::string plan = (dir / "plan2.csv").string(), base = (dir / name).string();
@@ -82,10 +82,10 @@ CliResult sharded_gate(const std::string& name, const std::string& second, const
         const CliResult r = run_command(shard + " >/dev/null");
         if (r.status != 0 && r.status != 1) return r;
     }
-    const CliResult merged = run_command("python3 " LSB_SOURCE_DIR "/scripts/merge " + base + " " + base + "-1 " +
+    const CliResult merged = run_command("python3 " LSB_SOURCE_DIR "/scripts/lsb merge " + base + " " + base + "-1 " +
                                          base + "-2");
     if (merged.status != 0) return merged;
-    return run_command("python3 " LSB_SOURCE_DIR "/scripts/ci-gate --results " + base + " --baseline " +
+    return run_command("python3 " LSB_SOURCE_DIR "/scripts/lsb gate --results " + base + " --baseline " +
                        (dir / "baseline.csv").string());
 }
 }  // namespace
@@ -102,7 +102,7 @@ TEST_F(CiGate, GatesTheMergedShardsOfASweepItDidNotRun) {
 }
 
 TEST_F(CiGate, RefusesAResultsFolderThatIsNotASweeps) {
-    const CliResult r = run_command("python3 " LSB_SOURCE_DIR "/scripts/ci-gate --results " + (*dir / "none").string());
+    const CliResult r = run_command("python3 " LSB_SOURCE_DIR "/scripts/lsb gate --results " + (*dir / "none").string());
     EXPECT_NE(r.status, 0);
     EXPECT_TRUE(std::regex_search(r.err, std::regex("has no results.csv"))) << r.err;
 }

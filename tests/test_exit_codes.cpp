@@ -66,11 +66,11 @@ TEST_F(ExitCodes, VerifyRefusesAToleranceThatIsNotANumberAtLeastZero) {
 // ---- the CI gate ----------------------------------------------------------------------------
 
 struct CiGateReasons : ExitCodes {
-    /// scripts/ci-gate on `plan` against `baseline`; its output in `log`, its sweep in a fresh folder.
+    /// scripts/lsb gate on `plan` against `baseline`; its output in `log`, its sweep in a fresh folder.
     static int gate(const fs::path& plan, const fs::path& baseline, const std::string& log, const std::string& extra = "") {
         static int runs = 0;
         const fs::path out = dir / ("gate_out_" + std::to_string(++runs));
-        return run("python3 " LSB_SOURCE_DIR "/scripts/ci-gate --lsbench " LSB_LSBENCH " --plan " + plan.string() +
+        return run("python3 " LSB_SOURCE_DIR "/scripts/lsb gate --lsbench " LSB_LSBENCH " --plan " + plan.string() +
                        " --baseline " + baseline.string() + " --out " + out.string() +
                        " --repetitions 1 --min-time 0.01 " + extra,
                    dir / log);

@@ -1,6 +1,6 @@
 # The CI plan (harness/plans/ci.csv) as a sharded benchmark: each matrix job sweeps one shard
 # (`lsbench sweep --shard K/N`, every N-th row from the K-th), then one job joins the shards
-# with scripts/merge, gates the merged rows (scripts/ci-gate --results: every row exact
+# with scripts/lsb merge, gates the merged rows (scripts/lsb gate --results: every row exact
 # against Embree, node visits and primitive tests per ray no worse than
 # results/ci-baseline.csv) and uploads the CSV and the report. Throughput is kept, never gated:
 # runners differ. Checked by tests/python/test_workflows.py (schema; shards 1..N all merged).
@@ -56,9 +56,9 @@ jobs:
           pattern: shard-*
           path: shards
       - name: Join the shards
-        run: python3 scripts/merge merged shards/shard-1 shards/shard-2 shards/shard-3
+        run: python3 scripts/lsb merge merged shards/shard-1 shards/shard-2 shards/shard-3
       - name: Gate the merged rows
-        run: python3 scripts/ci-gate --results merged
+        run: python3 scripts/lsb gate --results merged
       - name: Report
         if: always()
         run: python3 scripts/lsb report merged

@@ -21,7 +21,7 @@ jobs:
       - name: Set up and run the whole test suite (README)
         run: bash scripts/test
       - name: CI gate (every row exact against Embree, counters against results/ci-baseline.csv)
-        run: python3 scripts/ci-gate
+        run: python3 scripts/lsb gate
 
   sanitize:
     runs-on: ubuntu-latest

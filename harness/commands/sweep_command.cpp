@@ -100,7 +100,7 @@ std::vector<PlanRow> shard_of(const std::vector<PlanRow>& plan, const std::strin
 }
 
 /// DIR/sweep.txt: which plan (and its FNV-1a hash), shard and commit made DIR/results.csv, for
-/// scripts/merge to refuse joining shards of different plans or commits.
+/// scripts/lsb merge to refuse joining shards of different plans or commits.
 void write_sweep_note(const SweepOptions& o, const std::string& plan_text) {
     std::ofstream note(o.out + "/sweep.txt", std::ios::trunc);
     note << "plan=" << o.plan << "\n"

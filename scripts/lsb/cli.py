@@ -8,6 +8,10 @@ import sys
 COMMANDS = {
     "report": ("lsb.report", "main", "results folders into report.md with plots and the paper's verdicts"),
     "perf": ("lsb.perf", "main", "the performance targets of one perf sweep, a Markdown table per target"),
+    "compare": ("lsb.compare", "main", "two runs row by row; with --tolerance, B gated against A"),
+    "merge": ("lsb.merge", "main", "the shards of a sharded sweep into one results folder"),
+    "gate": ("lsb.gate", "main", "the CI gate: the CI plan's rows exact and no worse than the baseline"),
+    "refresh-ci-baseline": ("lsb.gate", "refresh_main", "rewrite results/ci-baseline.csv from a fresh CI run"),
 }
 
 

@@ -1,5 +1,5 @@
 """scripts/lsb/results.py: reading results CSVs, the row key, batch kinds and ray-weighted rates;
-and the scripts built on it (compare, ci-gate, perf-table, report) on small synthetic runs."""
+and the tools built on it (`lsb compare`, `lsb gate`, `lsb perf`, `lsb report`) on small synthetic runs."""
 import os
 import shutil
 import stat
@@ -247,7 +247,7 @@ class Compare(TempDir):
     def test_rows_at_two_thread_counts_are_matched_with_their_own(self):
         a = write_csv(self.path("a.csv"), [row(threads=2, mrays_per_s=2.0), row(threads=1, mrays_per_s=1.0)])
         b = write_csv(self.path("b.csv"), [row(threads=2, mrays_per_s=3.0), row(threads=1, mrays_per_s=1.25)])
-        p = run_script(os.path.join(SCRIPTS, "compare"), a, b)
+        p = run_script(os.path.join(SCRIPTS, "lsb"), "compare", a, b)
         self.assertEqual(p.returncode, 0, p.stderr)
         # scene structure batch view threads A B B/A ...
         lines = {tuple(line.split()[4:8]) for line in p.stdout.splitlines() if line.startswith("bunny ")}
@@ -257,12 +257,12 @@ class Compare(TempDir):
 
 
 class CompareGate(TempDir):
-    """scripts/compare --tolerance: B gated against A, counters always, throughput on one cpu."""
+    """scripts/lsb compare --tolerance: B gated against A, counters always, throughput on one cpu."""
 
     def compare(self, b_rows, *flags, a_rows=None):
         a = write_csv(self.path("a.csv"), a_rows or [new_row(mrays_per_s_median=2.0), new_row(batch="shadow")])
         b = write_csv(self.path("b.csv"), b_rows)
-        return run_script(os.path.join(SCRIPTS, "compare"), a, b, *flags)
+        return run_script(os.path.join(SCRIPTS, "lsb"), "compare", a, b, *flags)
 
     def assert_fails(self, p, words):
         self.assertEqual(p.returncode, 1, p.stdout + p.stderr)
@@ -311,7 +311,7 @@ class CompareGate(TempDir):
 
 
 class CiGate(TempDir):
-    """scripts/ci-gate against a stand-in for `lsbench sweep` that writes a given results CSV."""
+    """scripts/lsb gate against a stand-in for `lsbench sweep` that writes a given results CSV."""
 
     def setUp(self):
         super().setUp()
@@ -325,7 +325,7 @@ class CiGate(TempDir):
 
     def gate(self, rows):
         env = dict(os.environ, FAKE_RESULTS=write_csv(self.path("run.csv"), rows))
-        return subprocess.run([sys.executable, os.path.join(SCRIPTS, "ci-gate"), "--lsbench", self.fake,
+        return subprocess.run([sys.executable, os.path.join(SCRIPTS, "lsb"), "gate", "--lsbench", self.fake,
                                "--baseline", self.baseline, "--out", self.path("out")],
                               capture_output=True, text=True, env=env)
 

@@ -1,4 +1,4 @@
-"""lsbench sweep --shard K/N and scripts/merge: two shards merged give the rows of an unsharded
+"""lsbench sweep --shard K/N and scripts/lsb merge: two shards merged give the rows of an unsharded
 sweep (every deterministic column), and shards that are not one sweep are refused."""
 import csv
 import os
@@ -10,7 +10,7 @@ import unittest
 
 ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
 LSBENCH = os.environ.get("LSBENCH", os.path.join(ROOT, "build", "harness", "lsbench"))
-MERGE = os.path.join(ROOT, "scripts", "merge")
+MERGE = [os.path.join(ROOT, "scripts", "lsb"), "merge"]
 PLAN = """scene,accel,batches,res,bounces,view
 sphereflake:2,embree,all,16,1,0
 sphereflake:2,grid:res=4,all,16,1,0
@@ -48,7 +48,7 @@ class ShardAndMerge(unittest.TestCase):
         assert done.returncode == 0, done.stderr
 
     def merge(self, out, *shards):
-        return subprocess.run([sys.executable, MERGE, os.path.join(self.dir, out)] +
+        return subprocess.run([sys.executable, *MERGE, os.path.join(self.dir, out)] +
                               [os.path.join(self.dir, s) for s in shards], capture_output=True, text=True)
 
     def rows(self, name):

@@ -61,10 +61,10 @@ class Workflows(unittest.TestCase):
         n = len(shards)
         self.assertEqual(shards, list(range(1, n + 1)))
         self.assertIn("--shard ${{ matrix.shard }}/%d" % n, text)
-        merge = re.search(r"scripts/merge merged((?: shards/shard-[0-9]+)+)\n", text)
+        merge = re.search(r"scripts/lsb merge merged((?: shards/shard-[0-9]+)+)\n", text)
         self.assertIsNotNone(merge)
         self.assertEqual(merge.group(1).split(), ["shards/shard-%d" % k for k in shards])
-        self.assertIn("scripts/ci-gate --results merged", text)
+        self.assertIn("scripts/lsb gate --results merged", text)
 
 
 if __name__ == "__main__":

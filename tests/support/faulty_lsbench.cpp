@@ -1,5 +1,5 @@
 // lsbench_faulty: lsbench whose `linespace` corrupts its line spaces on purpose, so that the
-// tests can show that a broken traversal is caught: scripts/ci-gate fails (test_ci_gate.cpp),
+// tests can show that a broken traversal is caught: scripts/lsb gate fails (test_ci_gate.cpp),
 // verify and sweep exit 1 (test_cli.cpp). A test program only; the shipped lsbench has no
 // fault code and reads no such setting.
 //

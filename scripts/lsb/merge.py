@@ -1,20 +1,18 @@
-#!/usr/bin/env python3
 """Joins the results of a sharded sweep (`lsbench sweep --shard K/N`) into one results folder.
 
-  scripts/merge OUT SHARD_DIR [SHARD_DIR ...]
+  python3 scripts/lsb merge OUT SHARD_DIR [SHARD_DIR ...]
 
 Each SHARD_DIR holds the results.csv and sweep.txt one shard's sweep wrote. The shards must come
 from the same plan (same plan hash) and the same commit, be shards K/N of one N, each K once,
 and together cover 1..N; otherwise merge refuses (exit 2) and says why. OUT gets results.csv
 (the shards' rows, shard by shard) and a sweep.txt for the
-whole plan; scripts/report reads it like any sweep's folder. Python 3 standard library only.
+whole plan; `lsb report` reads it like any sweep's folder. Python 3 standard library only.
 """
 import csv
 import os
 import sys
 
-sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from lsb import results as lsbresults  # noqa: E402
+from lsb import results as lsbresults
 
 
 def read_note(folder):
@@ -30,10 +28,10 @@ def read_note(folder):
 
 
 def main(argv):
-    if len(argv) < 3 or argv[1] in ("-h", "--help"):
+    if len(argv) < 2 or argv[0] in ("-h", "--help"):
         print(__doc__)
         return 2
-    out, shards = argv[1], argv[2:]
+    out, shards = argv[0], argv[1:]
     notes = [read_note(s) for s in shards]
     for key in ("plan_hash", "git_sha"):
         values = {n.get(key) for n in notes}
@@ -72,7 +70,3 @@ def main(argv):
     count = sum(len(r) for r in rows_by_shard.values())
     print("merge: %d rows of %d shards into %s" % (count, len(shards), os.path.join(out, "results.csv")))
     return 0
-
-
-if __name__ == "__main__":
-    sys.exit(main(sys.argv))

@@ -1,4 +1,3 @@
-#!/usr/bin/env python3
 """Compares two comparison CSVs (or results folders) row by row, and with --tolerance gates B
 (the new run) against A (the old one), as Embree's benchmark database does.
 
@@ -17,16 +16,13 @@ With --tolerance T the comparison fails (exit 1) on the rows both runs have when
     set T from such a measurement, not below it.
 Without --tolerance it only prints (exit 0). Python 3 standard library only.
 
-usage: scripts/compare A B [--tolerance T] [--throughput auto|always|never]
+usage: python3 scripts/lsb compare A B [--tolerance T] [--throughput auto|always|never]
        (A, B: results CSVs, or folders holding results.csv)
 """
 import argparse
 import math
-import os
-import sys
 
-sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from lsb import results as lsbresults  # noqa: E402
+from lsb import results as lsbresults
 
 COUNTERS = (("node_visits_per_ray", "nodes"), ("prim_tests_per_ray", "prims"),
             ("ls_lookups_per_ray", "ls look"), ("ls_skips_per_ray", "ls skip"))
@@ -107,13 +103,14 @@ def regressions(a, b, tolerance, gate_throughput):
 
 
 def main(argv):
-    p = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    p = argparse.ArgumentParser(prog="lsb compare", description=__doc__,
+                                formatter_class=argparse.RawDescriptionHelpFormatter)
     p.add_argument("a", metavar="A", help="the old run")
     p.add_argument("b", metavar="B", help="the new run")
     p.add_argument("--tolerance", type=float, help="gate B against A: slowest allowed B/A throughput is 1 - T")
     p.add_argument("--throughput", choices=("auto", "always", "never"), default="auto",
                    help="gate throughput: auto = only when both runs share one cpu")
-    args = p.parse_args(argv[1:])
+    args = p.parse_args(argv)
     if args.tolerance is not None and not 0 <= args.tolerance < 1:
         p.error("--tolerance must be in [0, 1)")
     a, b = read(args.a), read(args.b)
@@ -135,7 +132,3 @@ def main(argv):
         return 1
     print("compare: FAIL (%d regressions)" % len(found) if found else "compare: PASS")
     return 1 if found else 0
-
-
-if __name__ == "__main__":
-    sys.exit(main(sys.argv))

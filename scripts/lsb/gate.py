@@ -1,4 +1,3 @@
-#!/usr/bin/env python3
 """The CI gate: runs harness/plans/ci.csv through `lsbench sweep` and fails (exit 1) when
 
   * any row has mismatches > 0 against Embree, or a status other than "ok";
@@ -10,28 +9,26 @@ The counters are machine-independent, so they are gated; throughput is printed, 
 (CI machines differ). Rows that are not in the baseline are reported and not gated. Rows match
 on scene, structure, params, batch, view and threads; the sweep runs at --threads (default 2,
 the baseline's) whatever the machine's cores, so that the rows match the baseline anywhere.
-scripts/refresh-ci-baseline (this script with --refresh-baseline) rewrites the baseline on
+`lsb refresh-ci-baseline` (this command with --refresh-baseline) rewrites the baseline on
 purpose, from the ok rows of a fresh run. --results DIR gates a sweep folder made elsewhere
-instead of running one: the merged shards of a sharded CI job (scripts/merge,
+instead of running one: the merged shards of a sharded CI job (`lsb merge`,
 .github/workflows/benchmark.yml). Python 3 standard library only.
 
-usage: scripts/ci-gate [--lsbench PATH] [--out DIR] [--margin 0.02] [--baseline FILE]
-                       [--plan FILE] [--threads T] [--repetitions N] [--min-time S]
-                       [--refresh-baseline] [--results DIR]
+usage: python3 scripts/lsb gate [--lsbench PATH] [--out DIR] [--margin 0.02] [--baseline FILE]
+                                [--plan FILE] [--threads T] [--repetitions N] [--min-time S]
+                                [--refresh-baseline] [--results DIR]
 """
 import argparse
 import csv
-import glob
 import os
 import shutil
 import subprocess
 import sys
 import tempfile
 
-sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from lsb.results import KEY, label, number, read_rows, row_key  # noqa: E402
+from lsb.paths import ROOT, lsbench
+from lsb.results import KEY, label, number, read_rows, row_key
 
-ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 MARGIN = 0.02
 THREADS = 2
 GATED = ("node_visits_per_ray", "prim_tests_per_ray")
@@ -40,22 +37,8 @@ BASELINE_COLUMNS = KEY + GATED + ("mrays_per_s",)
 RUN_COLUMNS = BASELINE_COLUMNS + ("rays", "status", "mismatches")
 
 
-def find_lsbench(given):
-    if given:
-        return given
-    if os.environ.get("LSBENCH"):
-        return os.environ["LSBENCH"]
-    default = os.path.join(ROOT, os.environ.get("BUILD_DIR", "build"), "harness", "lsbench")
-    if os.path.exists(default):
-        return default
-    found = sorted(glob.glob(os.path.join(ROOT, "build*", "harness", "lsbench")), key=os.path.getmtime)
-    if not found:
-        sys.exit("ci-gate: no lsbench binary; build it (cmake -B build && ninja -C build lsbench) or pass --lsbench")
-    return found[-1]
-
-
 def run_sweep(args, out):
-    cmd = [find_lsbench(args.lsbench), "sweep", "--plan", args.plan, "--out", out, "--threads", str(args.threads),
+    cmd = [lsbench(args.lsbench, "ci-gate"), "sweep", "--plan", args.plan, "--out", out, "--threads", str(args.threads),
            "--repetitions", str(args.repetitions), "--min-time", str(args.min_time)]
     print("ci-gate: " + " ".join(cmd), flush=True)
     status = subprocess.call(cmd, stdout=subprocess.DEVNULL)
@@ -130,8 +113,13 @@ def refresh(rows, path):
           % (len(kept), len({(r["scene"], label(r)) for r in kept}), path))
 
 
-def main():
-    p = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+def refresh_main(argv):
+    """`lsb refresh-ci-baseline ARGS`: the gate with --refresh-baseline."""
+    return main(["--refresh-baseline"] + list(argv))
+
+
+def main(argv):
+    p = argparse.ArgumentParser(prog="lsb gate", description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     p.add_argument("--lsbench", help="the lsbench binary (default: $LSBENCH, $BUILD_DIR/harness/lsbench with "
                    "BUILD_DIR=build, else the newest build*/harness/lsbench)")
     p.add_argument("--plan", default=os.path.join(ROOT, "harness", "plans", "ci.csv"))
@@ -145,7 +133,7 @@ def main():
     p.add_argument("--refresh-baseline", action="store_true", help="rewrite the baseline instead of gating")
     p.add_argument("--results", help="gate this sweep folder's results.csv (e.g. merged shards) instead of running "
                    "the plan")
-    args = p.parse_args()
+    args = p.parse_args(argv)
 
     if args.results:
         path = os.path.join(args.results, "results.csv")
@@ -163,7 +151,7 @@ def main():
         return 0
     baseline = read_rows(args.baseline, BASELINE_COLUMNS, "ci-gate") if os.path.exists(args.baseline) else []
     if not baseline:
-        print("ci-gate: no baseline at %s: counters are not gated (run scripts/refresh-ci-baseline)" % args.baseline)
+        print("ci-gate: no baseline at %s: counters are not gated (run python3 scripts/lsb refresh-ci-baseline)" % args.baseline)
     print_throughput(rows, baseline)
     failures, notes = gate(rows, baseline, args.margin)
     print("\nci-gate: %d rows; counters (%s) gated against %s with a margin of %.1f %%"
@@ -179,7 +167,3 @@ def main():
         shutil.rmtree(out, ignore_errors=True)
     print("ci-gate: PASS")
     return 0
-
-
-if __name__ == "__main__":
-    sys.exit(main())
