@@ -12,6 +12,11 @@ COMMANDS = {
     "merge": ("lsb.merge", "main", "the shards of a sharded sweep into one results folder"),
     "gate": ("lsb.gate", "main", "the CI gate: the CI plan's rows exact and no worse than the baseline"),
     "refresh-ci-baseline": ("lsb.gate", "refresh_main", "rewrite results/ci-baseline.csv from a fresh CI run"),
+    "skip-table": ("lsb.table_commands", "skip_table", "which empty-space skip pays where (expansion plan)"),
+    "packet-table": ("lsb.table_commands", "packet_table", "packet walks over single-ray walks and Embree"),
+    "auto-table": ("lsb.auto", "main", "auto=1 against fixed parameters (auto plan)"),
+    "paper-tree": ("lsb.paper_tree", "main", "our N-tree's inner nodes against those the paper's Table 2 implies"),
+    "noise-study": ("lsb.noise", "main", "how the timing settings change a paired ratio's noise"),
 }
 
 

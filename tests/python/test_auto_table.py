@@ -1,6 +1,6 @@
-"""scripts/auto-table: each fixed-parameter N-tree and line space over the same structure with
-auto=1, the N it chose, and the verdict against the best fixed N-tree, on a synthetic sweep
-whose per-round rates make the ratios known."""
+"""`scripts/lsb auto-table` (lsb/auto.py): each fixed-parameter N-tree and line space over the same
+structure with auto=1, the N it chose, and the verdict against the best fixed N-tree, on a
+synthetic sweep whose per-round rates make the ratios known."""
 import os
 import subprocess
 import sys
@@ -9,7 +9,7 @@ import unittest
 
 from fixtures import SCRIPTS, write_csv
 
-SCRIPT = os.path.join(SCRIPTS, "auto-table")
+SCRIPT = [os.path.join(SCRIPTS, "lsb"), "auto-table"]
 COLUMNS = ("scene", "structure", "params", "batch", "view", "threads", "rays", "round_mrays_per_s", "memory_bytes",
            "build_s", "accel_settings", "status", "git_sha", "cache")
 
@@ -37,7 +37,7 @@ class AutoTable(unittest.TestCase):
     def test_ratios_choice_and_verdict(self):
         with tempfile.TemporaryDirectory() as d:
             write_csv(os.path.join(d, "results.csv"), rows(), COLUMNS)
-            out = subprocess.run([sys.executable, SCRIPT, d], capture_output=True, text=True, check=True).stdout
+            out = subprocess.run([sys.executable, *SCRIPT, d], capture_output=True, text=True, check=True).stdout
         # T_fixed / T_auto: N=9 at rate 1 against auto's 1.9.
         self.assertIn("| ntree:N=9,d=3 | ntree:N=12,d=6,auto=1 | 1.900 [1.900, 1.900] | 1.900", out)
         self.assertIn("| linespace:N=9,d=3 | linespace:N=12,d=6,auto=1 | 2.000 [2.000, 2.000] |", out)

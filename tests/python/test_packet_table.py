@@ -1,6 +1,6 @@
-"""scripts/packet-table: the packet walks over their single-ray walks and over Embree's modes,
-the shares, and the targets' geometric means, on a synthetic sweep whose per-round rates make
-the ratios known."""
+"""`scripts/lsb packet-table` (lsb/table_commands.py, lsb/packets.py): the packet walks over their
+single-ray walks and over Embree's modes, the shares, and the targets' geometric means, on a
+synthetic sweep whose per-round rates make the ratios known."""
 import os
 import subprocess
 import sys
@@ -9,7 +9,7 @@ import unittest
 
 from fixtures import SCRIPTS, write_csv
 
-SCRIPT = os.path.join(SCRIPTS, "packet-table")
+SCRIPT = [os.path.join(SCRIPTS, "lsb"), "packet-table"]
 
 
 def rows(lookup=False):
@@ -39,7 +39,7 @@ def rows(lookup=False):
 def table(sweep_rows):
     with tempfile.TemporaryDirectory() as d:
         write_csv(os.path.join(d, "results.csv"), sweep_rows)
-        return subprocess.run([sys.executable, SCRIPT, d], capture_output=True, text=True, check=True).stdout
+        return subprocess.run([sys.executable, *SCRIPT, d], capture_output=True, text=True, check=True).stdout
 
 
 class PacketTable(unittest.TestCase):

@@ -1,5 +1,6 @@
-"""scripts/skip-table: the paired ratios of each empty-space skip over the plain N-tree of the
-same parameters, on a synthetic sweep whose per-round rates are chosen so the ratios are known."""
+"""`scripts/lsb skip-table` (lsb/table_commands.py, lsb/skips.py): the paired ratios of each empty-
+space skip over the plain N-tree of the same parameters, on a synthetic sweep whose per-round
+rates are chosen so the ratios are known."""
 import csv
 import os
 import subprocess
@@ -11,7 +12,7 @@ sys.path.insert(0, os.path.join(os.path.dirname(os.path.dirname(os.path.dirname(
 from lsb import skips  # noqa: E402
 
 ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
-SCRIPT = os.path.join(ROOT, "scripts", "skip-table")
+SCRIPT = [os.path.join(ROOT, "scripts", "lsb"), "skip-table"]
 COLUMNS = ("scene", "structure", "params", "batch", "view", "threads", "rays", "round_mrays_per_s", "memory_bytes",
            "node_visits_per_ray", "jumps_per_ray", "status", "git_sha", "cache")
 
@@ -40,7 +41,7 @@ class SkipTable(unittest.TestCase):
                 w = csv.DictWriter(f, COLUMNS)
                 w.writeheader()
                 w.writerows(rows())
-            out = subprocess.run([sys.executable, SCRIPT, d], capture_output=True, text=True, check=True).stdout
+            out = subprocess.run([sys.executable, *SCRIPT, d], capture_output=True, text=True, check=True).stdout
         # Expansion: twice as fast on primary, the same on shadow; the frame (1 ms + 1 ms against
         # 0.5 ms + 1 ms at the first round's rates) 1.333x.
         self.assertIn("| expansion | 1.333 [1.333, 1.333] | 2.000 [2.000, 2.000] | 1.000 [1.000, 1.000] |", out)
