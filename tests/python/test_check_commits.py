@@ -1,26 +1,23 @@
-"""scripts/check-commits: the history since the rule began keeps it, and each breach is caught."""
-import importlib.machinery
-import importlib.util
+"""`scripts/lsb check commits` (lsb/checks/commits.py): the history since the rule began keeps it, and each breach is caught."""
 import os
 import subprocess
 import sys
 import unittest
 
 ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
-CHECK = os.path.join(ROOT, "scripts", "check-commits")
+sys.path.insert(0, os.path.join(ROOT, "scripts"))
+from lsb.checks import commits  # noqa: E402
+
+CHECK = [os.path.join(ROOT, "scripts", "lsb"), "check", "commits"]
 
 
 def load():
-    loader = importlib.machinery.SourceFileLoader("check_commits", CHECK)
-    spec = importlib.util.spec_from_loader("check_commits", loader)
-    module = importlib.util.module_from_spec(spec)
-    loader.exec_module(module)
-    return module
+    return commits
 
 
 class CheckCommits(unittest.TestCase):
     def test_the_history_since_the_rule_began_keeps_it(self):
-        p = subprocess.run([sys.executable, CHECK], capture_output=True, text=True)
+        p = subprocess.run([sys.executable, *CHECK], capture_output=True, text=True)
         self.assertEqual(p.returncode, 0, p.stdout + p.stderr)
 
     def test_a_good_message_passes(self):

@@ -1,4 +1,4 @@
-"""scripts/check-function-length: the real tree keeps its functions short, a long one fails,
+"""`scripts/lsb check functions` (lsb/checks/functions.py): the real tree keeps its functions short, a long one fails,
 and what only looks like a function body (strings, comments, lambdas, marked hot loops) does not."""
 import os
 import subprocess
@@ -8,11 +8,11 @@ import unittest
 from fixtures import TempTree
 
 ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
-CHECK = os.path.join(ROOT, "scripts", "check-function-length")
+CHECK = [os.path.join(ROOT, "scripts", "lsb"), "check", "functions"]
 
 
 def run(root, *flags):
-    p = subprocess.run([sys.executable, CHECK, *flags, root], capture_output=True, text=True)
+    p = subprocess.run([sys.executable, *CHECK, *flags, root], capture_output=True, text=True)
     return p.returncode, p.stdout
 
 

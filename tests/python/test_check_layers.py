@@ -1,4 +1,4 @@
-"""scripts/check-layers: the real tree keeps to its layers, and each kind of breach fails."""
+"""`scripts/lsb check layers` (lsb/checks/layers.py): the real tree keeps to its layers, and each kind of breach fails."""
 import os
 import subprocess
 import sys
@@ -7,11 +7,11 @@ import unittest
 from fixtures import TempTree
 
 ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
-CHECK = os.path.join(ROOT, "scripts", "check-layers")
+CHECK = [os.path.join(ROOT, "scripts", "lsb"), "check", "layers"]
 
 
 def run(root):
-    p = subprocess.run([sys.executable, CHECK, root], capture_output=True, text=True)
+    p = subprocess.run([sys.executable, *CHECK, root], capture_output=True, text=True)
     return p.returncode, p.stdout
 
 

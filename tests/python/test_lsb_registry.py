@@ -72,7 +72,7 @@ class Registry(unittest.TestCase):
     def test_lsb_lists_its_commands(self):
         p = subprocess.run([sys.executable, LSB, "--help"], capture_output=True, text=True)
         self.assertEqual(p.returncode, 0, p.stderr)
-        for name in ("report", "perf"):
+        for name in ("report", "perf", "compare", "merge", "gate", "skip-table", "check"):
             self.assertIn("\n  %s " % name, p.stdout)
         p = subprocess.run([sys.executable, LSB, "no-such-command"], capture_output=True, text=True)
         self.assertEqual(p.returncode, 2)

@@ -1,4 +1,3 @@
-#!/usr/bin/env python3
 """Checks the layering of lsbench's C++ folders by reading their #include lines.
 
   core/       includes nothing of the project outside core/
@@ -17,11 +16,12 @@ Every project include is written from the repository root ("core/ray.h") and nam
 that exists. tests/ may include any folder. Prints one line per violation and exits 1 when
 there is any. Python 3 standard library only.
 
-usage: scripts/check-layers [ROOT]      (default: the repository this script is in)
+usage: python3 scripts/lsb check layers [ROOT]      (default: the repository this script is in)
 """
 import os
 import re
-import sys
+
+from lsb.paths import ROOT
 
 ALLOWED = {
     "core": {"core"},
@@ -83,16 +83,12 @@ def main(argv):
     if len(argv) > 2 or (len(argv) == 2 and argv[1] in ("-h", "--help")):
         print(__doc__)
         return 2
-    root = argv[1] if len(argv) == 2 else os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+    root = argv[1] if len(argv) == 2 else ROOT
     found = violations(root)
     for v in found:
         print(v)
     if found:
-        print("check-layers: %d include(s) break the layering (see scripts/check-layers --help)" % len(found))
+        print("check layers: %d include(s) break the layering (see python3 scripts/lsb check layers --help)" % len(found))
         return 1
-    print("check-layers: every include of core/ io/ rays/ baselines/ linespace/ harness/ tests/ examples/ keeps to its layer")
+    print("check layers: every include of core/ io/ rays/ baselines/ linespace/ harness/ tests/ examples/ keeps to its layer")
     return 0
-
-
-if __name__ == "__main__":
-    sys.exit(main(sys.argv))

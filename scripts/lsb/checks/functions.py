@@ -1,7 +1,6 @@
-#!/usr/bin/env python3
-"""Lists the functions longer than the house limit (STYLE.md: "functions under about 60 lines").
+"""Lists the functions longer than the house limit (CONTRIBUTING.md: "Functions stay under about 60 lines").
 
-  scripts/check-function-length [--max N] [ROOT]     (default: 60 lines, this repository)
+  python3 scripts/lsb check functions [--max N] [ROOT]     (default: 60 lines, this repository)
 
 Reads the C++ of core/ io/ rays/ baselines/ linespace/ harness/ and the Python of scripts/
 (files with a .py ending or a python shebang). A function's length is its lines from the
@@ -20,6 +19,8 @@ import ast
 import os
 import re
 import sys
+
+from lsb.paths import ROOT
 
 CPP_FOLDERS = ("core", "io", "rays", "baselines", "linespace", "harness", "examples")
 CPP_ENDINGS = (".h", ".hpp", ".cpp", ".cc")
@@ -124,19 +125,15 @@ def main(argv):
         return 2
     if args[:1] == ["--max"]:
         if len(args) < 2 or not args[1].isdigit():
-            print("check-function-length: --max takes a number of lines", file=sys.stderr)
+            print("check functions: --max takes a number of lines", file=sys.stderr)
             return 2
         limit, args = int(args[1]), args[2:]
-    root = args[0] if args else os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+    root = args[0] if args else ROOT
     found = long_functions(root, limit)
     for rel, line, name, length in found:
         print("%s:%d: %s is %d lines (limit %d)" % (rel, line, name, length, limit))
     if found:
-        print("check-function-length: %d function(s) over %d lines; cut them at their seams, or mark a "
+        print("check functions: %d function(s) over %d lines; cut them at their seams, or mark a "
               "hot loop or a data table '%s <why>' on the line above" % (len(found), limit, MARKER))
         return 1
     return 0
-
-
-if __name__ == "__main__":
-    sys.exit(main(sys.argv))

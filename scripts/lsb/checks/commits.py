@@ -1,7 +1,6 @@
-#!/usr/bin/env python3
 """Checks the commit messages since the rule began (CONTRIBUTING.md, "Commits").
 
-  scripts/check-commits [REV]     (default: the commits after 2e64676, where the rule began)
+  python3 scripts/lsb check commits [REV]     (default: the commits after 2e64676, where the rule began)
 
 Every commit of REV..HEAD that is not a merge must have a subject of at most 72 characters that
 does not end with a full stop, then a blank line, then a body (the evidence). Older commits are
@@ -9,9 +8,9 @@ left as they are: committed results cite them. Prints one line per breach and ex
 there is any; exits 0 with a note when the history does not reach REV (a shallow clone).
 Python 3 standard library only.
 """
-import os
 import subprocess
-import sys
+
+from lsb.paths import ROOT
 
 RULE_BEGAN = "2e64676fa19c4e95da45f3c7db6aabbb1fec1662"
 MAX_SUBJECT = 72
@@ -51,10 +50,10 @@ def main(argv):
     if len(argv) > 2 or argv[1:] in (["-h"], ["--help"]):
         print(__doc__)
         return 2
-    root = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+    root = ROOT
     base = argv[1] if len(argv) == 2 else RULE_BEGAN
     if git(root, "cat-file", "-e", base + "^{commit}").returncode != 0:
-        print("check-commits: %s is not in this clone's history; nothing checked" % base[:12])
+        print("check commits: %s is not in this clone's history; nothing checked" % base[:12])
         return 0
     found = 0
     for sha, message in messages(root, base):
@@ -62,10 +61,6 @@ def main(argv):
             print("%s %s: %s" % (sha[:12], message.split("\n", 1)[0][:60], problem))
             found += 1
     if found:
-        print("check-commits: %d breach(es) of CONTRIBUTING.md, \"Commits\"" % found)
+        print("check commits: %d breach(es) of CONTRIBUTING.md, \"Commits\"" % found)
         return 1
     return 0
-
-
-if __name__ == "__main__":
-    sys.exit(main(sys.argv))
