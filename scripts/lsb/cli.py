@@ -17,6 +17,8 @@ COMMANDS = {
     "auto-table": ("lsb.auto", "main", "auto=1 against fixed parameters (auto plan)"),
     "paper-tree": ("lsb.paper_tree", "main", "our N-tree's inner nodes against those the paper's Table 2 implies"),
     "noise-study": ("lsb.noise", "main", "how the timing settings change a paired ratio's noise"),
+    "update-summary": ("lsb.update_summary", "main", "the table of scripts/update-bench's update CSVs"),
+    "ab-bench": ("lsb.ab_bench", "main", "two lsbench binaries timed in alternating rounds (scripts/ab-bench)"),
     "check": ("lsb.checks", "main", "the repository checks: check layers|functions|commits"),
 }
 
