@@ -24,7 +24,7 @@ std::string accel_help();
 
 /// A key as the registry declares it: `accepted` as in messages ("N=2..16", "mode=paper|table"),
 /// its default's value name and its help. The registry is the one home of these facts; the
-/// README and HARNESS.md are checked against it (tests/test_registry.cpp).
+/// README and HARNESS.md are checked against it (tests/test_registry_docs.cpp).
 struct StructureKey {
     std::string key, accepted, default_value, help;
 };

@@ -73,7 +73,7 @@ struct SweepOptions {
     bool resume = false;
     int threads = 0;
     /// 9 rounds of >= 0.1 s: on a noisy 2-core VM short rounds, many of them, give narrower paired
-    /// intervals per second than long ones (scripts/noise-study, results/noise/).
+    /// intervals per second than long ones (scripts/lsb noise-study, results/noise/).
     int repetitions = 9;
     double min_time_s = 0.1;
     float relative_tolerance = 1e-5f;

@@ -14,7 +14,7 @@ FAITHFUL_PARAMS = {"leaf": "10", "dense": "1"}
 class Group:
     """The ok rows of one scene in one results folder, at the folder's main thread count: the one
     most of its rows have, the largest on a tie (a perf run is mostly 1-thread rows with a few at
-    2 threads for scaling, which scripts/perf-table compares)."""
+    2 threads for scaling, which `lsb perf` compares)."""
 
     def __init__(self, source, scene):
         self.source, self.scene, self.name = source, scene, scene

@@ -1,7 +1,7 @@
 """Packet traversal (issue 22): per scene and batch, every N-tree-family structure's time one ray
 at a time over its time with packet=8, each packet structure's speed over Embree's single-ray
 and packet8 modes with the shares of rays in packets and of shared shafts, and the issue's
-targets as geometric means over the scenes. Used by scripts/packet-table and by the report's
+targets as geometric means over the scenes. Used by `lsb packet-table` and by the report's
 section "Packet traversal" (present where the results hold a packet=8 row). Python 3 standard
 library only."""
 import math

@@ -37,6 +37,6 @@ def paper_table2(paper):
 
 
 def paper_inner_nodes(n, ntree_mb, ls_mb):
-    """The paper's inner nodes, from 15 N^4 bits of line space per inner node (scripts/paper-tree)."""
+    """The paper's inner nodes, from 15 N^4 bits of line space per inner node (`lsb paper-tree`)."""
     return (ls_mb - ntree_mb) * 1e6 * 8 / (15 * n ** 4)
 

@@ -1,4 +1,4 @@
-"""The analysis of scripts/report as named records: the one place their shape is written down.
+"""The analysis of `lsb report` as named records: the one place their shape is written down.
 Built by lsb.analysis and lsb.future_work, read by the verdicts, the sections and the figures."""
 # Keys used throughout: a *variant* is "lean" or "faithful" (lsb.groups.VARIANTS); a *structure*
 # is "grid", "octree", "ntree" or "linespace" (lsb.paper.STRUCTURES); times are FrameTime, ratios

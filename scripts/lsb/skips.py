@@ -2,7 +2,7 @@
 N-tree's time over each skip's on the same tree (cell expansion, the paper's line space, the shaft
 table, and each line space with expansion), for the frame and every batch; then each
 structure's share of Embree single-ray's speed, its memory over the N-tree's, cells stepped and
-jumps. Used by scripts/skip-table and by the report's section "Which empty-space skip pays
+jumps. Used by `lsb skip-table` and by the report's section "Which empty-space skip pays
 where" (present where the results hold an `expand=1` row). Python 3 standard library only."""
 from lsb import results as lsbresults
 from lsb.paired import paired_ratio, parse_rounds

@@ -1,4 +1,4 @@
-"""Markdown tables and the number formats of the reports (scripts/report, scripts/perf-table):
+"""Markdown tables and the number formats of the reports (`lsb report`, `lsb perf`):
 one definition of each, so every table and figure caption writes a number the same way."""
 import math
 
