@@ -5,7 +5,7 @@ which of the paper's claims hold.
                  [--paper FILE (default lsb/data/paper_tables.csv)] [--readme README.md] [--update FILE [FILE ...]]
 
 RESULTS is a folder holding results.csv, or a CSV file. Give several for several sweeps, e.g.
-the Table 1 and the Table 2 plans: `scripts/lsb report runs/paper-table1 runs/paper-table2 --out DIR`.
+the Table 1 and the Table 2 plans: `python3 scripts/lsb report runs/paper-table1 runs/paper-table2 --out DIR`.
 Their rows are read together, but each scene of each folder stays one group (rows timed in one
 sweep share its interleaved rounds, so no ratio mixes two sweeps): the Table 1 comparison of a
 scene, the equal-resolution comparison and the best-parameter search use the scene's group that
