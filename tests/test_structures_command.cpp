@@ -1,6 +1,7 @@
-// lsbench structures --json (harness/commands/structures_command.cpp): every structure of the
-// registry with every key, its accepted values, its default and whether the canonical name
-// writes it at its default, as the registry itself says (scripts/lsb/registry.py reads it).
+// lsbench structures --json (harness/commands/structures_command.cpp, run_structures in
+// harness/commands/commands.h): every structure of the registry with every key, its accepted
+// values, its default and whether the canonical name writes it at its default, as the registry
+// itself says (scripts/lsb/registry.py reads it).
 #include <gtest/gtest.h>
 
 #include <string>
