@@ -1,4 +1,4 @@
-"""No behaviour change by accident: scripts/report and scripts/perf-table over the committed
+"""No behaviour change by accident: `lsb report` and `lsb perf` over the committed
 results/ give Markdown byte for byte as tests/python/golden/ holds, and the same figures (by
 sha256 where the matplotlib is the one golden/figures.txt names, else by name only). About 25 s
 on the 2-core machine, nearly all of it the report's plots. A change meant: golden/regenerate."""

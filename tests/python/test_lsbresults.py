@@ -43,7 +43,7 @@ def run_script(*args, python=sys.executable):
 
 
 def have_matplotlib():
-    """scripts/report runs under /usr/bin/python3, the one Debian's python3-matplotlib is for."""
+    """`lsb report` runs under /usr/bin/python3, the one Debian's python3-matplotlib is for."""
     return os.path.exists("/usr/bin/python3") and \
         run_script("-c", "import matplotlib", python="/usr/bin/python3").returncode == 0
 

@@ -1,4 +1,4 @@
-"""scripts/report on the paper's future work: the approximate-shadow table (error rates and
+"""`lsb report` on the paper's future work: the approximate-shadow table (error rates and
 speed-ups over the exact line space and Embree), the update table of `lsbench update --csv`
 files (--update), their verdicts in the Reproduction block and --readme, on small synthetic
 CSVs with hand-chosen numbers."""

@@ -1,4 +1,4 @@
-"""scripts/report against the paper: time per frame, noise, Table 1 and Table 2 beside ours, the
+"""`lsb report` against the paper: time per frame, noise, Table 1 and Table 2 beside ours, the
 verdicts of the Reproduction section and --readme, on small synthetic results with hand-chosen
 rates (a tiny Table 1: bunny and dragon, views 0 and 1, lean and faithful trees; a tiny Table 2:
 three (N, d) rows on the bunny)."""
