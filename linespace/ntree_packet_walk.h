@@ -78,7 +78,7 @@ private:
     /// The node's slices along the packet's major axis, front to back; in each, the union of
     /// the rays' footprints, every non-empty cell of it handed to the rays whose footprint
     /// holds it. A ray leaves the walk once its best t is at or before the end of its slice.
-    // long by design: the packet's hot loop, read top to bottom (STYLE.md).
+    // long by design: the packet's hot loop, read top to bottom (CONTRIBUTING.md, "Code").
     void walk_slices(std::uint32_t index, const NTreeNode& node, Mask mask, VF t0, VF t1) {
         // Across the major axis m, b is x where it can be, so that a row of cells along b is a
         // run of occupancy bits.

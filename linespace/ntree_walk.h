@@ -341,7 +341,7 @@ private:
 
     /// Clips the ray to an inner node, applies the line-space skip and pushes its walk.
     /// Returns false when the node is not walked (missed or skipped).
-    // long by design: the hot path of every node entry, read top to bottom (STYLE.md).
+    // long by design: the hot path of every node entry, read top to bottom (CONTRIBUTING.md, "Code").
     bool enter(std::uint32_t index) {
         const NTreeNode& node = tree_.nodes[index];
         if constexpr (kCount) leaves_.touch(&node, sizeof node);
