@@ -32,8 +32,18 @@ jobs:
         run: |
           status=0
           build/harness/lsbench sweep --plan harness/plans/ci.csv --out shard --shard ${{ matrix.shard }}/3 \
-            --threads 2 --repetitions 2 --min-time 0.1 || status=$?
+            --threads 2 --repetitions 2 --min-time 0.1 --json shard/benchmarks.json || status=$?
           [ "$status" -eq 0 ] || [ "$status" -eq 1 ]
+      - name: Hand the shard's Google Benchmark JSON to a tracker
+        # github-action-benchmark's googlecpp tool reads name, real_time and time_unit per entry
+        # (HARNESS.md, "Comparison CSV": sweep --json); kept as an artifact, never a gate.
+        uses: benchmark-action/github-action-benchmark@v1
+        with:
+          name: lsbench CI plan, shard ${{ matrix.shard }}
+          tool: googlecpp
+          output-file-path: shard/benchmarks.json
+          external-data-json-path: tracker/benchmarks-${{ matrix.shard }}.json
+          fail-on-alert: false
       - uses: actions/upload-artifact@v4
         with:
           name: shard-${{ matrix.shard }}
