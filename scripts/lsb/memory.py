@@ -385,8 +385,9 @@ def draw_figure(path, rows, paper_csv):
             for d in ds:
                 ok = sorted((int(r["N"]), int(r["memory_bytes"])) for r in mine
                             if r["d"] == str(d) and r["status"] == "ok")
-                if ok:
-                    ax.plot(*zip(*ok), "-o", color=colour[d], ms=2.5, lw=1)
+                if ok:  # thick to thin as d grows, so that a deeper d of the same bytes leaves the smaller visible
+                    k = ds.index(d)
+                    ax.plot(*zip(*ok), "-o", color=colour[d], ms=max(1.5, 5.5 - 0.6 * k), lw=max(0.6, 3.6 - 0.5 * k))
                 est = [(int(r["N"]), int(r["estimate_bytes"])) for r in mine
                        if r["d"] == str(d) and r["status"] == "refused" and r["estimate_bytes"]]
                 if est:
@@ -412,7 +413,7 @@ def draw_figure(path, rows, paper_csv):
                 Line2D([], [], color="0.6", ls=":", label="N = 10")]
     height = fig.get_figheight()
     fig.legend(handles=handles, loc="lower center", ncol=min(6, len(handles)), fontsize=8, frameon=False)
-    fig.suptitle("Memory over (N, d), build only: claim (f)")
+    fig.suptitle("Memory over (N, d), build only: claim (f); a deeper d that adds nothing runs thin inside the smaller")
     fig.tight_layout(rect=(0, 0.55 / height, 1, 1 - 0.1 / height))
     fig.savefig(path, dpi=100)
     plt.close(fig)
