@@ -330,8 +330,10 @@ def write_markdown(path, rows, command):
     ds = sorted({int(r["d"]) for r in rows})
     out = ["# Memory over (N, d): claim (f), \"N > 10 or d > 5 is too memory consuming\"", "",
            "Build only (`lsbench stats`, no timing), %d rows; budget %s (%s bytes), machine RAM %s (%d bytes); "
-           "commit %s; `%s`." % (len(rows), " / ".join(gib(b) for b in budgets), " / ".join(map(str, budgets)),
-                                 gib(ram), ram, rows[0]["git_sha"], command), "",
+           "commit%s %s, lsbench %s (sha256 %s); `%s`." % (
+               len(rows), " / ".join(gib(b) for b in budgets), " / ".join(map(str, budgets)), gib(ram), ram,
+               "s" if len({r["git_sha"] for r in rows}) > 1 else "", ", ".join(sorted({r["git_sha"] for r in rows})), ", ".join(sorted({r["lsbench"] for r in rows})),
+               ", ".join(sorted({r["lsbench_sha256"] for r in rows})), command), "",
            "## Where \"too memory consuming\" begins", ""]
     pairs = [(s, v) for s in STRUCTURES for v, _ in VARIANTS if any(r["structure"] == s and r["variant"] == v
                                                                    for r in rows)]
