@@ -24,6 +24,7 @@ BUILT_REFUSED = re.compile(r"(\S+) holds ([\d.]+) (bytes|[KMGT]iB), above the me
 BUILT = re.compile(r"^(\S+): built in ([\d.]+) s, .*\((\d+) bytes\)$")
 SHAPE = re.compile(r"^  (inner nodes|levels of inner nodes): (\d+)$")
 MIB = float(1 << 20)
+SWEEPS = "sweeps.txt"  # one line per sweep into the folder: its start, end, builds and command
 
 
 @dataclass(frozen=True)
@@ -320,8 +321,8 @@ def summary_line(rows, structure, variant, ram):
     return "- **%s**: %s; %s." % (name, begins, largest)
 
 
-def write_markdown(path, rows, command):
-    """memory.md: the summary lines, then per scene one table per structure+variant."""
+def write_markdown(path, rows, commands):
+    """memory.md: the sweeps' commands, the summary lines, then per scene one table per structure+variant."""
     if not rows:
         return
     ram = int(rows[0]["machine_ram_bytes"])
@@ -330,10 +331,11 @@ def write_markdown(path, rows, command):
     ds = sorted({int(r["d"]) for r in rows})
     out = ["# Memory over (N, d): claim (f), \"N > 10 or d > 5 is too memory consuming\"", "",
            "Build only (`lsbench stats`, no timing), %d rows; budget %s (%s bytes), machine RAM %s (%d bytes); "
-           "commit%s %s, lsbench %s (sha256 %s); `%s`." % (
+           "commit%s %s, lsbench %s (sha256 %s). The sweeps (%s):" % (
                len(rows), " / ".join(gib(b) for b in budgets), " / ".join(map(str, budgets)), gib(ram), ram,
                "s" if len({r["git_sha"] for r in rows}) > 1 else "", ", ".join(sorted({r["git_sha"] for r in rows})), ", ".join(sorted({r["lsbench"] for r in rows})),
-               ", ".join(sorted({r["lsbench_sha256"] for r in rows})), command), "",
+               ", ".join(sorted({r["lsbench_sha256"] for r in rows})), SWEEPS), ""]
+    out += ["- `%s`" % c for c in commands] + ["",
            "## Where \"too memory consuming\" begins", ""]
     pairs = [(s, v) for s in STRUCTURES for v, _ in VARIANTS if any(r["structure"] == s and r["variant"] == v
                                                                    for r in rows)]
@@ -419,6 +421,19 @@ def draw_figure(path, rows, paper_csv):
     fig.tight_layout(rect=(0, 0.55 / height, 1, 1 - 0.1 / height))
     fig.savefig(path, dpi=100)
     plt.close(fig)
+
+
+def note_sweep(out, start, end, built, command):
+    with open(os.path.join(out, SWEEPS), "a") as f:
+        f.write("%s to %s, %d builds: %s\n" % (start, end, built, command))
+
+
+def sweeps_of(out):
+    path = os.path.join(out, SWEEPS)
+    if not os.path.exists(path):
+        return []
+    with open(path) as f:
+        return [line.strip() for line in f if line.strip()]
 
 
 def rows_in_plan_order(path, configs):

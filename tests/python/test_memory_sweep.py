@@ -86,6 +86,11 @@ class TinySweep(unittest.TestCase):
         for name in ("N-tree lean", "N-tree faithful", "line space lean", "line space faithful"):
             self.assertIn("- **%s**: over the budget of 5.00 MiB from N=" % name, md)
         self.assertIn("| 4 | 4.1 |", md)
+        with open(os.path.join(self.out, "sweeps.txt")) as f:
+            sweeps = f.read().splitlines()
+        self.assertEqual(len(sweeps), 1)
+        self.assertIn(", 13 builds: scripts/memory-sweep --out ", sweeps[0])
+        self.assertIn("- `%s`" % sweeps[0], md)
         self.assertGreater(os.path.getsize(os.path.join(self.out, "memory.png")), 10000)
 
     def test_resume_keeps_rows_and_builds_nothing(self):
@@ -93,6 +98,12 @@ class TinySweep(unittest.TestCase):
         self.assertEqual(again.returncode, 0, again.stderr)
         self.assertIn("0 lsbench builds this run", again.stderr)
         self.assertEqual(rows_of(self.out), self.rows)
+        drawn = sweep(self.out, "--report-only", *TINY)
+        self.assertEqual(drawn.returncode, 0, drawn.stderr)
+        self.assertEqual(rows_of(self.out), self.rows)
+        with open(os.path.join(self.out, "sweeps.txt")) as f:  # the resume is a sweep, --report-only is not
+            builds = [line.split(", ")[1].split(":")[0] for line in f]
+        self.assertEqual(builds, ["13 builds", "0 builds"])
 
     def test_interrupted_run_finishes_the_rest(self):
         out = os.path.join(self.tmp.name, "cut")
