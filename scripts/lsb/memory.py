@@ -307,8 +307,9 @@ def summary_line(rows, structure, variant, ram):
         r = min(over, key=lambda r: (int(r["estimate_bytes"]), int(r["N"]), int(r["d"])))
         budget = int(r["budget_bytes"])
         begins = ("over the budget of %s from N=%s, d=%s on %s (needs at least %s, %.0f %% of the machine's %s); "
-                  "%d refused builds" % (gib(budget), r["N"], r["d"], r["scene"], gib(int(r["estimate_bytes"])),
-                                         100.0 * int(r["estimate_bytes"]) / ram, gib(ram), len(over)))
+                  "%d build%s refused" % (gib(budget), r["N"], r["d"], r["scene"], gib(int(r["estimate_bytes"])),
+                                          100.0 * int(r["estimate_bytes"]) / ram, gib(ram), len(over),
+                                          "" if len(over) == 1 else "s"))
     else:
         budgets = {int(r["budget_bytes"]) for r in mine} or {0}
         begins = "no build over the budget of %s" % gib(max(budgets))

@@ -174,7 +174,7 @@ class Parsing(unittest.TestCase):
                                           ("a", "14", "4", "refused", "", str(3 << 29)), ("b", "9", "8", "refused", "", ""))]
         line = memory.summary_line(rows, "ntree", "lean", 4 << 30)
         self.assertIn("over the budget of 1.00 GiB from N=14, d=4 on a (needs at least 1.50 GiB, 38 %", line)
-        self.assertIn("2 refused builds", line)
+        self.assertIn("2 builds refused", line)
         self.assertIn("the largest built with N > 10 or d > 5: 5.00 MiB (N=8, d=6 on a", line)
 
 
