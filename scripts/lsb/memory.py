@@ -297,29 +297,35 @@ def gib(b):
     return ("%.2f %s" if v < 10 else "%.1f %s" if v < 100 else "%.0f %s") % (v, ("KiB", "MiB", "GiB", "TiB")[unit - 1])
 
 
+def largest_of(rows, ram):
+    """"X GiB (B bytes; N=.., d=.. on scene, P % of the RAM)" of the largest built row."""
+    r = max(rows, key=lambda r: int(r["memory_bytes"]))
+    b = int(r["memory_bytes"])
+    return "%s (%d bytes; N=%s, d=%s on %s, %.1f %% of the RAM)" % (gib(b), b, r["N"], r["d"], r["scene"], 100.0 * b / ram)
+
+
 def summary_line(rows, structure, variant, ram):
-    """Where "too memory consuming" begins for one structure+variant, over every scene."""
+    """Where "too memory consuming" begins for one structure+variant, over every scene; beside it
+    the largest build with N > 10 or d > 5 (the claim's range) and with N <= 10 and d <= 5."""
     mine = [r for r in rows if r["structure"] == structure and r["variant"] == variant]
     over = [r for r in mine if r["status"] == "refused" and r["estimate_bytes"]]
-    big = [r for r in mine if r["status"] == "ok" and (int(r["N"]) > 10 or int(r["d"]) > 5)]
-    name = "%s %s" % (NAME[structure], variant)
+    built = [r for r in mine if r["status"] == "ok"]
+    big = [r for r in built if int(r["N"]) > 10 or int(r["d"]) > 5]
+    small = [r for r in built if r not in big]
     if over:
         r = min(over, key=lambda r: (int(r["estimate_bytes"]), int(r["N"]), int(r["d"])))
-        budget = int(r["budget_bytes"])
-        begins = ("over the budget of %s from N=%s, d=%s on %s (needs at least %s, %.0f %% of the machine's %s); "
-                  "%d build%s refused" % (gib(budget), r["N"], r["d"], r["scene"], gib(int(r["estimate_bytes"])),
-                                          100.0 * int(r["estimate_bytes"]) / ram, gib(ram), len(over),
-                                          "" if len(over) == 1 else "s"))
+        e = int(r["estimate_bytes"])
+        begins = ("over the budget of %s from N=%s, d=%s on %s (needs at least %s, %d bytes, %.0f %% of the "
+                  "machine's %s); %d build%s refused" % (gib(int(r["budget_bytes"])), r["N"], r["d"], r["scene"],
+                                                         gib(e), e, 100.0 * e / ram, gib(ram), len(over),
+                                                         "" if len(over) == 1 else "s"))
     else:
-        budgets = {int(r["budget_bytes"]) for r in mine} or {0}
-        begins = "no build over the budget of %s" % gib(max(budgets))
-    if big:
-        r = max(big, key=lambda r: int(r["memory_bytes"]))
-        largest = "the largest built with N > 10 or d > 5: %s (N=%s, d=%s on %s, %.1f %% of the RAM)" % (
-            gib(int(r["memory_bytes"])), r["N"], r["d"], r["scene"], 100.0 * int(r["memory_bytes"]) / ram)
-    else:
-        largest = "nothing built with N > 10 or d > 5"
-    return "- **%s**: %s; %s." % (name, begins, largest)
+        begins = "no build over the budget of %s" % gib(max({int(r["budget_bytes"]) for r in mine} or {0}))
+    largest = ("the largest built with N > 10 or d > 5: " + largest_of(big, ram)) if big else \
+        "nothing built with N > 10 or d > 5"
+    if small:
+        largest += "; with N <= 10 and d <= 5: " + largest_of(small, ram)
+    return "- **%s %s**: %s; %s." % (NAME[structure], variant, begins, largest)
 
 
 def write_markdown(path, rows, commands):

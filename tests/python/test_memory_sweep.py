@@ -173,9 +173,14 @@ class Parsing(unittest.TestCase):
                                           ("b", "9", "7", "refused", "", str(2 << 30)),
                                           ("a", "14", "4", "refused", "", str(3 << 29)), ("b", "9", "8", "refused", "", ""))]
         line = memory.summary_line(rows, "ntree", "lean", 4 << 30)
-        self.assertIn("over the budget of 1.00 GiB from N=14, d=4 on a (needs at least 1.50 GiB, 38 %", line)
+        self.assertIn("over the budget of 1.00 GiB from N=14, d=4 on a (needs at least 1.50 GiB, %d bytes, 38 %%" % (3 << 29),
+                      line)
         self.assertIn("2 builds refused", line)
-        self.assertIn("the largest built with N > 10 or d > 5: 5.00 MiB (N=8, d=6 on a", line)
+        self.assertIn("the largest built with N > 10 or d > 5: 5.00 MiB (%d bytes; N=8, d=6 on a" % (5 << 20), line)
+        self.assertNotIn("N <= 10", line)
+        rows.append(dict(rows[0], N="10", d="5", memory_bytes=str(1 << 20)))
+        self.assertIn("; with N <= 10 and d <= 5: 1.00 MiB (1048576 bytes; N=10, d=5 on a",
+                      memory.summary_line(rows, "ntree", "lean", 4 << 30))
 
 
 if __name__ == "__main__":
