@@ -12,6 +12,7 @@ COMMANDS = {
                                 "--threads 1 --repetitions 6 --min-time 0.1 --until-ci 0.05 --max-repetitions 10",
     "results/future": "scripts/future-work DIR",
     "results/explain": "LSBENCH=build/harness/lsbench scripts/explain DIR",
+    "results/memory": "scripts/memory-sweep --out DIR",
 }
 # claim key -> the committed folders that decide it, in the order a reader should open them.
 DECIDED_BY = {
@@ -20,28 +21,25 @@ DECIDED_BY = {
     "c": ("results/paper-table1-512", "results/paper-table2-512"),
     "d": ("results/paper-table1-params-512",),
     "e": ("results/paper-table1-params-512",),
-    "f": (),
+    "f": ("results/memory",),
     "g": ("results/paper-table1-512",),
     "h": ("results/paper-table1-512", "results/paper-table2-512"),
     "i": ("results/future",),
     "j": ("results/future",),
 }
-# What decides (f) until a committed build-only sweep does (issue 36, item 2).
-MEMORY_SWEEP = "the build-only sweep `scripts/memory-sweep` (no committed run yet)"
 
 
 def command_of(folder):
     """The command that remakes a committed folder (a path ending in it, with or without "/")."""
     key = folder.rstrip("/").replace(os.sep, "/")
-    for name, command in COMMANDS.items():
-        if key == name or key.endswith("/" + name):
-            return command
+    for candidate in (key, os.path.dirname(key)):  # a folder, or a CSV in it
+        for name, command in COMMANDS.items():
+            if candidate == name or candidate.endswith("/" + name):
+                return command
     return None
 
 
 def deferral(key):
-    """"decided in `results/X/` (`command`)" for a claim a run cannot decide, or how (f) is measured."""
+    """"decided in `results/X/` (`command`)" for a claim a run cannot decide."""
     folders = DECIDED_BY.get(key, ())
-    if not folders:
-        return "no committed run decides it yet: %s" % MEMORY_SWEEP
     return "; ".join("decided in `%s/` (`%s`)" % (f, COMMANDS[f]) for f in folders)

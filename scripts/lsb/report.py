@@ -59,6 +59,7 @@ import sys
 
 from lsb.analysis import Analysis
 from lsb.groups import Source
+from lsb.memory import COLUMNS as MEMORY_COLUMNS
 from lsb.paper import PAPER_COLUMNS
 from lsb.paths import PACKAGE, PAPER_TABLES
 from lsb.readme import BEGIN, END, check_readme, replace_readme, reproduction_block, write_verdicts
@@ -111,6 +112,7 @@ def arguments(argv):
     p.add_argument("--what-if", nargs="+", action="extend", default=[], metavar="CSV", dest="what_if",
                    help="CSVs of `lsbench explain --what-if` (results/what-if/): the skeptic's question in the verdicts "
                         "and the README's block")
+    p.add_argument("--memory", metavar="CSV", help="memory.csv of scripts/memory-sweep (results/memory/): claim (f)")
     p.add_argument("--verdicts", metavar="FILE", help="write every claim's verdict, rows and evidence to FILE "
                    "(results/VERDICTS.md) and the forest plot beside it")
     p.add_argument("--update", nargs="+", action="extend", default=[], metavar="FILE",
@@ -147,6 +149,10 @@ def main(argv):
     an = Analysis(sources, read_rows(args.paper, PAPER_COLUMNS, "report"), args.rate, updates)
     an.explain_folders = [os.path.abspath(f) for f in args.explain]
     an.what_if_files = [os.path.abspath(f) for f in args.what_if]
+    if args.memory:
+        src = Source(args.memory, 0)
+        src.rows = read_rows(src.path, MEMORY_COLUMNS, "report")
+        an.memory_rows, an.memory_sources = src.rows, [src]
     path = write_report(an, ReportDir(out_dir, figures))
     print("report: wrote %s and its plots" % path)
     if args.verdicts:

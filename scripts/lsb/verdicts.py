@@ -170,22 +170,80 @@ def memory_overhead(an):
 
 
 def memory_limit(an):
-    """(f): N > 10 or d > 5 too memory consuming; measured by a build-only sweep, which these
-    results do not hold: the largest trees they have are listed."""
+    """(f): N > 10 or d > 5 too memory consuming, by the build-only sweep (scripts/memory-sweep, read
+    with --memory): per structure and tree, does every build in that range exceed the machine's
+    budget? Without the sweep, not measured: the largest trees of these results are listed."""
+    sweep = list(getattr(an, "memory_rows", []))
+    if sweep:
+        return memory_limit_measured(an, sweep)
     runs = [(g, s) for g in an.groups for s in g.runs.values() if s.structure in ("ntree", "linespace") and nd_of(s)]
     big = sorted(runs, key=lambda gs: -(gs[1].memory_bytes or 0))[:5]
     rows = [[g.name, s.label, "%d, %d" % nd_of(s), fmt_mb(s.memory_mb)] for g, s in big]
-    t2 = an.t2.rows
-    largest = max(t2, key=lambda e: e.paper.ls_mb) if t2 else None
-    paper = "too memory consuming"
-    if largest:
-        rows.append(["bunny (paper, Table 2's largest)", "linespace", "%d, %d" % (largest.N, largest.d),
-                     "%.1f" % largest.paper.ls_mb])
     ours = ("largest measured %s, %s MB" % (big[0][1].label, fmt_mb(big[0][1].memory_mb))) if big else "-"
-    return Verdict("f", "N > 10 or d > 5 is too memory consuming", "N > 10 or d > 5 is too memory consuming",
-                   NOT_MEASURED, paper, ours, "these results hold no build-only sweep over N and d up to the "
-                   "memory budget", ["scene", "structure", "N, d", "MB"], rows,
-                   "the largest N-trees and line spaces of these results", sources_of([g for g, _ in big]))
+    return Verdict("f", MEMORY_CLAIM, MEMORY_CLAIM, NOT_MEASURED, "too memory consuming", ours,
+                   "these results hold no build-only sweep over N and d up to the memory budget",
+                   ["scene", "structure", "N, d", "MB"], rows, "the largest N-trees and line spaces of these results",
+                   sources_of([g for g, _ in big]))
+
+
+MEMORY_CLAIM = "N > 10 or d > 5 is too memory consuming"
+
+
+def in_claim_range(r):
+    return int(r["N"]) > 10 or int(r["d"]) > 5
+
+
+def memory_limit_measured(an, sweep):
+    """(f) from the sweep's rows: holds for a tree where every build with N > 10 or d > 5, on every
+    scene, is refused by the budget; the table gives, per structure and tree, the largest built in
+    and out of that range and the first (N, d) over the budget."""
+    ram = max(int(r["machine_ram_bytes"]) for r in sweep)
+    oks, rows, built_big = {}, [], []
+    for v in VARIANTS:
+        mine = [r for r in sweep if r["variant"] == v]
+        claim = [r for r in mine if in_claim_range(r) and r["status"] in ("ok", "refused")]
+        oks[v] = None if not claim else all(r["status"] == "refused" for r in claim)
+        for st in ("ntree", "linespace"):
+            rs = [r for r in mine if r["structure"] == st]
+            ok_in = [r for r in rs if r["status"] == "ok" and in_claim_range(r)]
+            ok_out = [r for r in rs if r["status"] == "ok" and not in_claim_range(r)]
+            over = [r for r in rs if r["status"] == "refused" and r["estimate_bytes"]]
+            built_big += ok_in
+            first = min(over, key=lambda r: (int(r["estimate_bytes"]), int(r["N"]), int(r["d"]))) if over else None
+            rows.append([st, v, "%d of %d" % (len(ok_in), len([r for r in rs if in_claim_range(r)])),
+                         largest_text(ok_in, ram), largest_text(ok_out, ram),
+                         "N=%s, d=%s on %s (%s)" % (first["N"], first["d"], first["scene"],
+                                                    gib_text(int(first["estimate_bytes"]))) if first else "none"])
+    status = combine(oks["lean"], oks["faithful"])
+    biggest = max(built_big, key=lambda r: int(r["memory_bytes"])) if built_big else None
+    ours = ("%d of %d builds with N > 10 or d > 5 fit; the largest %s (%.0f %% of RAM)"
+            % (len(built_big), sum(1 for r in sweep if in_claim_range(r)), gib_text(int(biggest["memory_bytes"])),
+               100.0 * int(biggest["memory_bytes"]) / ram)) if biggest else "-"
+    budget = gib_text(max(int(r["budget_bytes"]) for r in sweep))
+    reason = ("every build with N > 10 or d > 5 exceeds the budget of %s" % budget if status == HOLDS else
+              "builds with N > 10 or d > 5 fit within the budget of %s (half the machine's %s)" % (budget, gib_text(ram)))
+    return Verdict("f", MEMORY_CLAIM, MEMORY_CLAIM, status, "too memory consuming", ours, reason,
+                   ["structure", "tree", "built within the budget, N > 10 or d > 5", "largest of those",
+                    "largest with N <= 10, d <= 5", "first over the budget"], rows,
+                   "`scripts/memory-sweep`: every (N, d) of N 4-16, d 2-8 on the five scenes built without timing, "
+                   "lsbench's budget (half the RAM) refusing what exceeds it; too memory consuming = over that budget",
+                   list(getattr(an, "memory_sources", [])))
+
+
+def gib_text(b):
+    """Bytes in binary units, three significant digits (as lsbench prints them)."""
+    v, unit = float(b), 0
+    while v >= 1024.0 and unit < 4:
+        v, unit = v / 1024.0, unit + 1
+    return "%d bytes" % b if unit == 0 else ("%.3g %s" % (v, ("KiB", "MiB", "GiB", "TiB")[unit - 1]))
+
+
+def largest_text(rows, ram):
+    if not rows:
+        return "-"
+    r = max(rows, key=lambda r: int(r["memory_bytes"]))
+    return "%s (N=%s, d=%s, %s; %.1f %% of RAM)" % (gib_text(int(r["memory_bytes"])), r["N"], r["d"], r["scene"],
+                                                  100.0 * int(r["memory_bytes"]) / ram)
 
 
 def verdicts(an):

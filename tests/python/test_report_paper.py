@@ -391,8 +391,7 @@ class Verdicts(Synthetic):
 
     def test_f_is_not_measured(self):
         self.assertVerdict(self.analysis(), "f", "not measured", "no build-only sweep",
-                           "largest measured linespace:N=7,d=4,leaf=10,dense=1, 925.0 MB",
-                           "bunny (paper, Table 2's largest) linespace 10, 3 172.8")
+                           "largest measured linespace:N=7,d=4,leaf=10,dense=1, 925.0 MB")
 
     def test_g_equal_resolution(self):
         self.assertVerdict(self.analysis(), "g", "holds", "bunny grid 512³ 0.00225 0.00132 1.70 [1.67, 1.73] faster "
@@ -421,7 +420,7 @@ class Verdicts(Synthetic):
         rows = [line for line in md.splitlines() if line.startswith("| [(")]
         self.assertEqual([line[4] for line in rows], list("abcdefghij"))
         self.assertIn("| [(a)](VERDICTS.md#claim-a) | Faster than its N-tree on every row of Tables 1 and 2 |", md)
-        self.assertIn("- (f): no committed run decides it yet", md)  # named where it is decided, not bare
+        self.assertIn("- (f): decided in `results/memory/` (`scripts/memory-sweep --out DIR`).", md)  # not bare
         sections = "\n".join(answer.claim_sections(an, self.dir))
         for key in "abcdefghij":
             self.assertIn('<a id="claim-%s"></a>(%s)' % (key, key), sections)
