@@ -273,8 +273,9 @@ def plot_forest(rows, path, band):
     variants = [v for v in VARIANTS if any(r.variant == v for r in rows)]
     per = {v: [r for r in rows if r.variant == v] for v in variants}
     n = max(len(p) for p in per.values())
-    fig, axes = plt.subplots(1, len(variants), figsize=(4.6 * len(variants), 0.2 * n + 1.6), squeeze=False,
-                             sharex=True)
+    wide = len(variants) > 1  # one panel alone is widened, and its legend takes two rows
+    size = (4.6 * len(variants), 0.2 * n + 1.6) if wide else (6.4, 0.2 * n + 1.9)
+    fig, axes = plt.subplots(1, len(variants), figsize=size, squeeze=False, sharex=True)
     for ax, v in zip(axes[0], variants):
         forest_panel(ax, per[v], band, "%s tree" % v)
         ax.set_yticks(range(len(per[v])), ["%s %s" % (r.scene, r.kind) if r.kind == "frame" else r.kind
@@ -283,8 +284,8 @@ def plot_forest(rows, path, band):
                plt.Line2D([], [], color="tab:orange", marker="D", lw=0, label="paper (frame)"),
                plt.Line2D([], [], color="tab:green", marker="^", lw=0, label="a perfect node skip at most"),
                Patch(color="tab:orange", alpha=0.12, label="paper's range %.2f-%.2f" % band)]
-    fig.legend(handles=handles, loc="lower center", ncol=4, fontsize=7, frameon=False)
+    fig.legend(handles=handles, loc="lower center", ncol=4 if wide else 2, fontsize=7, frameon=False)
     fig.suptitle("The line space over its N-tree, per scene and batch kind", fontsize=10)
-    fig.tight_layout(rect=(0, 0.05, 1, 1))
+    fig.tight_layout(rect=(0, 0.05 if wide else 0.08, 1, 1))
     fig.savefig(path, dpi=DPI)
     plt.close(fig)
