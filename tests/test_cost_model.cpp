@@ -123,15 +123,22 @@ TEST(CostModel, TheCalibrationFileRoundTripsAndRefusesWhatItCannotRead) {
     EXPECT_THROW(read_calibration(write(all + "warp,1,x\n")), InputError) << "an unknown part";
 }
 
-TEST(ExplainCommand, PricesEveryOneThreadRowAsCountsTimesUnitCosts) {
-    lsb::testing::TempDir dir("lsb_test_explain");
+/// A small sphereflake's batches recorded into `dir` and benched on one thread, one short round,
+/// into dir/bench.csv: what explain prices. Returns the bench options (their csv, for more rows).
+BenchOptions bench_sphereflake(const lsb::testing::TempDir& dir, std::vector<std::string> accels) {
     RecordOptions r;
     r.scene = "sphereflake:1", r.out = (dir / "rays").string(), r.resolution = 16, r.bounces = 1;
-    ASSERT_EQ(run_record(r), 0);
+    EXPECT_EQ(run_record(r), 0);
     BenchOptions b;
     b.scene = r.scene, b.rays = r.out, b.csv = (dir / "bench.csv").string(), b.threads = 1;
-    b.repetitions = 1, b.min_time_s = 0.01, b.accels = {"ntree:N=4,d=2", "linespace:N=4,d=2", "embree"};
-    ASSERT_EQ(run_bench(b), 0);
+    b.repetitions = 1, b.min_time_s = 0.01, b.accels = std::move(accels);
+    EXPECT_EQ(run_bench(b), 0);
+    return b;
+}
+
+TEST(ExplainCommand, PricesEveryOneThreadRowAsCountsTimesUnitCosts) {
+    lsb::testing::TempDir dir("lsb_test_explain");
+    BenchOptions b = bench_sphereflake(dir, {"ntree:N=4,d=2", "linespace:N=4,d=2", "embree"});
     Calibration cal;
     cal.ns = known_costs();
     write_calibration((dir / "cal.csv").string(), cal);
@@ -201,13 +208,7 @@ std::vector<CsvRow> explained_with(const std::string& results, const std::string
 
 TEST(ExplainCommand, AWhatIfOfOneIsThePlainPredictionAndAnUnusedPartChangesNothing) {
     lsb::testing::TempDir dir("lsb_test_what_if");
-    RecordOptions r;
-    r.scene = "sphereflake:1", r.out = (dir / "rays").string(), r.resolution = 16, r.bounces = 1;
-    ASSERT_EQ(run_record(r), 0);
-    BenchOptions b;
-    b.scene = r.scene, b.rays = r.out, b.csv = (dir / "bench.csv").string(), b.threads = 1;
-    b.repetitions = 1, b.min_time_s = 0.01, b.accels = {"ntree:N=4,d=2", "linespace:N=4,d=2"};
-    ASSERT_EQ(run_bench(b), 0);
+    const BenchOptions b = bench_sphereflake(dir, {"ntree:N=4,d=2", "linespace:N=4,d=2"});
     Calibration cal;
     cal.ns = known_costs();
     const std::string cal_path = (dir / "cal.csv").string();
