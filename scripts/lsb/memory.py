@@ -135,10 +135,14 @@ def run_stats(lsbench, scene, configs, budget):
     soon as its lines arrive, then once (None, (exit status, stderr)). stdbuf makes lsbench's
     stdout line-buffered, so an interrupted run loses only the build under way."""
     cmd = [lsbench, "stats", "--scene", scene, "--memory-budget", str(budget), "--accel"] + [c.spec for c in configs]
+    env = dict(os.environ)
     if os.path.exists("/usr/bin/stdbuf"):
         cmd = ["/usr/bin/stdbuf", "-oL"] + cmd
+        # stdbuf preloads its library: an lsbench built with ASan (scripts/test-sanitize) would
+        # refuse to start for not having its runtime first; the order does not matter here.
+        env["ASAN_OPTIONS"] = ":".join(filter(None, [env.get("ASAN_OPTIONS"), "verify_asan_link_order=0"]))
     by_spec = {c.spec: c for c in configs}
-    proc = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    proc = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, env=env)
     current, fields = None, {}
     for line in proc.stdout:
         m, shape = BUILT.match(line.rstrip("\n")), SHAPE.match(line.rstrip("\n"))
