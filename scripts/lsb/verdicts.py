@@ -216,7 +216,7 @@ def memory_limit_measured(an, sweep):
                                                     gib_text(int(first["estimate_bytes"]))) if first else "none"])
     status = combine(oks["lean"], oks["faithful"])
     biggest = max(built_big, key=lambda r: int(r["memory_bytes"])) if built_big else None
-    ours = ("%d of %d builds with N > 10 or d > 5 fit; the largest %s (%.0f %% of RAM)"
+    ours = ("%d of %d builds in that range fit, the largest %s (%.0f %% of RAM)"
             % (len(built_big), sum(1 for r in sweep if in_claim_range(r)), gib_text(int(biggest["memory_bytes"])),
                100.0 * int(biggest["memory_bytes"]) / ram)) if biggest else "-"
     budget = gib_text(max(int(r["budget_bytes"]) for r in sweep))

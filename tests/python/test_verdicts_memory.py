@@ -33,7 +33,7 @@ class MemoryLimit(unittest.TestCase):
     def test_builds_that_fit_refute_it(self):
         v = verdicts.memory_limit(analysis(sweep(lambda st: row(st, "faithful", 12, 3, "ok", 11 * GIB))))
         self.assertEqual(v.status, decide.DOES_NOT_HOLD)
-        self.assertIn("4 of 4 builds with N > 10 or d > 5 fit; the largest 11 GiB (46 % of RAM)", v.ours)
+        self.assertIn("4 of 4 builds in that range fit, the largest 11 GiB (46 % of RAM)", v.ours)
         self.assertIn(["linespace", "faithful", "1 of 1", "11 GiB (N=12, d=3, bunny; 45.8 % of RAM)",
                        "1 GiB (N=8, d=3, bunny; 4.2 % of RAM)", "none"], v.rows)
 
