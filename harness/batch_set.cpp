@@ -7,6 +7,7 @@
 #include <filesystem>
 
 #include "core/error.h"
+#include "rays/pixel_file.h"
 
 namespace lsb {
 
@@ -51,7 +52,11 @@ std::vector<LoadedBatch> load_batches(const std::string& dir, const std::vector<
                                       std::uint64_t scene_hash) {
     std::vector<LoadedBatch> out;
     for (BatchKind kind : kinds) {
-        out.push_back(loaded_batch(read_batch(batch_path(dir, kind), scene_hash)));
+        RayBatch batch = read_batch(batch_path(dir, kind), scene_hash);
+        // Pixels, when recorded, for the tiled order; checked against the batch when read.
+        const std::string pixels = pixel_path(dir, kind);
+        if (std::filesystem::exists(pixels)) batch.pixels = read_pixels(pixels, batch);
+        out.push_back(loaded_batch(std::move(batch)));
     }
     return out;
 }
@@ -59,7 +64,13 @@ std::vector<LoadedBatch> load_batches(const std::string& dir, const std::vector<
 void put_in_order(LoadedBatch& batch, RayOrder order, const Aabb& bounds) {
     if (order == batch.order) return;
     if (order == RayOrder::sorted) {
-        batch.traceable = sorted_by_octant_and_origin(batch.traceable, bounds);
+        batch.traceable = sorted_by_octant_and_origin(select_traceable(batch.batch.rays), bounds);
+    } else if (order == RayOrder::tile8) {
+        if (batch.batch.pixels.size() != batch.batch.rays.size())
+            throw InputError(fmt::format("--order tile8 needs the pixel of every ray of batch {}, and its folder has "
+                                         "no {}.pixels: record it again with this lsbench ('lsbench record')",
+                                         batch_name(batch.batch.kind), batch_name(batch.batch.kind)));
+        batch.traceable = tiled_by_pixel(select_traceable(batch.batch.rays), batch.batch.pixels, batch.batch.resolution);
     } else {
         batch.traceable = select_traceable(batch.batch.rays);
     }

@@ -82,8 +82,9 @@ void add_bench(CLI::App& app, lsb::BenchOptions& o) {
     c->add_option("--accel", o.accels, "structure NAME[:key=value,...], repeatable")->required();
     c->add_option("--batch", o.batches, "batch name; default all present");
     c->add_option("--order", o.order,
-                  "ray order traced: recorded, or sorted (per batch by direction octant, then by the Morton code of "
-                  "the origin; the same for every structure)")
+                  "ray order traced: recorded; sorted (per batch by direction octant, then by the Morton code of "
+                  "the origin); or tile8 (8x8 pixel tiles, Morton order inside, the rays that follow a pixel in its "
+                  "place; needs the folder's .pixels files). The same for every structure")
         ->capture_default_str();
     c->add_flag("--cold", o.cold,
                 "time cold caches: before every chunk of 256 rays write a buffer of twice the last-level cache "
@@ -129,6 +130,10 @@ void add_sweep(CLI::App& app, lsb::SweepOptions& o) {
     c->add_option("--shard", o.shard,
                   "K/N: run plan rows K, K+N, K+2N, ... (1-based), e.g. one CI job per shard; scripts/lsb merge joins the "
                   "shards' results");
+    c->add_option("--order", o.order,
+                  "ray order of the rows whose plan has no order column or leaves it empty: recorded, sorted or tile8 "
+                  "(as bench --order)")
+        ->capture_default_str();
 }
 
 void add_structures(CLI::App& app, lsb::StructuresOptions& o) {

@@ -89,8 +89,8 @@ constexpr std::array kColumns = {
                  "`isa=avx2,quality=medium,flags=robust,threads=N,version=V`, the grid's `cells=RxRxR`, "
                  "`linespace:mode=table`'s `M=m`, then the floating-point state every trace runs in (`fp=ftz+daz`)"},
     ResultColumn{"order", text<&R::order>,
-                 "the ray order traced: `recorded`, or `sorted` from `bench --order sorted`; `verify` and `sweep` rows "
-                 "are `recorded`"},
+                 "the ray order traced: `recorded`, `sorted` or `tile8` (8x8 pixel tiles; HARNESS.md, \"Ray order\"), "
+                 "from `bench --order` or a plan's `order` column (else `sweep --order`); `verify` rows are `recorded`"},
     ResultColumn{"false_occlusions", optional<&R::false_occlusions>,
                  "`linespace:...,approx=A`: visible rays it calls occluded, counted instead of mismatches and ties "
                  "(which stay empty); empty for exact structures", true},

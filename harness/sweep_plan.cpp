@@ -16,7 +16,7 @@ namespace lsb {
 namespace {
 
 const std::vector<std::string> kRequired = {"scene", "accel", "batches", "res", "bounces", "view"};
-const std::vector<std::string> kOptional = {"lights", "memory_budget", "threads", "cache"};
+const std::vector<std::string> kOptional = {"lights", "memory_budget", "threads", "cache", "order"};
 
 std::string trim(const std::string& s) {
     const auto b = s.find_first_not_of(" \t\r");
@@ -154,6 +154,13 @@ PlanRow plan_row(const PlanReader& reader, const PlanColumns& column, const std:
     }
     if (row.cache == CacheState::cold && row.threads > 1)
         reader.fail(fmt::format("cache cold times one thread; the row asks for threads {}", row.threads));
+    if (!field("order").empty()) {
+        try {
+            row.order = parse_ray_order(field("order"));
+        } catch (const InputError& e) {
+            reader.fail(e.what());
+        }
+    }
     row.batches = parse_batches(reader, field("batches"), row.bounces);
     return row;
 }
@@ -162,16 +169,18 @@ PlanRow plan_row(const PlanReader& reader, const PlanColumns& column, const std:
 /// batch, view, threads); `first_line` remembers the line of every key so far.
 void check_new_keys(const PlanReader& reader, const PlanRow& row, std::map<std::string, int>& first_line) {
     for (BatchKind kind : row.batches) {
-        const std::string key = fmt::format("{} {} {} {} {} {}", row.scene, row.accel.canonical(), batch_name(kind),
-                                            row.view, row.threads, cache_state_name(row.cache));
+        const std::string key =
+            fmt::format("{} {} {} {} {} {} {}", row.scene, row.accel.canonical(), batch_name(kind), row.view, row.threads,
+                        cache_state_name(row.cache), row.order ? ray_order_name(*row.order) : "");
         const auto [it, fresh] = first_line.emplace(key, row.line);
         if (!fresh)
-            reader.fail(fmt::format("{} {} batch {} view {}{}{} is already on line {} (results are keyed by scene, "
-                                    "structure, batch, view, threads and cache: use another --out for another "
+            reader.fail(fmt::format("{} {} batch {} view {}{}{}{} is already on line {} (results are keyed by scene, "
+                                    "structure, batch, view, threads, cache and order: use another --out for another "
                                     "resolution)",
                                     row.scene, row.accel.canonical(), batch_name(kind), row.view,
                                     row.threads ? fmt::format(" threads {}", row.threads) : std::string(),
-                                    row.cache == CacheState::cold ? " cold" : "", it->second));
+                                    row.cache == CacheState::cold ? " cold" : "",
+                                    row.order ? " order " + ray_order_name(*row.order) : std::string(), it->second));
     }
 }
 

@@ -1,14 +1,16 @@
 #pragma once
 /// Sweep plans (harness/plans/*.csv): what to run, as data. A CSV with a header; '#' lines
 /// are comments. Columns: scene, accel, batches, res, bounces, view (required), lights,
-/// memory_budget, threads, cache (optional). One row is one structure on one recorded view of a
+/// memory_budget, threads, cache, order (optional). One row is one structure on one recorded view of a
 /// scene.
 #include <cstdint>
 #include <istream>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include "harness/cache_state.h"
+#include "harness/ray_order.h"
 #include "harness/registry.h"
 #include "rays/batch_file.h"
 #include "rays/recorder.h"
@@ -24,6 +26,7 @@ struct PlanRow {
     std::uint64_t memory_budget_bytes = 0;  ///< 0: the sweep's budget
     int threads = 0;                        ///< build and trace threads; 0: the sweep's --threads
     CacheState cache = CacheState::warm;    ///< timed and counted warm or cold (cache_state.h)
+    std::optional<RayOrder> order;          ///< the ray order traced (ray_order.h); unset: the sweep's --order
 };
 
 /// Parses a plan; throws InputError "<name> line N: ..." on an unknown or missing column,

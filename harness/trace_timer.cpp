@@ -174,7 +174,8 @@ void check_timing_settings(const TimingSettings& s) {
 }
 
 std::string benchmark_name(const std::string& scene, const AccelSpec& spec, BatchKind kind, RayOrder order) {
-    return scene + "/" + spec.canonical() + "/" + batch_name(kind) + (order == RayOrder::sorted ? "/sorted" : "");
+    const std::string suffix = order == RayOrder::recorded ? "" : "/" + ray_order_name(order);
+    return scene + "/" + spec.canonical() + "/" + batch_name(kind) + suffix;
 }
 
 namespace {

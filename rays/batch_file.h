@@ -45,6 +45,14 @@ struct RecordParams {
     std::uint32_t seed = 0;      ///< of the counter-based generator
 };
 
+/// Where a ray of a recorded batch comes from.
+struct RayPixel {
+    std::uint32_t pixel = 0;    ///< y * resolution + x of the primary ray its path began with
+    std::uint32_t segment = 0;  ///< 0 primary; bounceK and diffuseK: K; a shadow ray from the hit of
+                                ///< segment L: L + 1; ao: 1; random: 0 (the pixel is its index)
+};
+static_assert(sizeof(RayPixel) == 8 && std::is_trivially_copyable_v<RayPixel>);
+
 struct RayBatch {
     BatchKind kind = BatchKind::primary;
     std::uint64_t scene_hash = 0;
@@ -52,6 +60,7 @@ struct RayBatch {
     std::uint32_t resolution = 0;
     RecordParams params;  ///< zeros for a version-1 file
     std::vector<Ray> rays;
+    std::vector<RayPixel> pixels;  ///< one per ray as recorded (rays/pixel_file.h); empty when not known
 };
 
 /// On-disk header, little-endian, 64 bytes (version 2; version 1 had 48, without `params`).

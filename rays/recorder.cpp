@@ -108,8 +108,12 @@ RayBatch primary_batch(const Scene& scene, const RecordConfig& config) {
     const int res = config.resolution;
     RayBatch primary = empty_batch(scene, config, BatchKind::primary);
     primary.rays.reserve(std::size_t(res) * std::size_t(res));
+    primary.pixels.reserve(primary.rays.capacity());
     for (int y = 0; y < res; ++y)
-        for (int x = 0; x < res; ++x) primary.rays.push_back(cam.primary_ray(x, y, res));
+        for (int x = 0; x < res; ++x) {
+            primary.rays.push_back(cam.primary_ray(x, y, res));
+            primary.pixels.push_back({std::uint32_t(y) * std::uint32_t(res) + std::uint32_t(x), 0});
+        }
     return primary;
 }
 
@@ -134,11 +138,13 @@ std::vector<RayBatch> record_paper(const Scene& scene, const ClosestTracer& trac
                 if (dot(to_light, s->n) <= 0.0f) continue;
                 const float dist = length(to_light);
                 shadow.rays.push_back({s->org, 0.0f, to_light / dist, dist});
+                shadow.pixels.push_back({current.pixels[i].pixel, std::uint32_t(bounce) + 1});
             }
             if (reflect) {
                 const Vec3 d = normalize(in.dir);
                 next.rays.push_back({s->org, 0.0f, normalize(d - s->n * (2.0f * dot(d, s->n))),
                                      std::numeric_limits<float>::infinity()});
+                next.pixels.push_back({current.pixels[i].pixel, std::uint32_t(bounce) + 1});
             }
         }
         out.push_back(std::move(current));
@@ -168,6 +174,7 @@ std::vector<RayBatch> record_diffuse_paths(const Scene& scene, const ClosestTrac
             if (!s) continue;
             const auto [u1, u2] = random_pair(config.seed, kStreamDiffuse + 16u * std::uint32_t(bounce), pixel[i], 0);
             next.rays.push_back({s->org, 0.0f, cosine_direction(s->n, u1, u2), std::numeric_limits<float>::infinity()});
+            next.pixels.push_back({pixel[i], std::uint32_t(bounce)});
             next_pixel.push_back(pixel[i]);
         }
         paths.push_back(std::move(next));
@@ -193,6 +200,7 @@ RayBatch record_ao(const Scene& scene, const RecordConfig& config, const RayBatc
         for (int k = 0; k < config.ao_rays; ++k) {
             const auto [u1, u2] = random_pair(config.seed, kStreamAo, i, std::uint32_t(k));
             ao.rays.push_back({s->org, 0.0f, cosine_direction(s->n, u1, u2), ao_tfar});
+            ao.pixels.push_back({std::uint32_t(i), 1});
         }
     }
     return ao;
@@ -212,6 +220,7 @@ RayBatch record_random(const Scene& scene, const RecordConfig& config) {
                        box.lo.z + c * (box.hi.z - box.lo.z));
         const float z = 1.0f - 2.0f * e, r = std::sqrt(std::max(0.0f, 1.0f - z * z)), phi = 6.28318530717958647692f * f;
         random.rays.push_back({org, 0.0f, Vec3(r * std::cos(phi), r * std::sin(phi), z), std::numeric_limits<float>::infinity()});
+        random.pixels.push_back({std::uint32_t(i), 0});
     }
     return random;
 }

@@ -39,7 +39,7 @@ using ClosestTracer = std::function<void(std::span<const Ray>, std::span<Hit>)>;
 
 /// Records the workload's batches: paper: primary, bounce1..bounceB and shadow (shadow rays go
 /// only to lights on the side of the surface the ray came from); diffuse: primary,
-/// diffuse1..diffuseD, ao and random; all: both, primary once.
+/// diffuse1..diffuseD, ao and random; all: both, primary once. Every ray has its RayPixel.
 std::vector<RayBatch> record_workload(const Scene& scene, const ClosestTracer& trace, const RecordConfig& config);
 
 /// Two uniform numbers in [0, 1) for (seed, stream, index, sample): a counter-based generator

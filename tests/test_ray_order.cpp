@@ -1,7 +1,8 @@
-// Ray order as an experiment ('lsbench bench --order sorted'): the sorted order is a stable
-// permutation by direction octant, then by the Morton code of the origin; every structure gives
-// the same per-ray answers in either order (answers are mapped back to batch order); a bad
-// order is a one-line input error; the CSV's order column says which was traced.
+// Ray order as an experiment ('lsbench bench --order'): the sorted order is a stable
+// permutation by direction octant, then by the Morton code of the origin; the tiled order one by
+// segment, 8x8 pixel tile and Morton code inside the tile; every structure gives the same
+// per-ray answers in every order (answers are mapped back to batch order); a bad order, or a
+// tiled order without pixel files, is a one-line input error; the order column says which.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -73,11 +74,58 @@ TEST(RayOrder, SortedIsAStablePermutationByOctantThenOrigin) {
     }
 }
 
-TEST(RayOrder, ParsesRecordedAndSortedOnly) {
+TEST(RayOrder, ParsesRecordedSortedAndTile8Only) {
     EXPECT_EQ(parse_ray_order("recorded"), RayOrder::recorded);
     EXPECT_EQ(parse_ray_order("sorted"), RayOrder::sorted);
+    EXPECT_EQ(parse_ray_order("tile8"), RayOrder::tile8);
     EXPECT_THROW(parse_ray_order("random"), InputError);
+    EXPECT_THROW(parse_ray_order("tile4"), InputError);
     EXPECT_EQ(ray_order_name(RayOrder::sorted), "sorted");
+    EXPECT_EQ(ray_order_name(RayOrder::tile8), "tile8");
+    EXPECT_EQ(ray_order_name(RayOrder::recorded), "recorded");
+}
+
+TEST(RayOrder, Tile8WalksTilesRowByRowAndMortonInsideEachTile) {
+    constexpr std::uint32_t res = 20;  // 3 x 3 tiles, the last row and column of tiles cut to 4 pixels
+    std::vector<RayPixel> pixels;
+    TraceableRays rays;
+    for (std::uint32_t p = 0; p < res * res; ++p) {
+        pixels.push_back({p, 0});
+        rays.rays.push_back(ray_at(Vec3(float(p)), Vec3(1.0f, 0.0f, 0.0f)));
+        rays.index.push_back(p);
+    }
+    rays.total = rays.rays.size();
+    const TraceableRays tiled = tiled_by_pixel(rays, pixels, res);
+    ASSERT_EQ(tiled.index.size(), res * res);
+    const auto pixel = [&](std::size_t k) { return std::pair(tiled.index[k] % res, tiled.index[k] / res); };
+    // Tile (0, 0) first, in Morton order: (0,0) (1,0) (0,1) (1,1) (2,0) (3,0) (2,1) (3,1) (0,2) ...
+    const std::vector<std::pair<std::uint32_t, std::uint32_t>> first = {{0, 0}, {1, 0}, {0, 1}, {1, 1}, {2, 0},
+                                                                         {3, 0}, {2, 1}, {3, 1}, {0, 2}};
+    for (std::size_t k = 0; k < first.size(); ++k) EXPECT_EQ(pixel(k), first[k]) << "position " << k;
+    EXPECT_EQ(pixel(63), std::pair(7u, 7u)) << "a tile's last pixel is its far corner";
+    EXPECT_EQ(pixel(64), std::pair(8u, 0u)) << "then the next tile of the row";
+    EXPECT_EQ(pixel(2 * 64 + 0), std::pair(16u, 0u)) << "the cut tile at the row's end";
+    EXPECT_EQ(pixel(2 * 64 + 32), std::pair(0u, 8u)) << "a cut tile holds 4 x 8 pixels, then the next row of tiles";
+    for (std::size_t k = 0; k < tiled.index.size(); ++k)
+        EXPECT_EQ(tiled.rays[k].org.x, float(tiled.index[k])) << "each ray keeps its batch index";
+    std::vector<std::uint32_t> all = tiled.index;
+    std::sort(all.begin(), all.end());
+    for (std::uint32_t p = 0; p < res * res; ++p) ASSERT_EQ(all[p], p) << "a permutation";
+}
+
+TEST(RayOrder, Tile8KeepsSegmentsApartAndAPixelsRaysInTheirOrder) {
+    // A shadow batch: segment 1 (from primary hits) after segment 2 in the file would be wrong;
+    // here pixel 9's two rays of segment 1, then pixel 0 of segment 2, then pixel 1 of segment 1.
+    const std::vector<RayPixel> pixels = {{9, 1}, {9, 1}, {0, 2}, {1, 1}, {0, 1}};
+    TraceableRays rays;
+    for (std::uint32_t i = 0; i < pixels.size(); ++i) {
+        rays.rays.push_back(ray_at(Vec3(float(i)), Vec3(0.0f, 0.0f, 1.0f)));
+        rays.index.push_back(i);
+    }
+    rays.total = rays.rays.size();
+    EXPECT_EQ(tiled_by_pixel(rays, pixels, 16).index, (std::vector<std::uint32_t>{4, 3, 0, 1, 2}));
+    EXPECT_LT(tile8_key({63, 1}, 64), tile8_key({0, 2}, 64)) << "segment first";
+    EXPECT_THROW(tiled_by_pixel(rays, pixels, 0), InputError);
 }
 
 namespace {
@@ -92,7 +140,8 @@ void expect_same_answers_in_both_orders(const Scene& scene, const std::string& s
     const std::vector<std::string> specs = {"bruteforce",      "grid",           "octree:depth=4,leaf=4",
                                             "ntree:N=4,d=2,leaf=8", "linespace:N=4,d=2,leaf=8",
                                             "linespace:N=4,d=2,leaf=8,mode=table", "embree",
-                                            "embree:mode=packet4", "embree:mode=stream"};
+                                            "embree:mode=packet4", "embree:mode=stream",
+                                            "ntree:N=4,d=2,leaf=8,packet=8", "linespace:N=4,d=2,leaf=8,packet=8"};
     for (const std::string& spec : specs) {
         auto accel = make_accel(parse_accel_spec(spec));
         build_accel(*accel, scene, {2, 0});
@@ -105,10 +154,16 @@ void expect_same_answers_in_both_orders(const Scene& scene, const std::string& s
                 return out;
             };
             const Answers recorded = answers();
-            put_in_order(loaded, RayOrder::sorted, scene.bounds);
-            ASSERT_EQ(loaded.order, RayOrder::sorted);
-            const Answers sorted = answers();
-            EXPECT_EQ(expect_bit_exact(recorded, sorted, b.rays, scene_name + " " + spec + " " + batch_name(b.kind)), 0);
+            for (RayOrder order : {RayOrder::sorted, RayOrder::tile8}) {
+                put_in_order(loaded, order, scene.bounds);
+                ASSERT_EQ(loaded.order, order);
+                if (loaded.traceable.rays.size() > 64)
+                    EXPECT_NE(loaded.traceable.index, select_traceable(b.rays).index) << "another order";
+                const Answers other = answers();
+                EXPECT_EQ(expect_bit_exact(recorded, other, b.rays,
+                                           scene_name + " " + spec + " " + batch_name(b.kind) + " " + ray_order_name(order)),
+                          0);
+            }
             if (b.kind == BatchKind::primary) {
                 EXPECT_GT(hit_count(recorded), 100) << spec;
             }
@@ -120,11 +175,11 @@ void expect_same_answers_in_both_orders(const Scene& scene, const std::string& s
 
 }  // namespace
 
-TEST(RayOrder, EveryStructureAnswersTheSameInBothOrdersOnSpheres) {
+TEST(RayOrder, EveryStructureAnswersTheSameInEveryOrderOnSpheres) {
     expect_same_answers_in_both_orders(load_scene("sphereflake:2"), "sphereflake:2");
 }
 
-TEST(RayOrder, EveryStructureAnswersTheSameInBothOrdersOnTrianglesAndSpheres) {
+TEST(RayOrder, EveryStructureAnswersTheSameInEveryOrderOnTrianglesAndSpheres) {
     Scene scene = mixed_scene(7);  // a triangle soup, small spheres and a big one
     scene.add_default_views_and_lights();
     expect_same_answers_in_both_orders(scene, "mixed scene");
@@ -148,7 +203,7 @@ struct RayOrderCli : ::testing::Test {
 TEST_F(RayOrderCli, ABadOrderIsOneLineExitTwo) {
     const std::string csv = temp->file("bad.csv");
     expect_input_error(lsbench(bench(" --order shuffled", csv)),
-                       "--order 'shuffled' is not accepted (accepted: recorded, sorted)");
+                       "--order 'shuffled' is not accepted (accepted: recorded, sorted, tile8)");
     EXPECT_FALSE(std::filesystem::exists(csv)) << "refused before any row";
 }
 
@@ -158,10 +213,28 @@ TEST_F(RayOrderCli, TheOrderColumnSaysWhichOrderWasTraced) {
     ASSERT_EQ(recorded.status, 0) << recorded.err;
     const CliResult sorted = lsbench(bench(" --order sorted", csv));
     ASSERT_EQ(sorted.status, 0) << sorted.err;
+    const CliResult tiled = lsbench(bench(" --order tile8", csv));
+    ASSERT_EQ(tiled.status, 0) << tiled.err;
     const std::vector<CsvRow> rows = read_rows(csv);
-    ASSERT_EQ(rows.size(), 2u);
+    ASSERT_EQ(rows.size(), 3u);
     EXPECT_EQ(rows[0].at("order"), "recorded");
     EXPECT_EQ(rows[1].at("order"), "sorted");
+    EXPECT_EQ(rows[2].at("order"), "tile8");
     EXPECT_EQ(rows[0].at("node_visits_per_ray"), rows[1].at("node_visits_per_ray"))
         << "counters are sums over the same rays";
+    EXPECT_EQ(rows[0].at("node_visits_per_ray"), rows[2].at("node_visits_per_ray"));
+}
+
+TEST_F(RayOrderCli, TheTiledOrderWithoutPixelFilesSaysToRecordAgain) {
+    const std::string old = temp->file("no_pixels");
+    std::filesystem::create_directories(old);
+    std::filesystem::copy_file(rays() + "/primary.rays", old + "/primary.rays");
+    const std::string csv = temp->file("tile8.csv");
+    const CliResult r = lsbench("bench --scene sphereflake:1 --rays " + old +
+                                " --accel grid --repetitions 1 --min-time 0.01 --threads 1 --order tile8 --csv " + csv);
+    expect_input_error(r, "--order tile8 needs the pixel of every ray of batch primary, and its folder has no "
+                          "primary.pixels: record it again with this lsbench ('lsbench record')");
+    const CliResult recorded = lsbench("bench --scene sphereflake:1 --rays " + old +
+                                       " --accel grid --repetitions 1 --min-time 0.01 --threads 1 --csv " + csv);
+    EXPECT_EQ(recorded.status, 0) << "every other order needs no pixel file: " << recorded.err;
 }

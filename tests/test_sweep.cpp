@@ -110,6 +110,21 @@ TEST(SweepPlan, OptionalCacheColumnKeysRowsByCacheState) {
     EXPECT_NE(repeated.find("cold is already on line 2"), std::string::npos) << repeated;
 }
 
+TEST(SweepPlan, OptionalOrderColumnKeysRowsByRayOrder) {
+    const std::string header = "scene,accel,batches,res,bounces,view,order\n";
+    const auto rows = parse(header + "bunny,embree,all,64,1,0,tile8\nbunny,embree,all,64,1,0,recorded\n"
+                                     "bunny,grid,all,64,1,0,\n");
+    ASSERT_EQ(rows.size(), 3u);
+    EXPECT_EQ(rows[0].order, lsb::RayOrder::tile8);
+    EXPECT_EQ(rows[1].order, lsb::RayOrder::recorded) << "the same structure in another order is another row";
+    EXPECT_FALSE(rows[2].order.has_value()) << "empty: the sweep's --order";
+    const std::string bad = parse_error(header + "bunny,embree,all,64,1,0,tile16\n");
+    EXPECT_NE(bad.find("line 2"), std::string::npos) << bad;
+    EXPECT_NE(bad.find("accepted: recorded, sorted, tile8"), std::string::npos) << bad;
+    const std::string repeated = parse_error(header + "bunny,embree,all,64,1,0,tile8\nbunny,embree,shadow,64,1,0,tile8\n");
+    EXPECT_NE(repeated.find("order tile8 is already on line 2"), std::string::npos) << repeated;
+}
+
 TEST(SweepPlan, MalformedPlansNameTheLine) {
     const std::string row = "bunny,embree,all,64,3,0\n";
     {
@@ -366,6 +381,38 @@ TEST_F(SweepRun, RowsRunWithTheirOwnThreadCountAndResumeByIt) {
     o.resume = true;
     EXPECT_EQ(lsb::run_sweep(o), 0);
     EXPECT_EQ(data_lines(dir_ / "out" / "results.csv"), rows.size()) << "both thread counts count as finished";
+}
+
+TEST_F(SweepRun, RowsRunInTheirOwnRayOrderAndResumeByIt) {
+    const std::string path = (dir_ / "plan.csv").string();
+    const std::string rows = "\"" + scene_ + "\",\"linespace:N=4,d=2\",primary;bounce1;shadow,24,2,0,";
+    std::ofstream(path) << "scene,accel,batches,res,bounces,view,order\n" << rows << "tile8\n" << rows << "\n";
+    lsb::SweepOptions o;
+    o.plan = path;
+    o.out = (dir_ / "out").string();
+    o.repetitions = 1;
+    o.min_time_s = 0.01;
+    o.order = "sorted";  // for the row that names none
+    ASSERT_EQ(lsb::run_sweep(o), 0);
+    const std::vector<CsvRow> out = read_rows(dir_ / "out" / "results.csv");
+    ASSERT_EQ(out.size(), 6u);
+    for (std::size_t i = 0; i < 6; ++i) {
+        EXPECT_EQ(out[i].at("order"), i < 3 ? "tile8" : "sorted") << i;
+        EXPECT_EQ(out[i].at("status"), "ok") << i;
+        EXPECT_EQ(out[i].at("mismatches"), "0") << "verified against Embree in its own order";
+        EXPECT_EQ(out[i].at("node_visits_per_ray"), out[i % 3 + 3].at("node_visits_per_ray")) << "the same rays";
+    }
+    bool pixels = false;
+    for (const auto& e : fs::recursive_directory_iterator(dir_ / "out" / "rays"))
+        pixels |= e.path().filename() == "shadow.pixels";
+    EXPECT_TRUE(pixels) << "the recording writes pixel files";
+    o.resume = true;
+    ASSERT_EQ(lsb::run_sweep(o), 0);
+    EXPECT_EQ(data_lines(dir_ / "out" / "results.csv"), 6u) << "both orders were done";
+    o.resume = false;
+    o.out = (dir_ / "out2").string();
+    o.order = "zigzag";
+    EXPECT_THROW(lsb::run_sweep(o), lsb::InputError) << "a bad --order fails before any work";
 }
 
 TEST_F(SweepRun, ColdAndWarmRowsOfOneStructureAreTwoRowsAndResumeByCacheState) {

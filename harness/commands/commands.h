@@ -59,7 +59,7 @@ struct BenchOptions {
     std::string scene, rays, csv, json;
     std::vector<std::string> accels;
     std::vector<std::string> batches;
-    std::string order = "recorded";  ///< recorded or sorted (harness/ray_order.h)
+    std::string order = "recorded";  ///< recorded, sorted or tile8 (harness/ray_order.h)
     bool cold = false;               ///< flush the caches before every chunk (harness/cache_state.h)
     int threads = 0;
     int repetitions = 3;
@@ -83,6 +83,7 @@ struct SweepOptions {
     int max_repetitions = 30;               ///< its cap
     std::string ci_pairs = "params";        ///< which rows until_ci pairs: "params" (same params) or "all"
     std::string json;                       ///< also write Google Benchmark's JSON here (HARNESS.md, "Comparison CSV")
+    std::string order = "recorded";         ///< the ray order of rows whose plan gives none (harness/ray_order.h)
 };
 int run_sweep(const SweepOptions& o);
 

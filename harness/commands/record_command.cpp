@@ -11,6 +11,7 @@
 #include "harness/registry.h"
 #include "harness/trace.h"
 #include "io/scene_loader.h"
+#include "rays/pixel_file.h"
 #include "rays/recorder.h"
 
 namespace lsb {
@@ -47,10 +48,13 @@ std::vector<RayBatch> record_into(const Scene& scene, const Accel& tracer, const
     std::vector<RayBatch> batches = record_workload(scene, trace, config);
     const auto t2 = std::chrono::steady_clock::now();
     std::uint64_t total = 0;
-    for (BatchKind kind : all_batch_kinds())  // no stale batch of an earlier, longer recording
+    for (BatchKind kind : all_batch_kinds()) {  // no stale batch of an earlier, longer recording
         std::filesystem::remove(batch_path(out, kind), ec);
+        std::filesystem::remove(pixel_path(out, kind), ec);
+    }
     for (const RayBatch& b : batches) {
         write_batch(batch_path(out, b.kind), b);
+        write_pixels(pixel_path(out, b.kind), b);  // beside it: where each ray comes from (--order tile8)
         fmt::print("record {} {}: {} rays, coherence {:.3f}\n", scene.name, batch_name(b.kind), b.rays.size(),
                    batch_coherence(b.rays));
         total += b.rays.size();

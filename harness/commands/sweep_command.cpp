@@ -27,12 +27,12 @@ namespace lsb {
 namespace {
 
 /// What identifies a row of results.csv for --resume: scene, structure, params, batch, view,
-/// the number of threads it ran with and its cache state.
+/// the number of threads it ran with, its cache state and its ray order.
 using RowKey = std::string;
 RowKey row_key(const std::string& scene, const std::string& structure, const std::string& params,
-               const std::string& batch, int view, int threads, const std::string& cache) {
-    return fmt::format("{}\x1f{}\x1f{}\x1f{}\x1f{}\x1f{}\x1f{}", scene, structure, params, batch, view, threads,
-                       cache);
+               const std::string& batch, int view, int threads, const std::string& cache, const std::string& order) {
+    return fmt::format("{}\x1f{}\x1f{}\x1f{}\x1f{}\x1f{}\x1f{}\x1f{}", scene, structure, params, batch, view,
+                       threads, cache, order);
 }
 
 /// Rows already in results.csv, with their status. A last line cut short by a kill is
@@ -66,7 +66,8 @@ std::map<RowKey, std::string> read_finished_rows(const std::string& path) {
         }
         if (f.size() != col.size()) throw InputError(fmt::format("{}: malformed row '{}'", path, line));
         done[row_key(f[col["scene"]], f[col["structure"]], f[col["params"]], f[col["batch"]],
-                     std::stoi(f[col["view"]]), std::stoi(f[col["threads"]]), f[col["cache"]])] = f[col["status"]];
+                     std::stoi(f[col["view"]]), std::stoi(f[col["threads"]]), f[col["cache"]], f[col["order"]])] =
+            f[col["status"]];
     }
     return done;
 }
@@ -79,8 +80,9 @@ struct SweepState {
     std::string scene_error;  ///< why the scene did not load
     std::unique_ptr<BuiltAccel> reference;
     std::string rays_dir;
-    std::map<BatchKind, LoadedBatch> batches;
-    std::map<BatchKind, ReferenceAnswers> answers;
+    std::map<BatchKind, LoadedBatch> batches;  ///< as recorded
+    std::map<std::pair<BatchKind, RayOrder>, LoadedBatch> ordered;  ///< in another order, made on first use
+    std::map<BatchKind, ReferenceAnswers> answers;  ///< in batch order, whatever order they were traced in
 };
 
 std::string read_text(const std::string& path) {
@@ -199,7 +201,7 @@ private:
                     write(r);
                 } else {
                     results.push_back(std::move(r));
-                    timed.push_back(&state_.batches.at(kind));
+                    timed.push_back(&batch_in(kind, order(row)));
                 }
             } catch (const std::exception& e) {
                 fail(row, {kind}, e.what());
@@ -219,7 +221,7 @@ private:
                 // Cold frames pair with cold ones only (ci_pairs all: every frame of a state).
                 const std::string key = (cold ? "cold|" : "warm|") +
                                         (o_.ci_pairs == "all" ? std::string() : "params:" + params_of(row.accel));
-                traces.push_back({benchmark_name(state_.scene->name, group[f].built->spec, b->batch.kind) +
+                traces.push_back({benchmark_name(state_.scene->name, group[f].built->spec, b->batch.kind, b->order) +
                                       fmt::format("/threads:{}", resolve_threads(threads(row))) + (cold ? "/cold" : ""),
                                   group[f].built->accel.get(), b, threads(row), int(f), key, row.cache,
                                   result_user_counters(group[f].results[j])});
@@ -247,7 +249,24 @@ private:
 
     RowKey key(const std::string& scene, const PlanRow& row, BatchKind kind) const {
         return row_key(scene, row.accel.name, params_of(row.accel), batch_name(kind), row.view,
-                       resolve_threads(threads(row)), cache_state_name(row.cache));
+                       resolve_threads(threads(row)), cache_state_name(row.cache), ray_order_name(order(row)));
+    }
+
+    /// The row's own ray order, else the sweep's --order.
+    RayOrder order(const PlanRow& row) const { return row.order ? *row.order : parse_ray_order(o_.order); }
+
+    /// The current folder's batch of `kind` in `order`: the recorded one, or a copy put in order
+    /// once and kept while the folder is in use (the same for every structure).
+    const LoadedBatch& batch_in(BatchKind kind, RayOrder order) {
+        if (order == RayOrder::recorded) return state_.batches.at(kind);
+        const auto key = std::make_pair(kind, order);
+        auto it = state_.ordered.find(key);
+        if (it == state_.ordered.end()) {
+            LoadedBatch copy = state_.batches.at(kind);
+            put_in_order(copy, order, state_.scene->bounds);
+            it = state_.ordered.emplace(key, std::move(copy)).first;
+        }
+        return it->second;
     }
 
     /// The row's own thread count, else the sweep's. The reference (Embree) and the
@@ -274,12 +293,13 @@ private:
     }
 
     /// Reads the row's ray folder; records it first unless every batch is there, of this
-    /// scene, view and resolution.
+    /// scene, view and resolution, with their pixel files (any row may ask for the tiled order).
     void use_rays(const PlanRow& row) {
         const std::string dir = o_.out + "/rays/" + ray_folder_name(row);
         if (dir == state_.rays_dir) return;
         state_.rays_dir.clear();
         state_.batches.clear();
+        state_.ordered.clear();
         state_.answers.clear();
         const RecordConfig config = plan_record_config(row);
         const std::vector<BatchKind> kinds = recorded_kinds(config);
@@ -289,6 +309,8 @@ private:
             for (const LoadedBatch& b : loaded)
                 if (b.batch.view != std::uint32_t(row.view) || b.batch.resolution != std::uint32_t(row.resolution))
                     throw InputError("recorded with another view or resolution");
+                else if (b.batch.pixels.empty())  // by an older lsbench: record the same rays, with pixels
+                    throw InputError("recorded without pixel files");
         } catch (const InputError&) {
             loaded.clear();
             for (RayBatch& b : record_into(*state_.scene, *reference().accel, config, dir, o_.threads)) {
@@ -303,7 +325,7 @@ private:
     /// "mismatch" when it has any (a wrong answer is not timed).
     ResultRow verify(const PlanRow& row, const BuiltAccel& built, BatchKind kind) {
         const Scene& scene = *state_.scene;
-        const LoadedBatch& batch = state_.batches.at(kind);
+        const LoadedBatch& batch = batch_in(kind, order(row));
         auto answers = state_.answers.find(kind);
         if (answers == state_.answers.end())
             answers = state_.answers
@@ -346,6 +368,7 @@ private:
             out.view = row.view;
             out.status = "failed";
             out.cache = cache_state_name(row.cache);
+            out.order = ray_order_name(order(row));
             write(out);
             ++failed_;
         }
@@ -353,7 +376,7 @@ private:
 
     void write(const ResultRow& r) {
         csv_.write(r);
-        finished_[row_key(r.scene, r.structure, r.params, r.batch, r.view, r.threads, r.cache)] = r.status;
+        finished_[row_key(r.scene, r.structure, r.params, r.batch, r.view, r.threads, r.cache, r.order)] = r.status;
         ++written_;
     }
 
@@ -371,6 +394,7 @@ private:
 
 int run_sweep(const SweepOptions& o) {
     check_timing_settings(timing_settings(o));
+    parse_ray_order(o.order);  // a bad --order fails before any work
     if (o.ci_pairs != "params" && o.ci_pairs != "all")
         throw InputError(fmt::format("--ci-pairs '{}' is neither params nor all", o.ci_pairs));
     if (!(o.relative_tolerance >= 0) || !std::isfinite(o.relative_tolerance))

@@ -63,6 +63,8 @@ def read_rows(path, required=(), who=None):
     for r in rows:  # a cold row (`cache` column) is a scene of its own: never merged with warm rows
         if r.get("cache") == "cold":
             r["scene"] += COLD
+        if (r.get("order") or "recorded") != "recorded":  # and so is another ray order
+            r["scene"] += " (%s)" % r["order"]
     return rows
 
 
