@@ -63,16 +63,17 @@ std::string version_of(RTCDevice device) {
 
 class EmbreeAccel final : public Accel {
 public:
-    EmbreeAccel(EmbreeMode mode, bool refit) : mode_(mode), refit_(refit) {}
+    EmbreeAccel(EmbreeMode mode, bool refit, bool coherent) : mode_(mode), refit_(refit), coherent_(coherent) {}
     ~EmbreeAccel() override {
         if (scene_) rtcReleaseScene(scene_);
         if (device_) rtcReleaseDevice(device_);
     }
 
     std::string spec() const override {
-        std::string s = mode_ == EmbreeMode::single ? "embree" : "embree:mode=" + mode_name(mode_);
-        if (refit_) s += mode_ == EmbreeMode::single ? ":refit=1" : ",refit=1";
-        return s;
+        std::string keys = mode_ == EmbreeMode::single ? "" : ",mode=" + mode_name(mode_);
+        if (refit_) keys += ",refit=1";
+        if (coherent_) keys += ",coherent=1";
+        return keys.empty() ? "embree" : "embree:" + keys.substr(1);
     }
 
     bool updatable() const override { return refit_; }
@@ -117,8 +118,9 @@ public:
         scene_ = rtcNewScene(device_);
         rtcSetSceneFlags(scene_, RTC_SCENE_FLAG_ROBUST);
         rtcSetSceneBuildQuality(scene_, RTC_BUILD_QUALITY_MEDIUM);
-        settings_ = fmt::format("isa={},quality=medium,flags=robust,threads={},version={}{}", isa, threads,
-                                version_of(device_), refit_ ? ",geometry=refit" : "");
+        settings_ = fmt::format("isa={},quality=medium,flags=robust,threads={},version={}{}{}", isa, threads,
+                                version_of(device_), refit_ ? ",geometry=refit" : "",
+                                coherent_ ? ",context=coherence" : "");
 
         if (scene.triangle_count() > 0) attach_triangles(scene);
         if (scene.sphere_count() > 0) attach_spheres(scene);
@@ -187,11 +189,12 @@ private:
                                      mode_name(mode_), isa, accepted));
     }
 
-    /// Single rays and packets keep Embree's default context; a stream is told the coherence.
+    /// Single rays and packets keep Embree's default context unless coherent=1; a stream is
+    /// always told the coherence.
     RTCIntersectContext context_for(Coherence coherence) const {
         RTCIntersectContext context;
         rtcInitIntersectContext(&context);
-        if (mode_ == EmbreeMode::stream)
+        if (mode_ == EmbreeMode::stream || coherent_)
             context.flags = coherence == Coherence::coherent ? RTC_INTERSECT_CONTEXT_FLAG_COHERENT
                                                              : RTC_INTERSECT_CONTEXT_FLAG_INCOHERENT;
         return context;
@@ -243,6 +246,7 @@ private:
 
     EmbreeMode mode_;
     bool refit_;
+    bool coherent_;  ///< single rays and packets told the chunk's coherence
     const Scene* scene_data_ = nullptr;
     unsigned sphere_geom_ = RTC_INVALID_GEOMETRY_ID;
     RTCDevice device_ = nullptr;
@@ -258,8 +262,8 @@ private:
 
 std::string embree_isa() { return __builtin_cpu_supports("avx2") ? "avx2" : "sse4.2"; }
 
-std::unique_ptr<Accel> make_embree_accel(EmbreeMode mode, bool refit) {
-    return std::make_unique<EmbreeAccel>(mode, refit);
+std::unique_ptr<Accel> make_embree_accel(EmbreeMode mode, bool refit, bool coherent) {
+    return std::make_unique<EmbreeAccel>(mode, refit, coherent);
 }
 
 }  // namespace lsb

@@ -20,7 +20,10 @@ inline constexpr const char* kEmbreeModeNames[] = {"single", "packet4", "packet8
 std::string embree_isa();
 
 /// refit: its geometry is built for refitting (RTC_BUILD_QUALITY_REFIT) and insert() refits it
-/// to the scene's moved primitives (`lsbench update`).
-std::unique_ptr<Accel> make_embree_accel(EmbreeMode mode = EmbreeMode::single, bool refit = false);
+/// to the scene's moved primitives (`lsbench update`). coherent: single rays and packets get the
+/// chunk's coherence as their context flag, as streams always do (Embree 4's advice for
+/// primary rays: packets with the coherent flag).
+std::unique_ptr<Accel> make_embree_accel(EmbreeMode mode = EmbreeMode::single, bool refit = false,
+                                         bool coherent = false);
 
 }  // namespace lsb

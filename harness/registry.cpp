@@ -136,9 +136,15 @@ std::vector<StructureDef>& structures() {
                  "single: rtcIntersect1 per ray; packetW: rtcIntersectW on W consecutive rays (the widths native to "
                  "the pinned ISA); stream: rtcIntersect1M on a chunk, told its coherence",
                  false),
-          {"refit", 0, 1, 0, "1: geometry built for refitting, refit by lsbench update", false}},
+          {"refit", 0, 1, 0, "1: geometry built for refitting, refit by lsbench update", false},
+          {"coherent", 0, 1, 0,
+           "1: single rays and packets are told each batch's coherence in their context (COHERENT for primary, "
+           "bounceK and shadow rays, else INCOHERENT), as a stream always is",
+           false}},
          "Embree 3 BVH, single-ray queries, or packets (the pinned ISA's widths) or streams",
-         [](auto& p) { return make_embree_accel(EmbreeMode(p.at("mode")), p.at("refit") != 0); }},
+         [](auto& p) {
+             return make_embree_accel(EmbreeMode(p.at("mode")), p.at("refit") != 0, p.at("coherent") != 0);
+         }},
         {"grid", {{"res", 0, kMaxGridRes, 0, "cells per axis, 0 = from the primitive count"}}, "uniform grid, 3D-DDA",
          [](auto& p) { return make_grid_accel(p.at("res")); }},
         {"octree",

@@ -91,10 +91,13 @@ void expect_modes_match_single(const std::string& scene_name, bool exact) {
     };
     const std::vector<RayBatch> batches = record_workload(scene, trace, {32, 2, 3, 0});
     ASSERT_EQ(batches.size(), 4u);  // primary, bounce1, bounce2, shadow
-    for (const std::string& mode : compared_modes()) {
-        const auto accel = built_embree("embree:mode=" + mode, scene);
+    std::vector<std::string> specs = {"embree:coherent=1"};  // each mode, and each told the coherence
+    for (const std::string& mode : compared_modes())
+        for (const char* coherent : {"", ",coherent=1"}) specs.push_back("embree:mode=" + mode + coherent);
+    for (const std::string& spec : specs) {
+        const auto accel = built_embree(spec, scene);
         for (const RayBatch& b : batches) {
-            const std::string label = scene_name + " " + mode + " " + batch_name(b.kind);
+            const std::string label = scene_name + " " + spec + " " + batch_name(b.kind);
             const Answers want = trace_batch(*single, b);
             EXPECT_EQ(expect_same_answers(want, trace_batch(*accel, b), b.rays, max_dt, label), 0);
             // Called directly (no trace loop, no coherence hint) on a span whose last packet is short.
@@ -154,6 +157,18 @@ TEST(EmbreeModes, CanonicalNamesLeaveOutTheSingleMode) {
     EXPECT_EQ(parse_accel_spec("embree:mode=stream").canonical(), "embree:mode=stream");
     EXPECT_EQ(make_accel(parse_accel_spec("embree:mode=packet4"))->spec(), "embree:mode=packet4");
     EXPECT_EQ(make_accel(parse_accel_spec("embree"))->spec(), "embree");
+    EXPECT_EQ(parse_accel_spec("embree:coherent=1").canonical(), "embree:coherent=1");
+    EXPECT_EQ(make_accel(parse_accel_spec("embree:coherent=1"))->spec(), "embree:coherent=1");
+    EXPECT_EQ(make_accel(parse_accel_spec("embree:mode=packet4,coherent=1"))->spec(), "embree:mode=packet4,coherent=1");
+    EXPECT_EQ(make_accel(parse_accel_spec("embree:refit=1,coherent=1"))->spec(), "embree:refit=1,coherent=1");
+}
+
+TEST(EmbreeModes, ACoherentContextIsInTheSettings) {
+    const Scene scene = load_scene("sphereflake:1");
+    const auto plain = built_embree("embree:mode=packet4", scene);
+    const auto told = built_embree("embree:mode=packet4,coherent=1", scene);
+    EXPECT_EQ(plain->settings().find("context="), std::string::npos) << plain->settings();
+    EXPECT_NE(told->settings().find(",context=coherence"), std::string::npos) << told->settings();
 }
 
 TEST(EmbreeModes, SettingsNameEmbreesIsaQualityFlagsThreadsAndVersion) {
