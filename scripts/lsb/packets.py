@@ -132,6 +132,29 @@ def scene_table(scene, structures, heading="##"):
     return "\n".join(lines) + "\n", met
 
 
+TILED = " (tile8)"  # the scene suffix of rows traced in 8x8 pixel tiles (lsb.results)
+
+
+def order_tables(rows, heading="##"):
+    """Per scene traced in both orders (harness/plans/tiles.csv): each structure's time in the
+    recorded order over its time in 8x8 tiles (> 1: tiles are faster), paired by rounds (the two
+    orders of a scene are one timing group)."""
+    structures = by_structure(rows)
+    parts = []
+    for scene, tiled in structures.items():
+        recorded = structures.get(scene[: -len(TILED)]) if scene.endswith(TILED) else None
+        keys = [k for k in (recorded or {}) if k in tiled]
+        if not keys:
+            continue
+        batches = sorted({b for k in keys for b in tiled[k]}, key=batch_order)
+        lines = ["%s %s: the recorded order over 8x8 tiles" % (heading, scene[: -len(TILED)]), "",
+                 "| structure | " + " | ".join(batches) + " |", "|---|" + "---|" * len(batches)]
+        for k in keys:
+            lines.append("| %s | %s |" % (label(k), " | ".join(fmt(speedup(recorded[k], tiled[k], b)) for b in batches)))
+        parts.append("\n".join(lines) + "\n")
+    return parts
+
+
 def has_packets(rows):
     """Whether the rows hold a structure traced in packets."""
     return any(PACKET in (r.get("params") or "") for r in rows)

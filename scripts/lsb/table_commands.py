@@ -5,7 +5,7 @@ import argparse
 import sys
 
 from lsb import results as lsbresults
-from lsb.packets import packet_tables
+from lsb.packets import order_tables, packet_tables
 from lsb.skips import skip_tables
 
 SKIP_TABLE = """Which empty-space skip pays where (issue 21): from a sweep of harness/plans/expansion.csv, per
@@ -27,8 +27,11 @@ the share of rays walked in packets and, for the line space, of node entries who
 shared one shaft; then the issue's targets as geometric means over the scenes of the best
 packet structure of each scene. Ratios are medians of paired per-round ratios with their 95 %
 intervals (HARNESS.md, "Paired ratios"); geometric means are of the medians, of each scene's
-best packet structure (its worst for the cost on random rays). The tables are lsb.packets', the
-same as the report's section. scripts/packet-table is its old name.
+best packet structure (its worst for the cost on random rays). A scene traced in both the
+recorded order and 8x8 tiles (harness/plans/tiles.csv) is two scenes, "S" and "S (tile8)", and
+a last table per scene gives each structure's time in the recorded order over its time in tiles.
+The tables are lsb.packets', the same as the report's section. scripts/packet-table is its old
+name.
 
 usage: python3 scripts/lsb packet-table RESULTS [--out FILE.md]   (RESULTS: a folder or its results.csv)
 """
@@ -66,5 +69,5 @@ def packet_table(argv):
     rows, source, out = table_command(argv, "packet-table", PACKET_TABLE,
                                       ("round_mrays_per_s", "rays", "packet_ray_share", "shared_shaft_share"))
     write("\n".join(["# Packet traversal against the single-ray walk and Embree", "", source, ""]
-                    + packet_tables(rows)), out)
+                    + packet_tables(rows) + order_tables(rows)), out)
     return 0

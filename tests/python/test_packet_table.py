@@ -62,6 +62,26 @@ class PacketTable(unittest.TestCase):
         self.assertIn("- random rays cost at most 10 % over the single-ray walk (the worst structure): 0.750 over 2 "
                       "scenes (not met", out)
 
+    def test_the_recorded_order_over_tiles(self):
+        # Every rate in tiles 1.25x the recorded order's on primary, the same on random; Embree's
+        # single mode only in tiles is not in the order table (nothing to pair with).
+        tiled = []
+        for r in rows():
+            if r["scene"] != "bunny":
+                continue
+            t = dict(r, order="tile8")
+            if r["batch"] == "primary":
+                t["round_mrays_per_s"] = ";".join(str(1.25 * float(x)) for x in r["round_mrays_per_s"].split(";"))
+            tiled.append(t)
+        plain = [dict(r, order="recorded") for r in rows() if not (r["scene"] == "bunny" and r["params"] == "")]
+        out = table(plain + tiled)
+        self.assertIn("## bunny (tile8)", out)
+        self.assertIn("## bunny: the recorded order over 8x8 tiles", out)
+        self.assertIn("| structure | primary | random |", out)
+        self.assertIn("| ntree:N=9,d=3,packet=8 | 1.250 [1.250, 1.250] | 1.000 [1.000, 1.000] |", out)
+        self.assertNotIn("| embree: |", out)
+        self.assertNotIn("## dragon: the recorded order", out)
+
     def test_lookup_per_packet_over_per_ray_lookups(self):
         out = table(rows(lookup=True))
         # 7.5 / 6 on primary, 4 / 4 on random; the per-packet lookup is also a packet structure
