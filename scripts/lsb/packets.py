@@ -133,25 +133,75 @@ def scene_table(scene, structures, heading="##"):
 
 
 TILED = " (tile8)"  # the scene suffix of rows traced in 8x8 pixel tiles (lsb.results)
+# Embree's packet and stream modes, with and without its coherent flag: its best coherent mode is
+# the fastest of those a scene ran.
+EMBREE_BEST = tuple("mode=%s%s" % (m, c) for m in ("packet4", "packet8", "packet16", "stream")
+                    for c in ("", ",coherent=1"))
+# Issue 37's targets in tiles: (what, batch, over which Embree, at least).
+TILE_TARGETS = (("primary rays at >= 1.0x Embree single", "primary", "single", 1.0),
+                ("primary rays at >= 0.8x Embree's best packet or stream mode", "primary", "best", 0.8),
+                ("shadow rays at >= 0.7x Embree single", "shadow", "single", 0.7))
+
+
+def over_embree(structures, key, batch, which):
+    """T_embree / T_key of one batch (> 1: key is faster): over Embree single, or over the
+    fastest of Embree's packet and stream modes ("best"); None without them."""
+    if which == "single":
+        return speedup(structures.get(("embree", "")) or {}, structures[key], batch)
+    found = [r for r in (speedup(structures[("embree", m)], structures[key], batch)
+                         for m in EMBREE_BEST if ("embree", m) in structures) if r is not None]
+    return min(found, key=lambda r: r.value) if found else None
+
+
+def tiled_over_embree(scene, tiled, heading, per_target):
+    """The lines of each N-tree-family structure in tiles over Embree in tiles; each target's best
+    member of the scene goes to per_target[i]."""
+    family = [k for k in tiled if k[0] in ("ntree", "linespace")]
+    batches = sorted({b for k in family for b in tiled[k]}, key=batch_order)
+    lines = ["%s %s: in 8x8 tiles, over Embree in tiles" % (heading, scene), "",
+             "| batch | structure | over Embree single | over Embree's best packet or stream mode |", "|---|---|---|---|"]
+    for b in batches:
+        for k in family:
+            lines.append("| %s | %s | %s | %s |" % (b, label(k), fmt(over_embree(tiled, k, b, "single")),
+                                                  fmt(over_embree(tiled, k, b, "best"))))
+    for i, (_, batch, which, _) in enumerate(TILE_TARGETS):
+        found = [(r.value, label(k)) for k in family for r in [over_embree(tiled, k, batch, which)] if r]
+        if found:
+            per_target.setdefault(i, []).append((scene,) + max(found))
+    return lines
 
 
 def order_tables(rows, heading="##"):
     """Per scene traced in both orders (harness/plans/tiles.csv): each structure's time in the
     recorded order over its time in 8x8 tiles (> 1: tiles are faster), paired by rounds (the two
-    orders of a scene are one timing group)."""
+    orders of a scene are one timing group); each N-tree-family structure in tiles over Embree in
+    tiles; then issue 37's targets, geometric means over the scenes of each scene's best member."""
     structures = by_structure(rows)
-    parts = []
+    parts, per_target = [], {}
     for scene, tiled in structures.items():
         recorded = structures.get(scene[: -len(TILED)]) if scene.endswith(TILED) else None
         keys = [k for k in (recorded or {}) if k in tiled]
         if not keys:
             continue
+        name = scene[: -len(TILED)]
         batches = sorted({b for k in keys for b in tiled[k]}, key=batch_order)
-        lines = ["%s %s: the recorded order over 8x8 tiles" % (heading, scene[: -len(TILED)]), "",
+        lines = ["%s %s: the recorded order over 8x8 tiles" % (heading, name), "",
                  "| structure | " + " | ".join(batches) + " |", "|---|" + "---|" * len(batches)]
         for k in keys:
             lines.append("| %s | %s |" % (label(k), " | ".join(fmt(speedup(recorded[k], tiled[k], b)) for b in batches)))
+        lines += [""] + tiled_over_embree(name, tiled, heading, per_target)
         parts.append("\n".join(lines) + "\n")
+    if per_target:
+        parts += ["%s Targets in tiles (geometric mean over the scenes of each one's best N-tree-family member)" % heading,
+                  ""]
+        for i, (what, _, _, least) in enumerate(TILE_TARGETS):
+            values = per_target.get(i, [])
+            if values:
+                g = math.exp(sum(math.log(v) for _, v, _ in values) / len(values))
+                parts.append("- %s: %.3f over %d scenes (%s; %s)" % (
+                    what, g, len(values), "met" if g >= least else "not met",
+                    ", ".join("%s %.3f (%s)" % sv for sv in values)))
+        parts.append("")
     return parts
 
 
@@ -167,6 +217,8 @@ def packet_tables(rows, heading="##"):
         table, met = scene_table(scene, structures, heading)
         if table:
             parts.append(table)
+        if scene.endswith(TILED):  # the targets are of one order: the tiles have their own (order_tables)
+            continue
         for i, (v, which) in met.items():
             per_target.setdefault(i, []).append((scene, v, which))
     if per_target:

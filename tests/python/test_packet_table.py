@@ -81,6 +81,18 @@ class PacketTable(unittest.TestCase):
         self.assertIn("| ntree:N=9,d=3,packet=8 | 1.250 [1.250, 1.250] | 1.000 [1.000, 1.000] |", out)
         self.assertNotIn("| embree: |", out)
         self.assertNotIn("## dragon: the recorded order", out)
+        # In tiles, everything 1.25x as fast: the N-tree in packets 8 / 10 of Embree single and
+        # 8 / 12 of packet8, Embree's best mode in these rows; the line space 6 / 10 and 6 / 12.
+        self.assertIn("## bunny: in 8x8 tiles, over Embree in tiles", out)
+        self.assertIn("| primary | ntree:N=9,d=3,packet=8 | 0.800 [0.800, 0.800] | 0.667 [0.667, 0.667] |", out)
+        self.assertIn("| primary | linespace:N=9,d=3,packet=8 | 0.600 [0.600, 0.600] | 0.500 [0.500, 0.500] |", out)
+        self.assertIn("- primary rays at >= 1.0x Embree single: 0.800 over 1 scenes (not met; bunny 0.800 "
+                      "(ntree:N=9,d=3,packet=8))", out)
+        self.assertIn("- primary rays at >= 0.8x Embree's best packet or stream mode: 0.667 over 1 scenes (not met",
+                      out)
+        self.assertNotIn("- shadow rays", out)
+        # The recorded order's targets are of the recorded order's scenes only.
+        self.assertIn("- primary rays at >= 0.7x Embree packet8: 0.667 over 2 scenes", out)
 
     def test_lookup_per_packet_over_per_ray_lookups(self):
         out = table(rows(lookup=True))
