@@ -62,7 +62,8 @@ std::vector<RayPixel> read_pixels(const std::string& path, const RayBatch& batch
         throw InputError(fmt::format("pixel file '{}' is truncated or padded: {} bytes, its header says {}: {}", path,
                                      bytes.size(), sizeof h + h.count * sizeof(RayPixel), kRecordAgain));
     std::vector<RayPixel> pixels(h.count);
-    std::memcpy(static_cast<void*>(pixels.data()), bytes.data() + sizeof h, h.count * sizeof(RayPixel));
+    if (h.count > 0)  // an empty batch's vector has no storage to copy into
+        std::memcpy(static_cast<void*>(pixels.data()), bytes.data() + sizeof h, h.count * sizeof(RayPixel));
     if (file_checksum(pixels.data(), pixels.size() * sizeof(RayPixel)) != h.payload_crc)
         throw InputError(fmt::format("pixel file '{}' is corrupt (payload checksum mismatch): {}", path, kRecordAgain));
     const std::uint64_t image = std::uint64_t(batch.resolution) * batch.resolution;

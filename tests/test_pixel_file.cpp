@@ -65,6 +65,14 @@ TEST_F(PixelFileTest, RoundTripsEveryEntry) {
     EXPECT_EQ(pixel_path("some/dir", BatchKind::shadow), "some/dir/shadow.pixels");
 }
 
+TEST_F(PixelFileTest, AnEmptyBatchRoundTrips) {  // a bounce no ray reached (under UBSan: no memcpy of nothing)
+    RayBatch empty = sample();
+    empty.rays.clear();
+    empty.pixels.clear();
+    EXPECT_TRUE(read_pixels(written(empty), empty).empty());
+    EXPECT_EQ(std::filesystem::file_size(dir.file("shadow.pixels")), sizeof(PixelHeader));
+}
+
 TEST_F(PixelFileTest, RefusesAFileOfAnotherBatch) {
     RayBatch b = sample();
     const std::string p = written(b);
