@@ -56,6 +56,17 @@ class MutantsTable(unittest.TestCase):
     def test_scripts_mutate_reads_the_same_table(self):
         self.assertEqual([m["id"] for m in load_mutate().read_mutants(MUTANTS)], [m["id"] for m in mutants()])
 
+    def test_no_mutant_is_killed_by_this_check(self):
+        # This test fails on every mutated tree (the find is gone), so scripts/mutate leaves it out
+        # of each run, and nothing else.
+        cmd = load_mutate().ctest_command("build-mutate", 2, None, True)
+        excluded = cmd[cmd.index("-E") + 1]
+        self.assertRegex("python.test_mutants", excluded)
+        for other in ("python.test_mutants_extra", "python.test_merge", "Update.WideNodesCountInTwoBytes"):
+            self.assertNotRegex(other, excluded)
+        self.assertIn("--stop-on-failure", cmd)
+        self.assertNotIn("--stop-on-failure", load_mutate().ctest_command("b", 2, "Update", False))
+
     def test_a_stale_or_ambiguous_find_is_reported(self):
         rows = [{"id": "gone", "file": "no/such/file.cpp", "find": "x", "replace": "y", "what": "", "note": ""},
                 {"id": "twice", "file": "scripts/mutants.csv", "find": "id", "replace": "ID", "what": "", "note": ""},
