@@ -143,6 +143,14 @@ TILE_TARGETS = (("primary rays at >= 1.0x Embree single", "primary", "single", 1
                 ("shadow rays at >= 0.7x Embree single", "shadow", "single", 0.7))
 
 
+def target_line(what, values, least):
+    """A target's line: the geometric mean of its (scene, value, structure) values, met or not
+    against `least`, and each scene's value."""
+    g = math.exp(sum(math.log(v) for _, v, _ in values) / len(values))
+    return "- %s: %.3f over %d scenes (%s; %s)" % (what, g, len(values), "met" if g >= least else "not met",
+                                                  ", ".join("%s %.3f (%s)" % sv for sv in values))
+
+
 def over_embree(structures, key, batch, which):
     """T_embree / T_key of one batch (> 1: key is faster): over Embree single, or over the
     fastest of Embree's packet and stream modes ("best"); None without them."""
@@ -195,12 +203,8 @@ def order_tables(rows, heading="##"):
         parts += ["%s Targets in tiles (geometric mean over the scenes of each one's best N-tree-family member)" % heading,
                   ""]
         for i, (what, _, _, least) in enumerate(TILE_TARGETS):
-            values = per_target.get(i, [])
-            if values:
-                g = math.exp(sum(math.log(v) for _, v, _ in values) / len(values))
-                parts.append("- %s: %.3f over %d scenes (%s; %s)" % (
-                    what, g, len(values), "met" if g >= least else "not met",
-                    ", ".join("%s %.3f (%s)" % sv for sv in values)))
+            if per_target.get(i):
+                parts.append(target_line(what, per_target[i], least))
         parts.append("")
     return parts
 
@@ -224,12 +228,7 @@ def packet_tables(rows, heading="##"):
     if per_target:
         parts += ["%s Targets (geometric mean over the scenes of the median ratios)" % heading, ""]
         for i, (what, _, _, least, _) in enumerate(TARGETS):
-            values = per_target.get(i)
-            if not values:
-                continue
-            g = math.exp(sum(math.log(v) for _, v, _ in values) / len(values))
-            parts.append("- %s: %.3f over %d scenes (%s; %s)" % (
-                what, g, len(values), "met" if g >= least else "not met",
-                ", ".join("%s %.3f (%s)" % sv for sv in values)))
+            if per_target.get(i):
+                parts.append(target_line(what, per_target[i], least))
         parts.append("")
     return parts
