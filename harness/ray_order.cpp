@@ -66,9 +66,9 @@ std::uint64_t tile8_key(RayPixel p, std::uint32_t resolution) {
     const std::uint32_t x = p.pixel % resolution, y = p.pixel / resolution;
     const std::uint32_t tiles_per_row = (resolution + kTileSide - 1) / kTileSide;
     const std::uint64_t tile = std::uint64_t(y / kTileSide) * tiles_per_row + x / kTileSide;
-    std::uint32_t inside = 0;  // the 2-D Morton code of (x, y) in the tile: 3 bits each, interleaved
-    for (std::uint32_t b = 0; b < 3; ++b) inside |= ((x >> b) & 1u) << (2 * b) | ((y >> b) & 1u) << (2 * b + 1);
-    return std::uint64_t(p.segment) << 48 | tile << 6 | inside;
+    std::uint32_t inside = 0;  // the 2-D Morton code of (x, y) in the tile: kTileBits each, interleaved
+    for (std::uint32_t b = 0; b < kTileBits; ++b) inside |= ((x >> b) & 1u) << (2 * b) | ((y >> b) & 1u) << (2 * b + 1);
+    return std::uint64_t(p.segment) << 48 | tile << (2 * kTileBits) | inside;
 }
 
 namespace {

@@ -3,8 +3,9 @@
 /// plan's `order`): as recorded (primary rays scanline by scanline, the rays that follow them in
 /// the same pixel order), sorted so that neighbours in the trace run in the same direction
 /// octant and start near each other, or tile8: by 8x8 pixel tiles, Morton order inside a tile,
-/// the rays that follow a pixel in its place (HARNESS.md, "Ray order"). Answers do not depend on it: TraceableRays::index keeps each ray's
-/// batch position, and trace_closest/trace_occluded scatter by it.
+/// the rays that follow a pixel in its place (HARNESS.md, "Ray order"). Answers do not depend on
+/// it: TraceableRays::index keeps each ray's batch position, and trace_closest/trace_occluded
+/// scatter by it.
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -33,8 +34,9 @@ std::uint64_t ray_order_key(const Ray& ray, const Aabb& bounds);
 /// with its batch index.
 TraceableRays sorted_by_octant_and_origin(const TraceableRays& rays, const Aabb& bounds);
 
-/// Pixels per side of a tile of the tiled order.
-inline constexpr std::uint32_t kTileSide = 8;
+/// Pixels per side of a tile of the tiled order: 2^kTileBits.
+inline constexpr std::uint32_t kTileBits = 3;
+inline constexpr std::uint32_t kTileSide = 1u << kTileBits;
 /// The tiled order's key of a ray from `p` in an image of `resolution`^2 pixels: its path segment
 /// (a batch's shadow rays of primary hits before those of deeper hits), then its tile, row by
 /// row of tiles, then the Morton code of the pixel inside the tile (x in the lowest bit).

@@ -123,7 +123,7 @@ class Sweep {
 public:
     Sweep(const SweepOptions& o, std::map<RowKey, std::string> finished)
         : o_(o), finished_(std::move(finished)), timer_(timing_settings(o), o.json),
-          csv_(o.out + "/results.csv"), context_(RunContext::current()) {
+          csv_(o.out + "/results.csv"), context_(RunContext::current()), default_order_(parse_ray_order(o.order)) {
         timer_.add_context("lsbench_git_sha", context_.git_sha);
     }
 
@@ -253,7 +253,7 @@ private:
     }
 
     /// The row's own ray order, else the sweep's --order.
-    RayOrder order(const PlanRow& row) const { return row.order ? *row.order : parse_ray_order(o_.order); }
+    RayOrder order(const PlanRow& row) const { return row.order ? *row.order : default_order_; }
 
     /// The current folder's batch of `kind` in `order`: the recorded one, or a copy put in order
     /// once and kept while the folder is in use (the same for every structure).
@@ -385,6 +385,7 @@ private:
     TraceTimer timer_;
     ResultsCsvWriter csv_;
     RunContext context_;
+    RayOrder default_order_;  ///< --order, for rows whose plan gives none
     SweepState state_;
     bool mismatch_ = false;
     int failed_ = 0, written_ = 0, timed_groups_ = 0;

@@ -9,6 +9,8 @@ import subprocess
 import sys
 from dataclasses import dataclass
 
+from lsb.tables import binary_unit
+
 SCENES = ("bunny", "dragon", "sphereflake", "sponza", "conference")
 STRUCTURES = ("ntree", "linespace")
 VARIANTS = (("lean", ""), ("faithful", ",leaf=10,dense=1"))  # faithful: the paper's leaves and dense nodes
@@ -293,12 +295,10 @@ def table_md(rows, ns, ds):
 
 def gib(b):
     """Bytes for people as lsbench writes them (core/units.h): binary units, three significant digits."""
-    v, unit = float(b), 0
-    while v >= 1024.0 and unit < 4:
-        v, unit = v / 1024.0, unit + 1
-    if unit == 0:
+    v, unit = binary_unit(b)
+    if unit is None:
         return "%d bytes" % b
-    return ("%.2f %s" if v < 10 else "%.1f %s" if v < 100 else "%.0f %s") % (v, ("KiB", "MiB", "GiB", "TiB")[unit - 1])
+    return ("%.2f %s" if v < 10 else "%.1f %s" if v < 100 else "%.0f %s") % (v, unit)
 
 
 def largest_of(rows, ram):

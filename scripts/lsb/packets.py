@@ -132,7 +132,7 @@ def scene_table(scene, structures, heading="##"):
     return "\n".join(lines) + "\n", met
 
 
-TILED = " (tile8)"  # the scene suffix of rows traced in 8x8 pixel tiles (lsb.results)
+TILED = lsbresults.ORDERED % "tile8"  # the scene of rows traced in 8x8 pixel tiles
 # Embree's packet and stream modes, with and without its coherent flag: its best coherent mode is
 # the fastest of those a scene ran.
 EMBREE_BEST = tuple("mode=%s%s" % (m, c) for m in ("packet4", "packet8", "packet16", "stream")

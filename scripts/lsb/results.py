@@ -64,11 +64,12 @@ def read_rows(path, required=(), who=None):
         if r.get("cache") == "cold":
             r["scene"] += COLD
         if (r.get("order") or "recorded") != "recorded":  # and so is another ray order
-            r["scene"] += " (%s)" % r["order"]
+            r["scene"] += ORDERED % r["order"]
     return rows
 
 
 COLD = " (cold)"
+ORDERED = " (%s)"  # the scene suffix of a row traced in another order than recorded
 
 
 def row_key(row):

@@ -58,6 +58,15 @@ def fmt_mb(v):
     return "-" if v is None else ("%.1f" % v if v >= 0.95 else "%.2f" % v)
 
 
+def binary_unit(b):
+    """(value, unit) of b bytes in binary units, as lsbench writes them (core/units.h): the largest
+    of KiB..TiB that leaves a value >= 1, unit None below 1 KiB."""
+    v, unit = float(b), 0
+    while v >= 1024.0 and unit < 4:
+        v, unit = v / 1024.0, unit + 1
+    return v, (None, "KiB", "MiB", "GiB", "TiB")[unit]
+
+
 def fmt_pct(r):
     return "-" if r is None else "%+.0f %%" % (100 * (r - 1))
 

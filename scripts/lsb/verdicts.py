@@ -10,7 +10,7 @@ from lsb.decide import (DOES_NOT_HOLD, HOLDS, HOLM_NOTE, NOT_MEASURED, as_outcom
                         family_rounds_text, interval_text, judge, span_text, tested_count)
 from lsb.explain import bound, cells, read_explained
 from lsb.groups import VARIANTS, nd_of
-from lsb.tables import fmt, fmt_mb, fmt_nd, fmt_pct
+from lsb.tables import binary_unit, fmt, fmt_mb, fmt_nd, fmt_pct
 
 # key: "a".."j"; claim: the paper's claim in full; short: in at most 60 characters; status: lsb.decide's;
 # paper, ours: the figures side by side (ours with its 95 % interval); reason: one sentence of why;
@@ -232,10 +232,8 @@ def memory_limit_measured(an, sweep):
 
 def gib_text(b):
     """Bytes in binary units, three significant digits (as lsbench prints them)."""
-    v, unit = float(b), 0
-    while v >= 1024.0 and unit < 4:
-        v, unit = v / 1024.0, unit + 1
-    return "%d bytes" % b if unit == 0 else ("%.3g %s" % (v, ("KiB", "MiB", "GiB", "TiB")[unit - 1]))
+    v, unit = binary_unit(b)
+    return "%d bytes" % b if unit is None else "%.3g %s" % (v, unit)
 
 
 def largest_text(rows, ram):
