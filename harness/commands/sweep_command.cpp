@@ -135,10 +135,16 @@ public:
         std::vector<Pending> group;
         std::uint64_t held = 0;
         int ran = 0;
-        for (const PlanRow* row : rows) {
+        for (std::size_t i = 0; i < rows.size(); ++i) {
+            const PlanRow* row = rows[i];
             Pending p{row, nullptr, {}, {}};
+            const auto t0 = std::chrono::steady_clock::now();
             if (!prepare(*row, p.built, p.results, p.timed)) continue;
             ++ran;
+            // A group verifies every row before its first round: say how far it got (minutes a row at 512²).
+            fmt::print(stderr, "  row {}/{} of the group: {} built and verified, {} batches to time, {:.1f} s\n", i + 1,
+                       rows.size(), row->accel.canonical(), p.timed.size(),
+                       std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
             if (!p.built) continue;  // failed: its rows are written
             held += p.built->accel->memory().total();
             group.push_back(std::move(p));
