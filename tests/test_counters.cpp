@@ -4,7 +4,9 @@
 
 #include <algorithm>
 #include <cstdint>
+#include <cmath>
 #include <memory>
+#include <random>
 #include <set>
 #include <vector>
 
@@ -248,6 +250,74 @@ TEST(Counters, TheCountingPassCountsMissesInSteadyState) {
     EXPECT_GT(c.cache_lines, 0u);
     EXPECT_EQ(c.misses_32k, 0u);
     EXPECT_EQ(c.leaf_visits, 2u) << "the other counters are those of one pass";
+}
+
+/// The cells a ray steps through the root's child grid, by the walk's definition (ntree_walk.h,
+/// Walk) written out plainly: every crossing computed from its plane number, the nearest taken
+/// (the first axis on ties), until the ray leaves the node or its interval. Empty when it
+/// misses; cell_index order.
+std::vector<std::uint32_t> reference_cells(const NTreeNode& node, int n, const Ray& r) {
+    const Vec3 inv(1.0f / r.dir.x, 1.0f / r.dir.y, 1.0f / r.dir.z);
+    float t0 = r.tnear, t1 = r.tfar;
+    for (int a = 0; a < 3; ++a) {
+        const float lo = (node.lo[a] - r.org[a]) * inv[a], hi = (node.hi[a] - r.org[a]) * inv[a];
+        t0 = std::max(t0, std::min(lo, hi));
+        t1 = std::min(t1, std::max(lo, hi));
+    }
+    std::vector<std::uint32_t> cells;
+    if (!(t0 <= t1)) return cells;
+    int cell[3], plane[3];
+    float base[3], delta[3];
+    for (int a = 0; a < 3; ++a) {
+        const float f = (r.org[a] + t0 * r.dir[a] - node.lo[a]) * node.inv_cell[a];
+        cell[a] = int(std::clamp(f, 0.0f, float(n - 1)));
+        base[a] = (node.lo[a] - r.org[a]) * inv[a];
+        delta[a] = node.cell[a] * inv[a];
+        plane[a] = cell[a] + (r.dir[a] > 0.0f ? 1 : 0);
+    }
+    while (true) {
+        cells.push_back(cell_index(n, cell[0], cell[1], cell[2]));
+        float t[3];
+        for (int a = 0; a < 3; ++a) t[a] = base[a] + float(plane[a]) * delta[a];
+        const int a = t[0] <= t[1] && t[0] <= t[2] ? 0 : (t[1] <= t[2] ? 1 : 2);
+        const int step = r.dir[a] > 0.0f ? 1 : -1;
+        cell[a] += step, plane[a] += step;
+        if (cell[a] < 0 || cell[a] >= n || t[a] > t1) return cells;
+    }
+}
+
+TEST(Counters, TheWalkStepsTheCellsOfTheReferenceDda) {
+    // Two occupied corner cells; rays across the box in every direction, none axis-parallel.
+    // Rays through an occupied cell may stop at a hit: left out, so every counted walk is whole.
+    const Scene s = corners();
+    std::mt19937 rng(7);
+    std::uniform_real_distribution<float> u(-0.5f, 1.5f), d(-1.0f, 1.0f);
+    for (int n : {3, 8, 16}) {
+        NTreeBuildConfig config;
+        config.n = n, config.max_depth = 1;
+        const NTree tree = build_ntree(s, config);
+        const NTreeView view{&tree, &s};
+        int walks = 0, long_walks = 0;
+        for (int i = 0; i < 4000; ++i) {
+            Vec3 dir(d(rng), d(rng), d(rng));
+            if (std::fabs(dir.x) < 0.05f || std::fabs(dir.y) < 0.05f || std::fabs(dir.z) < 0.05f) continue;
+            const Ray r{Vec3(u(rng), u(rng), u(rng)) - dir * 2.0f, 0.0f, dir, 4.0f};
+            const std::vector<std::uint32_t> cells = reference_cells(tree.nodes[0], n, r);
+            if (cells.empty() || std::any_of(cells.begin(), cells.end(), [&](std::uint32_t c) {
+                    return NTree::is_occupied(tree.occupancy_of(0), c);
+                }))
+                continue;
+            TraceCounters c;
+            Hit h;
+            ntree_intersect(view, std::span(&r, 1), std::span(&h, 1), &c);
+            ASSERT_EQ(c.node_visits, 1 + cells.size()) << "N=" << n << " ray " << i;
+            ASSERT_EQ(c.empty_cells, cells.size()) << "N=" << n << " ray " << i;
+            ++walks;
+            long_walks += cells.size() >= std::size_t(n);
+        }
+        EXPECT_GT(walks, 1000) << "N=" << n;
+        EXPECT_GT(long_walks, 100) << "N=" << n << ": walks that step along more than one axis";
+    }
 }
 
 TEST(Counters, CountingNeverChangesAnAnswerAndTheTimedPassCountsNothing) {
