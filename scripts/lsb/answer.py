@@ -3,7 +3,7 @@ row per claim (a)-(j) and, per claim, a short section with its reason, its rows 
 (lsb.verdicts makes the records; all three documents print these same records)."""
 import os
 
-from lsb.decide import MEASURED, NOT_MEASURED
+from lsb.decide import DOES_NOT_HOLD, HOLDS, MEASURED, NOT_MEASURED
 from lsb.evidence import command_of, deferral
 from lsb.tables import table
 from lsb.verdicts import all_verdicts
@@ -46,6 +46,26 @@ def answer_table(an, link=""):
     md = table(ANSWER_HEADER, answer_rows(vs, link))
     later = ["- (%s): %s." % (v.key, deferral(v.key)) for v in vs if not measured(v)]
     return md + ("\nNot measured by these rows:\n\n" + "\n".join(later) + "\n" if later else "")
+
+
+def lead_text(an):
+    """The answer's first sentences, from the records of (a) and (b): the paper's gain, whether it
+    holds, the range of ours over Tables 1 and 2, and on how many scenes the paper's gain lies at or
+    beyond the bound of a free and perfect node skip (the lean tree's, results/explain/)."""
+    vs = {v.key: v for v in verdicts_of(an)}
+    a, b = vs["a"], vs["b"]
+    if not measured(b):
+        return "The paper claims its line space makes the N-tree %s× faster; these runs do not measure it." % b.paper
+    verb = {HOLDS: "it does", DOES_NOT_HOLD: "it does not"}.get(b.status, "it is not decided")
+    ours = (a if measured(a) else b).ours.split(": ")[-1].split(" [")[0]
+    text = ("The paper claims its line space makes the N-tree %s× faster. On our runs of its workload %s: the line "
+            "space runs at %s× of its own N-tree" % (b.paper, verb, ours))
+    priced = [r for r in b.rows if r[2] == "lean" and r[6] != "-"]
+    beyond = [r[0] for r in priced if float(r[4]) >= float(r[6])]
+    if priced:
+        text += (", and on %d of %d scenes (%s) the paper's gain lies at or beyond what a free and perfect node "
+                 "skip could give" % (len(beyond), len(priced), ", ".join(beyond) or "none"))
+    return text + "."
 
 
 def sources_line(an, relative_to):

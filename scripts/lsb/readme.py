@@ -2,8 +2,9 @@
 answer table with the forest plot, written between the README's markers (the rest byte for byte)
 and, with every claim's section, into VERDICTS.md."""
 import os
+import textwrap
 
-from lsb.answer import answer_table, claim_sections, sources_line
+from lsb.answer import answer_table, claim_sections, lead_text, sources_line
 from lsb.forest import PAPER_BAND, forest_rows
 from lsb.what_if import ANCHOR, what_if_lines, what_if_section
 
@@ -16,10 +17,13 @@ def relative(path, folder):
 
 
 def reproduction_block(an, readme_dir, verdicts_path):
-    """The README's block: where the verdicts come from, the answer table linking each claim to its
-    section of VERDICTS.md, and the forest plot drawn beside VERDICTS.md."""
+    """The README's block: the answer in a sentence, where the verdicts come from, the answer table
+    linking each claim to its section of VERDICTS.md, and the forest plot drawn beside VERDICTS.md."""
     link = relative(verdicts_path, readme_dir)
-    lines = [sources_line(an, readme_dir), "", answer_table(an, link)]
+    lead = lead_text(an) + (" Claim by claim, generated from the committed runs (a claim on time holds or fails "
+                            "only by paired intervals, corrected for the rows it is judged over):")
+    lines = [textwrap.fill(lead, 100, break_on_hyphens=False), "",
+             sources_line(an, readme_dir), "", answer_table(an, link)]
     if os.path.exists(os.path.join(os.path.dirname(verdicts_path), FOREST)):
         lines.append("![T_ntree/T_LS per scene and batch kind, with the paper's values](%s)"
                      % relative(os.path.join(os.path.dirname(verdicts_path), FOREST), readme_dir))

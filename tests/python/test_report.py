@@ -58,6 +58,10 @@ class Readme(Synthetic):
         self.assertEqual(before, self.README.split(readme.BEGIN)[0])
         self.assertEqual(after, self.README.split(readme.END)[1])
         self.assertIn("From `results/t1/` (commit t1sha),\n`results/t2/` (commit t2sha);", block)
+        # the answer's first sentence, from claims (a) and (b): no range typed by hand
+        self.assertRegex(" ".join(block.split()), r"^The paper claims its line space makes the N-tree 1\.17-1\.39× faster\. "
+                                                  r"On our runs of its workload it does not: the line space runs at "
+                                                  r"0\.90-1\.87× of its own N-tree\.")
         lines = [line for line in block.splitlines() if line.startswith("| [(")]
         self.assertEqual([line[4] for line in lines], list("abcdefghij"))  # (i), (j): the paper's future work
         self.assertIn("| [(a)](results/VERDICTS.md#claim-a) |", block)
