@@ -5,9 +5,8 @@ import os
 
 # folder (relative to the repository) -> the command that remakes it, as its README gives it.
 COMMANDS = {
-    "results/paper-table1-params-512": "build/harness/lsbench sweep --plan harness/plans/paper-table1-params.csv "
-                                       "--out DIR --threads 2 --repetitions 7 --min-time 0.1",
-    "results/paper-table1-512": "scripts/reproduce",
+    "results/paper-table1": "SCENES=S scripts/reproduce per scene, then python3 scripts/lsb merge --plan "
+                            "harness/plans/paper-table1.csv DIR runs/paper-table1-S...",
     "results/paper-table2-512": "build/harness/lsbench sweep --plan harness/plans/paper-table2.csv --out DIR "
                                 "--threads 1 --repetitions 6 --min-time 0.1 --until-ci 0.05 --max-repetitions 10",
     "results/future": "scripts/future-work DIR",
@@ -16,14 +15,14 @@ COMMANDS = {
 }
 # claim key -> the committed folders that decide it, in the order a reader should open them.
 DECIDED_BY = {
-    "a": ("results/paper-table1-params-512", "results/paper-table2-512"),
-    "b": ("results/paper-table1-params-512",),
-    "c": ("results/paper-table1-512", "results/paper-table2-512"),
-    "d": ("results/paper-table1-params-512",),
-    "e": ("results/paper-table1-params-512",),
+    "a": ("results/paper-table1", "results/paper-table2-512"),
+    "b": ("results/paper-table1",),
+    "c": ("results/paper-table1", "results/paper-table2-512"),
+    "d": ("results/paper-table1",),
+    "e": ("results/paper-table1",),
     "f": ("results/memory",),
-    "g": ("results/paper-table1-512",),
-    "h": ("results/paper-table1-512", "results/paper-table2-512"),
+    "g": ("results/paper-table1",),
+    "h": ("results/paper-table1", "results/paper-table2-512"),
     "i": ("results/future",),
     "j": ("results/future",),
 }

@@ -18,8 +18,7 @@ def invocations():
     `results` is the committed results/ (so the Markdown names them as README.md does)."""
     updates = sorted(os.path.relpath(p, ROOT) for p in glob.glob(os.path.join(ROOT, "results", "future", "update", "*.csv")))
     return [
-        ("readme", ["scripts/lsb", "report", "results/paper-table1-512", "results/paper-table1-params-512",
-                    "results/paper-table2-512", "results/future",
+        ("readme", ["scripts/lsb", "report", "results/paper-table1", "results/paper-table2-512", "results/future",
                     "--update"] + updates + ["--explain", "results/explain", "--what-if", "results/what-if/leaves.csv",
                                              "results/what-if/walk.csv", "--memory", "results/memory/memory.csv",
                                              "--readme", "README.md", "--verdicts",

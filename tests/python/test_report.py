@@ -121,7 +121,7 @@ class OldResults(unittest.TestCase):
             self.assertNotIn("(within noise)", md)
             self.assertIn("| [(c)](#claim-c) | The optimal N is 6-10 and d 3-4 | N 6-10, d 3-4 | - | not measured here |",
                           md)
-            self.assertIn("- (c): decided in `results/paper-table1-512/` (`scripts/reproduce`)", md)
+            self.assertIn("- (c): decided in `results/paper-table1/` (`SCENES=S scripts/reproduce", md)
         finally:
             shutil.rmtree(out)
 
