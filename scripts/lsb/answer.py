@@ -60,8 +60,9 @@ def lead_text(an):
     ours = (a if measured(a) else b).ours.split(": ")[-1].split(" [")[0]
     text = ("The paper claims its line space makes the N-tree %s× faster. On our runs of its workload %s: the line "
             "space runs at %s× of its own N-tree" % (b.paper, verb, ours))
-    priced = [r for r in b.rows if r[2] == "lean" and r[6] != "-"]
-    beyond = [r[0] for r in priced if float(r[4]) >= float(r[6])]
+    col = {name: b.header.index(name) for name in ("scene", "tree", "paper", "perfect skip at most")}
+    priced = [r for r in b.rows if r[col["tree"]] == "lean" and r[col["perfect skip at most"]] != "-"]
+    beyond = [r[col["scene"]] for r in priced if float(r[col["paper"]]) >= float(r[col["perfect skip at most"]])]
     if priced:
         text += (", and on %d of %d scenes (%s) the paper's gain lies at or beyond what a free and perfect node "
                  "skip could give" % (len(beyond), len(priced), ", ".join(beyond) or "none"))
