@@ -19,6 +19,7 @@ COMMANDS = {
     "noise-study": ("lsb.noise", "main", "how the timing settings change a paired ratio's noise"),
     "update-summary": ("lsb.update_summary", "main", "the table of scripts/update-bench's update CSVs"),
     "ab-bench": ("lsb.ab_bench", "main", "two lsbench binaries timed in alternating rounds (scripts/ab-bench)"),
+    "what-if-check": ("lsb.what_if_check", "main", "the what-if against a measured change of unit costs"),
     "check": ("lsb.checks", "main", "the repository checks: check layers|functions|commits"),
 }
 
