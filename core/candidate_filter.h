@@ -8,7 +8,8 @@
 /// keeps every structure bit for bit equal to bruteforce.
 ///   triangle (triangle.h): the edge functions u, v, e are all non-zero and of mixed signs;
 ///   sphere (sphere.h): the discriminant is negative or NaN.
-/// Without AVX2 every lane goes to the scalar test.
+/// Without AVX2 the same operations run lane by lane (PortableFilter): the same lanes kept,
+/// the same counts, only dearer.
 #include <algorithm>
 #include <bit>
 #include <cstdint>
@@ -22,11 +23,71 @@
 
 namespace lsb {
 
+/// The pre-test one lane at a time: the float operations of CandidateFilter's AVX2 lanes in the
+/// same order, so that it keeps the same lanes bit for bit (tests/test_leaf_blocks.cpp holds
+/// the two to each other). What a build without AVX2 runs.
+class PortableFilter {
+public:
+    PortableFilter(const Scene& scene, const PreparedRay& pr) : triangle_count_(scene.triangle_count()) {
+        const WatertightRay& w = pr.watertight;
+        k_[0] = w.kx, k_[1] = w.ky, k_[2] = w.kz;
+        const float org[3] = {w.org.x, w.org.y, w.org.z};
+        for (int i = 0; i < 3; ++i) org_k_[i] = org[k_[i]];
+        sx_ = w.sx, sy_ = w.sy;
+        const Ray& r = pr.frame;  // the origin the scalar tests compute from (primitive.h)
+        for (int k = 0; k < 3; ++k) org_[k] = r.org[k], dir_[k] = r.dir[k];
+        dir_dot_ = dot(r.dir, r.dir);
+    }
+
+    /// CandidateFilter::maybe_hit.
+    std::uint32_t maybe_hit(const PrimBlock& block, std::uint32_t lanes) const {
+        std::uint32_t keep = 0;
+        for (std::uint32_t i = 0; i < kBlockLanes; ++i) {
+            const std::uint32_t id = block.id[i];
+            if (!((lanes >> i) & 1u) || id == kNoHit) continue;
+            keep |= std::uint32_t(id < triangle_count_ ? triangle_lane(block, i) : sphere_lane(block, i)) << i;
+        }
+        return keep;
+    }
+
+private:
+    bool triangle_lane(const PrimBlock& block, std::uint32_t i) const {
+        float px[3], py[3];
+        for (int v = 0; v < 3; ++v) {
+            const float kx = block.row[3 * v + k_[0]][i] - org_k_[0], ky = block.row[3 * v + k_[1]][i] - org_k_[1];
+            const float kz = block.row[3 * v + k_[2]][i] - org_k_[2];
+            px[v] = kx - sx_ * kz;
+            py[v] = ky - sy_ * kz;
+        }
+        const float u = px[2] * py[1] - py[2] * px[1], v = px[0] * py[2] - py[0] * px[2];
+        const float e = px[1] * py[0] - py[1] * px[0];
+        const bool any_zero = u == 0.0f || v == 0.0f || e == 0.0f;
+        const bool any_neg = u < 0.0f || v < 0.0f || e < 0.0f, any_pos = u > 0.0f || v > 0.0f || e > 0.0f;
+        return !(!any_zero && any_neg && any_pos);
+    }
+    bool sphere_lane(const PrimBlock& block, std::uint32_t i) const {
+        float f[3], l[3];
+        for (int k = 0; k < 3; ++k) f[k] = org_[k] - block.row[k][i];
+        const float b = -((f[0] * dir_[0] + f[1] * dir_[1]) + f[2] * dir_[2]);
+        const float s = b / dir_dot_;
+        for (int k = 0; k < 3; ++k) l[k] = f[k] + dir_[k] * s;
+        const float radius = block.row[3][i];
+        const float disc = dir_dot_ * (radius * radius - ((l[0] * l[0] + l[1] * l[1]) + l[2] * l[2]));
+        return disc >= 0.0f;
+    }
+
+    std::uint64_t triangle_count_;
+    int k_[3];
+    float org_k_[3], sx_, sy_, org_[3], dir_[3], dir_dot_;
+};
+
+#if !defined(__AVX2__)
+using CandidateFilter = PortableFilter;
+#else
 /// Per-ray constants of the pre-test.
 class CandidateFilter {
 public:
     CandidateFilter(const Scene& scene, const PreparedRay& pr) {
-#if defined(__AVX2__)
         const WatertightRay& w = pr.watertight;
         triangle_count_ = scene.triangle_count();
         kx_ = w.kx;
@@ -44,16 +105,11 @@ public:
             dir_[k] = _mm256_set1_ps(r.dir[k]);
         }
         dir_dot_ = _mm256_set1_ps(dot(r.dir, r.dir));  // a of sphere.h, the same float
-#else
-        (void)scene;
-        (void)pr;
-#endif
     }
 
     /// Of the lanes in `lanes` (bit i: slot i of the block), those whose primitive may be hit:
     /// the scalar test must decide them. kNoHit lanes are dropped.
     std::uint32_t maybe_hit(const PrimBlock& block, std::uint32_t lanes) const {
-#if defined(__AVX2__)
         const __m256i id = _mm256_load_si256(reinterpret_cast<const __m256i*>(block.id));
         const __m256i none = _mm256_cmpeq_epi32(id, _mm256_set1_epi32(-1));
         lanes &= ~std::uint32_t(_mm256_movemask_ps(_mm256_castsi256_ps(none)));
@@ -64,16 +120,9 @@ public:
         if (tri_lanes) keep |= triangle_lanes(block) & tri_lanes;
         if (tri_lanes != lanes) keep |= sphere_lanes(block) & lanes & ~tri_lanes;
         return keep;
-#else
-        std::uint32_t keep = 0;
-        for (std::uint32_t i = 0; i < kBlockLanes; ++i)
-            if (((lanes >> i) & 1u) && block.id[i] != kNoHit) keep |= 1u << i;
-        return keep;
-#endif
     }
 
 private:
-#if defined(__AVX2__)
     /// Lanes the watertight test does not reject at its edge-sign test (triangle.h).
     std::uint32_t triangle_lanes(const PrimBlock& block) const {
         // p[v] = vertex v - origin, in the ray's permuted axes: a[kx], a[ky], a[kz] of triangle.h.
@@ -123,8 +172,8 @@ private:
     int kx_ = 0, ky_ = 1, kz_ = 2;
     __m256 org_k_[3], sx_, sy_;
     __m256 org_[3], dir_[3], dir_dot_;
-#endif
 };
+#endif
 
 /// What first_possible_hit tells the counting pass: a block was pre-tested, and with how
 /// many lanes kept. The timed pass passes NoBlockTally, which the compiler removes.

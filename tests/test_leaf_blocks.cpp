@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <bit>
 #include <cstring>
 #include <random>
 #include <vector>
@@ -139,4 +140,82 @@ TEST(LeafBlocks, PreTestKeepsEveryHitOfTheLeafRangeAndNothingOutsideIt) {
         }
     }
     EXPECT_GT(hits, 100);  // the rays do hit the leaves
+}
+
+// A build without AVX2 runs PortableFilter: it must keep exactly the AVX2 lanes, so that the
+// counts of a leaf stage do not depend on the ISA. Random rays, and rays along an axis through
+// a vertex of the block (edge functions exactly 0, the double re-evaluation's case) or through
+// a sphere's centre.
+TEST(LeafBlocks, PortablePreTestKeepsTheLanesOfTheAvx2One) {
+    const BlockFixture f;
+    std::vector<Ray> rays = lsb::testing::random_rays(9, 300);
+    std::mt19937 rng(11);
+    std::uniform_real_distribution<float> coord(-2.0f, 2.0f);
+    for (std::uint64_t b = 0; b < f.blocks.slots() / kBlockLanes; b += 3) {
+        const PrimBlock& block = f.blocks.data()[b];
+        for (std::uint32_t lane = 0; lane < kBlockLanes; lane += 3) {
+            if (block.id[lane] == kNoHit) continue;
+            const Vec3 target{block.row[0][lane], block.row[1][lane], block.row[2][lane]};  // a vertex, or a centre
+            const int axis = int((lane + b) % 3);
+            Ray r;
+            r.dir = {0.0f, 0.0f, 0.0f};
+            r.dir[std::size_t(axis)] = coord(rng) < 0.0f ? -1.0f : 1.0f;
+            r.org = target - r.dir * 3.0f;  // the other two coordinates are the target's, exactly
+            rays.push_back(r);
+        }
+    }
+    int kept = 0, dropped = 0;
+    for (const Ray& r : rays) {
+        const PreparedRay pr(r);
+        const CandidateFilter simd(f.scene, pr);
+        const PortableFilter portable(f.scene, pr);
+        for (std::uint64_t b = 0; b < f.blocks.slots() / kBlockLanes; ++b) {
+            const PrimBlock& block = f.blocks.data()[b];
+            for (std::uint32_t lanes : {0xffu, 0x0fu, 0xf0u, 0x5au}) {
+                const std::uint32_t keep = simd.maybe_hit(block, lanes);
+                ASSERT_EQ(portable.maybe_hit(block, lanes), keep) << "block " << b << ", lanes " << lanes;
+                kept += std::popcount(keep), dropped += std::popcount(lanes) - std::popcount(keep);
+            }
+        }
+    }
+    EXPECT_GT(kept, 1000);     // both sides of the test are met
+    EXPECT_GT(dropped, 10000);
+}
+
+// The boundaries in exact arithmetic: integer triangles and unit spheres met by rays along the
+// axes from integer origins, so that an edge function is exactly 0 beside two of mixed signs
+// (kept: the double re-evaluation decides) and a discriminant exactly 0 (a tangent: kept).
+TEST(LeafBlocks, PortablePreTestKeepsTheAvx2LanesOnExactZeros) {
+    const BlockFixture f;
+    PrimBlock tris{}, spheres{};
+    const float t[8][9] = {{0, 0, 0, 2, 0, 0, 0, 2, 0}, {0, 0, 1, 2, 0, 1, 2, 2, 1}, {1, 0, 0, 1, 2, 0, 1, 0, 2},
+                           {0, 1, 0, 2, 1, 0, 0, 1, 2}, {-1, -1, 0, 3, -1, 0, -1, 3, 0}, {0, 0, -1, 1, 1, -1, 2, 0, -1},
+                           {2, 0, 0, 0, 2, 0, 0, 0, 2}, {1, 1, 0, 1, 1, 2, 1, 3, 0}};
+    for (std::uint32_t lane = 0; lane < kBlockLanes; ++lane) {
+        tris.id[lane] = lane;  // ids below triangle_count: triangles
+        spheres.id[lane] = f.scene.triangle_count() + lane;
+        for (int k = 0; k < 9; ++k) tris.row[k][lane] = t[lane][k];
+        const float centre[4] = {float(lane % 3), float(lane / 3), float(lane % 2), 1.0f};
+        for (int k = 0; k < 4; ++k) spheres.row[k][lane] = centre[k];
+    }
+    int zeros_kept = 0;
+    for (int axis = 0; axis < 3; ++axis)
+        for (float sign : {-1.0f, 1.0f})
+            for (int i = -1; i <= 3; ++i)
+                for (int j = -1; j <= 3; ++j) {
+                    Ray r;
+                    r.dir = {0.0f, 0.0f, 0.0f};
+                    r.dir[std::size_t(axis)] = sign;
+                    r.org = {float(i), float(j), float(i + j)};
+                    r.org[std::size_t(axis)] = -5.0f * sign;
+                    const PreparedRay pr(r);
+                    const CandidateFilter simd(f.scene, pr);
+                    const PortableFilter portable(f.scene, pr);
+                    for (const PrimBlock* block : {&tris, &spheres}) {
+                        const std::uint32_t keep = simd.maybe_hit(*block, 0xffu);
+                        ASSERT_EQ(portable.maybe_hit(*block, 0xffu), keep) << "axis " << axis << " at " << i << ", " << j;
+                        zeros_kept += std::popcount(keep);
+                    }
+                }
+    EXPECT_GT(zeros_kept, 100);
 }

@@ -49,6 +49,19 @@ def key(r):
     return (r["scene"], r["structure"], r["params"], r["batch"], r["view"])
 
 
+def same_count(a, b):
+    """Whether two cells of a count column agree: the same text, or numbers equal to 1e-9 (a
+    column such as node_entries_per_ray holds one number per level, "0.95;0.97")."""
+    if a == b:
+        return True
+    xs, ys = a.split(";"), b.split(";")
+    try:
+        return len(xs) == len(ys) and all(abs(float(x) - float(y)) <= 1e-9 * max(abs(float(x)), abs(float(y)))
+                                          for x, y in zip(xs, ys))
+    except ValueError:
+        return False
+
+
 def count_differences(old_rows, new_rows):
     """["scene structure params batch: column old -> new"] for every count that differs; rows only one has too."""
     new = {key(r): r for r in new_rows}
@@ -59,8 +72,7 @@ def count_differences(old_rows, new_rows):
             out.append("%s: not in NEW" % " ".join(key(r)))
             continue
         for c in COUNTS:
-            a, b = number(r.get(c)), number(n.get(c))
-            if a != b and not (a is not None and b is not None and abs(a - b) <= 1e-9 * max(abs(a), abs(b))):
+            if not same_count(r.get(c) or "", n.get(c) or ""):
                 out.append("%s: %s %s -> %s" % (" ".join(key(r)), c, r.get(c), n.get(c)))
     return out
 

@@ -36,6 +36,13 @@ class Counts(unittest.TestCase):
         new = [row("ntree", "N=9,d=3", rounds="3;3;3"), row("linespace", "N=9,d=3", rounds="1;1;1")]
         self.assertEqual(wic.count_differences(old, new), [])
 
+    def test_counts_per_level_and_rounding_in_the_last_digit(self):
+        self.assertTrue(wic.same_count("0.954193;0.976852", "0.954193;0.976852"))
+        self.assertTrue(wic.same_count("1.5", "1.5000000000001"))
+        self.assertFalse(wic.same_count("0.95;0.97", "0.95;0.98"))
+        self.assertFalse(wic.same_count("0.95;0.97", "0.95"))
+        self.assertFalse(wic.same_count("", "1.5"))
+
     def test_a_changed_count_and_a_missing_row_are_named(self):
         old = [row("ntree", "N=9,d=3"), row("linespace", "N=9,d=3")]
         new = [row("ntree", "N=9,d=3", blocks_per_ray=1.6)]
