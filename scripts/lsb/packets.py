@@ -161,12 +161,12 @@ def over_embree(structures, key, batch, which):
     return min(found, key=lambda r: r.value) if found else None
 
 
-def tiled_over_embree(scene, tiled, heading, per_target):
-    """The lines of each N-tree-family structure in tiles over Embree in tiles; each target's best
-    member of the scene goes to per_target[i]."""
+def tiled_over_embree(scene, tiled, heading, per_target, at=""):
+    """The lines of each N-tree-family structure in tiles over Embree in tiles (a heading ending
+    in `at`); each target's best member of the scene goes to per_target[i]."""
     family = [k for k in tiled if k[0] in ("ntree", "linespace")]
     batches = sorted({b for k in family for b in tiled[k]}, key=batch_order)
-    lines = ["%s %s: in 8x8 tiles, over Embree in tiles" % (heading, scene), "",
+    lines = ["%s %s%s: in 8x8 tiles, over Embree in tiles" % (heading, scene, at), "",
              "| batch | structure | over Embree single | over Embree's best packet or stream mode |", "|---|---|---|---|"]
     for b in batches:
         for k in family:
@@ -179,12 +179,14 @@ def tiled_over_embree(scene, tiled, heading, per_target):
     return lines
 
 
-def order_tables(rows, heading="##"):
+def order_tables(rows, heading="##", threads="1"):
     """Per scene traced in both orders (harness/plans/tiles.csv): each structure's time in the
     recorded order over its time in 8x8 tiles (> 1: tiles are faster), paired by rounds (the two
     orders of a scene are one timing group); each N-tree-family structure in tiles over Embree in
-    tiles; then issue 37's targets, geometric means over the scenes of each scene's best member."""
-    structures = by_structure(rows)
+    tiles; then issue 37's targets, geometric means over the scenes of each scene's best member.
+    Of the rows at `threads` threads; the headings say so unless it is one."""
+    structures = by_structure(rows, threads)
+    at = "" if threads == "1" else " at %s threads" % threads
     parts, per_target = [], {}
     for scene, tiled in structures.items():
         recorded = structures.get(scene[: -len(TILED)]) if scene.endswith(TILED) else None
@@ -193,15 +195,15 @@ def order_tables(rows, heading="##"):
             continue
         name = scene[: -len(TILED)]
         batches = sorted({b for k in keys for b in tiled[k]}, key=batch_order)
-        lines = ["%s %s: the recorded order over 8x8 tiles" % (heading, name), "",
+        lines = ["%s %s%s: the recorded order over 8x8 tiles" % (heading, name, at), "",
                  "| structure | " + " | ".join(batches) + " |", "|---|" + "---|" * len(batches)]
         for k in keys:
             lines.append("| %s | %s |" % (label(k), " | ".join(fmt(speedup(recorded[k], tiled[k], b)) for b in batches)))
-        lines += [""] + tiled_over_embree(name, tiled, heading, per_target)
+        lines += [""] + tiled_over_embree(name, tiled, heading, per_target, at)
         parts.append("\n".join(lines) + "\n")
     if per_target:
-        parts += ["%s Targets in tiles (geometric mean over the scenes of each one's best N-tree-family member)" % heading,
-                  ""]
+        parts += ["%s Targets in tiles%s (geometric mean over the scenes of each one's best N-tree-family member)"
+                  % (heading, at), ""]
         for i, (what, _, _, least) in enumerate(TILE_TARGETS):
             if per_target.get(i):
                 parts.append(target_line(what, per_target[i], least))

@@ -42,12 +42,13 @@ def fmt(p):
     return "%.3f [%.3f, %.3f]" % (p.value, p.low, p.high)
 
 
-def by_structure(rows):
-    """{scene: {(structure, params): {batch: row}}} of the ok, single-threaded rows (a batch of
-    another view than 0 is named "batch vV"; cold rows are scenes of their own, lsb.results)."""
+def by_structure(rows, threads="1"):
+    """{scene: {(structure, params): {batch: row}}} of the ok rows of one thread count, one thread
+    unless told (a batch of another view than 0 is named "batch vV"; cold rows are scenes of their
+    own, lsb.results)."""
     out = {}
     for r in rows:
-        if r.get("status") != "ok" or (r.get("threads") or "1") != "1":
+        if r.get("status") != "ok" or (r.get("threads") or "1") != threads:
             continue
         view = r.get("view") or "0"
         batch = r["batch"] if view == "0" else "%s v%s" % (r["batch"], view)

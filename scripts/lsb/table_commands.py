@@ -68,6 +68,7 @@ def skip_table(argv):
 def packet_table(argv):
     rows, source, out = table_command(argv, "packet-table", PACKET_TABLE,
                                       ("round_mrays_per_s", "rays", "packet_ray_share", "shared_shaft_share"))
+    threads = sorted({r.get("threads") or "1" for r in rows}, key=int)
     write("\n".join(["# Packet traversal against the single-ray walk and Embree", "", source, ""]
-                    + packet_tables(rows) + order_tables(rows)), out)
+                    + packet_tables(rows) + [part for t in threads for part in order_tables(rows, threads=t)]), out)
     return 0

@@ -94,6 +94,32 @@ class PacketTable(unittest.TestCase):
         # The recorded order's targets are of the recorded order's scenes only.
         self.assertIn("- primary rays at >= 0.7x Embree packet8: 0.667 over 2 scenes", out)
 
+    def test_tiles_at_two_threads_get_their_own_tables(self):
+        # The same rows at 2 threads, tiles 1.5x as fast there: a table of their own, never
+        # paired with the 1-thread rows, whose ratios stay 1.25.
+        base = []
+        for r in rows():
+            if r["scene"] != "bunny":
+                continue
+            base.append(dict(r, order="recorded"))
+            t = dict(r, order="tile8")
+            if r["batch"] == "primary":
+                t["round_mrays_per_s"] = ";".join(str(1.25 * float(x)) for x in r["round_mrays_per_s"].split(";"))
+            base.append(t)
+        two = []
+        for r in base:
+            t = dict(r, threads="2")
+            if r["order"] == "tile8" and r["batch"] == "primary":
+                t["round_mrays_per_s"] = ";".join(str(1.2 * float(x)) for x in r["round_mrays_per_s"].split(";"))
+            two.append(t)
+        out = table(base + two)
+        self.assertIn("## bunny: the recorded order over 8x8 tiles", out)
+        self.assertIn("## bunny at 2 threads: the recorded order over 8x8 tiles", out)
+        self.assertIn("| ntree:N=9,d=3,packet=8 | 1.250 [1.250, 1.250] | 1.000 [1.000, 1.000] |", out)
+        self.assertIn("| ntree:N=9,d=3,packet=8 | 1.500 [1.500, 1.500] | 1.000 [1.000, 1.000] |", out)
+        self.assertIn("## bunny at 2 threads: in 8x8 tiles, over Embree in tiles", out)
+        self.assertIn("## Targets in tiles at 2 threads (geometric mean", out)
+
     def test_lookup_per_packet_over_per_ray_lookups(self):
         out = table(rows(lookup=True))
         # 7.5 / 6 on primary, 4 / 4 on random; the per-packet lookup is also a packet structure
