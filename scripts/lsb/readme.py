@@ -6,7 +6,7 @@ import textwrap
 
 from lsb.answer import answer_table, claim_sections, lead_text, sources_line
 from lsb.forest import PAPER_BAND, forest_rows
-from lsb.what_if import ANCHOR, what_if_lines, what_if_section
+from lsb.what_if import ANCHOR, check_line, what_if_lines, what_if_section
 
 BEGIN, END = "<!-- reproduction:begin -->", "<!-- reproduction:end -->"
 FOREST = "forest.png"
@@ -28,10 +28,11 @@ def reproduction_block(an, readme_dir, verdicts_path):
         lines.append("![T_ntree/T_LS per scene and batch kind, with the paper's values](%s)"
                      % relative(os.path.join(os.path.dirname(verdicts_path), FOREST), readme_dir))
     skeptic = what_if_lines(an, getattr(an, "what_if_files", []))
+    measured = check_line(getattr(an, "what_if_check", None), readme_dir)
     if skeptic:
         lines += ["", "Were our leaves or our walk faster (the cost model's estimate over the five scenes,",
                   "[the skeptic's question](%s#%s)):" % (link, ANCHOR), ""]
-        lines += ["- " + line for line in skeptic]
+        lines += ["- " + line for line in skeptic + ([measured] if measured else [])]
     return "\n".join(lines)
 
 
@@ -50,6 +51,9 @@ def write_verdicts(an, path, plots):
         md.append("![T_ntree/T_LS per scene and batch kind](%s)\n" % FOREST)
     md += ["## The paper's claims\n"] + claim_sections(an, folder)
     md += what_if_section(an, getattr(an, "what_if_files", []), folder)
+    measured = check_line(getattr(an, "what_if_check", None), folder)
+    if measured:
+        md.append(measured + "\n")
     with open(path, "w") as f:
         f.write("\n".join(md))
     return path

@@ -45,8 +45,9 @@ def table_command(argv, name, doc, required):
     args = p.parse_args(argv)
     rows = lsbresults.read_rows(args.results, required, name)
     sha = sorted({r["git_sha"] for r in rows if r.get("git_sha")})
-    source = "From `%s` (commit %s); 1 thread; paired per-round ratios, median [95 %% interval]." % (
-        args.results, ", ".join(sha) or "unknown")
+    threads = sorted({r.get("threads") or "1" for r in rows}, key=int)
+    source = "From `%s` (commit %s); %s; paired per-round ratios, median [95 %% interval]." % (
+        args.results, ", ".join(sha) or "unknown", " and ".join(threads) + (" thread" if threads == ["1"] else " threads"))
     return rows, source, args.out
 
 

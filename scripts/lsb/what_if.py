@@ -105,3 +105,32 @@ def what_if_section(an, paths, relative_to):
             table(["scene", "N-tree", "what if", "perfect skip at most", "under it", "line space T_ntree/T_LS (model)",
                    "under it"],
                   [[s, p, "`%s`" % a, fmt(b, 3), fmt(bw, 3), fmt(r, 3), fmt(rw, 3)] for s, p, a, b, bw, r, rw in rows])]
+
+
+def read_check(path):
+    """(the what-if's {part: factor}, rows as dicts) of `lsb what-if-check`'s check.csv."""
+    with open(path, newline="") as f:
+        lines = f.read().splitlines()
+    arg = next((l.split("=", 1)[1] for l in lines if l.startswith("# what_if=")), "")
+    factors = {p: float(v) for p, v in (kv.split("=", 1) for kv in arg.split(",") if "=" in kv)}
+    return factors, list(csv.DictReader(l for l in lines if not l.startswith("#")))
+
+
+def check_line(path, relative_to):
+    """The README's line on the what-if held to a measurement (results/what-if-check/), or None
+    without a file: the block pre-test's factor, the measured T_ntree/T_LS with dear and cheap
+    leaves, and the rows the what-if predicted within ±0.05."""
+    if not path:
+        return None
+    factors, rows = read_check(path)
+    pairs = [(number(r["old_measured"]), number(r["new_measured"]), number(r["what_if"])) for r in rows]
+    pairs = [p for p in pairs if None not in p]
+    if not pairs or not factors.get("block"):
+        return None
+    within = sum(abs(w - new) <= 0.05 + 1e-9 for _, new, w in pairs)
+    folder = os.path.relpath(os.path.dirname(path), relative_to).replace(os.sep, "/") + "/"
+    return ("Measured, not modelled ([%s](%s), the same rows and counts traced by two builds): with the leaf blocks "
+            "pre-tested %.0f× cheaper the paper's line space ran at %s× (%s× with the dear leaves), and the what-if "
+            "predicted it within ±0.05 on %d of %d rows." % (folder, folder, 1 / factors["block"],
+                                                            span(p[1] for p in pairs), span(p[0] for p in pairs),
+                                                            within, len(pairs)))

@@ -143,11 +143,27 @@ def report(rows, fs, unpriced, differences, old, new):
     return "\n".join(lines) + "\n", within, len(rows)
 
 
+CHECK_COLUMNS = ("scene", "params", "batch", "view", "old_measured", "new_measured", "new_low", "new_high",
+                 "model_old", "what_if", "model_new")
+
+
+def write_check_csv(path, rows, arg):
+    """check.csv: one line per row of check.md, after a comment with the what-if's argument (lsb.what_if reads it)."""
+    with open(path, "w", newline="") as f:
+        f.write("# what_if=%s\n" % arg)
+        w = csv.writer(f, lineterminator="\n")
+        w.writerow(CHECK_COLUMNS)
+        for (scene, params, batch, view), o, m, po, wi, pn in rows:
+            w.writerow([scene, params, batch, view, "%.4f" % o.value if o else "", "%.4f" % m.value if m else "",
+                        "%.4f" % m.low if m and m.low else "", "%.4f" % m.high if m and m.high else "",
+                        "%.4f" % po, "%.4f" % wi, "%.4f" % pn])
+
+
 def main(argv):
     p = argparse.ArgumentParser(prog="lsb what-if-check", description=__doc__.split("\n\n")[0])
     p.add_argument("old", help="scripts/explain folder of the build with the dearer part (results.csv, calibration.csv)")
     p.add_argument("new", help="the same plan's folder of the changed build")
-    p.add_argument("--out", help="folder for what-if.csv, new.csv, their .txt and check.md (default NEW)")
+    p.add_argument("--out", help="folder for what-if.csv, new.csv, their .txt, check.md and check.csv (default NEW)")
     args = p.parse_args(argv)
     out = args.out or args.new
     os.makedirs(out, exist_ok=True)
@@ -166,6 +182,7 @@ def main(argv):
     text, within, total = report(rows, fs, unpriced, differences, args.old, args.new)
     with open(os.path.join(out, "check.md"), "w") as f:
         f.write(text)
+    write_check_csv(os.path.join(out, "check.csv"), rows, what_if_arg(fs))
     print(text)
     return 1 if differences else 0
 

@@ -119,6 +119,8 @@ class PacketTable(unittest.TestCase):
         self.assertIn("| ntree:N=9,d=3,packet=8 | 1.500 [1.500, 1.500] | 1.000 [1.000, 1.000] |", out)
         self.assertIn("## bunny at 2 threads: in 8x8 tiles, over Embree in tiles", out)
         self.assertIn("## Targets in tiles at 2 threads (geometric mean", out)
+        self.assertIn("; 1 and 2 threads; paired", out)
+        self.assertIn("; 1 thread; paired", table(base))
 
     def test_lookup_per_packet_over_per_ray_lookups(self):
         out = table(rows(lookup=True))

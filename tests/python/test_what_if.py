@@ -68,6 +68,25 @@ class WhatIf(unittest.TestCase):
         with self.assertRaises(ValueError):
             what_if.read_what_if(path)
 
+    def test_the_measured_line_of_a_what_if_check(self):
+        folder = os.path.join(self.dir, "what-if-check")
+        os.makedirs(folder)
+        path = os.path.join(folder, "check.csv")
+        with open(path, "w") as f:
+            f.write("# what_if=block=0.08,exact=1.7\n"
+                    "scene,params,batch,view,old_measured,new_measured,new_low,new_high,model_old,what_if,model_new\n"
+                    "bunny,\"N=9,d=3\",primary,0,1.0030,1.0440,1.0150,1.0560,1.0160,0.9400,0.9470\n"
+                    "bunny,\"N=9,d=3\",random,0,0.8610,0.8590,0.8320,0.8900,0.9460,0.9090,0.9100\n"
+                    "sponza,\"N=10,d=3\",ao,0,0.9880,0.9870,0.9550,0.9990,0.9990,1.0010,1.0040\n")
+        line = what_if.check_line(path, self.dir)
+        # block 0.08: 12.5x, written 12x; the line space 0.86-1.04 measured, 0.86-1.00 before;
+        # within 0.05: random (+0.05 exactly) and ao, not primary (-0.104).
+        self.assertEqual(line, "Measured, not modelled ([what-if-check/](what-if-check/), the same rows and counts traced "
+                               "by two builds): with the leaf blocks pre-tested 12× cheaper the paper's line space ran "
+                               "at 0.86-1.04× (0.86-1.00× with the dear leaves), and the what-if predicted it within "
+                               "±0.05 on 2 of 3 rows.")
+        self.assertIsNone(what_if.check_line(None, self.dir))
+
 
 if __name__ == "__main__":
     unittest.main()
