@@ -30,9 +30,11 @@ def reproduction_block(an, readme_dir, verdicts_path):
     skeptic = what_if_lines(an, getattr(an, "what_if_files", []))
     measured = check_line(getattr(an, "what_if_check", None), readme_dir)
     if skeptic:
-        lines += ["", "Were our leaves or our walk faster (the cost model's estimate over the five scenes,",
-                  "[the skeptic's question](%s#%s)):" % (link, ANCHOR), ""]
-        lines += ["- " + line for line in skeptic + ([measured] if measured else [])]
+        lines += ["", "Were our leaves or our walk faster? The cost model's estimates over the five scenes%s"
+                  % (", then a" if measured else ""),
+                  "%s([the skeptic's question](%s#%s)):" % ("measurement " if measured else "", link, ANCHOR), ""]
+        lines += [textwrap.fill(line, 100, initial_indent="- ", subsequent_indent="  ", break_on_hyphens=False)
+                  for line in skeptic + ([measured] if measured else [])]
     return "\n".join(lines)
 
 

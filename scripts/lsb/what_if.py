@@ -129,8 +129,8 @@ def check_line(path, relative_to):
         return None
     within = sum(abs(w - new) <= 0.05 + 1e-9 for _, new, w in pairs)
     folder = os.path.relpath(os.path.dirname(path), relative_to).replace(os.sep, "/") + "/"
-    return ("Measured, not modelled ([%s](%s), the same rows and counts traced by two builds): with the leaf blocks "
-            "pre-tested %.0f× cheaper the paper's line space ran at %s× (%s× with the dear leaves), and the what-if "
+    return ("Measured, not modelled ([%s](%s): the same rows and counts, two builds): with the leaf blocks "
+            "pre-tested %.0f× cheaper the paper's line space ran at %s× (%s× with the dear leaves); the what-if "
             "predicted it within ±0.05 on %d of %d rows." % (folder, folder, 1 / factors["block"],
                                                             span(p[1] for p in pairs), span(p[0] for p in pairs),
                                                             within, len(pairs)))

@@ -20,7 +20,8 @@ def invocations():
     return [
         ("readme", ["scripts/lsb", "report", "results/paper-table1", "results/paper-table2-512", "results/future",
                     "--update"] + updates + ["--explain", "results/explain", "--what-if", "results/what-if/leaves.csv",
-                                             "results/what-if/walk.csv", "--memory", "results/memory/memory.csv",
+                                             "results/what-if/walk.csv", "--what-if-check",
+                                             "results/what-if-check/check.csv", "--memory", "results/memory/memory.csv",
                                              "--readme", "README.md", "--verdicts",
                                              "results/VERDICTS.md", "--out", "out/readme"]),
         ("perf-report", ["scripts/lsb", "report", "results/perf-256", "--out", "out/perf-report"]),

@@ -81,9 +81,9 @@ class WhatIf(unittest.TestCase):
         line = what_if.check_line(path, self.dir)
         # block 0.08: 12.5x, written 12x; the line space 0.86-1.04 measured, 0.86-1.00 before;
         # within 0.05: random (+0.05 exactly) and ao, not primary (-0.104).
-        self.assertEqual(line, "Measured, not modelled ([what-if-check/](what-if-check/), the same rows and counts traced "
-                               "by two builds): with the leaf blocks pre-tested 12× cheaper the paper's line space ran "
-                               "at 0.86-1.04× (0.86-1.00× with the dear leaves), and the what-if predicted it within "
+        self.assertEqual(line, "Measured, not modelled ([what-if-check/](what-if-check/): the same rows and counts, two "
+                               "builds): with the leaf blocks pre-tested 12× cheaper the paper's line space ran "
+                               "at 0.86-1.04× (0.86-1.00× with the dear leaves); the what-if predicted it within "
                                "±0.05 on 2 of 3 rows.")
         self.assertIsNone(what_if.check_line(None, self.dir))
 
