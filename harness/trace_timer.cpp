@@ -65,7 +65,9 @@ private:
             const std::string& name = run.run_name.function_name;
             if (const auto round = name.rfind("/round:"); round != std::string::npos) {
                 run.repetition_index = std::stoll(name.substr(round + 7)) - 1;
-                run.run_name = {name.substr(0, round)};  // without Google's "/min_time:.../real_time" too
+                benchmark::BenchmarkName bare;  // without Google's "/min_time:.../real_time" too
+                bare.function_name = name.substr(0, round);
+                run.run_name = bare;
             }
         }
         return runs;
@@ -174,8 +176,9 @@ void check_timing_settings(const TimingSettings& s) {
 }
 
 std::string benchmark_name(const std::string& scene, const AccelSpec& spec, BatchKind kind, RayOrder order) {
-    const std::string suffix = order == RayOrder::recorded ? "" : "/" + ray_order_name(order);
-    return scene + "/" + spec.canonical() + "/" + batch_name(kind) + suffix;
+    std::string name = scene + "/" + spec.canonical() + "/" + batch_name(kind);
+    if (order != RayOrder::recorded) name.append("/").append(ray_order_name(order));
+    return name;
 }
 
 namespace {

@@ -62,7 +62,7 @@ struct TimedTrace {
     /// timed (cache_state.h); `threads` must resolve to 1.
     CacheState cache = CacheState::warm;
     /// Added to its entries in the JSON (the row's counters, result_user_counters); not timed.
-    std::map<std::string, double> user_counters;
+    std::map<std::string, double> user_counters{};
 };
 /// scene/structure/batch, and "/sorted" for a batch traced in sorted order.
 std::string benchmark_name(const std::string& scene, const AccelSpec& spec, BatchKind kind,
