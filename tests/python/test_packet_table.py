@@ -36,6 +36,18 @@ def rows(lookup=False):
     return out
 
 
+def faster(row, factor, **changes):
+    """The row with `changes` and every per-round rate times `factor`."""
+    out = dict(row, **changes)
+    out["round_mrays_per_s"] = ";".join(str(factor * float(x)) for x in row["round_mrays_per_s"].split(";"))
+    return out
+
+
+def tiled_bunny():
+    """The bunny's rows in tiles, 1.25x as fast on primary rays, the same on random."""
+    return [faster(r, 1.25 if r["batch"] == "primary" else 1.0, order="tile8") for r in rows() if r["scene"] == "bunny"]
+
+
 def table(sweep_rows):
     with tempfile.TemporaryDirectory() as d:
         write_csv(os.path.join(d, "results.csv"), sweep_rows)
@@ -65,14 +77,7 @@ class PacketTable(unittest.TestCase):
     def test_the_recorded_order_over_tiles(self):
         # Every rate in tiles 1.25x the recorded order's on primary, the same on random; Embree's
         # single mode only in tiles is not in the order table (nothing to pair with).
-        tiled = []
-        for r in rows():
-            if r["scene"] != "bunny":
-                continue
-            t = dict(r, order="tile8")
-            if r["batch"] == "primary":
-                t["round_mrays_per_s"] = ";".join(str(1.25 * float(x)) for x in r["round_mrays_per_s"].split(";"))
-            tiled.append(t)
+        tiled = tiled_bunny()
         plain = [dict(r, order="recorded") for r in rows() if not (r["scene"] == "bunny" and r["params"] == "")]
         out = table(plain + tiled)
         self.assertIn("## bunny (tile8)", out)
@@ -97,21 +102,8 @@ class PacketTable(unittest.TestCase):
     def test_tiles_at_two_threads_get_their_own_tables(self):
         # The same rows at 2 threads, tiles 1.5x as fast there: a table of their own, never
         # paired with the 1-thread rows, whose ratios stay 1.25.
-        base = []
-        for r in rows():
-            if r["scene"] != "bunny":
-                continue
-            base.append(dict(r, order="recorded"))
-            t = dict(r, order="tile8")
-            if r["batch"] == "primary":
-                t["round_mrays_per_s"] = ";".join(str(1.25 * float(x)) for x in r["round_mrays_per_s"].split(";"))
-            base.append(t)
-        two = []
-        for r in base:
-            t = dict(r, threads="2")
-            if r["order"] == "tile8" and r["batch"] == "primary":
-                t["round_mrays_per_s"] = ";".join(str(1.2 * float(x)) for x in r["round_mrays_per_s"].split(";"))
-            two.append(t)
+        base = [dict(r, order="recorded") for r in rows() if r["scene"] == "bunny"] + tiled_bunny()
+        two = [faster(r, 1.2 if r["order"] == "tile8" and r["batch"] == "primary" else 1.0, threads="2") for r in base]
         out = table(base + two)
         self.assertIn("## bunny: the recorded order over 8x8 tiles", out)
         self.assertIn("## bunny at 2 threads: the recorded order over 8x8 tiles", out)
