@@ -222,7 +222,7 @@ TEST(ExplainCommand, AWhatIfOfOneIsThePlainPredictionAndAnUnusedPartChangesNothi
             }))
             unused = p;
     ASSERT_FALSE(unused.empty()) << "every part is used by these rows";
-    for (const std::string what_if : {std::string("cell=1,leaf=1"), unused + "=0.5"}) {
+    for (const std::string& what_if : {std::string("cell=1,leaf=1"), unused + "=0.5"}) {
         const std::vector<CsvRow> rows = explained_with(b.csv, cal_path, (dir / (what_if + ".csv")).string(), what_if);
         ASSERT_EQ(rows.size(), 6u);
         for (const CsvRow& x : rows) {

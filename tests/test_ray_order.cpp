@@ -157,8 +157,9 @@ void expect_same_answers_in_both_orders(const Scene& scene, const std::string& s
             for (RayOrder order : {RayOrder::sorted, RayOrder::tile8}) {
                 put_in_order(loaded, order, scene.bounds);
                 ASSERT_EQ(loaded.order, order);
-                if (loaded.traceable.rays.size() > 64)
+                if (loaded.traceable.rays.size() > 64) {
                     EXPECT_NE(loaded.traceable.index, select_traceable(b.rays).index) << "another order";
+                }
                 const Answers other = answers();
                 EXPECT_EQ(expect_bit_exact(recorded, other, b.rays,
                                            scene_name + " " + spec + " " + batch_name(b.kind) + " " + ray_order_name(order)),

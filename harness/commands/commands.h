@@ -130,7 +130,7 @@ int run_calibrate(const CalibrateOptions& o);
 
 struct ExplainOptions {
     std::string results, calibration, csv;
-    std::string what_if;  ///< "PART=F,...": also price every row with those unit costs scaled
+    std::string what_if{};  ///< "PART=F,...": also price every row with those unit costs scaled
 };
 /// Prices every 1-thread row of a comparison CSV with a calibration, beside its measured time.
 int run_explain(const ExplainOptions& o);
