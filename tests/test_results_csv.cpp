@@ -37,7 +37,8 @@ TEST(ResultColumns, TheHeaderIsTheTablesNamesInOrderEachOnce) {
     std::string header;
     std::set<std::string> seen;
     for (const lsb::ResultColumn& c : lsb::result_column_table()) {
-        header += (header.empty() ? "" : ",") + std::string(c.name);
+        if (!header.empty()) header += ',';
+        header += c.name;
         EXPECT_TRUE(seen.insert(c.name).second) << c.name << " twice";
         EXPECT_EQ(std::string(c.meaning).find('|'), std::string::npos) << c.name << ": a '|' breaks the Markdown table";
     }

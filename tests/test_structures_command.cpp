@@ -17,7 +17,9 @@ namespace {
 bool canonical_names(const std::string& structure, const std::string& key) {
     const std::string name = lsb::parse_accel_spec(structure).canonical();
     const auto colon = name.find(':');
-    return colon != std::string::npos && ("," + name.substr(colon + 1)).find("," + key + "=") != std::string::npos;
+    if (colon == std::string::npos) return false;
+    const std::string keys = std::string(",").append(name, colon + 1), item = std::string(",").append(key).append("=");
+    return keys.find(item) != std::string::npos;
 }
 
 TEST(StructuresCommand, JsonListsEveryKeyWithItsDefaultAndCanonicalNaming) {
