@@ -208,29 +208,11 @@ TEST(Grid, BuildIsDeterministicAcrossThreadCounts) {
 TEST(GridTraversal, AnswersAsTheBruteForceWithAndWithoutCounters) {
     const Scene scene = mixed_scene(11);
     const UniformGrid structure = build_uniform_grid(scene, 12, BuildOptions{});
-    auto brute = make_bruteforce_accel();
-    brute->build(scene, {});
     const std::vector<Ray> rays = aimed_rays(scene, 12, 2000);
-    std::vector<Hit> want(rays.size());
-    std::vector<std::uint8_t> want_occluded(rays.size());
-    brute->intersect(rays, want, nullptr);
-    brute->occluded(rays, want_occluded, nullptr);
-    for (bool counting : {false, true}) {
-        TraceCounters counters;
-        std::vector<Hit> hits(rays.size());
-        std::vector<std::uint8_t> occluded(rays.size(), 9);
-        grid_intersect(structure, scene, rays, hits, counting ? &counters : nullptr);
-        grid_occluded(structure, scene, rays, occluded, counting ? &counters : nullptr);
-        int hit = 0;
-        for (std::size_t i = 0; i < rays.size(); ++i) {
-            ASSERT_EQ(hits[i].prim, want[i].prim) << "ray " << i;
-            ASSERT_EQ(hits[i].t, want[i].t) << "ray " << i;
-            ASSERT_EQ(occluded[i], want_occluded[i]) << "ray " << i;
-            hit += hits[i].found();
-        }
-        EXPECT_GT(hit, 200) << "the rays must hit something: the test tests little";
-        EXPECT_EQ(counters.node_visits > 0, counting);
-    }
+    const int hits = lsb::testing::expect_entry_points_match_bruteforce(
+        scene, rays, [&](auto r, auto h, TraceCounters* c) { grid_intersect(structure, scene, r, h, c); },
+        [&](auto r, auto o, TraceCounters* c) { grid_occluded(structure, scene, r, o, c); }, "grid entry points");
+    EXPECT_GT(hits, 200) << "the rays must hit something: the test tests little";
 }
 
 }  // namespace

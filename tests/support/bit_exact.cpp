@@ -70,6 +70,22 @@ int expect_matches_bruteforce(const Accel& accel, const Scene& scene, std::span<
     return hit_count(want);
 }
 
+int expect_entry_points_match_bruteforce(const Scene& scene, std::span<const Ray> rays, const IntersectCall& intersect,
+                                         const OccludedCall& occluded, const std::string& label) {
+    auto reference = make_bruteforce_accel();
+    reference->build(scene, BuildOptions{});
+    const Answers want = trace_answers(*reference, rays);
+    for (bool counting : {false, true}) {
+        TraceCounters counters;
+        Answers got{std::vector<Hit>(rays.size()), std::vector<std::uint8_t>(rays.size(), 9)};
+        intersect(rays, got.hits, counting ? &counters : nullptr);
+        occluded(rays, got.occluded, counting ? &counters : nullptr);
+        expect_bit_exact(want, got, rays, label + (counting ? " (counting)" : ""));
+        EXPECT_EQ(counters.node_visits > 0, counting) << label;
+    }
+    return hit_count(want);
+}
+
 int build_and_compare(Accel& accel, const Scene& scene, std::span<const Ray> rays) {
     accel.build(scene, BuildOptions{});
     return expect_matches_bruteforce(accel, scene, rays, accel.spec() + " on " + scene.name);

@@ -2,6 +2,7 @@
 // Per ray, bit for bit (HARNESS.md, "Exactness"): in-house structures and brute force must
 // return the same primitive, the same float t (bit pattern) and the same occluded flag.
 #include <cstdint>
+#include <functional>
 #include <span>
 #include <string>
 #include <vector>
@@ -35,6 +36,13 @@ int expect_bit_exact(const Answers& want, const Answers& got, std::span<const Ra
 /// scene has primitives. Returns how many rays hit (so a test can check it tested something).
 int expect_matches_bruteforce(const Accel& accel, const Scene& scene, std::span<const Ray> rays,
                               const std::string& label);
+/// A traversal's own entry points (closest and any hit over a span of rays, counters optional),
+/// without the Accel around them, against brute force over `scene`: bit for bit, traced without
+/// and with counters, which count node visits only when given. Returns how many rays hit.
+using IntersectCall = std::function<void(std::span<const Ray>, std::span<Hit>, TraceCounters*)>;
+using OccludedCall = std::function<void(std::span<const Ray>, std::span<std::uint8_t>, TraceCounters*)>;
+int expect_entry_points_match_bruteforce(const Scene& scene, std::span<const Ray> rays, const IntersectCall& intersect,
+                                         const OccludedCall& occluded, const std::string& label);
 /// Builds `accel` over `scene` and runs expect_matches_bruteforce.
 int build_and_compare(Accel& accel, const Scene& scene, std::span<const Ray> rays);
 
