@@ -122,15 +122,23 @@ def bound(c, key):
     return t / (t - saved) if t and saved is not None and t > saved else None
 
 
+def line_space_pairs(rows):
+    """[((scene, N-tree params, batch, view), N-tree row, line-space row)]: each line-space row
+    with the N-tree row of its scene, N-tree parameters, batch and view."""
+    trees = {(r["scene"], r["params"], r["batch"], r["view"]): r for r in rows if r["structure"] == "ntree"}
+    out = []
+    for r in rows:
+        k = (r["scene"], tree_params(r["params"]), r["batch"], r["view"])
+        if r["structure"] == "linespace" and k in trees:
+            out.append((k, trees[k], r))
+    return out
+
+
 def ratio_agreement(rows):
     """(within ±0.05, pairs): each line-space row against the N-tree row of its scene, N-tree
     parameters, batch and view, the modelled T_ntree / T_LS against the measured (median ns)."""
-    trees = {(r["scene"], r["params"], r["batch"], r["view"]): r for r in rows if r["structure"] == "ntree"}
     within = pairs = 0
-    for r in rows:
-        t = trees.get((r["scene"], tree_params(r["params"]), r["batch"], r["view"])) if r["structure"] == "linespace" else None
-        if not t:
-            continue
+    for _, t, r in line_space_pairs(rows):
         model = number(t["predicted_ns"]) / number(r["predicted_ns"])
         measured = number(t["measured_ns"]) / number(r["measured_ns"])
         pairs += 1

@@ -10,7 +10,7 @@ import os
 import subprocess
 import sys
 
-from lsb.explain import PARTS, tree_params
+from lsb.explain import PARTS, line_space_pairs
 from lsb.paired import paired_ratio, parse_rounds
 from lsb.paths import lsbench
 from lsb.results import number, read_rows
@@ -79,28 +79,16 @@ def count_differences(old_rows, new_rows):
 
 def measured_ratio(rows):
     """{(scene, N-tree params, batch, view): PairedRatio of T_ntree / T_LS} from the rounds of a results folder."""
-    trees = {(r["scene"], r["params"], r["batch"], r["view"]): r for r in rows if r["structure"] == "ntree"}
-    out = {}
-    for r in rows:
-        if r["structure"] != "linespace":
-            continue
-        k = (r["scene"], tree_params(r["params"]), r["batch"], r["view"])
-        if k in trees:
-            # T_ntree / T_LS is the line space's rate over the N-tree's, round by round.
-            out[k] = paired_ratio(parse_rounds(r["round_mrays_per_s"]), parse_rounds(trees[k]["round_mrays_per_s"]))
-    return out
+    # T_ntree / T_LS is the line space's rate over the N-tree's, round by round.
+    return {k: paired_ratio(parse_rounds(space["round_mrays_per_s"]), parse_rounds(tree["round_mrays_per_s"]))
+            for k, tree, space in line_space_pairs(rows)}
 
 
 def predicted_ratio(explain_csv, column):
     """{(scene, N-tree params, batch, view): T_ntree / T_LS} as an explain CSV's `column` prices it."""
     rows = read_rows(explain_csv, required=(column,), who="what-if-check")
-    trees = {(r["scene"], r["params"], r["batch"], r["view"]): r for r in rows if r["structure"] == "ntree"}
-    out = {}
-    for r in rows:
-        k = (r["scene"], tree_params(r["params"]), r["batch"], r["view"])
-        if r["structure"] == "linespace" and k in trees and number(r[column]):
-            out[k] = number(trees[k][column]) / number(r[column])
-    return out
+    return {k: number(tree[column]) / number(space[column])
+            for k, tree, space in line_space_pairs(rows) if number(space[column])}
 
 
 def explain(binary, folder, calibration, out_csv, out_txt, what_if=None):
@@ -113,7 +101,7 @@ def explain(binary, folder, calibration, out_csv, out_txt, what_if=None):
 
 
 def check_rows(old_measured, new_measured, plain_old, what_if, plain_new):
-    """[(key, old measured, new measured, what-if from OLD, model on NEW)] over the keys all have."""
+    """[(key, OLD measured, NEW measured, model on OLD, what-if from OLD, model on NEW)] over the keys all have."""
     keys = sorted(k for k in new_measured if k in old_measured and k in what_if and k in plain_new and k in plain_old)
     return [(k, old_measured[k], new_measured[k], plain_old[k], what_if[k], plain_new[k]) for k in keys]
 
@@ -179,7 +167,7 @@ def main(argv):
     explain(binary, args.new, os.path.join(args.new, "calibration.csv"), new_csv, os.path.join(out, "new.txt"))
     rows = check_rows(measured_ratio(old_rows), measured_ratio(new_rows), predicted_ratio(what_if_csv, "predicted_ns"),
                       predicted_ratio(what_if_csv, "what_if_predicted_ns"), predicted_ratio(new_csv, "predicted_ns"))
-    text, within, total = report(rows, fs, unpriced, differences, args.old, args.new)
+    text, _, _ = report(rows, fs, unpriced, differences, args.old, args.new)
     with open(os.path.join(out, "check.md"), "w") as f:
         f.write(text)
     write_check_csv(os.path.join(out, "check.csv"), rows, what_if_arg(fs))
