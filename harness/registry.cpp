@@ -89,9 +89,10 @@ const ParamDef kAutoKey = {
     "nodes split while it pays, d a cap (try N=12,d=6)", false};
 
 const ParamDef kPacketKey = {
-    "packet", 0, 8, 0,
+    "packet", 0, 64, 0,
     "8: packets of 8 consecutive rays walk the tree together, slice by slice (plain tree and mode=paper); "
-    "0 = one ray at a time", false};
+    "64: 64 consecutive rays (an 8x8 tile with --order tile8) walk as one frustum, in packets of 8 where they "
+    "spread; 0 = one ray at a time", false};
 
 const std::vector<ParamDef> kWalkKeys = {kExpandKey, kAutoKey, kPacketKey};
 
@@ -114,7 +115,7 @@ const std::vector<ParamDef> kLineSpaceKeys = {
 
 /// The line space's last key: how a packet asks it.
 const ParamDef kLookupKey = choice("lookup", {kPacketLookupNames[0], kPacketLookupNames[1]}, 0,
-                                   "with packet=8: ray: each ray looks up its own shaft; packet: the rays' shafts in "
+                                   "with packet=8 or 64: ray: each ray looks up its own shaft; packet: the rays' shafts in "
                                    "lanes, one lookup where they are one shaft",
                                    false);
 

@@ -79,12 +79,12 @@ public:
 
     void intersect(std::span<const Ray> rays, std::span<Hit> hits, TraceCounters* counters) const override {
         if (approximate()) throw std::logic_error(spec() + " answers any-hit queries only");
-        if (config_.packet) ntree_packet_intersect(view(), rays, hits, counters, config_.packet_lookup);
+        if (config_.packet) ntree_packet_intersect(view(), rays, hits, counters, config_.packet_lookup, config_.packet);
         else ntree_intersect(view(), rays, hits, counters);
     }
 
     void occluded(std::span<const Ray> rays, std::span<std::uint8_t> occluded, TraceCounters* counters) const override {
-        if (config_.packet) ntree_packet_occluded(view(), rays, occluded, counters, config_.packet_lookup);
+        if (config_.packet) ntree_packet_occluded(view(), rays, occluded, counters, config_.packet_lookup, config_.packet);
         else ntree_occluded(view(), rays, occluded, counters);
     }
 
@@ -145,7 +145,7 @@ public:
         const auto add = [&](const std::string& item) { s += (s.empty() ? "" : ",") + item; };
         if (table_.m > 0) add("M=" + std::to_string(table_.m));
         if (config_.auto_params && auto_.n > 0) add(auto_.settings());
-        if (config_.packet) add(ntree_packet_settings());
+        if (config_.packet) add(ntree_packet_settings(config_.packet));
         return s;
     }
 
@@ -222,15 +222,16 @@ std::unique_ptr<Accel> make_ntree_accel(const NTreeAccelConfig& c) {
                          " does not go with auto=1 (the cost model chooses where to stop splitting)");
     if (c.auto_params && (c.table_resolution != 0 || c.counting))
         throw InputError("structure '" + name + "': auto=1 goes with M=0 and count=0 (N is chosen at build time)");
-    if (c.packet != 0 && c.packet != kNTreePacketWidth)
-        throw InputError("structure '" + name + "': packet=" + std::to_string(c.packet) + " is not a packet width (0 or " +
-                         std::to_string(kNTreePacketWidth) + ")");
+    if (c.packet != 0 && c.packet != kNTreePacketWidth && c.packet != kNTreeTileWidth)
+        throw InputError("structure '" + name + "': packet=" + std::to_string(c.packet) + " is not a packet width (0, " +
+                         std::to_string(kNTreePacketWidth) + " or " + std::to_string(kNTreeTileWidth) + ")");
     if (c.packet != 0 && (c.expand || c.approx_depth != 0 || (c.with_linespace && c.mode == LineSpaceMode::kTable)))
         throw InputError("structure '" + name + "': packet=" + std::to_string(c.packet) +
                          " goes with the plain N-tree and the paper's line space (not expand, approx or mode=table)");
     if (c.packet_lookup != PacketLookup::kRay && (c.packet == 0 || !c.with_linespace))
         throw InputError("structure '" + name + "': lookup=" + kPacketLookupNames[int(c.packet_lookup)] +
-                         " goes with packet=" + std::to_string(kNTreePacketWidth) + " (how a packet asks the line space)");
+                         " goes with packet=" + std::to_string(kNTreePacketWidth) + " or " +
+                         std::to_string(kNTreeTileWidth) + " (how a packet asks the line space)");
     if (c.table_resolution == 1)
         throw InputError("structure '" + name + "': M=1 gives one patch per face: use M=2..N or 0 (automatic)");
     return std::make_unique<NTreeAccel>(c);

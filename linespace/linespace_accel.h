@@ -1,6 +1,6 @@
 #pragma once
-/// `ntree[:N=n,d=d,leaf=L,dense=0|1,expand=0|1,auto=0|1,packet=0|8]` and
-/// `linespace[:N=n,d=d,leaf=L,dense=0|1,share=P,mode=paper|table,M=m,...,expand=0|1,auto=0|1,packet=0|8]`: the
+/// `ntree[:N=n,d=d,leaf=L,dense=0|1,expand=0|1,auto=0|1,packet=0|8|64]` and
+/// `linespace[:N=n,d=d,leaf=L,dense=0|1,share=P,mode=paper|table,M=m,...,expand=0|1,auto=0|1,packet=0|8|64]`: the
 /// N-tree of the paper (section 3.1), with or without a line-space skip (sections 3.2 to 3.4),
 /// with or without cell expansion (cell_expansion.h), at the given N and leaf threshold or
 /// with N and the leaves chosen by the cost model (auto=1, ntree_auto.h).
@@ -38,7 +38,7 @@ struct NTreeAccelConfig {
     int approx_depth = 0;      ///< mode=paper only: approximate any-hit from this depth (0: exact)
     bool counting = false;     ///< mode=paper, share 0: counters per shaft, a dense tree, updates in place
     bool expand = false;       ///< cell expansion (cell_expansion.h), with or without a line space
-    int packet = 0;            ///< 8: packets of 8 consecutive rays walk together (ntree_packet.h); 0: one ray at a time
+    int packet = 0;  ///< 8: packets of 8 consecutive rays walk together (ntree_packet.h); 64: tiles of 8 packets; 0: alone
     PacketLookup packet_lookup = PacketLookup::kRay;  ///< with packet and a line space: per ray, or per packet
     bool auto_params = false;  ///< auto=1: N (up to n) and where to stop (down to max_depth) by the cost model (ntree_auto.h)
     /// The structure's spec(): the registry hands down AccelSpec::canonical() (harness/registry.cpp),

@@ -29,6 +29,9 @@
 namespace lsb {
 
 inline constexpr int kNTreePacketWidth = 8;
+/// `packet=64`: 64 consecutive rays (an 8 x 8 tile in the tile8 order) walk as one frustum, 8
+/// packets of 8 lanes (ntree_tile_walk.h).
+inline constexpr int kNTreeTileWidth = 64;
 /// Cells of a node's face grid a packet's entry points may span for the packet to walk it
 /// together; beyond, each ray walks that subtree on its own. 16: about where the union of the
 /// footprints (16+ cells a slice) costs what the rays' own walks (about 2 cells a slice each)
@@ -39,9 +42,9 @@ inline constexpr int kPacketMinRays = 4;
 /// Largest angle between a packet's rays that it walks together, as a cosine: about 18 degrees.
 inline constexpr float kPacketCone = 0.95f;
 
-/// What accel_settings records of a packet structure: the width and the cone.
-inline std::string ntree_packet_settings() {
-    return "packet_width=" + std::to_string(kNTreePacketWidth) + ",packet_cone=" + std::to_string(kPacketCone).substr(0, 4);
+/// What accel_settings records of a packet structure: the width (8 or 64) and the cone.
+inline std::string ntree_packet_settings(int width = kNTreePacketWidth) {
+    return "packet_width=" + std::to_string(width) + ",packet_cone=" + std::to_string(kPacketCone).substr(0, 4);
 }
 
 /// How a packet asks a node's line space (`lookup=ray|packet`): each ray its own shaft in
@@ -50,12 +53,16 @@ inline std::string ntree_packet_settings() {
 enum class PacketLookup { kRay, kPacket };
 inline const char* const kPacketLookupNames[] = {"ray", "packet"};
 
-/// Closest hit per ray, packets of kNTreePacketWidth consecutive rays. view.table,
-/// view.expansion and view.approx_depth are not supported (std::logic_error).
+/// Closest hit per ray, packets of `width` consecutive rays: kNTreePacketWidth, or
+/// kNTreeTileWidth (tiles of 8 packets walked as one frustum where their packets agree on the
+/// major axis and sign, the others as packets). view.table, view.expansion and
+/// view.approx_depth are not supported (std::logic_error).
 void ntree_packet_intersect(const NTreeView& view, std::span<const Ray> rays, std::span<Hit> hits,
-                            TraceCounters* counters, PacketLookup lookup = PacketLookup::kRay);
-/// Any hit per ray in [tnear, tfar], packets of kNTreePacketWidth consecutive rays.
+                            TraceCounters* counters, PacketLookup lookup = PacketLookup::kRay,
+                            int width = kNTreePacketWidth);
+/// Any hit per ray in [tnear, tfar], packets of `width` consecutive rays.
 void ntree_packet_occluded(const NTreeView& view, std::span<const Ray> rays, std::span<std::uint8_t> occluded,
-                           TraceCounters* counters, PacketLookup lookup = PacketLookup::kRay);
+                           TraceCounters* counters, PacketLookup lookup = PacketLookup::kRay,
+                           int width = kNTreePacketWidth);
 
 }  // namespace lsb

@@ -15,6 +15,43 @@
 namespace lsb::ntree_packet {
 namespace {
 
+/// The lanes of `mask` whose segment meets the box enlarged by `eps` (a quarter of the
+/// binning margin) and, given `best`, enters it before the ray's best t, with their t range in
+/// it. The enlargement is far above the rounding of the slab test and keeps the test
+/// conservative: a ray that passes through the exact box always passes (DESIGN.md).
+Mask clip_lanes(const PacketRays& rays, const Vec3& lo, const Vec3& hi, float eps, const float* best, Mask mask,
+                VF& t_in, VF& t_out) {
+    VF tn = load(rays.tnear), tf = load(rays.tfar);
+    VI inside = VI{} - 1;
+    for (int a = 0; a < 3; ++a) {
+        const float lo_a = lo[a] - eps, hi_a = hi[a] + eps;
+        const VF o = load(rays.org[a]), inv = load(rays.inv[a]);
+        const VI parallel = load(rays.parallel[a]);
+        const VF t_lo = (lo_a - o) * inv, t_hi = (hi_a - o) * inv;
+        tn = parallel ? tn : vmax(tn, vmin(t_lo, t_hi));
+        tf = parallel ? tf : vmin(tf, vmax(t_lo, t_hi));
+        inside &= ~parallel | ((o >= lo_a) & (o <= hi_a));
+    }
+    VI ok = inside & (tn <= tf);
+    if (best) ok &= tn < load(best);
+    t_in = tn;
+    t_out = tf;
+    return mask & lanes_of(ok);
+}
+
+/// Bit i: cell first + i * stride of the node is occupied, for i < count (count <= 16).
+std::uint32_t occupied_run(const OccupancyWord* occ, std::uint32_t first, int stride, int count) {
+    if (stride == 1) {  // one or two occupancy words
+        const std::uint32_t word = first >> 6, shift = first & 63u;
+        std::uint64_t bits = occ[word].bits >> shift;
+        if (shift + std::uint32_t(count) > 64u) bits |= occ[word + 1].bits << (64u - shift);
+        return std::uint32_t(bits) & ((std::uint32_t(1) << count) - 1u);
+    }
+    std::uint32_t run = 0;
+    for (int i = 0; i < count; ++i) run |= std::uint32_t(NTree::is_occupied(occ, first + std::uint32_t(i * stride))) << i;
+    return run;
+}
+
 /// One packet's walk down the tree; leaves[l] (core/leaf_loop.h) tests the leaves of ray l.
 template <bool kLineSpace, bool kDense, class Leaves>
 class PacketWalk {
@@ -38,28 +75,17 @@ public:
         if (!tree_.empty()) visit(0, lanes);
     }
 
+    /// Walks the subtree of inner node `index` with the rays of `lanes`, whose best t so far
+    /// are `best` (a tile's packet, below a node where the tile spreads: ntree_tile_walk.h).
+    void run_at(std::uint32_t index, Mask lanes, const float* best) {
+        live_ = lanes;
+        for (int l = 0; l < W; ++l) best_[l] = best[l];
+        visit(index, lanes);
+    }
+
 private:
-    /// The lanes of `mask` whose segment meets the box enlarged by a quarter of the binning
-    /// margin (and, for closest hit, enters it before the ray's best t), with their t range
-    /// in it. The enlargement is far above the rounding of the slab test and keeps the test
-    /// conservative: a ray that passes through the exact box always passes (DESIGN.md).
     Mask clip(const Vec3& lo, const Vec3& hi, Mask mask, VF& t_in, VF& t_out) const {
-        VF tn = load(rays_.tnear), tf = load(rays_.tfar);
-        VI inside = VI{} - 1;
-        for (int a = 0; a < 3; ++a) {
-            const float lo_a = lo[a] - eps_, hi_a = hi[a] + eps_;
-            const VF o = load(rays_.org[a]), inv = load(rays_.inv[a]);
-            const VI parallel = load(rays_.parallel[a]);
-            const VF t_lo = (lo_a - o) * inv, t_hi = (hi_a - o) * inv;
-            tn = parallel ? tn : vmax(tn, vmin(t_lo, t_hi));
-            tf = parallel ? tf : vmin(tf, vmax(t_lo, t_hi));
-            inside &= ~parallel | ((o >= lo_a) & (o <= hi_a));
-        }
-        VI ok = inside & (tn <= tf);
-        if constexpr (!Leaves::kAnyHit) ok &= tn < load(best_);
-        t_in = tn;
-        t_out = tf;
-        return mask & lanes_of(ok);
+        return clip_lanes(rays_, lo, hi, eps_, Leaves::kAnyHit ? nullptr : best_, mask, t_in, t_out);
     }
 
     /// Enters an inner node with the rays of `mask`.
@@ -148,19 +174,6 @@ private:
             if constexpr (Leaves::kAnyHit) mask &= live_;
             else mask &= ~(in_slice & lanes_of(load(best_) <= tb));
         }
-    }
-
-    /// Bit i: cell first + i * stride of the node is occupied, for i < count (count <= 16).
-    static std::uint32_t occupied_run(const OccupancyWord* occ, std::uint32_t first, int stride, int count) {
-        if (stride == 1) {  // one or two occupancy words
-            const std::uint32_t word = first >> 6, shift = first & 63u;
-            std::uint64_t bits = occ[word].bits >> shift;
-            if (shift + std::uint32_t(count) > 64u) bits |= occ[word + 1].bits << (64u - shift);
-            return std::uint32_t(bits) & ((std::uint32_t(1) << count) - 1u);
-        }
-        std::uint32_t run = 0;
-        for (int i = 0; i < count; ++i) run |= std::uint32_t(NTree::is_occupied(occ, first + std::uint32_t(i * stride))) << i;
-        return run;
     }
 
     /// The cells of the node's face grid (across the major axis) the rays' entry points span.

@@ -1,11 +1,13 @@
-// Packet traversal (packet=8, linespace/ntree_packet.h): on coherent packets (camera rays,
-// rays to a point light, parallel beams along and off the axes, rays starting inside and cut
-// short) and on incoherent ones, every answer is bit for bit the single-ray walk's and the
-// brute force's; the counters show the packets were really walked together (or the rays
-// alone); the keys go only where they are supported. The walk (linespace/ntree_packet_walk.h)
-// and its line-space lookup per ray and per packet (linespace/ntree_packet_lookup.h) are tested
-// here through the structure; packet formation and the lanes in test_ntree_packet_form.cpp.
-// Adversarial rays are the conformance suite's (test_conformance.cpp).
+// Packet traversal (packet=8, and tiles of 64 at packet=64; linespace/ntree_packet.h): on
+// coherent packets (camera rays in rows and in tiles, rays to a point light, parallel beams
+// along and off the axes, rays starting inside and cut short) and on incoherent ones, every
+// answer is bit for bit the single-ray walk's and the brute force's; the counters show the
+// packets were really walked together (or the rays alone); the keys go only where they are
+// supported. The walk (linespace/ntree_packet_walk.h), the tile walk
+// (linespace/ntree_tile_walk.h) and the line-space lookup per ray and per packet
+// (linespace/ntree_packet_lookup.h) are tested here through the structure; packet formation
+// and the lanes in test_ntree_packet_form.cpp. Adversarial rays are the conformance suite's
+// (test_conformance.cpp).
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -41,6 +43,17 @@ std::vector<Ray> camera_rays(const Scene& scene, Vec3 eye, int res) {
             rays.push_back(r);
         }
     return rays;
+}
+
+/// Row-major rays of a res x res image in 8 x 8 tiles, row-major inside a tile (res a
+/// multiple of 8): 64 consecutive rays are one tile, as --order tile8 gives packet=64.
+std::vector<Ray> in_tiles(const std::vector<Ray>& rays, int res) {
+    std::vector<Ray> out;
+    for (int ty = 0; ty < res; ty += 8)
+        for (int tx = 0; tx < res; tx += 8)
+            for (int y = ty; y < ty + 8; ++y)
+                for (int x = tx; x < tx + 8; ++x) out.push_back(rays[std::size_t(y * res + x)]);
+    return out;
 }
 
 /// Segments from points near the surface toward a point light: any-hit's coherent batch.
@@ -83,6 +96,7 @@ std::vector<Batch> coherent_batches(const Scene& scene) {
     const float r = scene.bounds.diagonal();
     std::vector<Batch> out;
     out.push_back({"camera", camera_rays(scene, c + Vec3(0.3f, 0.4f, 1.2f) * r, 48)});
+    out.push_back({"camera in tiles", in_tiles(camera_rays(scene, c + Vec3(-0.4f, 0.3f, 1.1f) * r, 48), 48)});
     out.push_back({"camera down an axis", camera_rays(scene, c + Vec3(0.0f, 0.0f, -1.5f) * r, 32)});
     out.push_back({"camera inside", camera_rays(scene, c + Vec3(0.05f, -0.02f, 0.03f) * r, 32)});
     const float step = r / 200.0f;
@@ -108,11 +122,16 @@ const char* const kPacketSpecs[] = {
     "linespace:N=6,d=3,packet=8",     "linespace:N=5,d=3,share=10,packet=8", "linespace:N=6,d=5,auto=1,packet=8",
     "ntree:N=12,d=6,auto=1,packet=8", "linespace:N=6,d=3,packet=8,lookup=packet",
     "linespace:N=5,d=4,leaf=2,share=10,packet=8,lookup=packet",
+    // Tiles of 64 (ntree_tile_walk.h): the frustum walk, its fallback to packets, both lookups.
+    "ntree:N=8,d=3,packet=64",        "ntree:N=4,d=4,leaf=2,packet=64", "ntree:N=3,d=3,leaf=2,dense=1,packet=64",
+    "linespace:N=6,d=3,packet=64",    "ntree:N=12,d=6,auto=1,packet=64", "linespace:N=6,d=3,packet=64,lookup=packet",
+    "linespace:N=5,d=4,leaf=2,share=10,packet=64,lookup=packet",
 };
 
 std::string without_packet(std::string spec) {
-    spec.erase(spec.find(",packet=8"), 9);
-    if (const auto at = spec.find(",lookup=packet"); at != std::string::npos) spec.erase(at, 14);
+    const auto at = spec.find(",packet=");
+    spec.erase(at, spec.find_first_not_of("0123456789", at + 8) - at);
+    if (const auto lookup = spec.find(",lookup=packet"); lookup != std::string::npos) spec.erase(lookup, 14);
     return spec;
 }
 
@@ -226,7 +245,10 @@ TEST(NTreePacket, KeysGoWhereTheyAreSupported) {
     EXPECT_EQ(make_accel(parse_accel_spec("linespace:N=6,d=3,packet=8,lookup=packet"))->spec(),
               "linespace:N=6,d=3,packet=8,lookup=packet");
     EXPECT_EQ(make_accel(parse_accel_spec("linespace:N=6,d=3,packet=8,lookup=ray"))->spec(), "linespace:N=6,d=3,packet=8");
-    for (const char* bad : {"ntree:packet=4", "ntree:packet=7", "ntree:expand=1,packet=8",
+    EXPECT_EQ(make_accel(parse_accel_spec("linespace:N=6,d=3,packet=64,lookup=packet"))->spec(),
+              "linespace:N=6,d=3,packet=64,lookup=packet");
+    for (const char* bad : {"ntree:packet=4", "ntree:packet=7", "ntree:packet=16", "ntree:packet=63",
+                            "ntree:expand=1,packet=8", "ntree:expand=1,packet=64", "linespace:approx=2,packet=64",
                             "linespace:mode=table,packet=8", "linespace:approx=2,packet=8",
                             "linespace:lookup=packet"})
         EXPECT_THROW(make_accel(parse_accel_spec(bad)), InputError) << bad;
@@ -234,6 +256,26 @@ TEST(NTreePacket, KeysGoWhereTheyAreSupported) {
     accel->build(mixed_scene(2), {});
     EXPECT_NE(accel->settings().find("packet_width=8"), std::string::npos) << accel->settings();
     EXPECT_FALSE(accel->counter_support().parts);
+    const auto tiles = make_accel(parse_accel_spec("ntree:N=8,d=3,packet=64"));
+    tiles->build(mixed_scene(2), {});
+    EXPECT_NE(tiles->settings().find("packet_width=64"), std::string::npos) << tiles->settings();
+}
+
+/// packet=64 on camera rays in tiles: one walk for many more rays than a packet of 8, fewer
+/// cells visited per ray; with the rays in scanline order 64 rays are two rows, still a tile.
+TEST(NTreePacket, TilesWalkAsOneFrustum) {
+    const Scene scene = triangle_soup(7, 3000, 0.15f);
+    const std::vector<Ray> rays =
+        in_tiles(camera_rays(scene, scene.bounds.center() + Vec3(0.3f, 0.4f, 1.2f) * scene.bounds.diagonal(), 64), 64);
+    TraceCounters c8, c64;
+    const auto packet = make_accel(parse_accel_spec("ntree:N=8,d=3,packet=8"));
+    const auto tile = make_accel(parse_accel_spec("ntree:N=8,d=3,packet=64"));
+    packet->build(scene, {});
+    tile->build(scene, {});
+    EXPECT_EQ(expect_bit_exact(trace_answers(*packet, rays, &c8), trace_answers(*tile, rays, &c64), rays, "tiles"), 0);
+    ASSERT_GT(c64.packets, 0u);
+    EXPECT_GT(c64.packet_rays, 32 * c64.packets) << "a tile should walk more than 32 rays";
+    EXPECT_LT(c64.node_visits, c8.node_visits) << "a tile should visit fewer cells than its 8 packets";
 }
 
 

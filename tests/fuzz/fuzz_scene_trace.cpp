@@ -53,8 +53,10 @@ std::vector<lsb::Ray> probe_rays(const lsb::Scene& scene) {
         Vec3 corner = b.lo;
         rays.push_back({corner - d * max_component(ext), 0, d, 3.0f * max_component(ext)});  // a finite segment
     }
-    // Coherent packets for packet=8: a camera's 8 x 8 rays toward the box, and a beam down the
+    // Coherent packets for packet=8: a camera's 8 x 8 rays toward the box (one tile of
+    // packet=64: from a multiple of 64, after copies of the rays before), and a beam down the
     // first vertex's probe direction.
+    for (std::size_t i = 0; rays.size() % 64 != 0; ++i) rays.push_back(rays[i]);
     const Vec3 eye = c + Vec3(2.1f, 1.7f, -1.3f) * max_component(ext);
     for (int y = 0; y < 8; ++y)
         for (int x = 0; x < 8; ++x) rays.push_back({eye, 0, b.lo + ext * Vec3(float(x) / 7.0f, float(y) / 7.0f, 0.5f) - eye});
@@ -141,10 +143,13 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     packet.n = n, packet.max_depth = d + 1, packet.max_leaf_prims = 1 + std::uint32_t(size % 4), packet.packet = 8;
     packet.with_linespace = size % 2 == 1, packet.dense = size % 5 == 0;
     if (packet.with_linespace && size % 3 != 0) packet.packet_lookup = lsb::PacketLookup::kPacket;
+    lsb::NTreeAccelConfig tile = packet;  // the same in tiles of 64, the other lookup
+    tile.packet = 64, tile.with_linespace = size % 3 != 1;
+    tile.packet_lookup = tile.with_linespace && size % 2 == 0 ? lsb::PacketLookup::kPacket : lsb::PacketLookup::kRay;
     const std::unique_ptr<lsb::Accel> structures[] = {lsb::make_ntree_accel(n, d, false), lsb::make_ntree_accel(n, d, true),
                                                       lsb::make_ntree_accel(n, d, true, 2),  // tiny leaves: deep trees
                                                       lsb::make_ntree_accel(expand), lsb::make_ntree_accel(chosen),
-                                                      lsb::make_ntree_accel(packet),
+                                                      lsb::make_ntree_accel(packet), lsb::make_ntree_accel(tile),
                                                       lsb::make_grid_accel(0), lsb::make_octree_accel(6, 2)};
     for (const auto& accel : structures) {
         try {
