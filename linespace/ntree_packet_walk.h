@@ -19,7 +19,7 @@ namespace {
 /// binning margin) and, given `best`, enters it before the ray's best t, with their t range in
 /// it. The enlargement is far above the rounding of the slab test and keeps the test
 /// conservative: a ray that passes through the exact box always passes (DESIGN.md).
-Mask clip_lanes(const PacketRays& rays, const Vec3& lo, const Vec3& hi, float eps, const float* best, Mask mask,
+[[gnu::always_inline]] inline Mask clip_lanes(const PacketRays& rays, const Vec3& lo, const Vec3& hi, float eps, const float* best, Mask mask,
                 VF& t_in, VF& t_out) {
     VF tn = load(rays.tnear), tf = load(rays.tfar);
     VI inside = VI{} - 1;
