@@ -42,8 +42,10 @@ struct TraceCounters {
     /// Packet traversal (packet=8): packets walked together, their rays, the rays traced
     /// alone, the subtrees a packet's ray walked alone where the packet spread, and the node
     /// entries where 2+ rays of a packet asked a line space, with how many of those all asked
-    /// the same shaft.
+    /// the same shaft. With lookup=tile (packet=64), the node entries at which a tile made its
+    /// one test of a line space, and those at which it skipped the node.
     std::uint64_t packets = 0, packet_rays = 0, alone_rays = 0, ray_walks = 0, shaft_groups = 0, shared_shafts = 0;
+    std::uint64_t tile_tests = 0, tile_skips = 0;
 
     TraceCounters& operator+=(const TraceCounters& o) {
         node_visits += o.node_visits;
@@ -72,6 +74,8 @@ struct TraceCounters {
         ray_walks += o.ray_walks;
         shaft_groups += o.shaft_groups;
         shared_shafts += o.shared_shafts;
+        tile_tests += o.tile_tests;
+        tile_skips += o.tile_skips;
         return *this;
     }
     void enter_node(int depth) { ++node_entries[depth < kEntryDepths ? depth : kEntryDepths - 1]; }
@@ -85,7 +89,7 @@ struct CounterSupport {
     bool parts = false;       ///< empty_cells .. misses_16m and node_entries
     bool skip_bound = false;  ///< skippable_cells, skippable_walks, tail_cells
     bool expansion = false;   ///< expansion_jumps
-    bool packets = false;     ///< packets .. shared_shafts (packet traversal)
+    bool packets = false;     ///< packets .. tile_skips (packet traversal)
 };
 
 /// Bytes the structure itself holds (not the scene), by part.

@@ -114,9 +114,10 @@ const std::vector<ParamDef> kLineSpaceKeys = {
      false}};
 
 /// The line space's last key: how a packet asks it.
-const ParamDef kLookupKey = choice("lookup", {kPacketLookupNames[0], kPacketLookupNames[1]}, 0,
+const ParamDef kLookupKey = choice("lookup", {kPacketLookupNames[0], kPacketLookupNames[1], kPacketLookupNames[2]}, 0,
                                    "with packet=8 or 64: ray: each ray looks up its own shaft; packet: the rays' shafts in "
-                                   "lanes, one lookup where they are one shaft",
+                                   "lanes, one lookup where they are one shaft; tile (packet=64): one test of the shafts "
+                                   "the tile's frustum crosses, then as packet",
                                    false);
 
 /// The keys of `parts` one after another.

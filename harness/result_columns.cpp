@@ -126,6 +126,7 @@ constexpr std::array kColumns = {
     ResultColumn{"jumps_per_ray", optional<&R::jumps_per_ray>, "cell expansion's jumps, see \"Counters\"", true},
     ResultColumn{"packet_ray_share", optional<&R::packet_ray_share>, "`packet=8`, see \"Counters\"", true},
     ResultColumn{"shared_shaft_share", optional<&R::shared_shaft_share>, "`packet=8`, see \"Counters\"", true},
+    ResultColumn{"tile_skip_share", optional<&R::tile_skip_share>, "`lookup=tile`, see \"Counters\"", true},
 };
 
 }  // namespace

@@ -71,6 +71,9 @@ void set_counters(ResultRow& row, const CounterSupport& support, const TraceCoun
     row.shared_shaft_share = support.packets && support.linespace && counters.shaft_groups > 0
                                  ? std::optional<double>(double(counters.shared_shafts) / double(counters.shaft_groups))
                                  : std::nullopt;
+    row.tile_skip_share = support.packets && support.linespace && counters.tile_tests > 0
+                              ? std::optional<double>(double(counters.tile_skips) / double(counters.tile_tests))
+                              : std::nullopt;
     row.node_entries_per_ray.clear();
     int deepest = -1;
     for (int d = 0; d < kEntryDepths; ++d)

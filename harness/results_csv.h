@@ -54,7 +54,7 @@ struct ResultRow {
     std::optional<double> jumps_per_ray;  ///< cell expansion's jumps (expand=1 only)
     /// packet=8 only: the share of the traced rays walked in packets, and of the node entries
     /// where 2+ rays of a packet asked a line space, the share where they all asked one shaft.
-    std::optional<double> packet_ray_share, shared_shaft_share;
+    std::optional<double> packet_ray_share, shared_shaft_share, tile_skip_share;
 };
 
 /// Column names, in order (the column table, result_columns.h).

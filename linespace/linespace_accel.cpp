@@ -232,6 +232,9 @@ std::unique_ptr<Accel> make_ntree_accel(const NTreeAccelConfig& c) {
         throw InputError("structure '" + name + "': lookup=" + kPacketLookupNames[int(c.packet_lookup)] +
                          " goes with packet=" + std::to_string(kNTreePacketWidth) + " or " +
                          std::to_string(kNTreeTileWidth) + " (how a packet asks the line space)");
+    if (c.packet_lookup == PacketLookup::kTile && c.packet != kNTreeTileWidth)
+        throw InputError("structure '" + name + "': lookup=tile goes with packet=" + std::to_string(kNTreeTileWidth) +
+                         " (one test for a tile's frustum)");
     if (c.table_resolution == 1)
         throw InputError("structure '" + name + "': M=1 gives one patch per face: use M=2..N or 0 (automatic)");
     return std::make_unique<NTreeAccel>(c);

@@ -47,11 +47,15 @@ inline std::string ntree_packet_settings(int width = kNTreePacketWidth) {
     return "packet_width=" + std::to_string(width) + ",packet_cone=" + std::to_string(kPacketCone).substr(0, 4);
 }
 
-/// How a packet asks a node's line space (`lookup=ray|packet`): each ray its own shaft in
-/// turn, or all the rays' shafts at once in lanes and one lookup where they are one shaft.
-/// Both make the same skips; the counters say how many lookups each made.
-enum class PacketLookup { kRay, kPacket };
-inline const char* const kPacketLookupNames[] = {"ray", "packet"};
+/// How a packet asks a node's line space (`lookup=ray|packet|tile`): each ray its own shaft in
+/// turn, or all the rays' shafts at once in lanes and one lookup where they are one shaft; or
+/// (packet=64) first one test for the whole tile, the shafts of the rectangles of patches its
+/// frustum crosses, then `packet`'s lookups where a shaft of them is not empty. All make the
+/// same skips; the counters say how many lookups each made.
+enum class PacketLookup { kRay, kPacket, kTile };
+inline const char* const kPacketLookupNames[] = {"ray", "packet", "tile"};
+/// lookup=tile: the most shafts one tile test reads; a larger rectangle, and the packets look up.
+inline constexpr int kTileShafts = 64;
 
 /// Closest hit per ray, packets of `width` consecutive rays: kNTreePacketWidth, or
 /// kNTreeTileWidth (tiles of 8 packets walked as one frustum where their packets agree on the

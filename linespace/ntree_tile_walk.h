@@ -7,6 +7,7 @@
 /// slab test meets the cell, an inner child to the tile walk again. Below a node whose entry
 /// points spread too far, each packet of 8 walks on (ntree_packet_walk.h). A part of
 /// ntree_packet.cpp, in an unnamed namespace (ntree_packet_lanes.h says why).
+#include <algorithm>
 #include <bit>
 #include <cstdint>
 
@@ -37,8 +38,11 @@ void cross_axes(int m, int& b, int& c) { b = m == 0 ? 1 : 0, c = 3 - m - b; }
 /// of its rays' lines on the node's two planes across the major axis, lo[j][0] on the lower.
 /// Every line is linear in x, so between the planes each lies above the chord of the lows and
 /// below that of the highs: the footprint of a slice costs the same for 64 rays as for one.
+/// The points are the ones the single-ray lookup computes on those planes (the ray's own
+/// direction, the same float operations), so lookup=tile's patches are its patches.
 struct Frustum {
     float lo[2][2], hi[2][2];
+    TileMask spans = 0;  ///< rays whose segment reaches the exit plane's t and starts before the entry's
 };
 
 float hmin(VF v) {
@@ -65,6 +69,8 @@ public:
 
     void run(TileMask lanes) {
         live_ = lanes;
+        for (int g = 0; g < kTileGroups; ++g)
+            if (const Mask m = group_of(lanes, g)) scale_ = std::max(scale_, hmax(vector_of(m) ? load(tile_.group[g].scale) : VF{}));
         if (!tree_.empty()) visit(0, lanes);
     }
 
@@ -88,16 +94,66 @@ private:
         mask = clip(node.lo, node.hi, mask & live_, t0, t1);
         if (!mask) return;
         if (spread(node, mask, t0) > kPacketSpread) return by_packets(index, mask);
+        const Frustum f = frustum(node, mask);
         if constexpr (kLineSpace) {
+            if (lookup_ == PacketLookup::kTile && tile_skips(index, node, mask, f)) return;
             for (int g = 0; g < kTileGroups; ++g)
                 if (const Mask m = group_of(mask, g)) {
-                    const Mask kept = Lookup(tree_, ls_, tile_.group[g], lookup_, counters_).line_space(index, node, m);
+                    const Mask kept = Lookup(tree_, ls_, tile_.group[g], packet_lookup(), counters_).line_space(index, node, m);
                     mask &= ~(TileMask(m & ~kept) << (W * g));
                 }
             if (!mask) return;
         }
         if constexpr (kCount) counters_.node_visits += index == 0;  // other nodes count as cells of their parent
-        walk_slices(index, node, mask, t0, t1);
+        walk_slices(index, node, mask, t0, t1, f);
+    }
+
+    /// How the tile's packets ask a line space: lookup=tile's second step is lookup=packet.
+    PacketLookup packet_lookup() const { return lookup_ == PacketLookup::kTile ? PacketLookup::kPacket : lookup_; }
+
+    /// lookup=tile: true when one test shows that every ray of `mask` would skip the node, as its
+    /// own lookup would (DESIGN.md, "Tiles of 64 rays"). Every ray's line crosses the node from
+    /// the entry face to the exit face across the major axis (its points there inside the faces
+    /// by a margin far above rounding), its segment spans the entry and exit, its scale is
+    /// trusted, and its shaft is one of those between the rectangles of patches its points span
+    /// on the two faces: if all of them (at most kTileShafts) are empty, so is each ray's.
+    bool tile_skips(std::uint32_t index, const NTreeNode& node, TileMask mask, const Frustum& f) {
+        const std::uint64_t* bits = ls_->of(index);
+        if (!bits || !(scale_ <= ls_->max_ray_scale[node.depth]) || (mask & ~f.spans)) return false;
+        const int n = tree_.n, m = tile_.major;
+        int ax[2];
+        cross_axes(m, ax[0], ax[1]);
+        const float e = eps_ + 4.0f * kPointErrorBound * scale_;
+        int lo[2][2], hi[2][2];  // [side][j]: the patches the points span
+        int shafts = 1;
+        for (int side = 0; side < 2; ++side)
+            for (int j = 0; j < 2; ++j) {
+                const int a = ax[j];
+                if (!(f.lo[j][side] - e > node.lo[a] && f.hi[j][side] + e < node.hi[a])) return false;
+                lo[side][j] = int(slice_of(f.lo[j][side], node.lo[a], node.inv_cell[a], n));
+                hi[side][j] = int(slice_of(f.hi[j][side], node.lo[a], node.inv_cell[a], n));
+                shafts *= hi[side][j] - lo[side][j] + 1;
+            }
+        if (shafts > kTileShafts) return false;
+        // A face's patch is u * n + v, u along (m + 1) % 3 and v along (m + 2) % 3 (shaft.h).
+        const int ju = ax[0] == (m + 1) % 3 ? 0 : 1, jv = 1 - ju;
+        const int in = tile_.sign > 0 ? 0 : 1, out = 1 - in;
+        const int face_in = face_of(m, in), face_out = face_of(m, out);
+        std::uint64_t read = 0;
+        bool empty = true;
+        for (int ua = lo[in][ju]; empty && ua <= hi[in][ju]; ++ua)
+            for (int va = lo[in][jv]; empty && va <= hi[in][jv]; ++va)
+                for (int ub = lo[out][ju]; empty && ub <= hi[out][ju]; ++ub)
+                    for (int vb = lo[out][jv]; empty && vb <= hi[out][jv]; ++vb) {
+                        ++read;
+                        empty = !shaft_bit(bits, shaft_of_faces(n, face_in, std::uint32_t(ua * n + va), face_out,
+                                                                std::uint32_t(ub * n + vb)));
+                    }
+        if constexpr (kCount) {
+            counters_.ls_lookups += read, ++counters_.tile_tests;
+            if (empty) counters_.ls_skips += std::uint64_t(std::popcount(mask)), ++counters_.tile_skips;
+        }
+        return empty;
     }
 
     /// The cells of the node's face grid (across the major axis) the rays' entry points span.
@@ -123,7 +179,10 @@ private:
         int ax[2];
         const int m = tile_.major;
         cross_axes(m, ax[0], ax[1]);
-        for (int side = 0; side < 2; ++side) {
+        const int entry = tile_.sign > 0 ? 0 : 1;
+        VF t_entry[kTileGroups];
+        for (int i = 0; i < 2; ++i) {
+            const int side = i == 0 ? entry : 1 - entry;
             const float x = side == 0 ? node.lo[m] : node.hi[m];
             VF lo[2] = {VF{} + kInf, VF{} + kInf}, hi[2] = {VF{} - kInf, VF{} - kInf};
             for (int g = 0; g < kTileGroups; ++g) {
@@ -131,10 +190,15 @@ private:
                 if (!gm) continue;
                 const PacketRays& p = tile_.group[g];
                 const VI on = vector_of(gm);
-                const VF t = (x - load(p.org[m])) * load(p.inv[m]);  // the major axis is never parallel
+                // clip_line's t on the plane (the major axis is never parallel: inv is line_inv)
+                const VF t = (x - load(p.org[m])) * load(p.inv[m]);
                 for (int j = 0; j < 2; ++j) {
-                    const VF u = load(p.org[ax[j]]) + load(p.dir[ax[j]]) * t;  // dir 0 where parallel
+                    const VF u = load(p.org[ax[j]]) + load(p.line_dir[ax[j]]) * t;  // patch_of_point's point
                     lo[j] = vmin(lo[j], on ? u : VF{} + kInf), hi[j] = vmax(hi[j], on ? u : VF{} - kInf);
+                }
+                if constexpr (kLineSpace) {
+                    if (side == entry) t_entry[g] = t;
+                    else f.spans |= TileMask(gm & lanes_of((load(p.tnear) <= t) & (t_entry[g] <= load(p.tfar)))) << (W * g);
                 }
             }
             for (int j = 0; j < 2; ++j) f.lo[j][side] = hmin(lo[j]), f.hi[j][side] = hmax(hi[j]);
@@ -159,7 +223,8 @@ private:
     /// every occupied cell of it handed to the tile's rays in the slice. A ray leaves the walk
     /// once its best t is at or before the end of its slice, as in PacketWalk::walk_slices.
     // long by design: the tile's hot loop, read top to bottom (CONTRIBUTING.md, "Code").
-    void walk_slices(std::uint32_t index, const NTreeNode& node, TileMask mask, const VF* t0, const VF* t1) {
+    void walk_slices(std::uint32_t index, const NTreeNode& node, TileMask mask, const VF* t0, const VF* t1,
+                     const Frustum& f) {
         const int n = tree_.n, m = tile_.major, s = tile_.sign;
         int b, c;
         cross_axes(m, b, c);
@@ -185,7 +250,6 @@ private:
                 end = std::min(end, ntree_packet::hmin(walked ? k_last[g] : VI{} + n));
             }
         }
-        const Frustum f = frustum(node, mask);
         // The footprint's rows in the direction of the tile's first ray, for an early best t.
         const int first = std::countr_zero(mask);
         const bool u_up = tile_.group[first / W].dir[b][first % W] >= 0.0f;
@@ -246,7 +310,7 @@ private:
         for (int g = 0; g < kTileGroups; ++g) {
             const Mask m = group_of(mask, g);
             if (!m) continue;
-            Packet(view_, lookup_, tile_.group[g], own_ + W * g, leaves_ + W * g, counters_).run_at(index, m, best_ + W * g);
+            Packet(view_, packet_lookup(), tile_.group[g], own_ + W * g, leaves_ + W * g, counters_).run_at(index, m, best_ + W * g);
             for_lanes(m, [&](int l) { settle(W * g + l); });
         }
     }
@@ -281,6 +345,7 @@ private:
     const float eps_;
     const PacketLookup lookup_;
     TileMask live_ = 0;  ///< rays still walking (any hit: not yet occluded)
+    float scale_ = 0;    ///< the largest scale (shaft.h's ray scale) of the tile's rays
     alignas(32) float best_[kNTreeTileWidth];  ///< closest hit: each ray's best t so far
 };
 

@@ -50,6 +50,7 @@ const char* const kSpecs[] = {
     // Tiles of 64 rays walked as one frustum (ntree_tile_walk.h), in packets of 8 where they spread.
     "ntree:N=4,d=3,packet=64",       "ntree:N=2,d=3,leaf=1,packet=64", "ntree:N=3,d=3,leaf=2,dense=1,packet=64",
     "linespace:N=5,d=3,packet=64",   "linespace:N=6,d=5,auto=1,packet=64", "linespace:N=5,d=3,packet=64,lookup=packet",
+    "linespace:N=5,d=3,packet=64,lookup=tile", "linespace:N=4,d=3,leaf=4,dense=1,packet=64,lookup=tile",
 };
 
 /// Structures the suite does not cover: the reference itself, and Embree (not bit-exact).

@@ -125,13 +125,16 @@ const char* const kPacketSpecs[] = {
     // Tiles of 64 (ntree_tile_walk.h): the frustum walk, its fallback to packets, both lookups.
     "ntree:N=8,d=3,packet=64",        "ntree:N=4,d=4,leaf=2,packet=64", "ntree:N=3,d=3,leaf=2,dense=1,packet=64",
     "linespace:N=6,d=3,packet=64",    "ntree:N=12,d=6,auto=1,packet=64", "linespace:N=6,d=3,packet=64,lookup=packet",
-    "linespace:N=5,d=4,leaf=2,share=10,packet=64,lookup=packet",
+    "linespace:N=5,d=4,leaf=2,share=10,packet=64,lookup=packet", "linespace:N=6,d=3,packet=64,lookup=tile",
+    "linespace:N=5,d=4,leaf=2,dense=1,packet=64,lookup=tile",  "linespace:N=9,d=2,packet=64,lookup=tile",
 };
 
 std::string without_packet(std::string spec) {
     const auto at = spec.find(",packet=");
     spec.erase(at, spec.find_first_not_of("0123456789", at + 8) - at);
-    if (const auto lookup = spec.find(",lookup=packet"); lookup != std::string::npos) spec.erase(lookup, 14);
+    for (const char* lookup : {",lookup=packet", ",lookup=tile"})
+        if (const auto at_lookup = spec.find(lookup); at_lookup != std::string::npos)
+            spec.erase(at_lookup, std::string(lookup).size());
     return spec;
 }
 
@@ -210,31 +213,58 @@ TEST(NTreePacket, LineSpacePacketsCountTheirLookups) {
     EXPECT_LE(c.shared_shafts, c.shaft_groups);
 }
 
-/// lookup=packet computes the same shafts in lanes as lookup=ray does ray by ray: the same
-/// skips, cells and primitive tests, one lookup where the rays asking share a shaft.
+/// lookup=packet computes the same shafts in lanes as lookup=ray does ray by ray, and
+/// lookup=tile skips a node for a tile only where each ray's own lookup would: the same skips,
+/// cells and primitive tests as lookup=ray, fewer lookups where the rays asking share a shaft
+/// or a tile's rectangle of shafts is empty.
+void expect_same_skips(const std::string& per_ray_spec, const std::string& other_spec, const Scene& scene,
+                       TraceCounters& ray_sum, TraceCounters& other_sum) {
+    const auto per_ray = make_accel(parse_accel_spec(per_ray_spec));
+    const auto other = make_accel(parse_accel_spec(other_spec));
+    per_ray->build(scene, {});
+    other->build(scene, {});
+    for (const Batch& b : coherent_batches(scene)) {
+        const std::string label = other_spec + " " + b.name;
+        TraceCounters r, p;
+        const Answers a = trace_answers(*per_ray, b.rays, &r);
+        EXPECT_EQ(expect_bit_exact(a, trace_answers(*other, b.rays, &p), b.rays, label), 0);
+        EXPECT_EQ(p.ls_skips, r.ls_skips) << label;
+        EXPECT_EQ(p.node_visits, r.node_visits) << label;
+        EXPECT_EQ(p.prim_tests, r.prim_tests) << label;
+        ray_sum += r, other_sum += p;
+    }
+}
+
 TEST(NTreePacket, PacketLookupsMakeTheSameSkipsWithFewerLookups) {
     for (const Scene& scene : {random_spheres(3, 300, 0.02f), triangle_soup(4, 600, 0.05f)}) {
-        const auto per_ray = make_accel(parse_accel_spec("linespace:N=6,d=3,leaf=2,packet=8"));
-        const auto per_packet = make_accel(parse_accel_spec("linespace:N=6,d=3,leaf=2,packet=8,lookup=packet"));
-        per_ray->build(scene, {});
-        per_packet->build(scene, {});
-        TraceCounters ray_sum, packet_sum;
-        for (const Batch& b : coherent_batches(scene)) {
-            TraceCounters r, p;
-            const Answers a = trace_answers(*per_ray, b.rays, &r);
-            EXPECT_EQ(expect_bit_exact(a, trace_answers(*per_packet, b.rays, &p), b.rays, b.name), 0);
-            EXPECT_EQ(p.ls_skips, r.ls_skips) << b.name;
-            EXPECT_EQ(p.node_visits, r.node_visits) << b.name;
-            EXPECT_EQ(p.prim_tests, r.prim_tests) << b.name;
-            EXPECT_EQ(p.shaft_groups, r.shaft_groups) << b.name;
-            EXPECT_EQ(p.shared_shafts, r.shared_shafts) << b.name;
-            EXPECT_LE(p.ls_lookups, r.ls_lookups) << b.name;
-            ray_sum += r, packet_sum += p;
-        }
-        EXPECT_GT(ray_sum.ls_skips, 0u);
-        ASSERT_GT(ray_sum.shared_shafts, 0u);
-        EXPECT_LT(packet_sum.ls_lookups, ray_sum.ls_lookups);
+        TraceCounters r, p;
+        expect_same_skips("linespace:N=6,d=3,leaf=2,packet=8", "linespace:N=6,d=3,leaf=2,packet=8,lookup=packet", scene,
+                          r, p);
+        EXPECT_GT(r.ls_skips, 0u);
+        EXPECT_EQ(p.shaft_groups, r.shaft_groups);
+        EXPECT_EQ(p.shared_shafts, r.shared_shafts);
+        ASSERT_GT(r.shared_shafts, 0u);
+        EXPECT_LT(p.ls_lookups, r.ls_lookups);
     }
+}
+
+/// lookup=tile skips a node for a tile only where each of its rays' own lookups would: the
+/// same skips, cells and primitive tests as lookup=ray; on small spheres seen from afar, whole
+/// tiles skip nodes (tile_skips) and the tile makes fewer lookups.
+TEST(NTreePacket, TileLookupsMakeTheSameSkipsAsTheRays) {
+    TraceCounters r, t;
+    expect_same_skips("linespace:N=6,d=3,leaf=2,packet=64", "linespace:N=6,d=3,leaf=2,packet=64,lookup=tile",
+                      random_spheres(3, 300, 0.02f), r, t);
+    expect_same_skips("linespace:N=9,d=2,packet=64", "linespace:N=9,d=2,packet=64,lookup=tile",
+                      random_spheres(5, 60, 0.03f), r, t);
+    expect_same_skips("linespace:N=5,d=4,leaf=2,dense=1,packet=64", "linespace:N=5,d=4,leaf=2,dense=1,packet=64,lookup=tile",
+                      triangle_soup(4, 600, 0.05f), r, t);
+    EXPECT_EQ(r.tile_tests, 0u);
+    EXPECT_GT(r.ls_skips, 0u);
+    ASSERT_GT(t.tile_tests, 0u);
+    EXPECT_GT(t.tile_skips, 0u);
+    EXPECT_LE(t.tile_skips, t.tile_tests);
+    EXPECT_LT(t.ls_lookups, r.ls_lookups);
 }
 
 TEST(NTreePacket, KeysGoWhereTheyAreSupported) {
@@ -250,7 +280,7 @@ TEST(NTreePacket, KeysGoWhereTheyAreSupported) {
     for (const char* bad : {"ntree:packet=4", "ntree:packet=7", "ntree:packet=16", "ntree:packet=63",
                             "ntree:expand=1,packet=8", "ntree:expand=1,packet=64", "linespace:approx=2,packet=64",
                             "linespace:mode=table,packet=8", "linespace:approx=2,packet=8",
-                            "linespace:lookup=packet"})
+                            "linespace:lookup=packet", "linespace:packet=8,lookup=tile", "linespace:lookup=tile"})
         EXPECT_THROW(make_accel(parse_accel_spec(bad)), InputError) << bad;
     const auto accel = make_accel(parse_accel_spec("ntree:N=8,d=3,packet=8"));
     accel->build(mixed_scene(2), {});

@@ -29,7 +29,7 @@ lsb::ResultRow full_row() {
     r.sphere_exact_tests_per_ray = 7.7, r.cache_lines_per_ray = 8.8, r.misses_32k_per_ray = 9.9;
     r.misses_512k_per_ray = 10.1, r.misses_16m_per_ray = 11.1, r.node_entries_per_ray = {1, 0.5, 0.125};
     r.skippable_cells_per_ray = 12.1, r.skippable_walks_per_ray = 13.1, r.tail_cells_per_ray = 14.1, r.cache = "cold";
-    r.jumps_per_ray = 15.1, r.packet_ray_share = 0.9, r.shared_shaft_share = 0.8;
+    r.jumps_per_ray = 15.1, r.packet_ray_share = 0.9, r.shared_shaft_share = 0.8, r.tile_skip_share = 0.7;
     return r;
 }
 
@@ -59,9 +59,9 @@ TEST(ResultColumns, RowsAreWrittenInTheirFormatsByteForByte) {
               "\"a,b \"\"q\"\"\",12345678901,linespace,\"N=4,d=3\",ao,77,2,0.000123457,1e+12,12.3457,0.333333,2e-09,0,"
               "1e+07,3,0,abc-dirty,\"CPU, model\",2026-01-01T00:00:00Z,2,0.5,9,1.23457e+08,4,mismatch,1,0.1,100,0.25,"
               "inner nodes=2;leaves=3,\"isa=avx2,fp=ftz+daz\",sorted,5,6,1.5;2.25;1e-07,D#1,0.05,1.1,2.2,3.3,4.4,5.5,"
-              "6.6,7.7,8.8,9.9,10.1,11.1,1;0.5;0.125,12.1,13.1,14.1,cold,15.1,0.9,0.8");
+              "6.6,7.7,8.8,9.9,10.1,11.1,1;0.5;0.125,12.1,13.1,14.1,cold,15.1,0.9,0.8,0.7");
     EXPECT_EQ(lsb::csv_line(lsb::ResultRow{}),
-              ",0,,,,0,0,,,,,,,,,,,,,0,,,,0,ok,,,,,,,recorded,,,,,,,,,,,,,,,,,,,,,warm,,,");
+              ",0,,,,0,0,,,,,,,,,,,,,0,,,,0,ok,,,,,,,recorded,,,,,,,,,,,,,,,,,,,,,warm,,,,");
     EXPECT_EQ(lsb::split_csv_line(lsb::csv_line(full_row())).size(), lsb::result_column_table().size());
 }
 

@@ -22,7 +22,7 @@ RESULT_COLUMNS = ("scene", "prims", "structure", "params", "batch", "rays", "thr
                   "sphere_blocks_per_ray", "sphere_exact_tests_per_ray", "cache_lines_per_ray", "misses_32k_per_ray",
                   "misses_512k_per_ray", "misses_16m_per_ray", "node_entries_per_ray", "skippable_cells_per_ray",
                   "skippable_walks_per_ray", "tail_cells_per_ray", "cache", "jumps_per_ray", "packet_ray_share",
-                  "shared_shaft_share")
+                  "shared_shaft_share", "tile_skip_share")
 # What identifies a row; `lsbench sweep --resume` keys its finished rows the same way.
 KEY = ("scene", "structure", "params", "batch", "view", "threads")
 COUNTERS = ("node_visits_per_ray", "prim_tests_per_ray", "ls_lookups_per_ray", "ls_skips_per_ray")

@@ -143,9 +143,9 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     packet.n = n, packet.max_depth = d + 1, packet.max_leaf_prims = 1 + std::uint32_t(size % 4), packet.packet = 8;
     packet.with_linespace = size % 2 == 1, packet.dense = size % 5 == 0;
     if (packet.with_linespace && size % 3 != 0) packet.packet_lookup = lsb::PacketLookup::kPacket;
-    lsb::NTreeAccelConfig tile = packet;  // the same in tiles of 64, the other lookup
+    lsb::NTreeAccelConfig tile = packet;  // the same in tiles of 64, every lookup
     tile.packet = 64, tile.with_linespace = size % 3 != 1;
-    tile.packet_lookup = tile.with_linespace && size % 2 == 0 ? lsb::PacketLookup::kPacket : lsb::PacketLookup::kRay;
+    tile.packet_lookup = tile.with_linespace ? lsb::PacketLookup(size % 3) : lsb::PacketLookup::kRay;
     const std::unique_ptr<lsb::Accel> structures[] = {lsb::make_ntree_accel(n, d, false), lsb::make_ntree_accel(n, d, true),
                                                       lsb::make_ntree_accel(n, d, true, 2),  // tiny leaves: deep trees
                                                       lsb::make_ntree_accel(expand), lsb::make_ntree_accel(chosen),
