@@ -11,7 +11,10 @@ from lsb.paired import paired_ratio
 from lsb.skips import batch_order, by_structure, fmt, round_seconds
 
 PACKET = ",packet=8"
+TILE = ",packet=64"  # tiles of 64 rays walked as one frustum (issue 37)
+PACKETS = (PACKET, TILE)
 LOOKUP = ",lookup=packet"  # the line space looked up once per packet where its rays share a shaft
+LOOKUPS = (LOOKUP, ",lookup=tile")  # lookup=tile: once per tile where its frustum's shafts are empty
 # The issue's targets: (what, batch kinds, the packet structure over which structure, at least,
 # which packet structure of a scene: the best for a speed target, the worst for a cost bound).
 TARGETS = (("primary rays at >= 1.0x Embree single", ("primary",), ("embree", ""), 1.0, max),
@@ -36,7 +39,16 @@ def share(rows, batch, column):
 
 def without_lookup(params):
     """The params of the same structure with per-ray lookups."""
-    return params[: -len(LOOKUP)] if params.endswith(LOOKUP) else params
+    for lookup in LOOKUPS:
+        if params.endswith(lookup):
+            return params[: -len(lookup)]
+    return params
+
+
+def packet_suffix(params):
+    """The packet width key params end with (lookups aside), or None for one ray at a time."""
+    bare = without_lookup(params)
+    return next((p for p in PACKETS if bare.endswith(p)), None)
 
 
 def pairs(structures):
@@ -44,9 +56,9 @@ def pairs(structures):
     packet key with lookup=packet pairs with the same single-ray structure)."""
     out = []
     for key in structures:
-        params = without_lookup(key[1])
-        if key[0] in ("ntree", "linespace") and params.endswith(PACKET):
-            single = (key[0], params[: -len(PACKET)])
+        params, width = without_lookup(key[1]), packet_suffix(key[1])
+        if key[0] in ("ntree", "linespace") and width:
+            single = (key[0], params[: -len(width)])
             if single in structures:
                 out.append((single, key))
     return out
@@ -58,15 +70,26 @@ def over_ntree_pairs(structures):
     out = []
     for k in structures:
         params = without_lookup(k[1])
-        if k[0] == "linespace" and params.endswith(PACKET) and ("ntree", params) in structures:
+        if k[0] == "linespace" and packet_suffix(params) and ("ntree", params) in structures:
             out.append((("ntree", params), k))
     return out
+
+
+def width_pairs(structures):
+    """[(packet=8 key, packet=64 key)] of the structures that ran both ways: tiles over packets."""
+    return [((k[0], k[1].replace(TILE, PACKET, 1)), k) for k in structures
+            if k[0] in ("ntree", "linespace") and TILE in k[1] and (k[0], k[1].replace(TILE, PACKET, 1)) in structures]
+
+
+def packet_structures(structures):
+    """The N-tree-family structures traced in packets or tiles."""
+    return [k for k in structures if k[0] in ("ntree", "linespace") and packet_suffix(k[1])]
 
 
 def lookup_pairs(structures):
     """[(per-ray lookups key, per-packet lookups key)] of the line spaces that ran both ways."""
     return [((k[0], without_lookup(k[1])), k) for k in structures
-            if k[0] == "linespace" and k[1].endswith(PACKET + LOOKUP) and (k[0], without_lookup(k[1])) in structures]
+            if k[0] == "linespace" and k[1] != without_lookup(k[1]) and (k[0], without_lookup(k[1])) in structures]
 
 
 def label(key):
@@ -90,35 +113,49 @@ def scene_table(scene, structures, heading="##"):
     """The Markdown of one scene under a heading of that level and {target index: (ratio,
     structure)} of its best packet structure per target (its worst for a cost bound), or
     (None, {})."""
-    found = pairs(structures)
-    if not found:
+    found, packed = pairs(structures), packet_structures(structures)
+    if not packed:
         return None, {}
     embree, packet8 = structures.get(("embree", "")), structures.get(("embree", "mode=packet8"))
-    batches = sorted(structures[found[0][1]], key=batch_order)
-    lines = ["%s %s" % (heading, scene), "", "Speed ratios, > 1: the packet walk is faster.", ""]
-    lines += ratio_lines(structures, batches, [(s, p, "%s / single" % label(p)) for s, p in found])
+    batches = sorted({b for k in packed for b in structures[k]}, key=batch_order)
+    lines = ["%s %s" % (heading, scene), ""]
+    if found:
+        lines += ["Speed ratios, > 1: the packet walk is faster.", ""]
+        lines += ratio_lines(structures, batches, [(s, p, "%s / single" % label(p)) for s, p in found])
+        lines.append("")
+    widths = width_pairs(structures)
+    if widths:
+        lines += ["Tiles of 64 rays walked as one frustum (`packet=64`) over packets of 8, > 1: the tiles are faster.",
+                  ""]
+        lines += ratio_lines(structures, batches, [(e, t, "%s / %s" % (label(t), label(e))) for e, t in widths])
+        lines.append("")
     looked = lookup_pairs(structures)
     if looked:
-        lines += ["", "The line space looked up once per packet where its rays share a shaft (`lookup=packet`) over "
-                  "each ray looking up its own (the same skips), > 1: the lookup per packet is faster; `shared` as "
-                  "below.", ""]
+        lines += ["The line space looked up once per packet where its rays share a shaft (`lookup=packet`), or once "
+                  "per tile where its frustum's shafts are all empty (`lookup=tile`), over each ray looking up its own "
+                  "(the same skips), > 1: the fewer lookups are faster; `shared` as below.", ""]
         lines += ratio_lines(structures, batches, [(r, p, "%s / %s" % (label(p), label(r))) for r, p in looked],
                              shared=looked[0][1])
+        lines.append("")
     over_ntree = over_ntree_pairs(structures)
     if over_ntree:
-        lines += ["", "The line space over the N-tree of the same parameters, both in packets, > 1: the line space is "
+        lines += ["The line space over the N-tree of the same parameters, both in packets, > 1: the line space is "
                   "faster.", ""]
         lines += ratio_lines(structures, batches, [(t, p, "%s / %s" % (label(p), label(t))) for t, p in over_ntree])
-    lines += ["", "Each packet structure over Embree's modes; `in packets`: share of its rays walked in packets; "
+        lines.append("")
+    lines += ["Each packet structure over Embree's modes; `in packets`: share of its rays walked in packets; "
               "`shared`: of its node entries where 2+ rays of a packet asked a line space, the share that asked one "
-              "shaft.", "", "| batch | structure | over Embree single | over Embree packet8 | in packets | shared |",
-              "|---|---|---|---|---|---|"]
+              "shaft; `tile skips`: of its tiles' tests of a line space (`lookup=tile`), the share that skipped the "
+              "node.", "",
+              "| batch | structure | over Embree single | over Embree packet8 | in packets | shared | tile skips |",
+              "|---|---|---|---|---|---|---|"]
     for b in batches:
-        for _, p in found:
+        for p in packed:
             rows = structures[p]
-            lines.append("| %s | %s | %s | %s | %s | %s |" % (
+            lines.append("| %s | %s | %s | %s | %s | %s | %s |" % (
                 b, label(p), fmt(speedup(embree or {}, rows, b)), fmt(speedup(packet8 or {}, rows, b)),
-                share(rows, b, "packet_ray_share"), share(rows, b, "shared_shaft_share")))
+                share(rows, b, "packet_ray_share"), share(rows, b, "shared_shaft_share"),
+                share(rows, b, "tile_skip_share")))
     met = {}
     for i, (_, kinds, over, _, pick) in enumerate(TARGETS):
         for single, p in found:
@@ -189,17 +226,21 @@ def order_tables(rows, heading="##", threads="1"):
     at = "" if threads == "1" else " at %s threads" % threads
     parts, per_target = [], {}
     for scene, tiled in structures.items():
-        recorded = structures.get(scene[: -len(TILED)]) if scene.endswith(TILED) else None
-        keys = [k for k in (recorded or {}) if k in tiled]
-        if not keys:
+        if not scene.endswith(TILED):
             continue
+        recorded = structures.get(scene[: -len(TILED)])
+        keys = [k for k in (recorded or {}) if k in tiled]
         name = scene[: -len(TILED)]
-        batches = sorted({b for k in keys for b in tiled[k]}, key=batch_order)
-        lines = ["%s %s%s: the recorded order over 8x8 tiles" % (heading, name, at), "",
-                 "| structure | " + " | ".join(batches) + " |", "|---|" + "---|" * len(batches)]
-        for k in keys:
-            lines.append("| %s | %s |" % (label(k), " | ".join(fmt(speedup(recorded[k], tiled[k], b)) for b in batches)))
-        lines += [""] + tiled_over_embree(name, tiled, heading, per_target, at)
+        lines = []
+        if keys:  # a plan that traced the scene both ways (tiles-threads.csv at 2 threads only in tiles)
+            batches = sorted({b for k in keys for b in tiled[k]}, key=batch_order)
+            lines = ["%s %s%s: the recorded order over 8x8 tiles" % (heading, name, at), "",
+                     "| structure | " + " | ".join(batches) + " |", "|---|" + "---|" * len(batches)]
+            for k in keys:
+                lines.append("| %s | %s |" % (label(k), " | ".join(fmt(speedup(recorded[k], tiled[k], b))
+                                                                   for b in batches)))
+            lines.append("")
+        lines += tiled_over_embree(name, tiled, heading, per_target, at)
         parts.append("\n".join(lines) + "\n")
     if per_target:
         parts += ["%s Targets in tiles%s (geometric mean over the scenes of each one's best N-tree-family member)"
@@ -213,7 +254,7 @@ def order_tables(rows, heading="##", threads="1"):
 
 def has_packets(rows):
     """Whether the rows hold a structure traced in packets."""
-    return any(PACKET in (r.get("params") or "") for r in rows)
+    return any(packet_suffix(r.get("params") or "") for r in rows)
 
 
 def packet_tables(rows, heading="##"):

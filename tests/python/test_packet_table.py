@@ -32,7 +32,8 @@ def rows(lookup=False):
                 out.append(dict(scene=scene, structure=structure, params=params, batch=batch, view="0", threads="1",
                                 rays="1000", round_mrays_per_s=rounds, status="ok", git_sha="abc", cache="warm",
                                 packet_ray_share=("1" if batch == "primary" else "0.1") if packet else "",
-                                shared_shaft_share="0.25" if packet and structure == "linespace" else ""))
+                                shared_shaft_share="0.25" if packet and structure == "linespace" else "",
+                                tile_skip_share=""))
     return out
 
 
@@ -128,6 +129,28 @@ class PacketTable(unittest.TestCase):
         self.assertIn("| batch | linespace:N=9,d=3,packet=8 / ntree:N=9,d=3,packet=8 | "
                       "linespace:N=9,d=3,packet=8,lookup=packet / ntree:N=9,d=3,packet=8 |", out)
         self.assertIn("| primary | 0.750 [0.750, 0.750] | 0.938 [0.938, 0.938] |", out)
+
+    def test_tiles_over_packets_and_the_tile_lookup(self):
+        # Only in tiles, no single-ray rows: tiles of 64 at 10 on primary (8 in packets of 8),
+        # the line space in tiles at 6, with lookup=tile at 7 and a tile-skip share of 0.05.
+        tiles = [faster(r, 1.25 if r["batch"] == "primary" else 1.0, params="N=9,d=3,packet=64")
+                 for r in rows() if r["scene"] == "bunny" and r["params"] == "N=9,d=3,packet=8"]
+        tiled_ls = [dict(r, params="N=9,d=3,packet=64") for r in rows()
+                    if r["scene"] == "bunny" and r["structure"] == "linespace" and r["params"] == "N=9,d=3,packet=8"]
+        lookup = [faster(r, 7 / 6 if r["batch"] == "primary" else 1.0, params="N=9,d=3,packet=64,lookup=tile",
+                         tile_skip_share="0.05") for r in tiled_ls]
+        keep = [r for r in rows() if r["scene"] == "bunny" and "packet" in r["params"] or r["structure"] == "embree"]
+        out = table([dict(r, order="tile8") for r in keep + tiles + tiled_ls + lookup if r["scene"] == "bunny"])
+        self.assertIn("| batch | ntree:N=9,d=3,packet=64 / ntree:N=9,d=3,packet=8 | "
+                      "linespace:N=9,d=3,packet=64 / linespace:N=9,d=3,packet=8 |", out)
+        self.assertIn("| primary | 1.250 [1.250, 1.250] | 1.000 [1.000, 1.000] |", out)
+        self.assertIn("| batch | linespace:N=9,d=3,packet=64,lookup=tile / linespace:N=9,d=3,packet=64 | shared |", out)
+        self.assertIn("| primary | 1.167 [1.167, 1.167] |", out)
+        self.assertIn("| primary | linespace:N=9,d=3,packet=64,lookup=tile | 0.700 [0.700, 0.700] | "
+                      "0.583 [0.583, 0.583] | 1.00 | 0.25 | 0.05 |", out)
+        # The tiles are each scene's best member in tiles: 10 / 10 of Embree single.
+        self.assertIn("- primary rays at >= 1.0x Embree single: 1.000 over 1 scenes (met; bunny 1.000 "
+                      "(ntree:N=9,d=3,packet=64))", out)
 
 
 if __name__ == "__main__":
