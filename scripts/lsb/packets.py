@@ -5,6 +5,7 @@ targets as geometric means over the scenes. Used by `lsb packet-table` and by th
 section "Packet traversal" (present where the results hold a packet=8 row). Python 3 standard
 library only."""
 import math
+import os
 
 from lsb import results as lsbresults
 from lsb.paired import paired_ratio
@@ -250,6 +251,52 @@ def order_tables(rows, heading="##", threads="1"):
                 parts.append(target_line(what, per_target[i], least))
         parts.append("")
     return parts
+
+
+def geomean(values):
+    return math.exp(sum(math.log(v) for v in values) / len(values))
+
+
+def tiles_line(path, relative_to):
+    """The README's line on the faster walk (results/tiles64/), or None without a file: in 8x8
+    tiles at one thread, the geometric mean over the scenes of the best N-tree in tiles of 64 over
+    Embree single on primary rays (and in packets of 8), then the paper's line space over its
+    N-tree, both in tiles, on every batch: per-ray lookups and lookup=tile, with the share of the
+    tile's tests that skipped a node."""
+    if not path:
+        return None
+    structures = by_structure(lsbresults.read_rows(path, ("round_mrays_per_s",), "report"))
+    best = {TILE: [], PACKET: []}
+    over = {"": [], ",lookup=tile": []}
+    skipped = []
+    for scene, s in structures.items():
+        if not scene.endswith(TILED):
+            continue
+        for width, values in best.items():
+            found = [r.value for k in s if k[0] == "ntree" and k[1].endswith(width)
+                     for r in [over_embree(s, k, "primary", "single")] if r]
+            if found:
+                values.append(max(found))
+        for tree, ls in over_ntree_pairs(s):
+            lookup = ls[1][len(without_lookup(ls[1])):]
+            if not tree[1].endswith(TILE) or lookup not in over:
+                continue
+            for b in s[ls]:
+                r = speedup(s[tree], s[ls], b)
+                if r is not None:
+                    over[lookup].append(r.value)
+                if s[ls][b].get("tile_skip_share"):
+                    skipped.append(float(s[ls][b]["tile_skip_share"]))
+    if not best[TILE] or not over[""] or not over[",lookup=tile"] or not skipped:
+        return None
+    folder = os.path.relpath(os.path.dirname(lsbresults.results_path(path)), relative_to).replace(os.sep, "/") + "/"
+    spread = lambda v: "%.2f-%.2f" % (min(v), max(v))
+    return ("A faster walk, measured ([%s](%s)): 8×8 tiles of 64 rays walked as one frustum take the N-tree's primary "
+            "rays to %.2f× Embree single (geometric mean of %d scenes; %.2f× in packets of 8); there the paper's line "
+            "space runs at %s× of its N-tree on primary, shadow and bounce rays, and at %s× testing a tile's frustum "
+            "once, which skipped a node on %.0f-%.0f %% of its tests."
+            % (folder, folder, geomean(best[TILE]), len(best[TILE]), geomean(best[PACKET]) if best[PACKET] else 0,
+               spread(over[""]), spread(over[",lookup=tile"]), 100 * min(skipped), 100 * max(skipped)))
 
 
 def has_packets(rows):

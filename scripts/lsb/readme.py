@@ -6,6 +6,7 @@ import textwrap
 
 from lsb.answer import answer_table, claim_sections, lead_text, sources_line
 from lsb.forest import PAPER_BAND, forest_rows
+from lsb.packets import tiles_line
 from lsb.what_if import ANCHOR, check_line, what_if_lines, what_if_section
 
 BEGIN, END = "<!-- reproduction:begin -->", "<!-- reproduction:end -->"
@@ -29,12 +30,13 @@ def reproduction_block(an, readme_dir, verdicts_path):
                      % relative(os.path.join(os.path.dirname(verdicts_path), FOREST), readme_dir))
     skeptic = what_if_lines(an, getattr(an, "what_if_files", []))
     measured = check_line(getattr(an, "what_if_check", None), readme_dir)
+    tiles = tiles_line(getattr(an, "tiles", None), readme_dir)
     if skeptic:
         lines += ["", "Were our leaves or our walk faster? The cost model's estimates over the five scenes%s"
                   % (", then a" if measured else ""),
                   "%s([the skeptic's question](%s#%s)):" % ("measurement " if measured else "", link, ANCHOR), ""]
         lines += [textwrap.fill(line, 100, initial_indent="- ", subsequent_indent="  ", break_on_hyphens=False)
-                  for line in skeptic + ([measured] if measured else [])]
+                  for line in skeptic + ([measured] if measured else []) + ([tiles] if tiles else [])]
     return "\n".join(lines)
 
 
@@ -56,6 +58,9 @@ def write_verdicts(an, path, plots):
     measured = check_line(getattr(an, "what_if_check", None), folder)
     if measured:
         md.append(measured + "\n")
+    tiles = tiles_line(getattr(an, "tiles", None), folder)
+    if tiles:
+        md.append(tiles + "\n")
     with open(path, "w") as f:
         f.write("\n".join(md))
     return path

@@ -115,6 +115,9 @@ def arguments(argv):
     p.add_argument("--what-if-check", metavar="CSV", dest="what_if_check",
                    help="check.csv of scripts/what-if-check (results/what-if-check/): the what-if against a measured "
                         "change, a line under the skeptic's question")
+    p.add_argument("--tiles", metavar="RESULTS",
+                   help="a sweep of harness/plans/tiles64.csv (results/tiles64/): the faster walk, a line under the "
+                        "skeptic's question")
     p.add_argument("--memory", metavar="CSV", help="memory.csv of scripts/memory-sweep (results/memory/): claim (f)")
     p.add_argument("--verdicts", metavar="FILE", help="write every claim's verdict, rows and evidence to FILE "
                    "(results/VERDICTS.md) and the forest plot beside it")
@@ -153,6 +156,7 @@ def main(argv):
     an.explain_folders = [os.path.abspath(f) for f in args.explain]
     an.what_if_files = [os.path.abspath(f) for f in args.what_if]
     an.what_if_check = os.path.abspath(args.what_if_check) if args.what_if_check else None
+    an.tiles = os.path.abspath(args.tiles) if args.tiles else None
     if args.memory:
         src = Source(args.memory, 0)
         src.rows = read_rows(src.path, MEMORY_COLUMNS, "report")

@@ -152,6 +152,33 @@ class PacketTable(unittest.TestCase):
         self.assertIn("- primary rays at >= 1.0x Embree single: 1.000 over 1 scenes (met; bunny 1.000 "
                       "(ntree:N=9,d=3,packet=64))", out)
 
+    def test_the_readme_line_on_tiles(self):
+        # In tiles: Embree single 10, the N-tree 8 in packets of 8 and 12.5 in tiles of 64 on
+        # primary; the line space in tiles at 9 (per ray) and 10 (lookup=tile) of the N-tree's
+        # 12.5 on primary, and as fast as the N-tree on random; two scenes, the second 2x.
+        rates = {("embree", ""): (10, 10), ("ntree", "N=9,d=3,packet=8"): (8, 4),
+                 ("ntree", "N=9,d=3,packet=64"): (12.5, 5), ("linespace", "N=9,d=3,packet=64"): (9, 5),
+                 ("linespace", "N=9,d=3,packet=64,lookup=tile"): (10, 5)}
+        out = []
+        for scene, scale in (("bunny", 1), ("dragon", 2)):
+            for (structure, params), (primary, random) in rates.items():
+                for batch, rate in (("primary", primary), ("random", random)):
+                    out.append(dict(scene=scene, structure=structure, params=params, batch=batch, view="0",
+                                    threads="1", order="tile8", status="ok", rays="1000", round_mrays_per_s=";".join(
+                                        str(scale * rate * f) for f in (1.0, 0.9, 1.1)),
+                                    tile_skip_share="0.04" if "tile" in params else ""))
+        sys.path.insert(0, SCRIPTS)
+        from lsb.packets import tiles_line
+        with tempfile.TemporaryDirectory() as d:
+            write_csv(os.path.join(d, "tiles64", "results.csv"), out)
+            line = tiles_line(os.path.join(d, "tiles64"), d)
+            self.assertIsNone(tiles_line(None, d))
+        self.assertEqual(line, "A faster walk, measured ([tiles64/](tiles64/)): 8×8 tiles of 64 rays walked as one "
+                         "frustum take the N-tree's primary rays to 1.25× Embree single (geometric mean of 2 scenes; "
+                         "0.80× in packets of 8); there the paper's line space runs at 0.72-1.00× of its N-tree on "
+                         "primary, shadow and bounce rays, and at 0.80-1.00× testing a tile's frustum once, which "
+                         "skipped a node on 4-4 % of its tests.")
+
 
 if __name__ == "__main__":
     unittest.main()
