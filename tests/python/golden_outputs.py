@@ -22,6 +22,7 @@ def invocations():
                     "--update"] + updates + ["--explain", "results/explain", "--what-if", "results/what-if/leaves.csv",
                                              "results/what-if/walk.csv", "--what-if-check",
                                              "results/what-if-check/check.csv", "--memory", "results/memory/memory.csv",
+                                             "--tiles", "results/tiles64",
                                              "--readme", "README.md", "--verdicts",
                                              "results/VERDICTS.md", "--out", "out/readme"]),
         ("perf-report", ["scripts/lsb", "report", "results/perf-256", "--out", "out/perf-report"]),
