@@ -171,17 +171,17 @@ void trace_packets(const NTreeView& view, PacketLookup lookup, int width, std::s
         if (joined) {
             const std::size_t first = t * W;
             const int count = int(std::min<std::size_t>(kNTreeTileWidth, rays.size() - first));
-            trace_tile<kLineSpace, kDense, Leaves>(view, lookup, leaf, rays, first, count, &choices[t], joined, &tallies,
-                                                   sum, alone,
-                                                   [&](int i, const Leaves& lv) { answer(first + std::size_t(i), lv); });
+            const auto tile_answer = [&](int i, const Leaves& lv) { answer(first + std::size_t(i), lv); };
+            trace_tile<kLineSpace, kDense, Leaves>(view, lookup, leaf, rays, first, count, &choices[t], joined,
+                                                   &tallies, sum, alone, tile_answer);
         }
         for (std::size_t g = t; g < t + std::size_t(in_tile); ++g) {
             if ((joined >> (g - t)) & 1u) continue;
             const std::size_t first = g * W;
             const int count = int(std::min<std::size_t>(W, rays.size() - first));
+            const auto packet_answer = [&](int l, const Leaves& lv) { answer(first + std::size_t(l), lv); };
             trace_packet<kLineSpace, kDense, Leaves>(view, lookup, leaf, rays, first, count, choices[g], &tallies, sum,
-                                                     alone,
-                                                     [&](int l, const Leaves& lv) { answer(first + std::size_t(l), lv); });
+                                                     alone, packet_answer);
         }
     }
     if (!alone.rays.empty()) alone_walk(&alone, counters);
@@ -226,7 +226,8 @@ void ntree_packet_occluded(const NTreeView& view, std::span<const Ray> rays, std
                            TraceCounters* counters, PacketLookup lookup, int width) {
     with_kernel<AnyHitLeaves>(view, counters, [&]<bool kLineSpace, bool kDense, class Leaves>() {
         trace_packets<kLineSpace, kDense, Leaves>(
-            view, lookup, width, rays, counters, [&](std::size_t i, const Leaves& lv) { occluded[i] = lv.occluded() ? 1 : 0; },
+            view, lookup, width, rays, counters,
+            [&](std::size_t i, const Leaves& lv) { occluded[i] = lv.occluded() ? 1 : 0; },
             [&](const AloneRays* alone, TraceCounters* c) {
                 if (!alone) return ntree_occluded(view, rays, occluded, c);
                 std::vector<std::uint8_t> out(alone->rays.size());

@@ -19,8 +19,8 @@ namespace {
 /// binning margin) and, given `best`, enters it before the ray's best t, with their t range in
 /// it. The enlargement is far above the rounding of the slab test and keeps the test
 /// conservative: a ray that passes through the exact box always passes (DESIGN.md).
-[[gnu::always_inline]] inline Mask clip_lanes(const PacketRays& rays, const Vec3& lo, const Vec3& hi, float eps, const float* best, Mask mask,
-                VF& t_in, VF& t_out) {
+[[gnu::always_inline]] inline Mask clip_lanes(const PacketRays& rays, const Vec3& lo, const Vec3& hi, float eps,
+                                              const float* best, Mask mask, VF& t_in, VF& t_out) {
     VF tn = load(rays.tnear), tf = load(rays.tfar);
     VI inside = VI{} - 1;
     for (int a = 0; a < 3; ++a) {

@@ -3,10 +3,12 @@
 /// rays, 8 packets of 8 lanes with one major axis and sign, walk the N-tree as one frustum, as
 /// coherent grid traversal does (Wald et al. 2006). At a node the tile's frustum is the range
 /// of its rays' lines on the node's two planes across the major axis; a slice's footprint is
-/// the chords between them, the same few operations for 64 rays as for one. Every occupied cell of it goes to all the tile's rays in the slice: a leaf to each ray whose
-/// slab test meets the cell, an inner child to the tile walk again. Below a node whose entry
-/// points spread too far, each packet of 8 walks on (ntree_packet_walk.h). A part of
-/// ntree_packet.cpp, in an unnamed namespace (ntree_packet_lanes.h says why).
+/// the chords between them, the same few operations for 64 rays as for one. Every occupied
+/// cell of it goes to all the tile's rays in the slice: a leaf to each ray whose slab test
+/// meets the cell, an inner child to the tile walk again. Below a node whose entry points
+/// spread too far, each packet of 8 walks on (ntree_packet_walk.h). With lookup=tile, one test
+/// of the shafts the frustum crosses can skip a node for the whole tile (tile_skips). A part
+/// of ntree_packet.cpp, in an unnamed namespace (ntree_packet_lanes.h says why).
 #include <algorithm>
 #include <bit>
 #include <cstdint>
@@ -42,7 +44,7 @@ void cross_axes(int m, int& b, int& c) { b = m == 0 ? 1 : 0, c = 3 - m - b; }
 /// direction, the same float operations), so lookup=tile's patches are its patches.
 struct Frustum {
     float lo[2][2], hi[2][2];
-    TileMask spans = 0;  ///< rays whose segment reaches the exit plane's t and starts before the entry's
+    TileMask spans = 0;  ///< rays with tnear <= t on the exit plane and t on the entry plane <= tfar
 };
 
 float hmin(VF v) {
@@ -70,7 +72,8 @@ public:
     void run(TileMask lanes) {
         live_ = lanes;
         for (int g = 0; g < kTileGroups; ++g)
-            if (const Mask m = group_of(lanes, g)) scale_ = std::max(scale_, hmax(vector_of(m) ? load(tile_.group[g].scale) : VF{}));
+            if (const Mask m = group_of(lanes, g))
+                scale_ = std::max(scale_, hmax(vector_of(m) ? load(tile_.group[g].scale) : VF{}));
         if (!tree_.empty()) visit(0, lanes);
     }
 
@@ -99,7 +102,8 @@ private:
             if (lookup_ == PacketLookup::kTile && tile_skips(index, node, mask, f)) return;
             for (int g = 0; g < kTileGroups; ++g)
                 if (const Mask m = group_of(mask, g)) {
-                    const Mask kept = Lookup(tree_, ls_, tile_.group[g], packet_lookup(), counters_).line_space(index, node, m);
+                    Lookup lookup(tree_, ls_, tile_.group[g], packet_lookup(), counters_);
+                    const Mask kept = lookup.line_space(index, node, m);
                     mask &= ~(TileMask(m & ~kept) << (W * g));
                 }
             if (!mask) return;
@@ -198,7 +202,8 @@ private:
                 }
                 if constexpr (kLineSpace) {
                     if (side == entry) t_entry[g] = t;
-                    else f.spans |= TileMask(gm & lanes_of((load(p.tnear) <= t) & (t_entry[g] <= load(p.tfar)))) << (W * g);
+                    else f.spans |= TileMask(gm & lanes_of((load(p.tnear) <= t) & (t_entry[g] <= load(p.tfar))))
+                                    << (W * g);
                 }
             }
             for (int j = 0; j < 2; ++j) f.lo[j][side] = hmin(lo[j]), f.hi[j][side] = hmax(hi[j]);
@@ -211,8 +216,9 @@ private:
     /// rounding of the points and the chords, DESIGN.md), in cells.
     void footprint(const NTreeNode& node, const Frustum& f, int j, int ax, int k, int& lo, int& hi) const {
         const float n = float(tree_.n), l1 = float(k) / n, l2 = float(k + 1) / n;
-        const float lo1 = f.lo[j][0] + (f.lo[j][1] - f.lo[j][0]) * l1, lo2 = f.lo[j][0] + (f.lo[j][1] - f.lo[j][0]) * l2;
-        const float hi1 = f.hi[j][0] + (f.hi[j][1] - f.hi[j][0]) * l1, hi2 = f.hi[j][0] + (f.hi[j][1] - f.hi[j][0]) * l2;
+        const float d_lo = f.lo[j][1] - f.lo[j][0], d_hi = f.hi[j][1] - f.hi[j][0];
+        const float lo1 = f.lo[j][0] + d_lo * l1, lo2 = f.lo[j][0] + d_lo * l2;
+        const float hi1 = f.hi[j][0] + d_hi * l1, hi2 = f.hi[j][0] + d_hi * l2;
         const float top = n - 1.0f;
         const auto cell = [&](float u) { return int(std::clamp((u - node.lo[ax]) * node.inv_cell[ax], 0.0f, top)); };
         lo = cell(std::min(lo1, lo2) - eps_);
@@ -310,7 +316,8 @@ private:
         for (int g = 0; g < kTileGroups; ++g) {
             const Mask m = group_of(mask, g);
             if (!m) continue;
-            Packet(view_, packet_lookup(), tile_.group[g], own_ + W * g, leaves_ + W * g, counters_).run_at(index, m, best_ + W * g);
+            Packet packet(view_, packet_lookup(), tile_.group[g], own_ + W * g, leaves_ + W * g, counters_);
+            packet.run_at(index, m, best_ + W * g);
             for_lanes(m, [&](int l) { settle(W * g + l); });
         }
     }

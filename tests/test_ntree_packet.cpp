@@ -257,8 +257,8 @@ TEST(NTreePacket, TileLookupsMakeTheSameSkipsAsTheRays) {
                       random_spheres(3, 300, 0.02f), r, t);
     expect_same_skips("linespace:N=9,d=2,packet=64", "linespace:N=9,d=2,packet=64,lookup=tile",
                       random_spheres(5, 60, 0.03f), r, t);
-    expect_same_skips("linespace:N=5,d=4,leaf=2,dense=1,packet=64", "linespace:N=5,d=4,leaf=2,dense=1,packet=64,lookup=tile",
-                      triangle_soup(4, 600, 0.05f), r, t);
+    expect_same_skips("linespace:N=5,d=4,leaf=2,dense=1,packet=64",
+                      "linespace:N=5,d=4,leaf=2,dense=1,packet=64,lookup=tile", triangle_soup(4, 600, 0.05f), r, t);
     EXPECT_EQ(r.tile_tests, 0u);
     EXPECT_GT(r.ls_skips, 0u);
     ASSERT_GT(t.tile_tests, 0u);
