@@ -139,17 +139,18 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     lsb::NTreeAccelConfig chosen;  // auto=1: N up to 4..6 and the leaves by the cost model, deeper caps
     chosen.n = 4 + int(size % 3), chosen.max_depth = d + 2, chosen.auto_params = true;
     chosen.with_linespace = size % 4 < 2;
-    lsb::NTreeAccelConfig packet;  // packets of 8, small leaves, with or without the line space (looked up per ray or packet)
-    packet.n = n, packet.max_depth = d + 1, packet.max_leaf_prims = 1 + std::uint32_t(size % 4), packet.packet = 8;
+    // Packets of 8 or tiles of 64 (one build either way), small leaves, with or without the line
+    // space, looked up per ray, per packet or (tiles) once per tile.
+    lsb::NTreeAccelConfig packet;
+    packet.n = n, packet.max_depth = d + 1, packet.max_leaf_prims = 1 + std::uint32_t(size % 4);
+    packet.packet = size / 2 % 2 == 0 ? 8 : 64;
     packet.with_linespace = size % 2 == 1, packet.dense = size % 5 == 0;
-    if (packet.with_linespace && size % 3 != 0) packet.packet_lookup = lsb::PacketLookup::kPacket;
-    lsb::NTreeAccelConfig tile = packet;  // the same in tiles of 64, every lookup
-    tile.packet = 64, tile.with_linespace = size % 3 != 1;
-    tile.packet_lookup = tile.with_linespace ? lsb::PacketLookup(size % 3) : lsb::PacketLookup::kRay;
+    if (packet.with_linespace)
+        packet.packet_lookup = lsb::PacketLookup(packet.packet == 64 ? size % 3 : std::size_t(size % 3 != 0));
     const std::unique_ptr<lsb::Accel> structures[] = {lsb::make_ntree_accel(n, d, false), lsb::make_ntree_accel(n, d, true),
                                                       lsb::make_ntree_accel(n, d, true, 2),  // tiny leaves: deep trees
                                                       lsb::make_ntree_accel(expand), lsb::make_ntree_accel(chosen),
-                                                      lsb::make_ntree_accel(packet), lsb::make_ntree_accel(tile),
+                                                      lsb::make_ntree_accel(packet),
                                                       lsb::make_grid_accel(0), lsb::make_octree_accel(6, 2)};
     for (const auto& accel : structures) {
         try {
