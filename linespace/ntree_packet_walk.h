@@ -52,6 +52,28 @@ std::uint32_t occupied_run(const OccupancyWord* occ, std::uint32_t first, int st
     return run;
 }
 
+/// The cells of a node's face grid across the major axis (b = (major + 1) % 3, then c) that
+/// rays' entry points span: add() widens it by the lanes of `mask` at their t0.
+struct FaceSpan {
+    int u0, u1, v0, v1;
+    explicit FaceSpan(int n) : u0(n), u1(-1), v0(n), v1(-1) {}
+    void add(const PacketRays& p, const NTreeNode& node, int n, Mask mask, VF t0) {
+        const int b = (p.major + 1) % 3, c = 3 - p.major - b;
+        const VI on = vector_of(mask);
+        const VI u = slices_of(load(p.org[b]), load(p.dir[b]), t0, node.lo[b], node.inv_cell[b], n);
+        const VI v = slices_of(load(p.org[c]), load(p.dir[c]), t0, node.lo[c], node.inv_cell[c], n);
+        u0 = std::min(u0, hmin(on ? u : VI{} + n)), u1 = std::max(u1, hmax(on ? u : VI{} - 1));
+        v0 = std::min(v0, hmin(on ? v : VI{} + n)), v1 = std::max(v1, hmax(on ? v : VI{} - 1));
+    }
+    int cells() const { return (u1 - u0 + 1) * (v1 - v0 + 1); }
+};
+
+/// The box of child `cell` of a node as the walks test it: lo + c * cell is within a few ulps
+/// of the exact box (child_box), far inside the quarter margin their slab tests add.
+void cell_box(const NTreeNode& node, const int* cell, Vec3& lo, Vec3& hi) {
+    for (int a = 0; a < 3; ++a) lo[a] = node.lo[a] + float(cell[a]) * node.cell[a], hi[a] = lo[a] + node.cell[a];
+}
+
 /// One packet's walk down the tree; leaves[l] (core/leaf_loop.h) tests the leaves of ray l.
 template <bool kLineSpace, bool kDense, class Leaves>
 class PacketWalk {
@@ -178,13 +200,9 @@ private:
 
     /// The cells of the node's face grid (across the major axis) the rays' entry points span.
     int spread(const NTreeNode& node, Mask mask, VF t0) const {
-        const int n = tree_.n, b = (rays_.major + 1) % 3, c = 3 - rays_.major - b;
-        const VI on = vector_of(mask);
-        const VI u = slices_of(load(rays_.org[b]), load(rays_.dir[b]), t0, node.lo[b], node.inv_cell[b], n);
-        const VI v = slices_of(load(rays_.org[c]), load(rays_.dir[c]), t0, node.lo[c], node.inv_cell[c], n);
-        const int du = hmax(on ? u : VI{} - 1) - hmin(on ? u : VI{} + n);
-        const int dv = hmax(on ? v : VI{} - 1) - hmin(on ? v : VI{} + n);
-        return (du + 1) * (dv + 1);
+        FaceSpan span(tree_.n);
+        span.add(rays_, node, tree_.n, mask, t0);
+        return span.cells();
     }
 
     /// Each ray of `mask` walks the subtree of inner node `index` on its own, as the single-ray
@@ -201,10 +219,8 @@ private:
 
     /// A leaf cell: each ray of `rays` that meets its (enlarged) box tests its primitives.
     void leaf(const NTreeNode& node, const int* cell, const NTreeChild& child, Mask rays) {
-        // lo + c * cell is within a few ulps of the exact box (child_box), far inside the
-        // quarter margin clip() adds.
         Vec3 lo, hi;
-        for (int a = 0; a < 3; ++a) lo[a] = node.lo[a] + float(cell[a]) * node.cell[a], hi[a] = lo[a] + node.cell[a];
+        cell_box(node, cell, lo, hi);
         VF t_in, t_out;
         rays = clip(lo, hi, rays, t_in, t_out);
         for_lanes(rays, [&](int l) {

@@ -162,19 +162,10 @@ private:
 
     /// The cells of the node's face grid (across the major axis) the rays' entry points span.
     int spread(const NTreeNode& node, TileMask mask, const VF* t0) const {
-        const int n = tree_.n, b = (tile_.major + 1) % 3, c = 3 - tile_.major - b;
-        int u0 = n, u1 = -1, v0 = n, v1 = -1;
-        for (int g = 0; g < kTileGroups; ++g) {
-            const Mask m = group_of(mask, g);
-            if (!m) continue;
-            const PacketRays& p = tile_.group[g];
-            const VI on = vector_of(m);
-            const VI u = slices_of(load(p.org[b]), load(p.dir[b]), t0[g], node.lo[b], node.inv_cell[b], n);
-            const VI v = slices_of(load(p.org[c]), load(p.dir[c]), t0[g], node.lo[c], node.inv_cell[c], n);
-            u0 = std::min(u0, ntree_packet::hmin(on ? u : VI{} + n)), u1 = std::max(u1, hmax(on ? u : VI{} - 1));
-            v0 = std::min(v0, ntree_packet::hmin(on ? v : VI{} + n)), v1 = std::max(v1, hmax(on ? v : VI{} - 1));
-        }
-        return (u1 - u0 + 1) * (v1 - v0 + 1);
+        FaceSpan span(tree_.n);
+        for (int g = 0; g < kTileGroups; ++g)
+            if (const Mask m = group_of(mask, g)) span.add(tile_.group[g], node, tree_.n, m, t0[g]);
+        return span.cells();
     }
 
     /// The frustum of the rays of `mask` in the node.
@@ -325,7 +316,7 @@ private:
     /// A leaf cell: each ray of `rays` that meets its (enlarged) box tests its primitives.
     void leaf(const NTreeNode& node, const int* cell, const NTreeChild& child, TileMask rays) {
         Vec3 lo, hi;
-        for (int a = 0; a < 3; ++a) lo[a] = node.lo[a] + float(cell[a]) * node.cell[a], hi[a] = lo[a] + node.cell[a];
+        cell_box(node, cell, lo, hi);
         VF t_in[kTileGroups], t_out[kTileGroups];
         rays = clip(lo, hi, rays, t_in, t_out);
         for (; rays; rays &= rays - 1) {
